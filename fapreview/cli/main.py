@@ -1,0 +1,47 @@
+"""Entry point of ``fapreview``: one sub-command module per layer registers its commands.
+
+Every failure the user can act on is a :class:`~fapreview.core.errors.FapreviewError` (or an
+``OSError`` naming a file); both end as one line on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from ..core.errors import FapreviewError
+from . import core_cmds, face_cmds, review_cmds
+
+MODULES = (core_cmds, face_cmds, review_cmds)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="fapreview",
+        description="Generate, render, review and export intermediate MPEG-4 facial expressions.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for module in MODULES:
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except FapreviewError as err:
+        print(f"fapreview: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        where = f" ({err.filename})" if getattr(err, "filename", None) else ""
+        print(f"fapreview: error: {err.strerror or err}{where}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,49 @@
+"""One error family for every layer, so the command line and the app can show any failure
+as a one-line message (what is wrong and where) instead of a traceback."""
+
+from __future__ import annotations
+
+
+class FapreviewError(Exception):
+    """A failure the user can act on; ``str(err)`` is the whole message."""
+
+
+class ProfileError(FapreviewError, ValueError):
+    """A profile or range that cannot be used (bad bounds, unknown FAP...)."""
+
+
+class LexiconError(FapreviewError, ValueError):
+    """A lexicon file or entry that cannot be used."""
+
+
+class UnknownTermError(LexiconError, KeyError):
+    """A word the lexicon does not hold; carries the nearest words as suggestions."""
+
+    def __init__(self, term: str, suggestions: list[str]) -> None:
+        self.term = term
+        self.suggestions = suggestions
+        hint = f"; did you mean {', '.join(suggestions)}?" if suggestions else ""
+        super().__init__(f"unknown word {term!r}: it is not in the lexicon{hint}")
+
+    def __str__(self) -> str:  # KeyError would otherwise quote the message
+        return self.args[0]
+
+
+class LibraryError(FapreviewError, ValueError):
+    """An archetype library file that cannot be used."""
+
+
+class RuleError(FapreviewError, ValueError):
+    """A request the rules cannot answer (a pair whose arc does not hold the point...)."""
+
+
+class FapFileError(FapreviewError, ValueError):
+    """A malformed `.fap` file; the message names the file and the line."""
+
+    def __init__(self, message: str, path: str | None = None, line: int | None = None) -> None:
+        self.path = path
+        self.line = line
+        where = path or "<fap>"
+        if line is not None:
+            where = f"{where}:{line}"
+        super().__init__(f"{where}: {message}")
