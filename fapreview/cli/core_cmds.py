@@ -1,9 +1,170 @@
-"""Sub-commands of the core layer (placeholder until that layer lands)."""
+"""Sub-commands over the core: generate, lexicon, archetypes, fap validate, reproduce."""
 
 from __future__ import annotations
 
 import argparse
+import re
+from pathlib import Path
+
+from ..core import jsonio
+from ..core.errors import FapreviewError
+from ..core.fapfile import format_static, read_fap, write_text_atomic
+from ..core.faps import FAPS
+from ..core.generate import Candidate, Result
+from ..core.lexicon import load_lexicon
+from ..core.library import load_library
+from ..core.reproduce import table2_report
+from .common import add_request_options, add_source_options, result_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add this layer's sub-commands to the fapreview parser."""
+    """Add the core's sub-commands to the ``fapreview`` parser."""
+    p = sub.add_parser("generate", help="candidate profiles for a word or a wheel point")
+    add_request_options(p)
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument("-o", "--out", metavar="DIR", help="write one JSON file and one .fap per sample")
+    p.set_defaults(func=cmd_generate)
+
+    p = sub.add_parser("lexicon", help="list the words loaded (provisional ones marked)")
+    add_source_options(p)
+    p.set_defaults(func=cmd_lexicon)
+
+    p = sub.add_parser("archetypes", help="list the archetype profiles loaded, with provenance")
+    add_source_options(p)
+    p.set_defaults(func=cmd_archetypes)
+
+    p = sub.add_parser("fap", help=".fap files")
+    fsub = p.add_subparsers(dest="fap_command", metavar="ACTION", required=True)
+    v = fsub.add_parser("validate", help="say whether a .fap file is valid and what it holds")
+    v.add_argument("file", metavar="FILE")
+    v.set_defaults(func=cmd_fap_validate)
+
+    p = sub.add_parser("reproduce", help="compare with the paper")
+    rsub = p.add_subparsers(dest="what", metavar="WHAT", required=True)
+    t = rsub.add_parser("table2", help="depressed beside the paper's Table 2")
+    add_source_options(t)
+    t.set_defaults(func=cmd_table2)
+
+
+def label_of(result: Result) -> str:
+    req = result.request
+    if req.term:
+        return req.term
+    return f"ae_{req.activation:g}_{req.evaluation:g}"
+
+
+def file_stem(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text)
+
+
+def candidate_table(c: Candidate) -> str:
+    sources = " + ".join(f"{a} P({k})" for a, k in zip(c.pair, c.profiles))
+    head = f"candidate {c.id}: {sources}, {len(c.faps)} FAPs"
+    cols = f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
+    cols += "".join(f" {'s' + str(i + 1):>6}" for i in range(len(c.samples)))
+    rows = [head, cols]
+    for fap in sorted(c.trace):
+        entry = c.trace[fap]
+        rng = "dropped" if entry.result is None else f"[{entry.result[0]}, {entry.result[1]}]"
+        row = f"{fap:>4} {FAPS[fap].name:<22} {entry.rule:<13} {rng:>14}"
+        row += "".join(f" {s.values.get(fap, ''):>6}" for s in c.samples)
+        if entry.notes:
+            row += "   " + "; ".join(entry.notes)
+        rows.append(row)
+    return "\n".join(rows)
+
+
+def context_line(result: Result) -> str:
+    ctx = result.context
+    point = f"({ctx['activation']:g}, {ctx['evaluation']:g})"
+    if ctx.get("mode") == "same category":
+        return (f"{label_of(result)} {point}: same category as {ctx['category']} "
+                f"(anchor {ctx['anchor']}), r = {ctx['r']:.3f}")
+    return (f"{label_of(result)} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
+            f"({ctx['omega1']:.1f} deg) + {ctx['pair'][1]} ({ctx['omega2']:.1f} deg), "
+            f"{ctx['pair_reason']}; t = {ctx['t']:.3f}, w = ({ctx['w1']:.3f}, {ctx['w2']:.3f}), "
+            f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
+
+
+def write_outputs(result: Result, out: Path) -> list[Path]:
+    """One JSON file for the whole result and one static .fap per sample."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise FapreviewError(f"{out}: cannot create the output folder ({err.strerror})") from None
+    label = file_stem(label_of(result))
+    written = [out / f"{label}.json"]
+    write_text_atomic(written[0], jsonio.dumps(jsonio.result_to_dict(result)))
+    for c in result.candidates:
+        for k, s in enumerate(c.samples):
+            path = out / f"{label}_{file_stem(c.id)}_s{k}.fap"
+            write_text_atomic(path, format_static(f"{label}_{c.id}_s{k}", s.values))
+            written.append(path)
+    return written
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    result = result_from_args(args)
+    if args.json:
+        print(jsonio.dumps(jsonio.result_to_dict(result)), end="")
+    else:
+        print(context_line(result))
+        for note in result.context.get("notes", []):
+            print(f"note: {note}")
+        for c in result.candidates:
+            print()
+            print(candidate_table(c))
+    if args.out:
+        written = write_outputs(result, Path(args.out))
+        print(f"wrote {len(written)} files to {args.out}", flush=True)
+    return 0
+
+
+def cmd_lexicon(args: argparse.Namespace) -> int:
+    lexicon = load_lexicon(args.lexicon)
+    print(f"{'word':<12} {'a':>5} {'e':>5}  {'role':<26} source")
+    for term in sorted(lexicon):
+        e = lexicon[term]
+        role = (f"anchor of {e.anchor_of}" if e.anchor_of else
+                f"category {e.category}" if e.category else
+                f"pair {e.pair[0]}+{e.pair[1]}" if e.pair else "")
+        mark = "  PROVISIONAL: " + (e.reason or "") if e.provisional else ""
+        print(f"{term:<12} {e.activation:>5.1f} {e.evaluation:>5.1f}  {role:<26} {e.source}{mark}")
+    return 0
+
+
+def cmd_archetypes(args: argparse.Namespace) -> int:
+    library = load_library(args.library)
+    print(f"library: {library.origin} (sha256 {library.digest[:12]})")
+    for archetype in library:
+        for p in library[archetype]:
+            prov = p.provenance
+            kind = prov.get("kind", "?")
+            how = prov.get("combination") or prov.get("source")
+            aus = prov.get("action_units")
+            au_text = " + ".join(f"{au}({v:g})" for au, v in aus.items()) if aus else ""
+            print(f"{p.name:<12} {kind:<10} {len(p):>3} FAPs  {how}" + (f"  [{au_text}]" if au_text else ""))
+            faps = ", ".join(f"{k}:[{lo},{hi}]" for k, (lo, hi) in p.faps.items())
+            print(f"{'':<12} {faps}")
+    return 0
+
+
+def cmd_fap_validate(args: argparse.Namespace) -> int:
+    seq = read_fap(args.file)
+    used = sorted({n for fr in seq.frames for n, on in enumerate(fr.mask, start=1) if on})
+    print(f"{args.file}: valid .fap (version {seq.version}, name {seq.name}, {seq.fps:g} fps, "
+          f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''})")
+    print(f"FAPs used: {', '.join(f'{n} {FAPS[n].name}' for n in used) or 'none'}")
+    if len(seq.frames) == 1:
+        values = seq.frames[0].values
+        print("values: " + " ".join(f"{k}={v}" for k, v in values.items()))
+    else:
+        peak = {n: max((abs(fr.values.get(n, 0)) for fr in seq.frames)) for n in used if n > 2}
+        print("peak |value|: " + " ".join(f"{k}={v}" for k, v in peak.items()))
+    return 0
+
+
+def cmd_table2(args: argparse.Namespace) -> int:
+    text, _ = table2_report(load_lexicon(args.lexicon), load_library(args.library))
+    print(text)
+    return 0

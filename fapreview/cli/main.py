@@ -32,6 +32,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:  # `fapreview ... | head`: the reader left, which is fine
+        sys.stderr.close()
+        return 0
     except FapreviewError as err:
         print(f"fapreview: error: {err}", file=sys.stderr)
         return 2

@@ -1,0 +1,92 @@
+"""Options shared by sub-commands (what to generate, from which lexicon and library), so that
+``generate``, ``render``, ``sheet`` and ``review add`` read a request the same way."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..core.errors import FapreviewError
+from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Result, generate
+from ..core.lexicon import Lexicon, load_lexicon
+from ..core.library import Library, load_library
+
+
+def add_source_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--lexicon", metavar="FILE", help="a lexicon file that adds or overrides words")
+    p.add_argument("--library", metavar="FILE", help="an archetype profile library to use instead")
+
+
+def add_request_options(p: argparse.ArgumentParser, term_required: bool = False) -> None:
+    """TERM | --ae A,E, the pair and every rule and sampling option."""
+    p.add_argument("term", nargs=None if term_required else "?", metavar="TERM",
+                   help="an emotion word from the lexicon")
+    if not term_required:
+        p.add_argument("--ae", metavar="A,E", help="a point: activation,evaluation (e.g. -0.3,-2.5)")
+    p.add_argument("--pair", metavar="A1,A2", help="the two emotions to combine (overrides the lexicon)")
+    p.add_argument("--samples", type=int, default=4, help="Gaussian samples per candidate (4)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the samples (0)")
+    p.add_argument("--weights", choices=WEIGHTS, default="proximity",
+                   help="arc weights: proximity (default) or as-printed (the paper's formula)")
+    p.add_argument("--activation", choices=ACTIVATIONS, default="shifted",
+                   help="activation scale for the ratios: shifted (a+4, default), signed, magnitude")
+    p.add_argument("--angle", choices=ANGLES, default="atan2",
+                   help="wheel angle: atan2 (default) or atan (the paper's tan^-1(a/e))")
+    p.add_argument("--length-factor", type=float, default=1.0,
+                   help="rule 2 length factor (1; the paper's garbled '1/3' is 0.3333)")
+    p.add_argument("--sigma-divisor", type=float, default=6.0,
+                   help="sigma = range length / divisor (6)")
+    p.add_argument("--clamp", action="store_true",
+                   help="clamp t to [0, 1] when the pair's arc does not hold the point")
+    p.add_argument("--literal", action="store_true",
+                   help="the paper's printed formulas: atan, as-printed weights, signed, 1/3")
+    add_source_options(p)
+
+
+def _floats(text: str, what: str, n: int = 2) -> tuple[float, ...]:
+    parts = [s.strip() for s in text.split(",")]
+    if len(parts) != n:
+        raise FapreviewError(f"{what} takes {n} numbers separated by a comma, got {text!r}")
+    try:
+        values = tuple(float(s) for s in parts)
+    except ValueError:
+        raise FapreviewError(f"{what} takes numbers, got {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise FapreviewError(f"{what} takes finite numbers, got {text!r}")
+    return values
+
+
+def options_from_args(args: argparse.Namespace) -> Options:
+    values = dict(samples=args.samples, seed=args.seed, sigma_divisor=args.sigma_divisor,
+                  clamp=args.clamp)
+    if args.literal:
+        return Options.literal(**values)
+    return Options(weights=args.weights, activation=args.activation, angle=args.angle,
+                   length_factor=args.length_factor, **values)
+
+
+def request_from_args(args: argparse.Namespace) -> Request:
+    ae = getattr(args, "ae", None)
+    if (args.term is None) == (ae is None):
+        raise FapreviewError("give either a word (TERM) or a point (--ae A,E), not both or neither")
+    pair = None
+    if args.pair:
+        parts = tuple(s.strip().lower() for s in args.pair.split(","))
+        if len(parts) != 2 or not all(parts):
+            raise FapreviewError(f"--pair takes two emotions separated by a comma, got {args.pair!r}")
+        pair = (parts[0], parts[1])
+    options = options_from_args(args)
+    if ae is not None:
+        a, e = _floats(ae, "--ae")
+        return Request(None, a, e, pair, options)
+    return Request(args.term, None, None, pair, options)
+
+
+def sources_from_args(args: argparse.Namespace) -> tuple[Lexicon, Library]:
+    return load_lexicon(getattr(args, "lexicon", None)), load_library(getattr(args, "library", None))
+
+
+def result_from_args(args: argparse.Namespace) -> Result:
+    """Generate what the arguments ask for."""
+    lexicon, library = sources_from_args(args)
+    return generate(request_from_args(args), lexicon, library)

@@ -1,0 +1,211 @@
+"""The lexicon: emotion words as points (activation, evaluation) on Whissell's wheel.
+
+The packaged file holds the paper's Table 1 plus the two provisional entries METHOD.md 2 allows; a
+user file adds or overrides entries. Every entry says where its numbers came from, and provisional
+ones say why they exist, because a reviewer must be able to tell a published figure from a stand-in.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from .errors import LexiconError, UnknownTermError
+
+ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
+FORMAT = "fapreview-lexicon"
+
+
+@dataclass(frozen=True)
+class Entry:
+    term: str
+    activation: float
+    evaluation: float
+    source: str
+    anchor_of: str | None = None
+    category: str | None = None
+    pair: tuple[str, str] | None = None
+    provisional: bool = False
+    reason: str | None = None
+    note: str | None = None
+    origin: str = "packaged"
+
+    def as_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "term": self.term,
+            "activation": self.activation,
+            "evaluation": self.evaluation,
+            "source": self.source,
+        }
+        for key in ("anchor_of", "category", "reason", "note"):
+            if getattr(self, key) is not None:
+                out[key] = getattr(self, key)
+        if self.pair is not None:
+            out["pair"] = list(self.pair)
+        if self.provisional:
+            out["provisional"] = True
+        return out
+
+
+def _number(raw: Any, what: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        raise LexiconError(f"{what} is {raw!r}, not a number")
+    value = float(raw)
+    if not math.isfinite(value):
+        raise LexiconError(f"{what} is {raw}, not a finite number")
+    if not -3.5 <= value <= 3.5:
+        raise LexiconError(f"{what} is {raw}, outside Whissell's scale (about -3 to +3)")
+    return value
+
+
+def _archetype(raw: Any, what: str) -> str:
+    if raw not in ARCHETYPES:
+        raise LexiconError(f"{what} is {raw!r}, not one of {', '.join(ARCHETYPES)}")
+    return str(raw)
+
+
+def parse_entry(raw: Any, origin: str) -> Entry:
+    """One entry from its JSON object; ``origin`` names the file for error messages."""
+    if not isinstance(raw, dict) or not isinstance(raw.get("term"), str) or not raw["term"].strip():
+        raise LexiconError(f"{origin}: every entry needs a 'term' (a word), got {raw!r}")
+    term = raw["term"].strip().lower()
+    where = f"{origin}: entry {term!r}"
+    known = {"term", "activation", "evaluation", "source", "anchor_of", "category", "pair",
+             "provisional", "reason", "note"}
+    unknown = sorted(set(raw) - known)
+    if unknown:
+        raise LexiconError(f"{where}: unknown field(s) {', '.join(unknown)}")
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise LexiconError(f"{where}: 'source' must say where the numbers came from")
+    pair = raw.get("pair")
+    if pair is not None:
+        if not isinstance(pair, list) or len(pair) != 2 or pair[0] == pair[1]:
+            raise LexiconError(f"{where}: 'pair' must name two different archetypes")
+        pair = (_archetype(pair[0], f"{where}: pair"), _archetype(pair[1], f"{where}: pair"))
+    anchor = raw.get("anchor_of")
+    if anchor is not None:
+        anchor = _archetype(anchor, f"{where}: anchor_of")
+    category = raw.get("category")
+    if category is not None:
+        category = _archetype(category, f"{where}: category")
+    if anchor is not None and category not in (None, anchor):
+        raise LexiconError(f"{where}: the anchor of {anchor} cannot belong to category {category}")
+    provisional = raw.get("provisional", False)
+    if not isinstance(provisional, bool):
+        raise LexiconError(f"{where}: 'provisional' must be true or false")
+    reason = raw.get("reason")
+    if provisional and not (isinstance(reason, str) and reason.strip()):
+        raise LexiconError(f"{where}: a provisional entry must give its 'reason'")
+    return Entry(
+        term=term,
+        activation=_number(raw.get("activation"), f"{where}: activation"),
+        evaluation=_number(raw.get("evaluation"), f"{where}: evaluation"),
+        source=source.strip(),
+        anchor_of=anchor,
+        category=anchor or category,
+        pair=pair,
+        provisional=provisional,
+        reason=reason,
+        note=raw.get("note"),
+        origin=origin,
+    )
+
+
+def _read_entries(text: str, origin: str) -> list[Entry]:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise LexiconError(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise LexiconError(f"{origin}: not a lexicon file (expected \"format\": \"{FORMAT}\")")
+    entries = data.get("entries")
+    if not isinstance(entries, list):
+        raise LexiconError(f"{origin}: 'entries' must be a list")
+    return [parse_entry(raw, origin) for raw in entries]
+
+
+class Lexicon(Mapping[str, Entry]):
+    """Term -> :class:`Entry`, read-only, with the six archetypes' anchors."""
+
+    def __init__(self, entries: Mapping[str, Entry]) -> None:
+        self._entries = MappingProxyType(dict(entries))
+        anchors: dict[str, Entry] = {}
+        for entry in self._entries.values():
+            if entry.anchor_of is not None:
+                if entry.anchor_of in anchors:
+                    raise LexiconError(
+                        f"{entry.origin}: {entry.anchor_of} has two anchors, "
+                        f"{anchors[entry.anchor_of].term!r} and {entry.term!r}"
+                    )
+                anchors[entry.anchor_of] = entry
+        self.anchors: Mapping[str, Entry] = MappingProxyType(anchors)
+
+    def __getitem__(self, term: str) -> Entry:
+        return self._entries[term]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def lookup(self, term: str) -> Entry:
+        """The entry for ``term``, or an error that suggests the nearest words."""
+        key = term.strip().lower()
+        if key in self._entries:
+            return self._entries[key]
+        for entry in self._entries.values():  # an archetype's name means its anchor
+            if entry.anchor_of == key:
+                return entry
+        names = list(self._entries) + [a for a in self.anchors]
+        raise UnknownTermError(term, difflib.get_close_matches(key, names, n=3, cutoff=0.5)
+                               or sorted(self._entries)[:3])
+
+    def anchor(self, archetype: str) -> Entry:
+        try:
+            return self.anchors[archetype]
+        except KeyError:
+            raise LexiconError(
+                f"the lexicon has no anchor word for {archetype!r} (an entry with anchor_of)"
+            ) from None
+
+    @property
+    def digest(self) -> str:
+        """sha256 of the entries in canonical form, recorded with every request."""
+        canon = json.dumps([self._entries[k].as_dict() for k in sorted(self._entries)],
+                           sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(canon.encode()).hexdigest()
+
+
+PACKAGED = "fapreview/core/data/lexicon.json"
+
+
+def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
+    """The packaged lexicon, with the entries of ``user_file`` added or overriding by term."""
+    text = resources.files("fapreview.core").joinpath("data/lexicon.json").read_text("utf-8")
+    entries = {e.term: e for e in _read_entries(text, PACKAGED)}
+    if user_file is not None:
+        path = Path(user_file)
+        try:
+            user_text = path.read_text("utf-8")
+        except OSError as err:
+            raise LexiconError(f"{path}: cannot read the lexicon file ({err.strerror})") from None
+        except UnicodeDecodeError:
+            raise LexiconError(f"{path}: not a UTF-8 text file") from None
+        for entry in _read_entries(user_text, str(path)):
+            # A user entry that anchors an archetype replaces the packaged anchor.
+            if entry.anchor_of is not None:
+                for old in list(entries.values()):
+                    if old.anchor_of == entry.anchor_of and old.term != entry.term:
+                        entries[old.term] = Entry(**{**old.__dict__, "anchor_of": None})
+            entries[entry.term] = entry
+    return Lexicon(entries)

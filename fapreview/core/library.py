@@ -1,0 +1,141 @@
+"""The archetype profile library: every archetype's profiles P^(0), P^(1), ... with provenance.
+
+Only fear P^(0) and sadness P^(0) are published (the paper's Table 2); the others are authored by
+fapreview from public facts (see :mod:`fapreview.core.authoring`) and say so. A laboratory that holds
+better tables loads its own file with ``--library FILE``; an exported set of approved profiles loads
+the same way, so an approved intermediate can itself be combined (the paper's future work).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterator, Mapping, Sequence
+from importlib import resources
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from .errors import FapreviewError, LibraryError
+from .profile import Profile
+
+FORMAT = "fapreview-library"
+PACKAGED = "fapreview/core/data/archetypes.json"
+
+
+def profile_to_dict(profile: Profile) -> dict[str, Any]:
+    return {
+        "id": profile.name,
+        "archetype": profile.archetype,
+        "index": profile.index,
+        "faps": {str(k): [lo, hi] for k, (lo, hi) in profile.faps.items()},
+        "provenance": dict(profile.provenance),
+    }
+
+
+def profile_from_dict(raw: Any, origin: str) -> Profile:
+    if not isinstance(raw, dict):
+        raise LibraryError(f"{origin}: every profile is a JSON object, got {raw!r}")
+    name = raw.get("id")
+    if not isinstance(name, str) or not name:
+        raise LibraryError(f"{origin}: a profile has no 'id'")
+    archetype = raw.get("archetype")
+    if not isinstance(archetype, str) or not archetype:
+        raise LibraryError(f"{origin}: profile {name!r} names no 'archetype'")
+    index = raw.get("index")
+    if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+        raise LibraryError(f"{origin}: profile {name!r} needs an 'index' (0, 1, ...)")
+    faps = raw.get("faps")
+    if not isinstance(faps, dict) or not faps:
+        raise LibraryError(f"{origin}: profile {name!r} has no 'faps'")
+    provenance = raw.get("provenance")
+    if not isinstance(provenance, dict) or not provenance.get("source"):
+        raise LibraryError(f"{origin}: profile {name!r} must record its provenance ('source')")
+    try:
+        return Profile.create(name, faps, archetype, index, provenance)
+    except FapreviewError as err:
+        raise LibraryError(f"{origin}: {err}") from None
+
+
+class Library(Mapping[str, tuple[Profile, ...]]):
+    """Archetype (or any emotion an exported set holds) -> its profiles, ordered by index."""
+
+    def __init__(self, profiles: Sequence[Profile], origin: str = "<library>") -> None:
+        grouped: dict[str, list[Profile]] = {}
+        names: set[str] = set()
+        for profile in profiles:
+            if profile.name in names:
+                raise LibraryError(f"{origin}: two profiles are called {profile.name!r}")
+            names.add(profile.name)
+            grouped.setdefault(str(profile.archetype), []).append(profile)
+        ordered: dict[str, tuple[Profile, ...]] = {}
+        for archetype, group in grouped.items():
+            group.sort(key=lambda p: p.index or 0)
+            indices = [p.index for p in group]
+            if indices != list(range(len(group))):
+                raise LibraryError(
+                    f"{origin}: the profiles of {archetype!r} must be numbered 0, 1, ... "
+                    f"without gaps, got {indices}"
+                )
+            ordered[archetype] = tuple(group)
+        self._profiles = MappingProxyType(ordered)
+        self.origin = origin
+
+    def __getitem__(self, archetype: str) -> tuple[Profile, ...]:
+        return self._profiles[archetype]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._profiles)
+
+    def __len__(self) -> int:
+        return len(self._profiles)
+
+    def profiles_of(self, archetype: str) -> tuple[Profile, ...]:
+        try:
+            return self._profiles[archetype]
+        except KeyError:
+            raise LibraryError(
+                f"the library ({self.origin}) has no profile of {archetype!r}; "
+                f"it holds {', '.join(sorted(self._profiles)) or 'nothing'}"
+            ) from None
+
+    def all_profiles(self) -> list[Profile]:
+        return [p for group in self._profiles.values() for p in group]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"format": FORMAT, "version": 1,
+                "profiles": [profile_to_dict(p) for p in self.all_profiles()]}
+
+    @property
+    def digest(self) -> str:
+        """sha256 of the profiles in canonical form, recorded with every request."""
+        canon = json.dumps(self.to_dict()["profiles"], sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(canon.encode()).hexdigest()
+
+
+def parse_library(text: str, origin: str) -> Library:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise LibraryError(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise LibraryError(f"{origin}: not a profile library (expected \"format\": \"{FORMAT}\")")
+    profiles = data.get("profiles")
+    if not isinstance(profiles, list) or not profiles:
+        raise LibraryError(f"{origin}: 'profiles' must be a non-empty list")
+    return Library([profile_from_dict(raw, origin) for raw in profiles], origin)
+
+
+def load_library(path: str | Path | None = None) -> Library:
+    """The packaged library, or the one in ``path`` instead of it."""
+    if path is None:
+        text = resources.files("fapreview.core").joinpath("data/archetypes.json").read_text("utf-8")
+        return parse_library(text, PACKAGED)
+    file = Path(path)
+    try:
+        text = file.read_text("utf-8")
+    except OSError as err:
+        raise LibraryError(f"{file}: cannot read the library file ({err.strerror})") from None
+    except UnicodeDecodeError:
+        raise LibraryError(f"{file}: not a UTF-8 text file") from None
+    return parse_library(text, str(file))

@@ -1,0 +1,140 @@
+"""Profiles: immutable maps from FAP number to an integer range of variation [lo, hi].
+
+A profile is what the rules read and write and what experts approve, so a bad one must be refused at
+the door, with a message that names the profile and the FAP, rather than surface later as a strange
+face or a file a player cannot read.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from .errors import ProfileError
+from .faps import FAPS, HIGH_LEVEL, UNIDIRECTIONAL
+
+Range = tuple[int, int]
+
+
+def round_half_away(x: float) -> int:
+    """Round half away from zero (METHOD.md 3.3), unlike Python's round-half-to-even."""
+    return int(math.copysign(math.floor(abs(x) + 0.5), x))
+
+
+def centre(rng: tuple[float, float]) -> float:
+    return (rng[0] + rng[1]) / 2.0
+
+
+def length(rng: tuple[float, float]) -> float:
+    return rng[1] - rng[0]
+
+
+def _as_int(value: Any, what: str) -> int:
+    if isinstance(value, bool):
+        raise ProfileError(f"{what} is {value!r}, not an integer")
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float):
+        if math.isnan(value) or math.isinf(value):
+            raise ProfileError(f"{what} is {value}, not a finite integer")
+        if value.is_integer():
+            return int(value)
+        raise ProfileError(f"{what} is {value}, not an integer (FAP values are whole FAP units)")
+    try:  # numpy integers and the like
+        import numbers
+
+        if isinstance(value, numbers.Integral):
+            return int(value)
+        if isinstance(value, numbers.Real):
+            return _as_int(float(value), what)
+    except ProfileError:
+        raise
+    raise ProfileError(f"{what} is {value!r}, not an integer")
+
+
+def _fap_key(key: Any, where: str) -> int:
+    if isinstance(key, bool):
+        raise ProfileError(f"{where}: {key!r} is not a FAP number")
+    if isinstance(key, str):
+        text = key.strip()
+        if text.upper().startswith("F"):
+            text = text[1:]
+        if not text.isdigit():
+            raise ProfileError(f"{where}: {key!r} is not a FAP number")
+        key = int(text)
+    if not isinstance(key, int):
+        raise ProfileError(f"{where}: {key!r} is not a FAP number")
+    if key not in FAPS:
+        raise ProfileError(f"{where}: FAP {key} does not exist (FAPs are 1-68)")
+    if key in HIGH_LEVEL:
+        raise ProfileError(
+            f"{where}: FAP {key} ({FAPS[key].name}) is high level; profiles hold FAPs 3-68 only"
+        )
+    return key
+
+
+def check_range(name: str, fap: Any, rng: Any) -> tuple[int, Range]:
+    """Validate one (FAP, [lo, hi]) entry of profile ``name`` and return it normalised."""
+    num = _fap_key(fap, f"profile {name!r}")
+    where = f"profile {name!r}, FAP {num} ({FAPS[num].name})"
+    if isinstance(rng, (str, bytes)) or not hasattr(rng, "__len__") or len(rng) != 2:
+        raise ProfileError(f"{where}: a range is two numbers [lo, hi], got {rng!r}")
+    lo = _as_int(rng[0], f"{where}: lower bound")
+    hi = _as_int(rng[1], f"{where}: upper bound")
+    if lo > hi:
+        raise ProfileError(f"{where}: lower bound {lo} is above upper bound {hi}")
+    if num in UNIDIRECTIONAL and lo < 0:
+        raise ProfileError(
+            f"{where}: this FAP is unidirectional and cannot go below 0, got [{lo}, {hi}]"
+        )
+    return num, (lo, hi)
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A named set of FAP ranges with where its numbers came from.
+
+    ``faps`` is read-only and sorted by FAP number; construct through :meth:`create` (or pass
+    already-valid data) so every instance is valid.
+    """
+
+    name: str
+    faps: Mapping[int, Range]
+    archetype: str | None = None
+    index: int | None = None
+    provenance: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        checked = dict(check_range(self.name, k, v) for k, v in self.faps.items())
+        object.__setattr__(self, "faps", MappingProxyType(dict(sorted(checked.items()))))
+        object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
+
+    @classmethod
+    def create(
+        cls,
+        name: str,
+        faps: Mapping[Any, Any],
+        archetype: str | None = None,
+        index: int | None = None,
+        provenance: Mapping[str, Any] | None = None,
+    ) -> Profile:
+        return cls(name, dict(faps), archetype, index, dict(provenance or {}))
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.faps)
+
+    def __len__(self) -> int:
+        return len(self.faps)
+
+    def __contains__(self, fap: object) -> bool:
+        return fap in self.faps
+
+    def __getitem__(self, fap: int) -> Range:
+        return self.faps[fap]
+
+    def mask(self) -> tuple[int, ...]:
+        """The 68-entry binary mask of the paper's output array (1 = FAP used)."""
+        return tuple(1 if n in self.faps else 0 for n in range(1, 69))
