@@ -1,0 +1,42 @@
+"""Errors of the review store, each a :class:`FapreviewError` so that the command line and the app
+show them as one line that says what is wrong, with which file, and what to do about it."""
+
+from __future__ import annotations
+
+from ..core.errors import FapreviewError
+
+
+class StoreError(FapreviewError):
+    """The review database cannot be used as asked."""
+
+
+class NotAStoreError(StoreError):
+    """The file is not a fapreview database: not SQLite at all, another program's SQLite file,
+    empty, or cut short. The file is left exactly as it was."""
+
+
+class SchemaTooNewError(StoreError):
+    """The database was written by a newer fapreview; reading it with older code could lose data."""
+
+
+class ReadOnlyStoreError(StoreError):
+    """The database (or its folder) cannot be written, and the operation needs to write."""
+
+
+class StoreBusyError(StoreError):
+    """Another program held the database for longer than the store is willing to wait."""
+
+
+class UnknownTargetError(StoreError, KeyError):
+    """A candidate or sample id that the database does not hold."""
+
+    def __str__(self) -> str:  # KeyError would otherwise quote the message
+        return str(self.args[0])
+
+
+class PolicyError(StoreError, ValueError):
+    """An approval policy that cannot be parsed."""
+
+
+class ExportError(StoreError):
+    """An export that could not be completed; nothing of it was left behind."""

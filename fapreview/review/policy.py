@@ -1,0 +1,130 @@
+"""When is a candidate (or a sample) approved? The approval policy, kept apart from storage so the
+app, the command line and the export all decide the same way, and a laboratory can pick its rule.
+
+Every policy looks only at each reviewer's *latest* verdict on the target (history is kept, but a
+change of mind replaces the earlier opinion) and counts approvals and rejections; a skip counts as
+neither, like an abstention.
+"""
+
+from __future__ import annotations
+
+import re
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Literal
+
+from .errors import PolicyError
+
+Status = Literal["approved", "rejected", "pending"]
+STATUSES: tuple[Status, ...] = ("approved", "rejected", "pending")
+
+
+@dataclass(frozen=True)
+class Tally:
+    """Reviewers' current verdicts on one target, counted."""
+
+    approvals: int = 0
+    rejections: int = 0
+    skips: int = 0
+
+    @property
+    def reviewers(self) -> int:
+        return self.approvals + self.rejections + self.skips
+
+
+class Policy(ABC):
+    """Decides approval from a :class:`Tally`; :meth:`status` adds the other two states."""
+
+    name: str
+
+    @abstractmethod
+    def approves(self, tally: Tally) -> bool:
+        """True if the target counts as approved."""
+
+    def status(self, tally: Tally) -> Status:
+        """approved; else rejected once anyone rejects; else pending (no one has decided)."""
+        if self.approves(tally):
+            return "approved"
+        if tally.rejections:
+            return "rejected"
+        return "pending"
+
+    def __str__(self) -> str:
+        return self.name
+
+    def __repr__(self) -> str:
+        return f"<policy {self.name}>"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Policy) and other.name == self.name
+
+    def __hash__(self) -> int:
+        return hash(self.name)
+
+
+class Majority(Policy):
+    """The default: at least one approval, and more approvals than rejections."""
+
+    name = "majority"
+
+    def approves(self, tally: Tally) -> bool:
+        return tally.approvals >= 1 and tally.approvals > tally.rejections
+
+
+class Unanimous(Policy):
+    """At least one approval and no rejection at all (skips abstain)."""
+
+    name = "unanimous"
+
+    def approves(self, tally: Tally) -> bool:
+        return tally.approvals >= 1 and tally.rejections == 0
+
+
+class AtLeast(Policy):
+    """At least ``k`` approvals, whatever the rejections (a panel that wants k yes-votes)."""
+
+    def __init__(self, k: int) -> None:
+        if k < 1:
+            raise PolicyError(f"at-least-{k}: k must be 1 or more")
+        self.k = k
+        self.name = f"at-least-{k}"
+
+    def approves(self, tally: Tally) -> bool:
+        return tally.approvals >= self.k
+
+
+DEFAULT_POLICY: Policy = Majority()
+POLICY_HELP = "majority (default: >=1 approval and more approvals than rejections), unanimous, at-least-K"
+
+_AT_LEAST = re.compile(r"^(?:at-?least|min)[-:=]?(\d+)$")
+
+
+def parse_policy(text: str | Policy | None) -> Policy:
+    """``majority``, ``unanimous`` or ``at-least-K`` (also ``at-least:K``); None gives the default."""
+    if text is None:
+        return DEFAULT_POLICY
+    if isinstance(text, Policy):
+        return text
+    word = text.strip().lower()
+    if word in ("majority", "default"):
+        return Majority()
+    if word in ("unanimous", "unanimity"):
+        return Unanimous()
+    match = _AT_LEAST.match(word)
+    if match:
+        return AtLeast(int(match[1]))
+    raise PolicyError(f"unknown approval policy {text!r}; use {POLICY_HELP}")
+
+
+def effective_sample_status(own: Status, candidate: Status) -> Status:
+    """A sample's own decision wins (it is the more specific judgement, as in the paper's Fig. 3b
+    approved and 3c rejected); an undecided sample follows its candidate."""
+    return own if own != "pending" else candidate
+
+
+def profile_status(own: Status, approved_samples: int) -> Status:
+    """A candidate decided on its own keeps its decision; an undecided one counts as approved once
+    any of its samples is, since an approved face approves the ranges that made it."""
+    if own == "pending" and approved_samples:
+        return "approved"
+    return own
