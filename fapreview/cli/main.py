@@ -27,9 +27,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+VALUE_OPTIONS = ("--ae",)
+
+
+def join_negative_values(argv: Sequence[str]) -> list[str]:
+    """``--ae -0.3,-2.5`` reads as an option to argparse; glue such values to their option."""
+    out: list[str] = []
+    it = iter(argv)
+    for token in it:
+        if token in VALUE_OPTIONS:
+            value = next(it, None)
+            out.append(token if value is None else f"{token}={value}")
+        else:
+            out.append(token)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
     try:
         return int(args.func(args) or 0)
     except BrokenPipeError:  # `fapreview ... | head`: the reader left, which is fine

@@ -99,7 +99,7 @@ def envelope(fps: int, onset: float, apex: float, offset: float) -> list[float]:
     for what, secs in (("onset", onset), ("apex", apex), ("offset", offset)):
         if not (math.isfinite(secs) and 0 <= secs <= 60):
             raise FapFileError(f"{what} must be 0-60 seconds, got {secs}")
-    n_on, n_apex, n_off = (round(s * fps) for s in (onset, apex, offset))
+    n_on, n_apex, n_off = (round_half_away(s * fps) for s in (onset, apex, offset))
     ramp_up = [i / n_on for i in range(n_on)] if n_on else []
     hold = [1.0] * max(n_apex, 1)
     ramp_down = [1.0 - (i + 1) / n_off for i in range(n_off)] if n_off else []
@@ -152,7 +152,7 @@ def parse_fap(text: str, path: str | None = None) -> FapSequence:
     while i < len(lines) and (lines[i].lstrip().startswith("#") or not lines[i].strip()):
         i += 1  # comments (and blank lines) before the header
     if i == len(lines):
-        raise FapFileError("the file is empty: no header line", path, i or None)
+        raise FapFileError("the file is empty: no header line", path)
     header = lines[i].split()
     if len(header) != 4:
         raise FapFileError(

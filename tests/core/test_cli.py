@@ -1,0 +1,95 @@
+"""The command line over the core, run as a user runs it (a real subprocess)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from fapreview.core.fapfile import read_fap
+
+
+def run(*args, check=True):
+    proc = subprocess.run([sys.executable, "-m", "fapreview", *args], capture_output=True,
+                          text=True, timeout=60)
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_generate_table():
+    out = run("generate", "depressed", "--samples", "2").stdout
+    assert "fear (145.0 deg) + sadness (229.6 deg)" in out
+    assert "candidate fear0+sadness0" in out
+    assert "open_jaw" in out and "rule 4" in out and "[137, 192]" in out
+
+
+def test_generate_json_shape(tmp_path):
+    data = json.loads(run("generate", "--ae", "-0.3,-2.5", "--pair", "fear,sadness",
+                          "--samples", "3", "--seed", "7", "--json").stdout)
+    assert set(data) >= {"request", "candidates"}
+    assert data["request"]["options"]["seed"] == 7
+    c = data["candidates"][0]
+    assert set(c) >= {"id", "pair", "profiles", "faps", "trace", "samples"}
+    assert c["pair"] == ["fear", "sadness"] and c["profiles"] == [0, 0]
+    assert c["faps"]["3"] == [137, 192]
+    assert c["trace"]["3"]["rule"] == "rule 4"
+    assert len(c["samples"]) == 3 and set(c["samples"][0]["values"]) == set(c["faps"])
+
+
+def test_generate_writes_json_and_one_fap_per_sample(tmp_path):
+    run("generate", "suspicious", "--samples", "2", "-o", str(tmp_path))
+    data = json.loads((tmp_path / "suspicious.json").read_text())
+    faps = sorted(tmp_path.glob("*.fap"))
+    assert len(faps) == 2 * len(data["candidates"])
+    first = data["candidates"][0]
+    seq = read_fap(tmp_path / f"suspicious_{first['id']}_s0.fap")
+    assert {str(k): v for k, v in seq.frames[0].values.items()} == first["samples"][0]["values"]
+
+
+def test_same_seed_same_output():
+    a = run("generate", "guilty", "--seed", "3", "--json").stdout
+    assert a == run("generate", "guilty", "--seed", "3", "--json").stdout
+    assert a != run("generate", "guilty", "--seed", "4", "--json").stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["generate", "depresed"], "did you mean depressed"),
+    (["generate", "--ae", "1,x"], "numbers"),
+    (["generate", "--ae", "nan,1"], "finite"),
+    (["generate", "depressed", "--ae", "1,1"], "either a word"),
+    (["generate", "delighted", "--pair", "fear,sadness"], "not on the arc"),
+    (["generate", "depressed", "--pair", "fear,unicorn"], "no profile of 'unicorn'"),
+    (["generate", "depressed", "--seed", "-1"], "seed"),
+    (["generate", "depressed", "--library", "/nonexistent.json"], "cannot read"),
+    (["fap", "validate", "/nonexistent.fap"], "cannot read"),
+])
+def test_bad_input_gets_one_line_and_no_traceback(args, message):
+    proc = run(*args, check=False)
+    assert proc.returncode == 2
+    assert message in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_fap_validate(tmp_path):
+    run("generate", "depressed", "--samples", "1", "-o", str(tmp_path))
+    out = run("fap", "validate", str(tmp_path / "depressed_fear0+sadness0_s0.fap")).stdout
+    assert "valid .fap" in out and "open_jaw" in out
+    bad = tmp_path / "bad.fap"
+    bad.write_text("2.1 x 25 1\n0 0 1\n0 5\n")
+    proc = run("fap", "validate", str(bad), check=False)
+    assert proc.returncode == 2 and f"{bad}:2" in proc.stderr and "68 flags" in proc.stderr
+
+
+def test_lexicon_and_archetypes_listings():
+    lex = run("lexicon").stdout
+    assert "PROVISIONAL" in lex and "guilty" in lex
+    assert sum("PROVISIONAL" in line for line in lex.splitlines()) == 2
+    arch = run("archetypes").stdout
+    assert "fear-0" in arch and "published" in arch and "authored" in arch
+
+
+def test_reproduce_table2():
+    out = run("reproduce", "table2").stdout
+    assert "default:" in out and "literal:" in out and "Table 2" in out
