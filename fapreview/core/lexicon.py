@@ -37,6 +37,7 @@ class Entry:
     reason: str | None = None
     note: str | None = None
     origin: str = "packaged"
+    removed: bool = False  # a user file's {"term": ..., "remove": true}
 
     def as_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -78,6 +79,11 @@ def parse_entry(raw: Any, origin: str) -> Entry:
         raise LexiconError(f"{origin}: every entry needs a 'term' (a word), got {raw!r}")
     term = raw["term"].strip().lower()
     where = f"{origin}: entry {term!r}"
+    if raw.get("remove") is True:
+        if set(raw) - {"term", "remove", "source", "reason"}:
+            raise LexiconError(f"{where}: a removal holds only 'term' and 'remove' (and a reason)")
+        return Entry(term, math.nan, math.nan, "removed", origin=origin, reason=raw.get("reason"),
+                     removed=True)
     known = {"term", "activation", "evaluation", "source", "anchor_of", "category", "pair",
              "provisional", "reason", "note"}
     unknown = sorted(set(raw) - known)
@@ -190,7 +196,8 @@ PACKAGED = "fapreview/core/data/lexicon.json"
 
 
 def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
-    """The packaged lexicon, with the entries of ``user_file`` added or overriding by term."""
+    """The packaged lexicon, with the entries of ``user_file`` added, overriding by term, or
+    removing a term (``{"term": "worried", "remove": true}``)."""
     text = resources.files("fapreview.core").joinpath("data/lexicon.json").read_text("utf-8")
     entries = {e.term: e for e in _read_entries(text, PACKAGED)}
     if user_file is not None:
@@ -202,6 +209,15 @@ def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
         except UnicodeDecodeError:
             raise LexiconError(f"{path}: not a UTF-8 text file") from None
         for entry in _read_entries(user_text, str(path)):
+            if entry.removed:
+                if entry.term not in entries:
+                    raise LexiconError(f"{path}: entry {entry.term!r} removes a word the lexicon "
+                                       "does not hold")
+                if entries[entry.term].anchor_of is not None:
+                    raise LexiconError(f"{path}: {entry.term!r} anchors "
+                                       f"{entries[entry.term].anchor_of}; replace it instead")
+                del entries[entry.term]
+                continue
             # A user entry that anchors an archetype replaces the packaged anchor.
             if entry.anchor_of is not None:
                 for old in list(entries.values()):

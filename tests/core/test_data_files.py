@@ -71,11 +71,13 @@ def test_user_lexicon_adds_and_overrides(tmp_path):
     user.write_text(json.dumps({"format": "fapreview-lexicon", "version": 1, "entries": [
         {"term": "disgusted", "activation": -0.5, "evaluation": -2.9, "anchor_of": "disgust",
          "source": "our lab's rating, 2026"},
-        {"term": "bored", "activation": -1.5, "evaluation": -0.8, "source": "our lab's rating"}]}))
+        {"term": "bored", "activation": -1.5, "evaluation": -0.8, "source": "our lab's rating"},
+        {"term": "worried", "remove": True}]}))
     lx = load_lexicon(user)
     assert lx["disgusted"].activation == -0.5 and not lx["disgusted"].provisional
     assert lx["disgusted"].origin == str(user)
     assert "bored" in lx and lx.anchors["disgust"].term == "disgusted"
+    assert "worried" not in lx and "worried" in load_lexicon()
     assert lx.digest != load_lexicon().digest
 
 
