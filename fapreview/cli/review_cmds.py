@@ -1,9 +1,294 @@
-"""Sub-commands of the review layer (placeholder until that layer lands)."""
+"""Sub-commands of the review layer: headless review (``review ...``), ``export`` and ``db ...``.
+
+Each command opens the store, does one thing through :class:`~fapreview.review.store.Store` (the
+same API the app uses) and closes it; reading commands open the database read-only, so they also
+work on a write-protected copy.
+"""
 
 from __future__ import annotations
 
 import argparse
+import getpass
+import os
+from pathlib import Path
+from typing import Any
+
+from ..core.errors import FapreviewError
+from ..core.faps import FAPS
+from ..review.db import LATEST_VERSION, default_db_path
+from ..review.export import export
+from ..review.policy import POLICY_HELP, STATUSES, parse_policy
+from ..review.store import CandidateDetail, CandidateRow, Store, VerdictRow
+from .common import add_request_options, result_from_args
+
+REVIEWER_ENV = "FAPREVIEW_REVIEWER"
+
+
+def _common() -> argparse.ArgumentParser:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--db", metavar="PATH",
+                        help=f"the review database (default: $FAPREVIEW_DB or {_shown_default()})")
+    common.add_argument("--reviewer", metavar="NAME",
+                        help=f"who is reviewing (default: ${REVIEWER_ENV} or the login name)")
+    return common
+
+
+def _shown_default() -> str:
+    try:
+        return str(default_db_path())
+    except Exception:  # never let help text fail
+        return "db/fapreview.sqlite3"
+
+
+def _policy_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--policy", default="majority", metavar="POLICY", help=POLICY_HELP)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add this layer's sub-commands to the fapreview parser."""
+    """Add ``review``, ``export`` and ``db`` to the fapreview parser."""
+    common = _common()
+    review = sub.add_parser("review", help="review candidates headless: add, list, show, judge, undo")
+    rsub = review.add_subparsers(dest="review_command", metavar="ACTION", required=True)
+
+    p = rsub.add_parser("add", parents=[common], help="generate candidates and store them for review")
+    add_request_options(p)
+    p.set_defaults(func=cmd_add)
+
+    p = rsub.add_parser("list", parents=[common], help="candidates with their review status")
+    p.add_argument("--status", choices=STATUSES, help="only candidates with this status")
+    p.add_argument("--request", type=int, metavar="ID", help="only the candidates of one request")
+    p.add_argument("--todo", action="store_true", help="only those the reviewer has not judged yet")
+    _policy_arg(p)
+    p.set_defaults(func=cmd_list)
+
+    p = rsub.add_parser("show", parents=[common], help="one candidate: ranges, trace, samples, verdicts")
+    p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/0)")
+    _policy_arg(p)
+    p.set_defaults(func=cmd_show)
+
+    for verdict, help_text in (("approve", "approve a candidate or a sample"),
+                               ("reject", "reject a candidate or a sample"),
+                               ("skip", "pass on a candidate or a sample (counts neither way)")):
+        p = rsub.add_parser(verdict, parents=[common], help=help_text)
+        p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/0)")
+        p.add_argument("--comment", "-m", help="why (kept with the verdict)")
+        p.add_argument("--seconds", type=float, help="time spent judging, in seconds")
+        p.set_defaults(func=cmd_verdict, verdict=verdict)
+
+    p = rsub.add_parser("undo", parents=[common], help="undo the reviewer's latest verdict (repeatable)")
+    p.set_defaults(func=cmd_undo)
+
+    p = rsub.add_parser("history", parents=[common], help="the verdict log, oldest first")
+    p.add_argument("id", nargs="?", metavar="ID", help="only this candidate (12) or sample (12/0)")
+    p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
+    p.set_defaults(func=cmd_history)
+
+    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
+    p.add_argument("-o", "--out", required=True, metavar="DIR",
+                   help="a new or empty folder, or an earlier export (replaced as a whole)")
+    p.add_argument("--animated", action="store_true",
+                   help="onset-apex-offset sequences instead of single frames")
+    p.add_argument("--fps", type=int, default=25, help="frames per second of the .fap files (25)")
+    p.add_argument("--onset", type=float, default=0.5, help="animated: seconds up to the apex (0.5)")
+    p.add_argument("--apex", type=float, default=1.0, help="animated: seconds held (1.0)")
+    p.add_argument("--offset", type=float, default=0.5, help="animated: seconds back to neutral (0.5)")
+    _policy_arg(p)
+    p.set_defaults(func=cmd_export)
+
+    db = sub.add_parser("db", help="the review database: check, backup, path")
+    dsub = db.add_subparsers(dest="db_command", metavar="ACTION", required=True)
+    p = dsub.add_parser("check", parents=[common], help="integrity, foreign keys and schema version")
+    p.set_defaults(func=cmd_db_check)
+    p = dsub.add_parser("backup", parents=[common], help="an online copy (safe while others write)")
+    p.add_argument("out", metavar="OUT", help="the new file to write")
+    p.set_defaults(func=cmd_db_backup)
+    p = dsub.add_parser("path", parents=[common], help="print where the database is")
+    p.set_defaults(func=cmd_db_path)
+
+
+# ------------------------------------------------------------------------------------ helpers
+
+
+def db_path(args: argparse.Namespace) -> Path:
+    return Path(args.db) if getattr(args, "db", None) else default_db_path()
+
+
+def reviewer(args: argparse.Namespace) -> str:
+    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name."""
+    name = getattr(args, "reviewer", None) or os.environ.get(REVIEWER_ENV)
+    if not name:
+        try:
+            name = getpass.getuser()
+        except (KeyError, OSError):
+            raise FapreviewError(f"who is reviewing? pass --reviewer NAME or set ${REVIEWER_ENV}") from None
+    return name
+
+
+def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
+    return Store.open(db_path(args), readonly=readonly)
+
+
+def _status_text(row: CandidateRow) -> str:
+    text = row.status
+    if row.n_samples and row.approved_samples:
+        text += f" ({row.approved_samples}/{row.n_samples} samples approved)"
+    return text
+
+
+def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
+    what = v.verdict or "no verdict"
+    if v.action == "undo":
+        what = f"undo #{v.undoes} -> {what}"
+    extra = f" ({v.seconds:g} s)" if v.seconds is not None else ""
+    note = f"  {v.comment!r}" if v.comment else ""
+    old = "  [superseded]" if v.id in superseded else ""
+    return f"  #{v.id:<5} {v.created}  {v.reviewer:<12} {str(v.target):<7} {what}{extra}{note}{old}"
+
+
+# ----------------------------------------------------------------------------------- commands
+
+
+def cmd_add(args: argparse.Namespace) -> int:
+    result = result_from_args(args)  # carries the lexicon's and library's digests
+    with _open(args) as store:
+        request_id = store.add_result(result, reviewer(args))
+        rows = store.candidates(request_id=request_id)
+    label = rows[0].label if rows else (result.request.term or "request")
+    print(f"request {request_id}: {label}, {len(rows)} candidates stored in {db_path(args)}")
+    for row in rows:
+        sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+        print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")
+    return 0
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    policy = parse_policy(args.policy)
+    with _open(args, readonly=True) as store:
+        rows = store.candidates(status=args.status, request_id=args.request, policy=policy,
+                                unjudged_by=reviewer(args) if args.todo else None)
+    if not rows:
+        print("no candidates" + (f" with status {args.status}" if args.status else ""))
+        return 0
+    print(f"{'id':>5}  {'request':>7}  {'label':<14} {'candidate':<22} {'samples':>7}  "
+          f"{'+':>3} {'-':>3} {'=':>3}  status ({policy.name})")
+    for r in rows:
+        print(f"{r.id:>5}  {r.request_id:>7}  {r.label:<14} {r.key:<22} {r.n_samples:>7}  "
+              f"{r.tally.approvals:>3} {r.tally.rejections:>3} {r.tally.skips:>3}  {_status_text(r)}")
+    return 0
+
+
+def _show(detail: CandidateDetail) -> list[str]:
+    row, req = detail.row, detail.request
+    sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+    lines = [
+        f"candidate {row.id} ({row.key}) of request {req.id}: {row.label}, {sources}",
+        f"status: {_status_text(row)}; on the candidate itself {row.own_status} "
+        f"({row.tally.approvals} approve, {row.tally.rejections} reject, {row.tally.skips} skip)",
+        f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_sha256)[:12]}, "
+        f"library {str(req.library_sha256)[:12]}; options "
+        + ", ".join(f"{k}={v}" for k, v in sorted(req.options.items())),
+        "",
+        f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
+        + "".join(f" {'s' + str(s.index):>6}" for s in detail.samples),
+    ]
+    faps = sorted(set(detail.faps) | {int(k) for k in detail.trace})
+    for fap in faps:
+        trace: Any = detail.trace.get(str(fap), {})
+        rule = trace.get("rule", "") if isinstance(trace, dict) else ""
+        rng = detail.faps.get(fap)
+        text = "dropped" if rng is None else f"[{rng[0]}, {rng[1]}]"
+        name = FAPS[fap].name if fap in FAPS else "?"
+        line = f"{fap:>4} {name:<22} {rule:<13} {text:>14}"
+        line += "".join(f" {s.values.get(fap, ''):>6}" for s in detail.samples)
+        lines.append(line)
+    if detail.samples:
+        lines.append("")
+        for s in detail.samples:
+            lines.append(f"sample {s.target}: seed {s.seed}, {s.status}"
+                         + (f" (own verdicts: {s.tally.approvals} approve, {s.tally.rejections} reject)"
+                            if s.tally.reviewers else ""))
+    lines.append("")
+    if detail.history:
+        superseded = {v.supersedes for v in detail.history if v.supersedes is not None}
+        lines.append("verdicts (oldest first):")
+        lines += [_verdict_line(v, superseded) for v in detail.history]
+    else:
+        lines.append("no verdicts yet")
+    return lines
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    with _open(args, readonly=True) as store:
+        detail = store.candidate(args.id, parse_policy(args.policy))
+    print("\n".join(_show(detail)))
+    return 0
+
+
+def cmd_verdict(args: argparse.Namespace) -> int:
+    name = reviewer(args)
+    with _open(args) as store:
+        row = store.record_verdict(name, args.id, args.verdict, args.comment, args.seconds)
+        status = store.status(row.target)
+    print(f"recorded #{row.id}: {name} {row.verdict}s {row.target}"
+          + (f" (replacing #{row.supersedes})" if row.supersedes else "") + f"; now {status}")
+    return 0
+
+
+def cmd_undo(args: argparse.Namespace) -> int:
+    name = reviewer(args)
+    with _open(args) as store:
+        row = store.undo(name)
+        status = store.status(row.target) if row else None
+    if row is None:
+        print(f"{name} has nothing left to undo")
+        return 1
+    print(f"undid #{row.undoes}: {name}'s verdict on {row.target} is now "
+          f"{row.verdict or 'none'}; {row.target} is {status}")
+    return 0
+
+
+def cmd_history(args: argparse.Namespace) -> int:
+    with _open(args, readonly=True) as store:
+        rows = store.history(args.id, reviewer(args) if args.mine else None)
+    if not rows:
+        print("no verdicts")
+        return 0
+    superseded = {v.supersedes for v in rows if v.supersedes is not None}
+    print("\n".join(_verdict_line(v, superseded) for v in rows))
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    with _open(args, readonly=True) as store:
+        report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
+                        args.apex, args.offset)
+    print(f"exported {report.profiles} approved profiles and {len(report.fap_files)} "
+          f"{'animated' if args.animated else 'static'} .fap files to {report.out_dir} "
+          f"({report.policy} policy)")
+    return 0
+
+
+def cmd_db_check(args: argparse.Namespace) -> int:
+    with _open(args, readonly=True) as store:
+        report = store.check()
+    counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
+    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {LATEST_VERSION})")
+    if report.problems:
+        print(f"integrity: {len(report.problems)} problems")
+        for problem in report.problems[:20]:
+            print(f"  {problem}")
+        return 1
+    print(f"integrity: ok; {counts}")
+    return 0
+
+
+def cmd_db_backup(args: argparse.Namespace) -> int:
+    with _open(args, readonly=True) as store:
+        out = store.backup(args.out)
+    print(f"backed up {store.path} to {out}")
+    return 0
+
+
+def cmd_db_path(args: argparse.Namespace) -> int:
+    print(db_path(args))
+    return 0

@@ -91,6 +91,7 @@ class RequestRow:
     lexicon_sha256: str | None
     library_sha256: str | None
     request: Mapping[str, Any]
+    context: Mapping[str, Any]
 
     @property
     def label(self) -> str:
@@ -115,8 +116,8 @@ class CandidateRow:
     request_id: int
     key: str
     label: str
-    pair: tuple[str, str]
-    profiles: tuple[int, int]
+    pair: tuple[str, ...]
+    profiles: tuple[int, ...]
     n_samples: int
     tally: Tally
     own_status: Status
@@ -169,10 +170,26 @@ class CandidateDetail:
 
     row: CandidateRow
     request: RequestRow
+    name: str | None
     faps: Mapping[int, tuple[int, int]]
     trace: Mapping[str, Any]
+    provenance: Mapping[str, Any]
     samples: tuple[SampleRow, ...]
     history: tuple[VerdictRow, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The candidate in :mod:`fapreview.core.jsonio`'s shape (``candidate_from_dict`` reads it)."""
+        return {
+            "id": self.row.key,
+            "name": self.name,
+            "pair": list(self.row.pair),
+            "profiles": list(self.row.profiles),
+            "faps": {str(k): [lo, hi] for k, (lo, hi) in self.faps.items()},
+            "provenance": dict(self.provenance),
+            "trace": dict(self.trace),
+            "samples": [{"seed": s.seed, "values": {str(k): v for k, v in s.values.items()}}
+                        for s in self.samples],
+        }
 
     @property
     def current(self) -> tuple[VerdictRow, ...]:
@@ -253,8 +270,14 @@ class Store:
         if not isinstance(request, Mapping) or not isinstance(candidates, list):
             raise StoreError("the result to store needs a 'request' object and a 'candidates' list")
         fields = _request_fields(request)
-        lexicon_digest = lexicon_digest or fields["lexicon_sha256"]
-        library_digest = library_digest or fields["library_sha256"]
+        lexicon_digest = lexicon_digest or _digest(data, "lexicon") or _digest(request, "lexicon")
+        library_digest = library_digest or _digest(data, "library") or _digest(request, "library")
+        context = data.get("context") or {}
+        if fields["activation"] is None and isinstance(context, Mapping):
+            # a word's point comes from the lexicon: record the point actually used
+            for axis in ("activation", "evaluation"):
+                value = context.get(axis)
+                fields[axis] = float(value) if isinstance(value, (int, float)) else None
         rows = [_candidate_fields(c, i) for i, c in enumerate(candidates)]
         name = _check_name(reviewer)
 
@@ -262,19 +285,20 @@ class Store:
             reviewer_id = _reviewer_id(conn, name)
             cur = conn.execute(
                 "INSERT INTO requests (created, created_by, term, activation, evaluation, pair_a1,"
-                " pair_a2, options, lexicon_sha256, library_sha256, request)"
-                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                " pair_a2, options, lexicon_sha256, library_sha256, request, context)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (utc_now(), reviewer_id, fields["term"], fields["activation"], fields["evaluation"],
                  fields["pair_a1"], fields["pair_a2"], canonical_json(fields["options"]),
-                 lexicon_digest, library_digest, canonical_json(request)),
+                 lexicon_digest, library_digest, canonical_json(request), canonical_json(context)),
             )
             request_id = int(cur.lastrowid or 0)
             for cand in rows:
                 cur = conn.execute(
-                    "INSERT INTO candidates (request_id, key, pair_a1, pair_a2, k, l, faps, trace)"
-                    " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                    (request_id, cand["key"], cand["pair"][0], cand["pair"][1], cand["k"], cand["l"],
-                     canonical_json(cand["faps"]), canonical_json(cand["trace"])),
+                    "INSERT INTO candidates (request_id, key, name, pair_a1, pair_a2, k, l, faps,"
+                    " trace, provenance) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    (request_id, cand["key"], cand["name"], *cand["pair"], *cand["profiles"],
+                     canonical_json(cand["faps"]), canonical_json(cand["trace"]),
+                     canonical_json(cand["provenance"])),
                 )
                 candidate_id = cur.lastrowid
                 conn.executemany(
@@ -285,6 +309,18 @@ class Store:
             return request_id
 
         return self._db.write(write, doing="storing a result in")
+
+    def result(self, request_id: int) -> Any:
+        """A stored request and its candidates back as a core ``Result`` (to render or re-export)."""
+        from ..core.jsonio import result_from_dict
+
+        request = self.request(request_id)
+        details = [d for d in self.candidate_details(policy=None) if d.row.request_id == request_id]
+        return result_from_dict({
+            "request": dict(request.request), "context": dict(request.context),
+            "lexicon_digest": request.lexicon_sha256 or "", "library_digest": request.library_sha256 or "",
+            "candidates": [d.to_dict() for d in details],
+        }, f"{self.path}: request {request_id}")
 
     def requests(self) -> list[RequestRow]:
         return self._db.read(lambda c: [_request_row(r) for r in c.execute(_REQUEST_SQL + " ORDER BY q.id")])
@@ -508,7 +544,7 @@ class Store:
 
 _REQUEST_SQL = (
     "SELECT q.id, q.created, p.name, q.term, q.activation, q.evaluation, q.pair_a1, q.pair_a2,"
-    " q.options, q.lexicon_sha256, q.library_sha256, q.request"
+    " q.options, q.lexicon_sha256, q.library_sha256, q.request, q.context"
     " FROM requests q JOIN reviewers p ON p.id = q.created_by"
 )
 
@@ -570,7 +606,8 @@ def _candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | 
         else:
             approved = sum(1 for s in decided if s == "approved")
         label = term or (f"({a:g}, {e:g})" if a is not None and e is not None else f"request {rid}")
-        rows.append(CandidateRow(cid, rid, key, label, (p1, p2), (k, l), n, tally, own, approved,
+        pair, profiles = ((p1,), (k,)) if p2 is None else ((p1, p2), (k, l))
+        rows.append(CandidateRow(cid, rid, key, label, pair, profiles, n, tally, own, approved,
                                  profile_status(own, approved)))
     return rows
 
@@ -584,8 +621,8 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
     tallies = _tallies(conn, chosen)
     requests = {r[0]: _request_row(r) for r in conn.execute(
         _REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE id IN ({marks}))", chosen)}
-    payload = {cid: (faps, trace) for cid, faps, trace in conn.execute(
-        f"SELECT id, faps, trace FROM candidates WHERE id IN ({marks})", chosen)}
+    payload = {r[0]: r[1:] for r in conn.execute(
+        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE id IN ({marks})", chosen)}
     samples: dict[int, list[tuple[int, int, int, str]]] = {}
     for sid, cid, idx, seed, values in conn.execute(
             f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE candidate_id IN ({marks})"
@@ -597,7 +634,7 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
     empty = Tally()
     out = []
     for row in rows:
-        faps_text, trace_text = payload[row.id]
+        name, faps_text, trace_text, provenance = payload[row.id]
         sample_rows = []
         for sid, idx, seed, values in samples.get(row.id, ()):
             tally = tallies.get((row.id, sid), empty)
@@ -605,8 +642,10 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
             sample_rows.append(SampleRow(sid, row.id, idx, seed, _int_keys(json.loads(values)),
                                          tally, own, effective_sample_status(own, row.own_status)))
         faps = {int(k): (int(v[0]), int(v[1])) for k, v in json.loads(faps_text).items()}
-        out.append(CandidateDetail(row, requests[row.request_id], MappingProxyType(dict(sorted(faps.items()))),
-                                   MappingProxyType(json.loads(trace_text)), tuple(sample_rows),
+        out.append(CandidateDetail(row, requests[row.request_id], name,
+                                   MappingProxyType(dict(sorted(faps.items()))),
+                                   MappingProxyType(json.loads(trace_text)),
+                                   MappingProxyType(json.loads(provenance)), tuple(sample_rows),
                                    tuple(history.get(row.id, ()))))
     return out
 
@@ -667,7 +706,8 @@ def _sample_index(conn: sqlite3.Connection, sample_id: int | None) -> int | None
 def _request_row(r: Sequence[Any]) -> RequestRow:
     pair = (r[6], r[7]) if r[6] is not None and r[7] is not None else None
     return RequestRow(r[0], r[1], r[2], r[3], r[4], r[5], pair, MappingProxyType(json.loads(r[8])),
-                      r[9], r[10], MappingProxyType(json.loads(r[11])))
+                      r[9], r[10], MappingProxyType(json.loads(r[11])),
+                      MappingProxyType(json.loads(r[12])))
 
 
 def _verdict_row(r: Sequence[Any]) -> VerdictRow:
@@ -696,9 +736,10 @@ def _result_dict(result: Any) -> Mapping[str, Any]:
     return result_to_dict(result)
 
 
-def _pair(value: Any) -> tuple[str, str] | None:
-    if isinstance(value, (list, tuple)) and len(value) == 2 and all(isinstance(v, str) for v in value):
-        return (value[0], value[1])
+def _pair(value: Any, sizes: tuple[int, ...] = (2,)) -> tuple[str, ...] | None:
+    if (isinstance(value, (list, tuple)) and len(value) in sizes
+            and all(isinstance(v, str) and v for v in value)):
+        return tuple(value)
     return None
 
 
@@ -715,15 +756,6 @@ def _request_fields(request: Mapping[str, Any]) -> dict[str, Any]:
     if not isinstance(options, Mapping):
         raise StoreError("the request's 'options' must be an object")
 
-    def digest(name: str) -> str | None:
-        for key in (f"{name}_digest", f"{name}_sha256", name):
-            value = request.get(key)
-            if isinstance(value, str):
-                return value
-            if isinstance(value, Mapping) and isinstance(value.get("digest"), str):
-                return value["digest"]
-        return None
-
     return {
         "term": term if isinstance(term, str) else None,
         "activation": float(a) if isinstance(a, (int, float)) else None,
@@ -731,9 +763,16 @@ def _request_fields(request: Mapping[str, Any]) -> dict[str, Any]:
         "pair_a1": pair[0] if pair else None,
         "pair_a2": pair[1] if pair else None,
         "options": dict(options),
-        "lexicon_sha256": digest("lexicon"),
-        "library_sha256": digest("library"),
     }
+
+
+def _digest(data: Mapping[str, Any], name: str) -> str | None:
+    """The sha256 of the lexicon or library, under any of the names results have used."""
+    for key in (f"{name}_digest", f"{name}_sha256"):
+        value = data.get(key)
+        if isinstance(value, str) and value:
+            return value
+    return None
 
 
 def _candidate_fields(cand: Any, position: int) -> dict[str, Any]:
@@ -741,16 +780,16 @@ def _candidate_fields(cand: Any, position: int) -> dict[str, Any]:
     if not isinstance(cand, Mapping):
         raise StoreError(f"{where} of the result is not an object")
     key = cand.get("id")
-    pair = _pair(cand.get("pair"))
+    pair = _pair(cand.get("pair"), (1, 2))
     profiles = cand.get("profiles")
     faps = cand.get("faps")
     if not isinstance(key, str) or not key:
         raise StoreError(f"{where} of the result has no 'id'")
     if pair is None:
-        raise StoreError(f"candidate {key!r} needs a 'pair' of two archetype names")
-    if not (isinstance(profiles, (list, tuple)) and len(profiles) == 2
+        raise StoreError(f"candidate {key!r} needs a 'pair' of one or two emotion names")
+    if not (isinstance(profiles, (list, tuple)) and len(profiles) == len(pair)
             and all(isinstance(v, int) and not isinstance(v, bool) for v in profiles)):
-        raise StoreError(f"candidate {key!r} needs 'profiles': [k, l]")
+        raise StoreError(f"candidate {key!r} needs 'profiles': [k, l], one index per emotion of its pair")
     if not isinstance(faps, Mapping):
         raise StoreError(f"candidate {key!r} needs 'faps': {{\"3\": [lo, hi], ...}}")
     try:
@@ -765,5 +804,8 @@ def _candidate_fields(cand: Any, position: int) -> dict[str, Any]:
             samples.append((int(s["seed"]), {str(int(f)): int(v) for f, v in s["values"].items()}))
         except (KeyError, TypeError, ValueError):
             raise StoreError(f"candidate {key!r}: sample {i} needs an integer 'seed' and values") from None
-    return {"key": key, "pair": pair, "k": profiles[0], "l": profiles[1], "faps": norm_faps,
-            "trace": cand.get("trace") or {}, "samples": samples}
+    name = cand.get("name")
+    return {"key": key, "name": name if isinstance(name, str) else None,
+            "pair": (pair + (None,))[:2], "profiles": (tuple(profiles) + (None,))[:2],
+            "faps": norm_faps, "trace": cand.get("trace") or {},
+            "provenance": cand.get("provenance") or {}, "samples": samples}

@@ -14,8 +14,8 @@ CREATE TABLE reviewers (
     created TEXT NOT NULL
 );
 
--- One generation request: a term or a point (a, e), the archetype pair, the options and the
--- digests of the lexicon and library it was computed from.
+-- One generation request: a term or a point (a, e), the archetype pair, the options, the digests
+-- of the lexicon and library it was computed from, and the core's context (angles, t, r, w).
 CREATE TABLE requests (
     id             INTEGER PRIMARY KEY,
     created        TEXT NOT NULL,
@@ -28,20 +28,24 @@ CREATE TABLE requests (
     options        TEXT NOT NULL,
     lexicon_sha256 TEXT,
     library_sha256 TEXT,
-    request        TEXT NOT NULL
+    request        TEXT NOT NULL,
+    context        TEXT NOT NULL DEFAULT '{}'
 );
 
--- A candidate profile P_I^(m) from profiles k of A1 and l of A2: ranges and the trace of each FAP.
+-- A candidate profile P_I^(m) from profile k of A1 and l of A2 (A2 and l are NULL for a word of
+-- an archetype's own category): its ranges, the trace of each FAP, its name and provenance.
 CREATE TABLE candidates (
     id         INTEGER PRIMARY KEY,
     request_id INTEGER NOT NULL REFERENCES requests (id),
     key        TEXT NOT NULL,
+    name       TEXT,
     pair_a1    TEXT NOT NULL,
-    pair_a2    TEXT NOT NULL,
+    pair_a2    TEXT,
     k          INTEGER NOT NULL,
-    l          INTEGER NOT NULL,
+    l          INTEGER,
     faps       TEXT NOT NULL,
     trace      TEXT NOT NULL,
+    provenance TEXT NOT NULL DEFAULT '{}',
     UNIQUE (request_id, key)
 );
 CREATE INDEX candidates_request ON candidates (request_id);

@@ -1,0 +1,307 @@
+"""Export what the experts approved: one `.fap` per approved sample, a JSON profile set that loads
+back as a library (``--library FILE``), and a CSV summary.
+
+"The final profiles are those that are approved by experts" (the paper, section 5), so nothing
+unapproved leaves the database. An export is all or nothing: every file is written into a fresh
+hidden folder beside the destination and the folder is renamed into place at the end, so a full
+disk or a crash leaves the destination as it was. Output depends only on the database content
+(sorted, canonical JSON, no export time), so exporting the same database twice gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import csv
+import errno
+import io
+import json
+import os
+import re
+import secrets
+import shutil
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..core.errors import FapreviewError
+from ..core.fapfile import DEFAULT_FPS, format_sequence, format_static
+from ..core.jsonio import dumps
+from ..core.library import FORMAT as LIBRARY_FORMAT
+from ..core.library import parse_library
+from .errors import ExportError
+from .policy import Policy, parse_policy
+from .store import CandidateDetail, SampleRow, Store, VerdictRow
+
+PROFILES_FILE = "profiles.json"
+SUMMARY_FILE = "summary.csv"
+#: What an earlier export may hold; a destination holding anything else is not ours to replace.
+_OURS = re.compile(r"^[A-Za-z0-9_.+-]+\.fap$|^profiles\.json$|^summary\.csv$")
+_NO_SPACE = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
+
+CSV_COLUMNS = (
+    "file", "label", "activation", "evaluation", "pair", "profiles", "candidate", "candidate_key",
+    "sample", "seed", "candidate_status", "sample_status", "candidate_approvals",
+    "candidate_rejections", "sample_approvals", "sample_rejections", "reviewers", "profile_id",
+)
+
+
+@dataclass(frozen=True)
+class ExportReport:
+    """What an export wrote."""
+
+    out_dir: Path
+    policy: str
+    profiles: int
+    fap_files: tuple[str, ...]
+
+    @property
+    def files(self) -> tuple[str, ...]:
+        return (*self.fap_files, PROFILES_FILE, SUMMARY_FILE)
+
+
+def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str | None = None,
+           animated: bool = False, fps: int = DEFAULT_FPS, onset: float = 0.5, apex: float = 1.0,
+           offset: float = 0.5) -> ExportReport:
+    """Write the approved profiles and samples of ``store`` under ``policy`` into ``out_dir``.
+
+    ``out_dir`` must be new, empty, or an earlier export (which is then replaced as a whole).
+    ``animated`` writes onset-apex-offset sequences instead of single frames.
+    """
+    rule = parse_policy(policy)
+    out = Path(out_dir)
+    files, n_profiles, faps = build_export(store, rule, animated, fps, onset, apex, offset)
+    _check_destination(out)
+    _write_all(out, files)
+    return ExportReport(out, rule.name, n_profiles, tuple(faps))
+
+
+def build_export(store: Store, policy: Policy, animated: bool = False, fps: int = DEFAULT_FPS,
+                 onset: float = 0.5, apex: float = 1.0, offset: float = 0.5
+                 ) -> tuple[dict[str, bytes], int, list[str]]:
+    """The export's files in memory (name -> bytes), the number of profiles and the `.fap` names."""
+    details = store.candidate_details(policy=policy)
+    files: dict[str, bytes] = {}
+    fap_names: list[str] = []
+    profiles: list[dict[str, Any]] = []
+    rows: list[dict[str, Any]] = []
+    next_index: dict[str, int] = {}
+    for detail in details:
+        row = detail.row
+        approved_samples = [s for s in detail.samples if s.status == "approved"]
+        if row.status != "approved" and not approved_samples:
+            continue
+        label = _label(detail)
+        profile_id = ""
+        sample_files: dict[int, str] = {}
+        for sample in approved_samples:
+            stem = f"{_slug(label)}_c{row.id}_s{sample.index}"
+            try:
+                text = (format_sequence(stem, sample.values, fps, onset, apex, offset) if animated
+                        else format_static(stem, sample.values, fps))
+            except FapreviewError as err:
+                raise ExportError(f"candidate {sample.target}: cannot write its .fap file: {err}") from None
+            name = f"{stem}.fap"
+            files[name] = text.encode("ascii")
+            fap_names.append(name)
+            sample_files[sample.index] = name
+        if row.status == "approved":
+            index = next_index.get(label, 0)
+            next_index[label] = index + 1
+            profile_id = f"{label}-{index}"
+            profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files))
+        for sample in approved_samples:
+            rows.append(_csv_row(detail, sample, label, sample_files[sample.index], profile_id))
+    if not profiles and not fap_names:
+        counts = {s: sum(1 for d in details if d.row.status == s) for s in ("pending", "rejected")}
+        raise ExportError(
+            f"nothing is approved under the {policy.name} policy ({counts['pending']} pending, "
+            f"{counts['rejected']} rejected candidates); nothing was exported"
+        )
+    library = {
+        "format": LIBRARY_FORMAT,
+        "version": 1,
+        "export": {"tool": "fapreview", "policy": policy.name, "animated": animated, "fps": fps,
+                   **({"onset": onset, "apex": apex, "offset": offset} if animated else {}),
+                   "schema": store.db.schema_version},
+        "profiles": profiles,
+    }
+    text = dumps(library)
+    if profiles:
+        try:  # the promise of this file: it loads back as a library
+            parse_library(text, PROFILES_FILE)
+        except FapreviewError as err:
+            raise ExportError(f"the exported profile set would not load as a library: {err}") from None
+    files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
+    files[PROFILES_FILE] = text.encode("utf-8")  # last: the largest, and the marker of a whole export
+    return files, len(profiles), fap_names
+
+
+# --------------------------------------------------------------------------------- contents
+
+
+def _label(detail: CandidateDetail) -> str:
+    req = detail.request
+    if req.term:
+        return req.term
+    return f"ae_{req.activation:g}_{req.evaluation:g}"
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text).lstrip(".") or "profile"
+
+
+def _verdict_dict(v: VerdictRow) -> dict[str, Any]:
+    return {"reviewer": v.reviewer, "target": str(v.target), "verdict": v.verdict,
+            "comment": v.comment, "seconds": v.seconds, "at": v.created}
+
+
+def _tally_dict(t: Any) -> dict[str, int]:
+    return {"approvals": t.approvals, "rejections": t.rejections, "skips": t.skips}
+
+
+def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: str,
+                   policy: Policy, sample_files: Mapping[int, str]) -> dict[str, Any]:
+    row, req = detail.row, detail.request
+    return {
+        "id": profile_id,
+        "archetype": label,
+        "index": index,
+        "faps": {str(k): [lo, hi] for k, (lo, hi) in detail.faps.items()},
+        "provenance": {
+            "kind": "approved",
+            "source": f"approved by experts in fapreview review ({policy.name} policy)",
+            "from": list(detail.provenance.get("from", [])),
+            "generated": dict(detail.provenance),
+            "candidate": {"store_id": row.id, "key": row.key, "name": detail.name,
+                          "pair": list(row.pair), "profiles": list(row.profiles)},
+            "request": dict(req.request),
+            "options": dict(req.options),
+            "context": dict(req.context),
+            "lexicon_digest": req.lexicon_sha256,
+            "library_digest": req.library_sha256,
+            "trace": dict(detail.trace),
+        },
+        "review": {
+            "policy": policy.name,
+            "status": row.status,
+            "own_status": row.own_status,
+            "tally": _tally_dict(row.tally),
+            "verdicts": [_verdict_dict(v) for v in detail.current],
+        },
+        "samples": [
+            {"index": s.index, "seed": s.seed, "values": {str(k): v for k, v in s.values.items()},
+             "status": s.status, "file": sample_files.get(s.index)}
+            for s in detail.samples
+        ],
+    }
+
+
+def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
+             profile_id: str) -> dict[str, Any]:
+    row, req = detail.row, detail.request
+    reviewers = sorted({v.reviewer for v in detail.current
+                        if v.target in (row.target, sample.target)})
+    return {
+        "file": file, "label": label,
+        "activation": "" if req.activation is None else f"{req.activation:g}",
+        "evaluation": "" if req.evaluation is None else f"{req.evaluation:g}",
+        "pair": "+".join(row.pair), "profiles": "+".join(str(k) for k in row.profiles),
+        "candidate": row.id, "candidate_key": row.key, "sample": sample.index, "seed": sample.seed,
+        "candidate_status": row.status, "sample_status": sample.status,
+        "candidate_approvals": row.tally.approvals, "candidate_rejections": row.tally.rejections,
+        "sample_approvals": sample.tally.approvals, "sample_rejections": sample.tally.rejections,
+        "reviewers": " ".join(reviewers), "profile_id": profile_id,
+    }
+
+
+def _csv_text(rows: list[dict[str, Any]]) -> str:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buf.getvalue()
+
+
+# ----------------------------------------------------------------------------------- writing
+
+
+def _check_destination(out: Path) -> None:
+    """Replace only what is ours: a new or empty folder, or an earlier export."""
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise ExportError(f"{out} exists and is not a folder; choose another -o")
+    foreign = sorted(p.name for p in out.iterdir() if not (p.is_file() and _OURS.match(p.name)))
+    marker = out / PROFILES_FILE
+    if not foreign and any(out.iterdir()):
+        try:
+            data = json.loads(marker.read_text("utf-8"))
+            ours = isinstance(data, dict) and data.get("export", {}).get("tool") == "fapreview"
+        except (OSError, ValueError, AttributeError):
+            ours = False
+        if not ours:
+            foreign = [PROFILES_FILE if marker.exists() else "(no profiles.json from fapreview)"]
+    if foreign:
+        raise ExportError(
+            f"{out} holds files that are not a fapreview export ({', '.join(foreign[:3])}"
+            f"{', ...' if len(foreign) > 3 else ''}); export into a new or empty folder"
+        )
+
+
+def _write_all(out: Path, files: Mapping[str, bytes]) -> None:
+    parent = out.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise _failure(out, err) from None
+    tmp = parent / f".{out.name}.export-{os.getpid()}-{secrets.token_hex(4)}"
+    old: Path | None = None
+    try:
+        os.mkdir(tmp)
+        for name in sorted(files):
+            _write_file(tmp / name, files[name])
+        _fsync_dir(tmp)
+        if out.exists():
+            old = parent / f".{out.name}.old-{os.getpid()}-{secrets.token_hex(4)}"
+            os.rename(out, old)
+        try:
+            os.rename(tmp, out)
+        except OSError:
+            if old is not None:
+                os.rename(old, out)
+                old = None
+            raise
+        _fsync_dir(parent)
+    except OSError as err:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise _failure(out, err) from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _write_file(path: Path, data: bytes) -> None:
+    with open(path, "xb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def _fsync_dir(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _failure(out: Path, err: OSError) -> ExportError:
+    if err.errno in _NO_SPACE:
+        return ExportError(
+            f"export to {out} failed: no space left for it ({err.strerror}); "
+            "nothing was written, free some space and export again"
+        )
+    where = f" ({err.filename})" if err.filename else ""
+    return ExportError(f"export to {out} failed: {err.strerror or err}{where}; nothing was written")
