@@ -45,7 +45,7 @@ WHEEL = "makehuman==1.3.2"
 WHEEL_SHA256 = "384f0553a66659be95ff05b7c2d2d837376062f1d525dbd8920b029c4c6fa85e"
 NS = {"c": "http://www.collada.org/2005/11/COLLADASchema"}
 
-#: Everything at or above this height (metres) is kept: head and neck, no shoulders.
+#: The neck is cut along the edge loop through the front midline vertex nearest this height (m).
 NECK_CUT_Y = 1.40
 #: Skin colour: the export's own ``DefaultSkin`` diffuse colour (human.dae, library_effects).
 SKIN_RGB = (0.5903, 0.4400, 0.3380)
@@ -420,14 +420,25 @@ def build(out_dir: Path, cache: Path) -> None:
     eyes = eyes_from(geoms["human-highpolyeyes"])
     points, extras = choose_points(body, eyes, units)
 
-    keep = np.where(pos[:, 1] >= NECK_CUT_Y)[0]  # ascending: original order kept
+    # the cut: the edge loop round the neck through the front midline vertex nearest NECK_CUT_Y,
+    # so that the neck ends in a clean ring; keep everything above it (a flood from the crown)
+    topo = Topology(body["quad_v"], pos)
+    mid = np.where((np.abs(pos[:, 0]) < 1e-5) & (pos[:, 2] > 0.05) & (pos[:, 1] < 1.44))[0]
+    start = int(mid[np.argmin(np.abs(pos[mid, 1] - NECK_CUT_Y))])
+    neck = topo.ring(start)
+    if neck[0] not in topo.nb[neck[-1]]:
+        raise BuildError("the neck loop does not close")
+    crown = int(np.argmax(pos[:, 1]))
+    above = topo.flood([crown], set(neck), np.ones(N_BODY, bool)) | set(neck)
+    if any(pos[v, 1] < 1.30 for v in above):
+        raise BuildError("the neck loop does not separate the head from the body")
+    keep = np.array(sorted(above))  # ascending: original order kept
     local = -np.ones(N_BODY, int)
     local[keep] = np.arange(len(keep))
     quads = body["quad_v"]
     quads = quads[np.all(local[quads] >= 0, axis=1)]
     faces = local[triangulate(quads)]
     verts = pos[keep]
-    topo = Topology(body["quad_v"], pos)
 
     for fp, rec in points.items():
         if "source_vertex" in rec:
@@ -512,8 +523,9 @@ def build(out_dir: Path, cache: Path) -> None:
         "format": "fapreview head 1",
         "axes": "metres; MPEG-4 neutral-face axes: +x the face's own left, +y up, +z forward (gaze)",
         "source": {"file": str(ZAE), "md5": ZAE_MD5, "vertices_in_source": N_BODY,
-                   "kept": f"the {len(keep)} vertices with y >= {NECK_CUT_Y} m (head and neck), in "
-                           "their original order; 'source_vertex' is the hm08 index",
+                   "kept": f"the {len(keep)} vertices (head and neck) above the edge loop round the neck "
+                           f"through the front midline vertex nearest y = {NECK_CUT_Y} m, in their "
+                           "original order; 'source_vertex' is the hm08 index",
                    "units": f"MakeHuman 1.3.2 expression units from {wheel_name} (sha256 {WHEEL_SHA256})",
                    "licence": "MakeHuman (CC0), from assimp's test models"},
         "fapu0": fapu0.as_dict(),

@@ -30,7 +30,7 @@ DEFAULT_MESH_DIR = Path(__file__).resolve().parents[2] / "meshes" / "makehuman"
 MESH_ENV = "FAPREVIEW_MESH"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Eyeball:
     """A rigid eyeball: triangles with texture coordinates, rotated about ``centre``."""
 
@@ -41,9 +41,10 @@ class Eyeball:
     centre: np.ndarray  # (3,) float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Head:
-    """A loaded, checked head. Arrays are read-only so that nobody edits the neutral face."""
+    """A loaded, checked head. Arrays are read-only so that nobody edits the neutral face;
+    compared and hashed by identity (one object per loaded directory)."""
 
     path: Path
     vertices: np.ndarray  # (n, 3) float64, neutral skin

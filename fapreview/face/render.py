@@ -1,0 +1,423 @@
+"""Offscreen renders of a head in a pose: the only module that touches pyrender and OpenGL.
+
+Why a service with its own thread: an EGL context belongs to the thread that made it (pyrender
+never releases it; a render from any other thread fails with ``EGL_BAD_ACCESS``), and deleting an
+EGL renderer tears down the shared display. So one :class:`RenderService` owns one renderer on one
+worker thread for its whole life, and everybody else (the command line now, the Qt app later)
+hands it frozen :class:`RenderRequest` objects and gets :class:`RenderResult` images back, through
+a :class:`concurrent.futures.Future` or synchronously.
+
+Back-end: EGL by default, OSMesa as the fallback, chosen before pyrender is first imported (PyOpenGL
+binds its platform at import); ``FAPREVIEW_GL=egl|osmesa`` or ``PYOPENGL_PLATFORM`` forces one.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import io
+import math
+import os
+import queue
+import threading
+import time
+import warnings
+from collections.abc import Mapping
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from .deform import FapValues, Pose, as_dict, build_rig, check_values, deform
+from .errors import FaceWarning, RenderBackendError
+from .heatmap import heat_colors
+from .mesh import Head, load_head
+
+View = Literal["front", "three-quarter"]
+Mode = Literal["expression", "pair", "heatmap"]
+VIEWS: tuple[str, ...] = ("front", "three-quarter")
+MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
+BACKGROUND = (0.86, 0.87, 0.89)
+MAX_SIZE = 2048
+
+_backend: str | None = None
+_backend_lock = threading.Lock()
+
+
+# ------------------------------------------------------------------------------------ back-end
+def _egl_works() -> bool:
+    """Whether EGL can give a display, probed with ctypes so that PyOpenGL is not yet bound."""
+    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+    try:
+        egl = ctypes.CDLL(name)
+    except OSError:
+        return False
+    get_proc = egl.eglGetProcAddress
+    get_proc.restype = ctypes.c_void_p
+    get_proc.argtypes = [ctypes.c_char_p]
+    query = get_proc(b"eglQueryDevicesEXT")
+    platform_display = get_proc(b"eglGetPlatformDisplayEXT")
+    if not query or not platform_display:
+        return False
+    query_fn = ctypes.CFUNCTYPE(ctypes.c_uint, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
+                                ctypes.POINTER(ctypes.c_int))(query)
+    n = ctypes.c_int(0)
+    if not query_fn(0, None, ctypes.byref(n)) or n.value < 1:
+        return False
+    devices = (ctypes.c_void_p * n.value)()
+    if not query_fn(n.value, devices, ctypes.byref(n)):
+        return False
+    display_fn = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_uint, ctypes.c_void_p,
+                                  ctypes.c_void_p)(platform_display)
+    display = display_fn(0x313F, devices[0], None)  # EGL_PLATFORM_DEVICE_EXT
+    if not display:
+        return False
+    egl.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_int)]
+    egl.eglInitialize.restype = ctypes.c_uint
+    major, minor = ctypes.c_int(), ctypes.c_int()
+    return bool(egl.eglInitialize(display, ctypes.byref(major), ctypes.byref(minor)))
+
+
+def _osmesa_works() -> bool:
+    for name in (ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6"):
+        if not name:
+            continue
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError:
+            continue
+        return hasattr(lib, "OSMesaCreateContextAttribs")
+    return False
+
+
+def choose_backend() -> str:
+    """Pick and fix the OpenGL platform ("egl" or "osmesa") for this process, once.
+
+    Raises :class:`RenderBackendError` naming the Debian packages to install when neither works.
+    """
+    global _backend
+    with _backend_lock:
+        if _backend is not None:
+            return _backend
+        forced = os.environ.get("FAPREVIEW_GL") or os.environ.get("PYOPENGL_PLATFORM")
+        if forced:
+            if forced not in ("egl", "osmesa"):
+                raise RenderBackendError(f"OpenGL platform {forced!r} is not supported: use egl or osmesa")
+            if forced == "egl" and not _egl_works():
+                raise RenderBackendError("EGL was asked for but gives no display: install libegl1, "
+                                         "libegl-mesa0 and libgl1-mesa-dri")
+            if forced == "osmesa" and not _osmesa_works():
+                raise RenderBackendError("OSMesa was asked for but libOSMesa is missing: install libosmesa6")
+            choice = forced
+        elif _egl_works():
+            choice = "egl"
+        elif _osmesa_works():
+            choice = "osmesa"
+        else:
+            raise RenderBackendError(
+                "no OpenGL back-end: EGL gives no display (install libegl1, libegl-mesa0 and "
+                "libgl1-mesa-dri) and OSMesa is missing (install libosmesa6)")
+        os.environ["PYOPENGL_PLATFORM"] = choice
+        _backend = choice
+        return choice
+
+
+def _pyrender():
+    choose_backend()
+    if not hasattr(np, "infty"):
+        np.infty = np.inf  # pyrender 0.1.45 still uses the alias numpy 2 removed
+    try:
+        import pyrender
+    except ImportError as err:  # pyglet's X libraries, mostly
+        raise RenderBackendError(f"pyrender cannot be imported ({err}); install libxrender1") from None
+    return pyrender
+
+
+# ------------------------------------------------------------------------------------ requests
+@dataclass(frozen=True)
+class RenderRequest:
+    """One image to make. ``values`` is a sorted tuple of (FAP, value) pairs (zeros dropped), so
+    that requests are hashable and equal when they ask for the same picture."""
+
+    values: tuple[tuple[int, int], ...] = ()
+    view: str = "front"
+    size: int = 512
+    mode: str = "expression"
+    mesh_dir: str | None = None
+    heat_max_mm: float | None = None
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        vals = as_dict(self.values)
+        object.__setattr__(self, "values", tuple(sorted((f, v) for f, v in vals.items() if v != 0)))
+        if self.view not in VIEWS:
+            raise ValueError(f"view {self.view!r}: use one of {', '.join(VIEWS)}")
+        if self.mode not in MODES:
+            raise ValueError(f"mode {self.mode!r}: use one of {', '.join(MODES)}")
+        if not (16 <= int(self.size) <= MAX_SIZE):
+            raise ValueError(f"size {self.size}: use 16-{MAX_SIZE} pixels")
+
+    @classmethod
+    def of(cls, values: FapValues, **kw) -> RenderRequest:
+        """A request from a ``{fap: value}`` mapping or pairs."""
+        return cls(values=tuple(as_dict(values).items()), **kw)
+
+
+@dataclass(frozen=True)
+class RenderResult:
+    """An RGB image (H, W, 3) uint8, with what the head could not show and any value warnings."""
+
+    request: RenderRequest
+    image: np.ndarray = field(repr=False)
+    unsupported: Mapping[int, str]
+    warnings: tuple[str, ...]
+    seconds: float
+
+    def png(self, compress_level: int = 1) -> bytes:
+        return to_png(self.image, compress_level)
+
+    def save(self, path: str | os.PathLike) -> None:
+        with open(path, "wb") as fh:
+            fh.write(self.png(6))
+
+
+def to_png(image: np.ndarray, compress_level: int = 1) -> bytes:
+    """PNG bytes of an RGB array (a fast compression level by default: PNG size matters less
+    than time in a review loop)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(image).save(buf, format="PNG", compress_level=compress_level)
+    return buf.getvalue()
+
+
+# --------------------------------------------------------------------------------------- scene
+def camera_pose(head: Head, view: str) -> np.ndarray:
+    """Camera-to-world matrix: looking at the face's centre, from the front or 35 degrees to the
+    face's left (three-quarter)."""
+    top = head.point("4.3")[1] if "4.3" in head.points else head.point("3.1")[1] + 0.02
+    bottom = head.point("2.1")[1] if "2.1" in head.points else head.point("2.2")[1] - 0.04
+    target = np.array([0.0, (top + bottom) / 2 + 0.005, head.point("3.5")[2] - 0.03])
+    dist = 0.78
+    yaw = 0.0 if view == "front" else math.radians(35)
+    eye = target + dist * np.array([math.sin(yaw), 0.03, math.cos(yaw)])
+    fwd = target - eye
+    fwd /= np.linalg.norm(fwd)
+    right = np.cross(fwd, [0.0, 1.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, fwd)
+    pose = np.eye(4)
+    pose[:3, 0], pose[:3, 1], pose[:3, 2], pose[:3, 3] = right, up, -fwd, eye
+    return pose
+
+
+def _light_pose(direction: np.ndarray) -> np.ndarray:
+    """A directional light shining along ``direction`` (pyrender lights shine along their -z)."""
+    z = -np.asarray(direction, float)
+    z /= np.linalg.norm(z)
+    x = np.cross([0.0, 1.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    pose = np.eye(4)
+    pose[:3, 0], pose[:3, 1], pose[:3, 2] = x, np.cross(z, x), z
+    return pose
+
+
+@dataclass(frozen=True)
+class _BareRender:
+    size: int
+    repeat: int
+
+
+class _Scene:
+    """One head's pyrender scene, owned by the render thread: skin and eyes are re-made per frame
+    (new vertex buffers), camera and lights are fixed."""
+
+    def __init__(self, pyrender, head: Head) -> None:
+        from PIL import Image
+
+        self.pr = pyrender
+        self.head = head
+        self.rig = build_rig(head)
+        self.scene = pyrender.Scene(bg_color=[*BACKGROUND, 1.0], ambient_light=[0.18, 0.17, 0.17])
+        self.skin_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62)
+        self.eye_material = None
+        if head.eye_texture is not None:
+            tex = pyrender.Texture(source=np.asarray(Image.open(head.eye_texture).convert("RGB")),
+                                   source_channels="RGB")
+            self.eye_material = pyrender.MetallicRoughnessMaterial(
+                baseColorTexture=tex, metallicFactor=0.0, roughnessFactor=0.25)
+        else:
+            self.eye_material = pyrender.MetallicRoughnessMaterial(
+                baseColorFactor=[0.9, 0.9, 0.88, 1.0], metallicFactor=0.0, roughnessFactor=0.3)
+        # key light from above the face's right-front (shadows of brows, lids, nasolabial folds),
+        # a weaker fill from the other side, and a little light from below for the lips
+        self.scene.add(pyrender.DirectionalLight(color=[1.0, 0.97, 0.92], intensity=3.4),
+                       pose=_light_pose([0.45, -0.55, -0.70]))
+        self.scene.add(pyrender.DirectionalLight(color=[0.85, 0.9, 1.0], intensity=1.3),
+                       pose=_light_pose([-0.6, -0.1, -0.8]))
+        self.scene.add(pyrender.DirectionalLight(color=[1.0, 1.0, 1.0], intensity=0.5),
+                       pose=_light_pose([0.0, 0.6, -0.8]))
+        self.camera = pyrender.PerspectiveCamera(yfov=math.radians(16.5), znear=0.2, zfar=2.0)
+        self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
+        self.nodes: list = []
+        self.neutral = deform(self.rig, {}, warn=False)
+
+    def set_pose(self, pose: Pose, colors: np.ndarray | None = None) -> None:
+        pr = self.pr
+        for node in self.nodes:
+            self.scene.remove_node(node)
+        self.nodes = []
+        head = self.head
+        skin = pr.Primitive(positions=pose.skin.astype(np.float32), normals=pose.normals.astype(np.float32),
+                            color_0=(head.colors if colors is None else colors),
+                            indices=head.faces, material=self.skin_material)
+        self.nodes.append(self.scene.add(pr.Mesh([skin])))
+        for side, eye in head.eyes.items():
+            verts = pose.eyes[side]
+            normals = verts - (eye.centre if side not in pose.eyes else _eye_centre(verts))
+            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+            prim = pr.Primitive(positions=verts.astype(np.float32), normals=normals.astype(np.float32),
+                                texcoord_0=eye.uv if eye.uv is not None else None,
+                                indices=eye.faces, material=self.eye_material)
+            self.nodes.append(self.scene.add(pr.Mesh([prim])))
+
+    def set_view(self, view: str) -> None:
+        self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
+
+
+def _eye_centre(verts: np.ndarray) -> np.ndarray:
+    return (verts.max(0) + verts.min(0)) / 2
+
+
+# -------------------------------------------------------------------------------------- service
+class RenderService:
+    """One OpenGL renderer on its own thread; submit requests from any thread.
+
+    >>> with RenderService() as svc:                                     # doctest: +SKIP
+    ...     png = svc.render(RenderRequest.of({3: 400, 31: 200})).png()
+    """
+
+    def __init__(self, mesh_dir: str | os.PathLike | None = None) -> None:
+        self.default_mesh = None if mesh_dir is None else str(mesh_dir)
+        self.backend = choose_backend()
+        load_head(self.default_mesh)  # fail early, on the caller's thread, for a broken asset
+        self._queue: queue.Queue = queue.Queue()
+        self._closed = False
+        self._ready: Future = Future()
+        self._thread = threading.Thread(target=self._run, name="fapreview-render", daemon=True)
+        self._thread.start()
+        self._ready.result()  # re-raises a failure to make the GL context
+
+    # -- public
+    def submit(self, request: RenderRequest) -> Future:
+        """Queue a request; the future gives a :class:`RenderResult` (or the error)."""
+        if self._closed:
+            raise RuntimeError("the render service is closed")
+        fut: Future = Future()
+        self._queue.put((request, fut))
+        return fut
+
+    def render(self, request: RenderRequest) -> RenderResult:
+        """Render synchronously (from any thread but the service's own)."""
+        return self.submit(request).result()
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._queue.put(None)
+            self._thread.join(timeout=30)
+
+    def __enter__(self) -> RenderService:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- the render thread
+    def _run(self) -> None:
+        try:
+            pr = _pyrender()
+            renderer = pr.OffscreenRenderer(512, 512)
+        except Exception as err:  # noqa: BLE001 - handed to the caller's thread
+            self._ready.set_exception(err if isinstance(err, RenderBackendError) else RenderBackendError(
+                f"cannot make an OpenGL context with {self.backend} ({err})"))
+            return
+        self._ready.set_result(True)
+        scenes: dict[str, _Scene] = {}
+        try:
+            while True:
+                item = self._queue.get()
+                if item is None:
+                    break
+                request, fut = item
+                if not fut.set_running_or_notify_cancel():
+                    continue
+                try:
+                    if isinstance(request, _BareRender):
+                        fut.set_result(self._bare(pr, renderer, scenes, request))
+                    else:
+                        fut.set_result(self._render_one(pr, renderer, scenes, request))
+                except BaseException as err:  # noqa: BLE001 - the caller gets it
+                    fut.set_exception(err)
+        finally:
+            renderer.delete()
+
+    def _scene(self, pr, scenes: dict, mesh_dir: str | None) -> _Scene:
+        head = load_head(mesh_dir if mesh_dir is not None else self.default_mesh)
+        key = str(head.path)
+        if key not in scenes:
+            scenes[key] = _Scene(pr, head)
+        return scenes[key]
+
+    def _bare(self, pr, renderer, scenes: dict, req: _BareRender) -> list[float]:
+        sc = self._scene(pr, scenes, None)
+        renderer.viewport_width = renderer.viewport_height = req.size
+        sc.set_view("front")
+        sc.set_pose(sc.neutral)
+        out = []
+        for _ in range(req.repeat):
+            t = time.perf_counter()
+            renderer.render(sc.scene)
+            out.append(time.perf_counter() - t)
+        return out
+
+    def _render_one(self, pr, renderer, scenes: dict, req: RenderRequest) -> RenderResult:
+        t0 = time.perf_counter()
+        sc = self._scene(pr, scenes, req.mesh_dir)
+        values = dict(req.values)
+        problems = tuple(check_values(values))
+        unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FaceWarning)
+            pose = deform(sc.rig, values, warn=False)
+        size = int(req.size)
+        if renderer.viewport_width != size or renderer.viewport_height != size:
+            renderer.viewport_width = renderer.viewport_height = size
+        sc.set_view(req.view)
+
+        def draw(p: Pose, colors=None) -> np.ndarray:
+            sc.set_pose(p, colors)
+            color, _ = renderer.render(sc.scene)
+            return np.ascontiguousarray(color[:, :, :3])
+
+        if req.mode == "expression":
+            image = draw(pose)
+        elif req.mode == "pair":
+            image = np.concatenate([draw(sc.neutral), draw(pose)], axis=1)
+        else:
+            colors, vmax = heat_colors(pose.local_displacement, req.heat_max_mm)
+            image = draw(pose, colors)
+            from .heatmap import add_scale_bar
+
+            image = add_scale_bar(image, vmax)
+        return RenderResult(request=req, image=image, unsupported=unsupported, warnings=problems,
+                            seconds=time.perf_counter() - t0)
+
+    def bare_render(self, size: int = 512, repeat: int = 1) -> list[float]:
+        """Seconds per plain render of the undeformed head's already-built scene, on the render
+        thread with the same renderer: the yardstick of ``tools/bench_face.py``."""
+        fut: Future = Future()
+        self._queue.put((_BareRender(size, repeat), fut))
+        return fut.result()
