@@ -267,33 +267,39 @@ class Database:
         header = inspect_file(file)
         if header.user_version > latest:
             raise _too_new(file, header.user_version)
-        if not readonly:
-            _require_writable(file)
-        conn = _connect(file, readonly)
+        # Probe through a read-only connection: it sees a WAL left by a crash (the header may lag
+        # behind it) and, unlike a read-write one, never checkpoints into the file on close, so a
+        # refused file stays byte-for-byte as it was.
+        probe = _connect(file, readonly=True)
         try:
-            version = _pragma_int(conn, file, "user_version")
-            if _pragma_int(conn, file, "application_id") != APPLICATION_ID:
+            version = _pragma_int(probe, file, "user_version")
+            if _pragma_int(probe, file, "application_id") != APPLICATION_ID:
                 raise NotAStoreError(f"{file} is not a fapreview database")
             if version > latest:
                 raise _too_new(file, version)
-            if version < latest:
-                if readonly:
-                    if _writable_reason(file) is None:
-                        conn.close()
-                        migrated = cls.open(file, readonly=False, migrations=migrations)
-                        migrated.close()
-                        return cls.open(file, readonly=True, migrations=migrations)
-                    raise ReadOnlyStoreError(
-                        f"{file} has schema version {version} and this fapreview needs {latest}, "
-                        "but the file is read-only, so it cannot be migrated"
-                    )
-                db = cls(conn, file, readonly)
-                db.migrate(migrations)
-                return db
+            if version < latest and readonly and _writable_reason(file) is not None:
+                raise ReadOnlyStoreError(
+                    f"{file} has schema version {version} and this fapreview needs {latest}, "
+                    "but the file is read-only, so it cannot be migrated"
+                )
+            if readonly and version == latest:
+                return cls(probe, file, readonly=True)
         except BaseException:
-            conn.close()
+            probe.close()
             raise
-        return cls(conn, file, readonly)
+        probe.close()
+        _require_writable(file)
+        db = cls(_connect(file, readonly=False), file, readonly=False)
+        try:
+            if version < latest:
+                db.migrate(migrations)
+        except BaseException:
+            db.close()
+            raise
+        if readonly:  # migrated on the way: now reopen as asked
+            db.close()
+            return cls.open(file, readonly=True, migrations=migrations)
+        return db
 
     # -- transactions -----------------------------------------------------------------------
 
