@@ -1,9 +1,209 @@
-"""Sub-commands of the face layer (placeholder until that layer lands)."""
+"""Sub-commands of the face layer: ``mesh info``, ``render`` and ``sheet``.
+
+Every FAP the head cannot show and every implausible value is printed (on stderr), so that a
+render never hides what it left out.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+
+from ..core import jsonio
+from ..core.errors import FapreviewError
+from ..core.fapfile import read_fap
+from ..core.faps import FAPS, fap_number
+from ..core.generate import Candidate, Result
+from ..core.profile import centre, round_half_away
+from .common import add_request_options, result_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add this layer's sub-commands to the fapreview parser."""
+    p = sub.add_parser("mesh", help="the head asset")
+    msub = p.add_subparsers(dest="mesh_command", metavar="ACTION", required=True)
+    info = msub.add_parser("info", help="sizes, FAPU0 and feature points of the head")
+    info.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
+    info.add_argument("--points", action="store_true", help="list every feature point and how it was chosen")
+    info.set_defaults(func=cmd_mesh_info)
+
+    p = sub.add_parser("render", help="render a word, a point, a .fap or a JSON result on the head")
+    add_request_options(p)
+    p.add_argument("--fap", metavar="FILE", help="render a frame of this .fap file")
+    p.add_argument("--frame", type=int, default=0, help="frame of --fap to render (0)")
+    p.add_argument("--json", metavar="FILE", help="render a candidate of this JSON result (generate --json)")
+    p.add_argument("--values", metavar="F:V,...", help="render these FAP values, e.g. 3:400,open_jaw:200")
+    p.add_argument("--candidate", default="0", metavar="M", help="candidate index or id (0)")
+    p.add_argument("--sample", type=int, default=1, metavar="K",
+                   help="Gaussian sample 1..N of the candidate; 0 = the centres of its ranges (1)")
+    _add_image_options(p)
+    p.add_argument("--mode", choices=("expression", "pair", "heatmap"), default="expression",
+                   help="the expression, neutral beside expression, or a displacement heat map")
+    p.add_argument("--pair-view", dest="mode", action="store_const", const="pair",
+                   help="same as --mode pair")
+    p.add_argument("--heatmap", dest="mode", action="store_const", const="heatmap",
+                   help="same as --mode heatmap")
+    p.add_argument("--heat-max", type=float, metavar="MM", help="top of the heat map's scale in mm")
+    p.add_argument("-o", "--out", required=True, metavar="OUT.png")
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("sheet", help="contact sheet of a word: a row per candidate, a column per sample")
+    add_request_options(p)
+    _add_image_options(p, default_size=256)
+    p.add_argument("--workers", type=int, choices=(1, 2), default=1,
+                   help="2 = render every second image in a second process (1)")
+    p.add_argument("-o", "--out", required=True, metavar="OUT.png")
+    p.set_defaults(func=cmd_sheet)
+
+
+def _add_image_options(p: argparse.ArgumentParser, default_size: int = 512) -> None:
+    p.add_argument("--view", choices=("front", "three-quarter"), default="front")
+    p.add_argument("--size", type=int, default=default_size, help=f"image side in pixels ({default_size})")
+    p.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
+
+
+# ------------------------------------------------------------------------------------ mesh info
+def cmd_mesh_info(args: argparse.Namespace) -> int:
+    from ..face.deform import build_rig
+    from ..face.mesh import head_info, load_head
+
+    head = load_head(args.mesh)
+    info = head_info(head)
+    rig = build_rig(head)
+    print(f"head: {info['path']}")
+    print(f"  {info['vertices']} vertices, {info['triangles']} triangles, eyeballs: "
+          f"{', '.join(info['eyeballs']) or 'none'}")
+    print(f"  licence: {info['licence']}")
+    print("FAPU0 (model units, metres for the default head; FAPU = FAPU0 / 1024):")
+    for k, v in info["fapu0"].items():
+        print(f"  {k:<13} {v:.6f}  ({v * 1000:.2f} mm)")
+    print(f"feature points: {info['feature_points']}; uncertain: {', '.join(info['uncertain_points']) or 'none'}")
+    shown = sorted(rig.supported)
+    print(f"FAPs shown: {len(shown)} of 66 low-level")
+    for fap, why in sorted(rig.unsupported.items()):
+        print(f"  not shown: FAP {fap} ({FAPS[fap].name}): {why}")
+    if args.points:
+        for name, fp in head.points.items():
+            where = f"vertex {fp.vertex}" if fp.vertex is not None else f"point on {fp.mesh or 'no mesh'}"
+            flag = " [uncertain]" if fp.uncertain else ""
+            print(f"  {name:<5} {where:<18} {fp.how}{flag}")
+    return 0
+
+
+# --------------------------------------------------------------------------------------- values
+def parse_values(text: str) -> dict[int, int]:
+    """``3:400,open_jaw:200`` -> {3: 400, 3...}; FAPs by number or name."""
+    out: dict[int, int] = {}
+    for part in filter(None, (s.strip() for s in text.split(","))):
+        key, sep, value = part.partition(":")
+        if not sep:
+            key, sep, value = part.partition("=")
+        if not sep:
+            raise FapreviewError(f"--values takes FAP:VALUE pairs, got {part!r}")
+        try:
+            out[fap_number(key.strip())] = int(value)
+        except ValueError:
+            raise FapreviewError(f"--values: {value!r} is not an integer") from None
+    return out
+
+
+def candidate_of(result: Result, which: str) -> Candidate:
+    if not result.candidates:
+        raise FapreviewError("the result has no candidates")
+    for c in result.candidates:
+        if c.id == which:
+            return c
+    try:
+        return result.candidates[int(which)]
+    except (ValueError, IndexError):
+        ids = ", ".join(c.id for c in result.candidates)
+        raise FapreviewError(f"no candidate {which!r}: use 0-{len(result.candidates) - 1} or one of {ids}") from None
+
+
+def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
+    """Sample K (1-based) of a candidate, or with K = 0 the centres of its ranges."""
+    if sample == 0:
+        return {f: round_half_away(centre(r)) for f, r in candidate.faps.items()}
+    if not 1 <= sample <= len(candidate.samples):
+        raise FapreviewError(f"candidate {candidate.id} has samples 1-{len(candidate.samples)}, not {sample} "
+                             "(use --samples N to draw more, or --sample 0 for the range centres)")
+    return dict(candidate.samples[sample - 1].values)
+
+
+def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str]:
+    sources = [bool(args.term), bool(getattr(args, "ae", None)), bool(args.fap), bool(args.json),
+               bool(args.values)]
+    if sum(sources) != 1:
+        raise FapreviewError("give exactly one of TERM, --ae A,E, --fap FILE, --json FILE, --values F:V,...")
+    if args.values:
+        return parse_values(args.values), "values"
+    if args.fap:
+        seq = read_fap(args.fap)
+        if not 0 <= args.frame < len(seq.frames):
+            raise FapreviewError(f"{args.fap} has frames 0-{len(seq.frames) - 1}, not {args.frame}")
+        return dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}"
+    if args.json:
+        result = jsonio.read_result(args.json)
+    else:
+        result = result_from_args(args)
+    c = candidate_of(result, args.candidate)
+    return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}"
+
+
+def report(unsupported: Mapping[int, str], problems, stream=sys.stderr) -> None:
+    for fap, why in sorted(unsupported.items()):
+        print(f"fapreview: not shown: FAP {fap} ({FAPS[fap].name}): {why}", file=stream)
+    for msg in problems:
+        print(f"fapreview: warning: {msg}", file=stream)
+
+
+# ------------------------------------------------------------------------------ render / sheet
+def cmd_render(args: argparse.Namespace) -> int:
+    from ..face.render import RenderRequest, RenderService
+
+    values, what = values_from_args(args)
+    req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
+                           heat_max_mm=args.heat_max)
+    with RenderService(args.mesh) as svc:
+        result = svc.render(req)
+    report(result.unsupported, result.warnings)
+    result.save(args.out)
+    print(f"wrote {args.out} ({what}, {len(req.values)} FAPs, {args.mode}, {args.view}, {args.size} px)")
+    return 0
+
+
+def cmd_sheet(args: argparse.Namespace) -> int:
+    from PIL import Image
+
+    from ..face.deform import check_values, unsupported_faps
+    from ..face.mesh import load_head
+    from ..face.render import RenderService
+    from ..face.sheet import AheadWorker, SheetRow, contact_sheet
+
+    if not args.term and not getattr(args, "ae", None):
+        raise FapreviewError("give a word (TERM) or a point (--ae A,E)")
+    result = result_from_args(args)
+    rows = [SheetRow(c.id, tuple(dict(s.values) for s in c.samples)) for c in result.candidates]
+    if not any(r.samples for r in rows):
+        raise FapreviewError("no samples to show: use --samples N with N >= 1")
+    head = load_head(args.mesh)
+    missing: dict[int, str] = {}
+    problems: list[str] = []
+    for r in rows:
+        for s in r.samples:
+            missing.update(unsupported_faps(s, head))
+            problems.extend(p for p in check_values(s) if p not in problems)
+    report(missing, problems)
+    title = f"{args.term or args.ae}: {len(rows)} candidates x {max(len(r.samples) for r in rows)} samples"
+    with RenderService(args.mesh) as svc:
+        if args.workers == 2:
+            with AheadWorker(args.mesh) as ahead:
+                image = contact_sheet(svc, rows, title=title, size=args.size, view=args.view,
+                                      mesh_dir=args.mesh, ahead=ahead)
+        else:
+            image = contact_sheet(svc, rows, title=title, size=args.size, view=args.view, mesh_dir=args.mesh)
+    Image.fromarray(image).save(args.out)
+    print(f"wrote {args.out} ({title})")
+    return 0
