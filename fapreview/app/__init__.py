@@ -1,0 +1,1 @@
+"""The expert review app (Qt): generate, judge, compare Gaussian samples, export (issue 5)."""

@@ -1,0 +1,426 @@
+"""The review's state and every decision the window makes, without Qt.
+
+What is current (candidate, sample), what the keys do (judge, undo, move), what to render and in
+which order, and what the FAP table shows all live here, so that they are tested without a window
+and the widgets only display the controller's state and call its methods (the ndv split).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from ..core import generate as gen
+from ..core.errors import FapreviewError, RuleError
+from ..core.faps import FAPS
+from ..core.lexicon import Entry, Lexicon
+from ..core.library import Library
+from ..core.wheel import angle
+from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
+                    Verdict, View, sample_keys)
+
+#: List filters: label -> predicate on (my verdict, overall status).
+FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
+    "all": lambda s: True,
+    "not judged by me": lambda s: s.mine is None,
+    "skipped by me": lambda s: s.mine == "skip",
+    "approved": lambda s: s.status == "approved",
+    "rejected": lambda s: s.status == "rejected",
+    "pending": lambda s: s.status == "pending",
+}
+
+
+class NoStoreError(FapreviewError):
+    """An action that needs the database while none is open."""
+
+    def __init__(self) -> None:
+        super().__init__("no review database is open: use File > Open database... "
+                         "(or start with --db PATH)")
+
+
+@dataclass(frozen=True)
+class FapRow:
+    """One line of the FAP table: the range, the sampled value, and the rule that made it."""
+
+    fap: int
+    name: str
+    lo: int
+    hi: int
+    value: int | None
+    rule: str
+    detail: str
+
+
+@dataclass(frozen=True)
+class WheelPoint:
+    """A word or an archetype as the wheel plots it."""
+
+    term: str
+    activation: float
+    evaluation: float
+    archetype: str | None
+    provisional: bool
+
+
+def trace_detail(entry: Any) -> str:
+    """The trace of one FAP in words, for the table's tooltip."""
+    if entry is None:
+        return "no trace recorded"
+    parts = [entry.rule]
+    ins = [f"X{i + 1} = {list(x)}" for i, x in enumerate(entry.inputs) if x is not None]
+    if ins:
+        parts.append(", ".join(ins))
+    for name, pair in (("r", entry.r), ("w", entry.w)):
+        vals = [f"{name}{i + 1} = {v:.3f}" for i, v in enumerate(pair) if v is not None]
+        if vals:
+            parts.append(", ".join(vals))
+    if entry.raw is not None:
+        parts.append(f"raw [{entry.raw[0]:.2f}, {entry.raw[1]:.2f}]")
+    parts.extend(entry.notes)
+    return "; ".join(parts)
+
+
+def fap_rows(candidate: CandidateItem, sample: SampleItem | None) -> list[FapRow]:
+    """The FAP table of a candidate (and the values of one of its samples)."""
+    rows = []
+    for fap, (lo, hi) in sorted(candidate.faps.items()):
+        entry = candidate.trace.get(fap)
+        value = None if sample is None else sample.values.get(fap)
+        rows.append(FapRow(fap, FAPS[fap].name, lo, hi, value,
+                           entry.rule if entry is not None else "", trace_detail(entry)))
+    return rows
+
+
+def wheel_points(lexicon: Lexicon) -> list[WheelPoint]:
+    """Every lexicon word with its position; anchors carry their archetype."""
+    return [WheelPoint(e.term, e.activation, e.evaluation, e.anchor_of, e.provisional)
+            for e in sorted(lexicon.values(), key=lambda e: e.term)]
+
+
+def wheel_pair(lexicon: Lexicon, library: Library, activation: float, evaluation: float,
+               options: gen.Options | None = None) -> tuple[str, str] | None:
+    """The two archetypes whose arc holds the point, as the core picks them (None at the origin
+    or when the core cannot pick)."""
+    try:
+        omega = angle(activation, evaluation, "atan2")
+        req = gen.Request(None, activation, evaluation, None, options or gen.Options())
+        pair, _why = gen.choose_pair(req, lexicon, library, None, omega)
+    except FapreviewError:
+        return None
+    return pair
+
+
+def entry_label(entry: Entry) -> str:
+    """How the word picker lists an entry: provisional ones are marked."""
+    tags = []
+    if entry.anchor_of:
+        tags.append(f"anchor of {entry.anchor_of}")
+    if entry.provisional:
+        tags.append("provisional")
+    suffix = f"  ({', '.join(tags)})" if tags else ""
+    return f"{entry.term}  a={entry.activation:+.1f} e={entry.evaluation:+.1f}{suffix}"
+
+
+class ReviewController:
+    """One reviewer's review session over one store.
+
+    Listeners get a set of what changed: ``items``, ``statuses``, ``position``, ``display``
+    (view, heat map, neutral)."""
+
+    def __init__(self, lexicon: Lexicon, library: Library, store: StorePort | None = None,
+                 reviewer: str | None = None, *, clock: Callable[[], float] = time.monotonic,
+                 main_size: int = 512, ahead: int = 2, auto_advance: bool = True) -> None:
+        self.lexicon = lexicon
+        self.library = library
+        self.store = store
+        self.reviewer = reviewer
+        self.clock = clock
+        self.main_size = main_size
+        self.ahead = ahead
+        self.auto_advance = auto_advance
+        self.items: list[CandidateItem] = []
+        self.targets: list[Target] = []
+        self.statuses: dict[Target, TargetStatus] = {}
+        self.position: int | None = None
+        self.view: View = "front"
+        self.heatmap = False
+        self.neutral = False
+        self._shown_since = clock()
+        self._listeners: list[Callable[[set[str]], None]] = []
+        self._by_id: dict[Any, CandidateItem] = {}
+        self.last_generated: list[Any] = []
+        if store is not None:
+            self.reload()
+
+    # -- listeners -------------------------------------------------------------------------------
+
+    def subscribe(self, fn: Callable[[set[str]], None]) -> None:
+        self._listeners.append(fn)
+
+    def _changed(self, *what: str) -> None:
+        for fn in list(self._listeners):
+            fn(set(what))
+
+    # -- store and reviewer ----------------------------------------------------------------------
+
+    def require_store(self) -> StorePort:
+        if self.store is None:
+            raise NoStoreError()
+        return self.store
+
+    def set_store(self, store: StorePort | None) -> None:
+        """Switch databases (the old one is closed by whoever opened it)."""
+        self.store = store
+        self.position = None
+        if store is not None and self.reviewer is not None:
+            store.ensure_reviewer(self.reviewer)
+        self.reload()
+
+    def set_reviewer(self, name: str) -> None:
+        name = name.strip()
+        if not name:
+            raise FapreviewError("a reviewer needs a name: every verdict is recorded under it")
+        if self.store is not None:
+            self.store.ensure_reviewer(name)
+        self.reviewer = name
+        self.refresh_statuses()
+
+    def reload(self) -> None:
+        """Read every candidate and this reviewer's statuses again."""
+        current = self.current_target
+        self.items = self.store.candidates() if self.store is not None else []
+        self._by_id = {c.id: c for c in self.items}
+        self.targets = sample_keys(self.items)
+        self.position = None
+        if current in self.targets:
+            self.position = self.targets.index(current)
+        elif self.targets:
+            self.position = self._first_unjudged_from(0)
+        self._refresh_statuses_quiet()
+        self._shown_since = self.clock()
+        self._changed("items", "statuses", "position")
+
+    def _refresh_statuses_quiet(self) -> None:
+        if self.store is None or self.reviewer is None:
+            self.statuses = {}
+        else:
+            self.statuses = self.store.statuses(self.reviewer)
+
+    def refresh_statuses(self) -> None:
+        self._refresh_statuses_quiet()
+        self._changed("statuses")
+
+    def status(self, target: Target) -> TargetStatus:
+        return self.statuses.get(target, TargetStatus())
+
+    def visible(self, target: Target, filter_name: str) -> bool:
+        return FILTERS[filter_name](self.status(target))
+
+    # -- generation ------------------------------------------------------------------------------
+
+    def generate(self, request: gen.Request) -> list[CandidateItem]:
+        """Generate, store, and move to the first new candidate; the new candidates."""
+        store = self.require_store()
+        if self.reviewer is None:
+            raise FapreviewError("choose a reviewer first (File > Reviewer...)")
+        result = gen.generate(request, self.lexicon, self.library)
+        if not result.candidates:
+            raise RuleError("the request gave no candidate (the library holds no profile for it)")
+        ids = store.add_result(result, self.reviewer)
+        self.last_generated = list(ids)
+        self.reload()
+        new = [self._by_id[i] for i in ids if i in self._by_id]
+        if new:
+            first = sample_keys(new[:1])[0]
+            self.go_to(first)
+        return new
+
+    # -- where we are ----------------------------------------------------------------------------
+
+    @property
+    def current_target(self) -> Target | None:
+        if self.position is None or not self.targets:
+            return None
+        return self.targets[self.position]
+
+    def candidate(self, cid: Any) -> CandidateItem:
+        return self._by_id[cid]
+
+    @property
+    def current_candidate(self) -> CandidateItem | None:
+        t = self.current_target
+        return None if t is None else self._by_id[t[0]]
+
+    @property
+    def current_sample(self) -> SampleItem | None:
+        t = self.current_target
+        if t is None or t[1] is None:
+            return None
+        return next(s for s in self._by_id[t[0]].samples if s.id == t[1])
+
+    def go_to(self, target: Target | None) -> None:
+        if target is None or target not in self.targets:
+            return
+        index = self.targets.index(target)
+        if index != self.position:
+            self.position = index
+            self._shown_since = self.clock()
+        self._changed("position")
+
+    def go(self, delta: int) -> None:
+        """Previous / next sample (across candidates), stopping at the ends."""
+        if not self.targets:
+            return
+        start = 0 if self.position is None else self.position
+        self.go_to(self.targets[min(max(start + delta, 0), len(self.targets) - 1)])
+
+    def go_candidate(self, delta: int) -> None:
+        """First sample of the previous / next candidate."""
+        cand = self.current_candidate
+        if cand is None:
+            self.go(0)
+            return
+        ids = [c.id for c in self.items]
+        index = min(max(ids.index(cand.id) + delta, 0), len(ids) - 1)
+        self.go_to(sample_keys([self.items[index]])[0])
+
+    def _first_unjudged_from(self, start: int) -> int:
+        for i in range(start, len(self.targets)):
+            if self.statuses.get(self.targets[i], TargetStatus()).mine is None:
+                return i
+        return start
+
+    # -- verdicts --------------------------------------------------------------------------------
+
+    def judge(self, verdict: Verdict, comment: str | None = None,
+              target: Target | None = None) -> Target:
+        """Record a verdict (committed before this returns) on ``target`` or the current one;
+        when it was the current one, move on to the next."""
+        store = self.require_store()
+        if self.reviewer is None:
+            raise FapreviewError("choose a reviewer first (File > Reviewer...)")
+        current = self.current_target
+        target = target or current
+        if target is None:
+            raise FapreviewError("nothing to judge yet: generate candidates for a word first")
+        seconds = max(0.0, self.clock() - self._shown_since) if target == current else None
+        if seconds is not None and not math.isfinite(seconds):
+            seconds = None
+        store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
+        self._refresh_statuses_quiet()
+        what = {"statuses"}
+        if target == current and self.auto_advance and self.position is not None \
+                and self.position + 1 < len(self.targets):
+            self.position += 1
+            self._shown_since = self.clock()
+            what.add("position")
+        self._changed(*what)
+        return target
+
+    def undo(self) -> Target | None:
+        """Undo this reviewer's latest verdict and go back to what it was on."""
+        store = self.require_store()
+        if self.reviewer is None:
+            return None
+        target = store.undo(self.reviewer)
+        self._refresh_statuses_quiet()
+        self._changed("statuses")
+        if target is not None:
+            if target not in self.targets and (target[0], None) in self.targets:
+                target = (target[0], None)
+            self.go_to(target)
+        return target
+
+    # -- display ---------------------------------------------------------------------------------
+
+    def set_view(self, view: View) -> None:
+        if view not in VIEWS:
+            raise FapreviewError(f"unknown view {view!r}")
+        self.view = view
+        self._changed("display")
+
+    def toggle_view(self) -> None:
+        self.set_view(VIEWS[(VIEWS.index(self.view) + 1) % len(VIEWS)])
+
+    def set_heatmap(self, on: bool) -> None:
+        self.heatmap = bool(on)
+        self._changed("display")
+
+    def set_neutral(self, on: bool) -> None:
+        if self.neutral != bool(on):
+            self.neutral = bool(on)
+            self._changed("display")
+
+    def sample_values(self, target: Target) -> Mapping[int, int]:
+        """What a target looks like: its sample's values, or the range centres of a candidate
+        without samples."""
+        cand = self._by_id[target[0]]
+        if target[1] is not None:
+            return next(s for s in cand.samples if s.id == target[1]).values
+        return {f: int(round((lo + hi) / 2)) for f, (lo, hi) in cand.faps.items()}
+
+    def key_for(self, target: Target, size: int | None = None, view: View | None = None,
+                heatmap: bool | None = None) -> RenderKey:
+        mode = "heatmap" if (self.heatmap if heatmap is None else heatmap) else "plain"
+        return RenderKey.of(self.sample_values(target), view or self.view,
+                            size or self.main_size, mode,
+                            target if target[1] is not None else None)
+
+    def neutral_key(self, size: int | None = None) -> RenderKey:
+        return RenderKey.neutral(self.view, size or self.main_size)
+
+    def shown_key(self) -> RenderKey | None:
+        """What the large view should show now (the neutral face while Space is held)."""
+        target = self.current_target
+        if self.neutral:
+            return self.neutral_key()
+        if target is None:
+            return None
+        return self.key_for(target)
+
+    def main_keys(self) -> list[RenderKey]:
+        """What to render for the review, most urgent first: the face on screen, the neutral face
+        (Space), then the next samples (rendered ahead, so "next" shows at once)."""
+        keys: list[RenderKey] = []
+        shown = self.shown_key()
+        if shown is not None:
+            keys.append(shown)
+        target = self.current_target
+        if target is not None:
+            keys.append(self.key_for(target))
+            keys.append(self.neutral_key())
+            assert self.position is not None
+            for i in range(self.position + 1, min(self.position + 1 + self.ahead,
+                                                   len(self.targets))):
+                keys.append(self.key_for(self.targets[i]))
+            if self.position > 0:
+                keys.append(self.key_for(self.targets[self.position - 1]))
+        else:
+            keys.append(self.neutral_key())
+        return list(dict.fromkeys(keys))
+
+    def batch_keys(self, candidate_ids: list[Any]) -> list[RenderKey]:
+        """Every sample of these candidates at the review size and view: the background batch
+        after a generation."""
+        items = [self._by_id[i] for i in candidate_ids if i in self._by_id]
+        return [self.key_for(t, heatmap=False) for t in sample_keys(items)]
+
+    def fap_rows(self) -> list[FapRow]:
+        cand = self.current_candidate
+        return [] if cand is None else fap_rows(cand, self.current_sample)
+
+    def describe_current(self) -> str:
+        """A line above the render: which candidate and sample, and its status."""
+        cand, target = self.current_candidate, self.current_target
+        if cand is None or target is None:
+            return "No candidate yet: pick a word or a point on the wheel and press Generate."
+        n = self.targets.index(target) + 1
+        sample = self.current_sample
+        which = f"sample {sample.index + 1} of {len(cand.samples)}" if sample else "centre of ranges"
+        st = self.status(target)
+        mine = st.mine or "not judged"
+        return (f"{cand.label} — {which} — yours: {mine}; status: {st.status} "
+                f"({n}/{len(self.targets)})")

@@ -1,0 +1,95 @@
+"""The export dialog over the store's export: where to, static or animated, which approval policy,
+and a summary of what will be written (asked of the store, never computed here)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
+                               QHBoxLayout, QLabel, QLineEdit, QPushButton, QRadioButton,
+                               QVBoxLayout, QWidget)
+
+from .errors import ErrorChannel
+from .ports import ExportSummary, StorePort
+
+POLICIES = ("majority", "unanimous", "at-least-2")
+
+
+class ExportDialog(QDialog):
+    exported = Signal(object)  # ExportSummary
+
+    def __init__(self, store: StorePort, default_dir: Path, report: ErrorChannel,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Export approved profiles")
+        self.setObjectName("exportDialog")
+        self.store = store
+        self.report = report
+        self.folder = QLineEdit(str(default_dir))
+        self.folder.setObjectName("exportFolder")
+        browse = QPushButton("Browse...")
+        browse.clicked.connect(self._browse)
+        self.static = QRadioButton("static (one frame per sample)")
+        self.animated = QRadioButton("animated (onset, apex, offset)")
+        self.static.setChecked(True)
+        self.policy = QComboBox()
+        self.policy.setEditable(True)
+        self.policy.addItems(list(POLICIES))
+        self.summary = QLabel("")
+        self.summary.setObjectName("exportSummary")
+        self.summary.setWordWrap(True)
+        self.result = QLabel("")
+        self.result.setObjectName("exportResult")
+        self.result.setWordWrap(True)
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
+        self.export_button = self.buttons.addButton("Export",
+                                                    QDialogButtonBox.ButtonRole.ActionRole)
+        self.export_button.setObjectName("exportButton")
+        self.export_button.clicked.connect(self.do_export)
+        self.buttons.rejected.connect(self.reject)
+        for w in (self.static, self.animated):
+            w.toggled.connect(self.update_summary)
+        self.policy.currentTextChanged.connect(self.update_summary)
+        row = QHBoxLayout()
+        row.addWidget(self.folder, 1)
+        row.addWidget(browse)
+        form = QFormLayout()
+        form.addRow("Folder", row)
+        kind = QVBoxLayout()
+        kind.addWidget(self.static)
+        kind.addWidget(self.animated)
+        form.addRow("Files", kind)
+        form.addRow("Approved when", self.policy)
+        layout = QVBoxLayout(self)
+        layout.addLayout(form)
+        layout.addWidget(QLabel("<b>What will be written</b>"))
+        layout.addWidget(self.summary)
+        layout.addWidget(self.result)
+        layout.addWidget(self.buttons)
+        self.resize(560, 300)
+        self.update_summary()
+
+    def _browse(self) -> None:
+        folder = QFileDialog.getExistingDirectory(self, "Export into", self.folder.text())
+        if folder:
+            self.folder.setText(folder)
+
+    def update_summary(self) -> None:
+        with self.report.reporting("Export"):
+            s = self.store.export_preview(self.policy.currentText(), self.animated.isChecked())
+            self.summary.setText(s.text + ("\n" + ", ".join(s.files[:6])
+                                           + (" ..." if len(s.files) > 6 else "")
+                                           if s.files else ""))
+            self.export_button.setEnabled(bool(s.files))
+
+    def do_export(self) -> ExportSummary | None:
+        """Export now; a failure is reported through the error channel and nothing is left half
+        written (the store guarantees it)."""
+        out: ExportSummary | None = None
+        with self.report.reporting("Export failed"):
+            out = self.store.export(Path(self.folder.text()).expanduser(),
+                                    self.policy.currentText(), self.animated.isChecked())
+            self.result.setText(out.text)
+            self.exported.emit(out)
+        return out

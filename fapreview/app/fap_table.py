@@ -1,0 +1,43 @@
+"""The FAP table beside the render: each FAP's range, the sampled value, and the rule that made it.
+
+Experts judge a candidate better when they can see why a brow is up (METHOD.md 3.3); the tooltip of
+each row holds the whole trace (inputs, r, w, raw range, notes). Display only.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
+
+from .controller import FapRow
+
+COLUMNS = ("FAP", "name", "range", "value", "rule")
+
+
+class FapTable(QTableWidget):
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(0, len(COLUMNS), parent)
+        self.setObjectName("fapTable")
+        self.setHorizontalHeaderLabels(list(COLUMNS))
+        self.verticalHeader().setVisible(False)
+        self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # keys stay with the review
+        self.setAlternatingRowColors(True)
+        header = self.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(1, QHeaderView.ResizeMode.Stretch)
+
+    def set_rows(self, rows: list[FapRow]) -> None:
+        self.setUpdatesEnabled(False)
+        self.setRowCount(len(rows))
+        for i, row in enumerate(rows):
+            cells = (str(row.fap), row.name, f"[{row.lo}, {row.hi}]",
+                     "" if row.value is None else str(row.value), row.rule)
+            for j, text in enumerate(cells):
+                item = QTableWidgetItem(text)
+                item.setToolTip(row.detail)
+                if j in (0, 3):
+                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                self.setItem(i, j, item)
+        self.setUpdatesEnabled(True)

@@ -1,0 +1,167 @@
+"""What the app needs from the store and the render service, as plain types and protocols.
+
+The controller and the widgets are written against these, not against the store's or the face's
+classes, so that the app can be built and tested while those layers change, and so that the one
+place that knows their real APIs is :mod:`fapreview.app.services` (a thin adapter, no logic).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from concurrent.futures import Future
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, Protocol
+
+from ..core.generate import Result
+from ..core.rules import TraceEntry
+
+Verdict = Literal["approve", "reject", "skip"]
+VERDICTS: tuple[Verdict, ...] = ("approve", "reject", "skip")
+View = Literal["front", "three-quarter"]
+VIEWS: tuple[View, ...] = ("front", "three-quarter")
+Mode = Literal["plain", "neutral", "heatmap"]
+
+
+@dataclass(frozen=True)
+class SampleItem:
+    """One Gaussian sample as the store holds it (``id`` is the store's id)."""
+
+    id: Any
+    index: int
+    seed: int
+    values: Mapping[int, int]
+
+
+@dataclass(frozen=True)
+class CandidateItem:
+    """One stored candidate with what the review needs to show it."""
+
+    id: Any
+    request_label: str
+    key: str
+    faps: Mapping[int, tuple[int, int]]
+    trace: Mapping[int, TraceEntry]
+    samples: tuple[SampleItem, ...] = ()
+
+    @property
+    def label(self) -> str:
+        return f"{self.request_label} · {self.key}"
+
+
+Target = tuple[Any, Any]  # (candidate id, sample id or None for the candidate itself)
+
+
+@dataclass(frozen=True)
+class TargetStatus:
+    """``mine``: this reviewer's latest verdict (None: none); ``status``: approved / rejected /
+    pending under the store's approval policy, over every reviewer."""
+
+    mine: Verdict | None = None
+    status: str = "pending"
+
+
+@dataclass(frozen=True)
+class ExportSummary:
+    """What an export writes (or would write): shown in the export dialog before and after."""
+
+    out_dir: Path | None
+    files: tuple[str, ...]
+    profiles: int
+    samples: int
+    text: str = ""
+
+
+@dataclass(frozen=True)
+class RenderKey:
+    """Everything that changes a picture; frozen and hashable so it keys the cache.
+
+    ``values`` are sorted (FAP, value) pairs; ``sample_id`` lets the store cache the PNG (None for
+    the neutral face, which is the same for every sample)."""
+
+    values: tuple[tuple[int, int], ...]
+    view: View = "front"
+    size: int = 512
+    mode: Mode = "plain"
+    sample_id: Any = field(default=None, compare=True)
+
+    @classmethod
+    def of(cls, values: Mapping[int, int], view: View, size: int, mode: Mode,
+           sample_id: Any = None) -> RenderKey:
+        return cls(tuple(sorted((int(k), int(v)) for k, v in values.items())), view, size, mode,
+                   sample_id)
+
+    @classmethod
+    def neutral(cls, view: View, size: int) -> RenderKey:
+        return cls((), view, size, "plain", None)
+
+
+class StorePort(Protocol):
+    """The review store as the app uses it; every call is quick and synchronous (SQLite)."""
+
+    @property
+    def path(self) -> Path: ...
+
+    def reviewers(self) -> list[str]: ...
+
+    def ensure_reviewer(self, name: str) -> None: ...
+
+    def add_result(self, result: Result, reviewer: str) -> list[Any]:
+        """Store a generated result; the ids of its candidates, in order."""
+
+    def candidates(self) -> list[CandidateItem]: ...
+
+    def statuses(self, reviewer: str) -> dict[Target, TargetStatus]: ...
+
+    def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
+               seconds: float | None) -> None:
+        """Stored (committed) when this returns."""
+
+    def undo(self, reviewer: str) -> Target | None:
+        """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
+
+    def cached_png(self, key: RenderKey, head: str) -> bytes | None: ...
+
+    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None: ...
+
+    def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
+
+    def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary: ...
+
+    def close(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class Rendered:
+    """A finished render: ``image`` is whatever the view shows (a QImage in the app), ``png`` the
+    encoded bytes for the store's cache when the service made them."""
+
+    image: Any
+    png: bytes | None = None
+
+
+class RenderPort(Protocol):
+    """The face's render service: one GL thread, futures back."""
+
+    @property
+    def head(self) -> str:
+        """Names the head (model and digest) for the store's render cache."""
+
+    def submit(self, key: RenderKey) -> Future[Rendered]: ...
+
+    def from_png(self, png: bytes) -> Rendered:
+        """Decode a cached PNG into what :meth:`submit` would have given."""
+
+    def close(self) -> None: ...
+
+
+def sample_keys(items: Sequence[CandidateItem]) -> list[Target]:
+    """Every judgeable target in order: each sample of each candidate, or the candidate itself
+    when it has no samples."""
+    out: list[Target] = []
+    for c in items:
+        if c.samples:
+            out.extend((c.id, s.id) for s in c.samples)
+        else:
+            out.append((c.id, None))
+    return out

@@ -1,0 +1,211 @@
+"""The request panel: a word from the lexicon or a point on the wheel, the pair and the options.
+
+It only turns what the expert typed and clicked into a core :class:`Request`; the pair shown for a
+wheel point comes from the controller (which asks the core), so the form never guesses a rule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QFont
+from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout,
+                               QLabel, QLineEdit, QListWidget, QListWidgetItem, QProgressBar,
+                               QPushButton, QSpinBox, QVBoxLayout, QWidget)
+
+from ..core.errors import FapreviewError, RuleError
+from ..core.generate import ACTIVATIONS, WEIGHTS, Options, Request
+from ..core.lexicon import Lexicon
+from .controller import entry_label, wheel_points
+from .wheel_widget import WheelWidget
+
+AUTO = "(automatic)"
+
+
+class RequestForm(QWidget):
+    generateRequested = Signal()  # the window reads request() under its error channel
+
+    def __init__(self, lexicon: Lexicon, emotions: list[str],
+                 pair_for: Callable[[float, float], tuple[str, str] | None],
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.lexicon = lexicon
+        self._pair_for = pair_for
+        self.term: str | None = None
+        self.point: tuple[float, float] | None = None
+
+        self.search = QLineEdit()
+        self.search.setPlaceholderText("Search the lexicon (Ctrl+F)")
+        self.search.setClearButtonEnabled(True)
+        self.search.setObjectName("wordSearch")
+        self.words = QListWidget()
+        self.words.setObjectName("wordList")
+        self.words.setMaximumHeight(150)
+        for term in sorted(lexicon):
+            entry = lexicon[term]
+            item = QListWidgetItem(entry_label(entry))
+            item.setData(Qt.ItemDataRole.UserRole, term)
+            tip = f"source: {entry.source}"
+            if entry.provisional:
+                font = QFont(item.font())
+                font.setItalic(True)
+                item.setFont(font)
+                tip = f"PROVISIONAL: {entry.reason}\n{tip}"
+            item.setToolTip(tip)
+            self.words.addItem(item)
+        self.search.textChanged.connect(self._filter)
+        self.search.returnPressed.connect(self._pick_first_visible)
+        self.words.currentItemChanged.connect(self._word_chosen)
+
+        self.wheel = WheelWidget(wheel_points(lexicon))
+        self.wheel.setObjectName("wheel")
+        self.wheel.pointPicked.connect(self.set_point)
+
+        self.chosen = QLabel("Nothing chosen yet")
+        self.chosen.setObjectName("chosen")
+        self.chosen.setWordWrap(True)
+
+        self.pair1 = QComboBox()
+        self.pair2 = QComboBox()
+        for box in (self.pair1, self.pair2):
+            box.addItem(AUTO)
+            box.addItems(emotions)
+        self.weights = QComboBox()
+        self.weights.addItems(list(WEIGHTS))
+        self.activation = QComboBox()
+        self.activation.addItems(list(ACTIVATIONS))
+        self.samples = QSpinBox()
+        self.samples.setRange(0, 100)
+        self.samples.setValue(9)
+        self.samples.setToolTip("Gaussian samples per candidate (0: judge the range centres)")
+        self.seed = QSpinBox()
+        self.seed.setRange(0, 2**31 - 1)
+        self.length_factor = QDoubleSpinBox()
+        self.length_factor.setRange(0.01, 10.0)
+        self.length_factor.setSingleStep(0.1)
+        self.length_factor.setValue(1.0)
+
+        self.generate_button = QPushButton("Generate")
+        self.generate_button.setObjectName("generate")
+        self.generate_button.setToolTip("Generate and store the candidates (Ctrl+Return)")
+        self.generate_button.clicked.connect(self.request_generate)
+        self.progress = QProgressBar()
+        self.progress.setObjectName("renderProgress")
+        self.progress.setRange(0, 1)
+        self.progress.setValue(1)
+        self.progress.setFormat("renders %v/%m")
+        self.progress.setTextVisible(True)
+
+        pair_row = QHBoxLayout()
+        pair_row.addWidget(self.pair1)
+        pair_row.addWidget(QLabel("+"))
+        pair_row.addWidget(self.pair2)
+        options = QFormLayout()
+        options.addRow("Pair", pair_row)
+        options.addRow("Weights", self.weights)
+        options.addRow("Activation", self.activation)
+        options.addRow("Length factor", self.length_factor)
+        options.addRow("Samples", self.samples)
+        options.addRow("Seed", self.seed)
+        box = QGroupBox("Options")
+        box.setLayout(options)
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.search)
+        layout.addWidget(self.words)
+        layout.addWidget(self.wheel, 1)
+        layout.addWidget(self.chosen)
+        layout.addWidget(box)
+        row = QHBoxLayout()
+        row.addWidget(self.generate_button)
+        row.addWidget(self.progress, 1)
+        layout.addLayout(row)
+
+    # -- input ---------------------------------------------------------------------------------
+
+    def _filter(self, text: str) -> None:
+        needle = text.strip().lower()
+        for i in range(self.words.count()):
+            item = self.words.item(i)
+            term = item.data(Qt.ItemDataRole.UserRole)
+            entry = self.lexicon[term]
+            hay = f"{term} {entry.anchor_of or ''} {entry.category or ''}"
+            item.setHidden(bool(needle) and needle not in hay)
+
+    def _pick_first_visible(self) -> None:
+        for i in range(self.words.count()):
+            if not self.words.item(i).isHidden():
+                self.words.setCurrentRow(i)
+                return
+
+    def _word_chosen(self, item: QListWidgetItem | None, _previous: object = None) -> None:
+        if item is not None:
+            self.set_term(item.data(Qt.ItemDataRole.UserRole))
+
+    def set_term(self, term: str) -> None:
+        """Choose a lexicon word (the wheel shows it and its pair)."""
+        entry = self.lexicon.lookup(term)
+        self.term, self.point = entry.term, None
+        pair = entry.pair or self._pair_for(entry.activation, entry.evaluation)
+        if entry.category and not entry.pair:
+            pair = None
+            how = f"same category as {entry.category}"
+        else:
+            how = f"pair {pair[0]} + {pair[1]}" if pair else "no pair"
+        mark = " — PROVISIONAL: " + (entry.reason or "") if entry.provisional else ""
+        self.chosen.setText(f"Word: {entry.term} (a={entry.activation:+.2f}, "
+                            f"e={entry.evaluation:+.2f}), {how}{mark}")
+        self.wheel.set_point((entry.activation, entry.evaluation),
+                             pair if pair else ((entry.category,) * 2 if entry.category else None),
+                             entry.term)
+        for i in range(self.words.count()):
+            if self.words.item(i).data(Qt.ItemDataRole.UserRole) == entry.term:
+                self.words.blockSignals(True)
+                self.words.setCurrentRow(i)
+                self.words.blockSignals(False)
+
+    def set_point(self, activation: float, evaluation: float) -> None:
+        """Choose a point on the wheel (clicked, or typed by a test)."""
+        self.term, self.point = None, (activation, evaluation)
+        self.words.blockSignals(True)
+        self.words.clearSelection()
+        self.words.setCurrentRow(-1)
+        self.words.blockSignals(False)
+        pair = self._pair_for(activation, evaluation)
+        how = f"between {pair[0]} and {pair[1]}" if pair else "no arc holds it"
+        self.chosen.setText(f"Point: a={activation:+.2f}, e={evaluation:+.2f}, {how}")
+        self.wheel.set_point((activation, evaluation), pair)
+
+    def options(self) -> Options:
+        return Options(weights=self.weights.currentText(),  # type: ignore[arg-type]
+                       activation=self.activation.currentText(),  # type: ignore[arg-type]
+                       length_factor=float(self.length_factor.value()),
+                       samples=int(self.samples.value()), seed=int(self.seed.value()))
+
+    def pair(self) -> tuple[str, str] | None:
+        a, b = self.pair1.currentText(), self.pair2.currentText()
+        if a == AUTO and b == AUTO:
+            return None
+        if AUTO in (a, b):
+            raise RuleError("an overriding pair names two emotions: choose both, or neither")
+        return (a, b)
+
+    def request(self) -> Request:
+        """The request the form describes (a core error says what is missing or wrong)."""
+        if self.term is None and self.point is None:
+            raise FapreviewError("pick a word from the list or click a point on the wheel first")
+        if self.term is not None:
+            return Request(self.term, None, None, self.pair(), self.options())
+        assert self.point is not None
+        return Request(None, self.point[0], self.point[1], self.pair(), self.options())
+
+    def request_generate(self) -> None:
+        self.generateRequested.emit()
+
+    # -- display -------------------------------------------------------------------------------
+
+    def set_progress(self, done: int, total: int) -> None:
+        self.progress.setRange(0, max(total, 1))
+        self.progress.setValue(done if total else 1)

@@ -1,0 +1,75 @@
+"""Every keyboard shortcut, in one table: the window makes its actions from it and Help lists it,
+so the help can never miss one."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QTableWidget,
+                               QTableWidgetItem, QVBoxLayout, QWidget)
+
+
+@dataclass(frozen=True)
+class Shortcut:
+    name: str  # the window's method / action name
+    keys: tuple[str, ...]  # QKeySequence strings; the first is shown in menus
+    text: str  # what it does, as Help shows it
+    menu: str
+
+
+SHORTCUTS: tuple[Shortcut, ...] = (
+    Shortcut("approve", ("A",), "Approve the current sample", "Review"),
+    Shortcut("reject", ("R",), "Reject the current sample", "Review"),
+    Shortcut("skip", ("S",), "Skip the current sample (no opinion; counts as neither)", "Review"),
+    Shortcut("undo", ("Ctrl+Z",), "Undo your latest verdict and go back to it", "Review"),
+    Shortcut("next", ("Right",), "Next sample", "Review"),
+    Shortcut("previous", ("Left",), "Previous sample", "Review"),
+    Shortcut("next_candidate", ("Down",), "First sample of the next candidate", "Review"),
+    Shortcut("previous_candidate", ("Up",), "First sample of the previous candidate", "Review"),
+    Shortcut("comment_focus", ("C",), "Type a comment for the next verdict (Return or Esc: back)",
+             "Review"),
+    Shortcut("toggle_view", ("V",), "Front / three-quarter view", "View"),
+    Shortcut("toggle_heatmap", ("H",), "Displacement heat map on / off", "View"),
+    Shortcut("toggle_compare", ("G",), "Compare all samples of the candidate in a grid / back",
+             "View"),
+    Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",
+             "Request"),
+    Shortcut("find_word", ("Ctrl+F",), "Search the lexicon", "Request"),
+    Shortcut("export", ("Ctrl+E",), "Export the approved profiles...", "File"),
+    Shortcut("open_database", ("Ctrl+O",), "Open another database...", "File"),
+    Shortcut("choose_reviewer", ("Ctrl+Shift+R",), "Change reviewer...", "File"),
+    Shortcut("show_help", ("F1",), "This list of shortcuts", "Help"),
+    Shortcut("close", ("Ctrl+Q",), "Quit (every verdict is already stored)", "File"),
+)
+
+#: Not an action (it acts while held), listed in Help all the same.
+HELD: tuple[tuple[str, str], ...] = (
+    ("Space (hold)", "Show the neutral face instead of the sample, while held"),
+)
+
+
+def help_rows() -> list[tuple[str, str]]:
+    rows = [(" or ".join(s.keys), s.text) for s in SHORTCUTS]
+    return rows[:8] + list(HELD) + rows[8:]
+
+
+class HelpDialog(QDialog):
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Keyboard shortcuts")
+        self.setObjectName("helpDialog")
+        rows = help_rows()
+        self.table = QTableWidget(len(rows), 2)
+        self.table.setHorizontalHeaderLabels(["Key", "Does"])
+        self.table.verticalHeader().setVisible(False)
+        for i, (key, text) in enumerate(rows):
+            self.table.setItem(i, 0, QTableWidgetItem(key))
+            self.table.setItem(i, 1, QTableWidgetItem(text))
+        self.table.horizontalHeader().setSectionResizeMode(1, QHeaderView.ResizeMode.Stretch)
+        self.table.resizeColumnToContents(0)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
+        buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.table)
+        layout.addWidget(buttons)
+        self.resize(560, 560)

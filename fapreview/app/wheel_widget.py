@@ -1,0 +1,147 @@
+"""Whissell's activation-evaluation wheel as a clickable picture.
+
+Evaluation runs left to right, activation bottom to top (the wheel angle is atan2(a, e), counted
+counter-clockwise from positive evaluation). The archetypes' anchors and the lexicon's words are
+plotted; a click picks a point, and the two archetypes whose arc holds it (chosen by the core, given
+to :meth:`WheelWidget.set_point`) are drawn highlighted with their arc. Display only: the widget
+emits the point and shows what it is told.
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
+from PySide6.QtGui import QColor, QFont, QMouseEvent, QPainter, QPainterPath, QPaintEvent, QPen
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from .controller import WheelPoint
+
+RADIUS = 3.5  # wheel units from the centre to the rim (Whissell's scale is about -3..+3)
+
+
+class WheelWidget(QWidget):
+    pointPicked = Signal(float, float)  # (activation, evaluation)
+
+    def __init__(self, points: list[WheelPoint], parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.points = points
+        self.point: tuple[float, float] | None = None
+        self.pair: tuple[str, str] | None = None
+        self.selected_term: str | None = None
+        self.setMinimumSize(200, 200)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setToolTip("Click to pick a point (activation, evaluation); the two archetypes whose "
+                        "arc holds it are highlighted")
+        self.setCursor(Qt.CursorShape.CrossCursor)
+
+    def sizeHint(self) -> QSize:
+        return QSize(260, 260)
+
+    def hasHeightForWidth(self) -> bool:
+        return True
+
+    def heightForWidth(self, width: int) -> int:
+        return width
+
+    # -- display-only setters ------------------------------------------------------------------
+
+    def set_point(self, point: tuple[float, float] | None, pair: tuple[str, str] | None,
+                  term: str | None = None) -> None:
+        self.point, self.pair, self.selected_term = point, pair, term
+        self.update()
+
+    # -- geometry ------------------------------------------------------------------------------
+
+    def _frame(self) -> tuple[QPointF, float]:
+        side = min(self.width(), self.height()) - 24
+        return QPointF(self.width() / 2, self.height() / 2), max(side / 2, 10.0)
+
+    def to_screen(self, activation: float, evaluation: float) -> QPointF:
+        c, r = self._frame()
+        return QPointF(c.x() + evaluation / RADIUS * r, c.y() - activation / RADIUS * r)
+
+    def from_screen(self, x: float, y: float) -> tuple[float, float]:
+        c, r = self._frame()
+        return (-(y - c.y()) / r * RADIUS, (x - c.x()) / r * RADIUS)
+
+    # -- events --------------------------------------------------------------------------------
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        if event.button() == Qt.MouseButton.LeftButton:
+            a, e = self.from_screen(event.position().x(), event.position().y())
+            if math.hypot(a, e) <= RADIUS:
+                self.pointPicked.emit(round(a, 2), round(e, 2))
+        super().mousePressEvent(event)
+
+    def paintEvent(self, event: QPaintEvent) -> None:  # noqa: ARG002
+        p = QPainter(self)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        c, r = self._frame()
+        pal = self.palette()
+        p.setPen(QPen(pal.mid().color(), 1))
+        p.setBrush(pal.base())
+        p.drawEllipse(c, r, r)
+        p.drawLine(QPointF(c.x() - r, c.y()), QPointF(c.x() + r, c.y()))
+        p.drawLine(QPointF(c.x(), c.y() - r), QPointF(c.x(), c.y() + r))
+        small = QFont(self.font())
+        small.setPointSizeF(max(self.font().pointSizeF() - 1.5, 6.0))
+        p.setFont(small)
+        p.setPen(pal.mid().color())
+        p.drawText(QRectF(c.x() + r - 60, c.y() + 2, 58, 14), Qt.AlignmentFlag.AlignRight,
+                   "evaluation")
+        p.drawText(QRectF(c.x() + 4, c.y() - r, 80, 14), Qt.AlignmentFlag.AlignLeft, "activation")
+        pair = set(self.pair or ())
+        anchors = {pt.archetype: pt for pt in self.points if pt.archetype}
+        if self.pair and all(a in anchors for a in self.pair):
+            self._draw_arc(p, c, r, anchors[self.pair[0]], anchors[self.pair[1]])
+        for pt in self.points:
+            s = self.to_screen(pt.activation, pt.evaluation)
+            if pt.archetype:
+                hot = pt.archetype in pair
+                colour = QColor("#d9480f") if hot else pal.text().color()
+                p.setPen(QPen(colour, 2))
+                p.setBrush(colour)
+                size = 6.0 if hot else 4.5
+                p.drawEllipse(s, size, size)
+                bold = QFont(small)
+                bold.setBold(True)
+                p.setFont(bold)
+                p.drawText(QPointF(s.x() + 7, s.y() - 5), pt.archetype)
+                p.setFont(small)
+            else:
+                colour = QColor("#1971c2")
+                p.setPen(QPen(colour, 1.5))
+                p.setBrush(Qt.BrushStyle.NoBrush if pt.provisional else colour)
+                p.drawEllipse(s, 3.0, 3.0)
+                label = pt.term + (" *" if pt.provisional else "")
+                if pt.term == self.selected_term:
+                    f = QFont(small)
+                    f.setBold(True)
+                    p.setFont(f)
+                    p.drawText(QPointF(s.x() + 5, s.y() + 12), label)
+                    p.setFont(small)
+                else:
+                    p.setPen(QPen(pal.mid().color().darker(130), 1))
+                    p.drawText(QPointF(s.x() + 5, s.y() + 12), label)
+        if self.point is not None:
+            s = self.to_screen(*self.point)
+            p.setPen(QPen(QColor("#2b8a3e"), 2.5))
+            p.drawLine(QPointF(s.x() - 7, s.y()), QPointF(s.x() + 7, s.y()))
+            p.drawLine(QPointF(s.x(), s.y() - 7), QPointF(s.x(), s.y() + 7))
+        p.end()
+
+    def _draw_arc(self, p: QPainter, c: QPointF, r: float, a1: WheelPoint, a2: WheelPoint) -> None:
+        """The shorter arc between the two archetypes, on the rim."""
+        w1 = math.degrees(math.atan2(a1.activation, a1.evaluation))
+        w2 = math.degrees(math.atan2(a2.activation, a2.evaluation))
+        span = (w2 - w1) % 360.0
+        if span > 180.0:
+            span -= 360.0
+        path = QPainterPath()
+        rect = QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r)
+        path.arcMoveTo(rect, w1)
+        path.arcTo(rect, w1, span)
+        p.setPen(QPen(QColor(217, 72, 15, 150), 6))
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        p.drawPath(path)
