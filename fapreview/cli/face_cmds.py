@@ -152,7 +152,8 @@ def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str]:
     return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}"
 
 
-def report(unsupported: Mapping[int, str], problems, stream=sys.stderr) -> None:
+def report(unsupported: Mapping[int, str], problems, stream=None) -> None:
+    stream = stream or sys.stderr
     for fap, why in sorted(unsupported.items()):
         print(f"fapreview: not shown: FAP {fap} ({FAPS[fap].name}): {why}", file=stream)
     for msg in problems:

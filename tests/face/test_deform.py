@@ -1,0 +1,191 @@
+"""The deformation against MPEG-4: each FAP's feature point moves by value x FAPU0/1024 along the
+FAP's positive direction; skin outside its zone stays; left and right are not swapped.
+
+Tolerance: 1 % of the expected displacement (plus 1 micrometre) for linear FAPs, measured on the
+FAP's own axis; the off-axis motion must stay under 2 % (lids: they slide over the eyeball, so
+their vertical component is exact and the forward one is free).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from fapreview.core.faps import FAPS
+from fapreview.face.deform import (
+    ZONES, check_values, deform, feature_point_position, jaw_angle, unsupported_faps)
+from fapreview.face.errors import FaceWarning, FapValueError
+
+VALUE = 150  # big enough to measure, small enough that no skin reaches an eyeball (the guard wins there)
+LINEAR = sorted(ZONES)  # every skin FAP with a zone
+
+
+def moved(rig, values, fp):
+    return feature_point_position(rig, deform(rig, values, warn=False), fp) - rig.head.point(fp)
+
+
+@pytest.mark.parametrize("fap", LINEAR)
+def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
+    zone = ZONES[fap]
+    d = moved(rig, {fap: VALUE}, zone.fp)
+    axis = np.asarray(FAPS[fap].axis)
+    expected = VALUE * head.fapu0.unit(fap)
+    along = float(d @ axis)
+    assert along == pytest.approx(expected, rel=0.01, abs=1e-6), (fap, d)
+    off = d - along * axis
+    if zone.direction == "lid":
+        off[2] = 0.0  # lids slide over the eyeball: forward motion is free
+    assert np.linalg.norm(off) <= 0.02 * expected + 1e-6, (fap, d)
+
+
+@pytest.mark.parametrize("fap", [4, 31, 19, 61, 12, 53, 39])
+def test_negative_values_move_the_other_way(rig, head, fap):
+    fp = ZONES[fap].fp
+    d_pos = moved(rig, {fap: 200}, fp)
+    d_neg = moved(rig, {fap: -200}, fp)
+    np.testing.assert_allclose(d_neg, -d_pos, atol=1e-7)
+
+
+@pytest.mark.parametrize("fap", LINEAR)
+def test_skin_outside_the_zone_does_not_move(rig, head, fap):
+    pose = deform(rig, {fap: VALUE}, warn=False)
+    zone = ZONES[fap]
+    radius = zone.radius * getattr(head.fapu0, zone.scale)
+    delta = head.vertices - head.point(zone.fp)
+    delta[:, 0] *= zone.squash_x
+    far = np.linalg.norm(delta, axis=1) > radius * 1.0001
+    if fap in (19, 20):  # the upper lids' zone is MakeHuman's closure map
+        far = np.asarray(head.maps[f"lid_upper_{'left' if fap == 19 else 'right'}"]) == 0
+    shift = np.linalg.norm(pose.skin - head.vertices, axis=1)
+    assert far.sum() > 1000
+    assert shift[far].max() < 1e-9, fap
+
+
+# (left FAP, right FAP) pairs: the left one moves only x > 0 beyond the midline ramp, and vice versa
+PAIRS = [(6, 7), (12, 13), (53, 54), (59, 60), (8, 9), (10, 11), (55, 56), (57, 58), (19, 20), (21, 22),
+         (31, 32), (33, 34), (35, 36), (37, 38), (39, 40), (41, 42), (61, 62)]
+
+
+@pytest.mark.parametrize("left,right", PAIRS)
+def test_left_and_right_are_not_swapped(rig, head, left, right):
+    from fapreview.face.deform import side_ramp_width
+
+    x = head.vertices[:, 0]
+    for fap, sign in ((left, 1), (right, -1)):
+        fp = head.point(ZONES[fap].fp)
+        assert np.sign(fp[0]) == sign, f"FAP {fap} ({FAPS[fap].name}) sits on the wrong side"
+        pose = deform(rig, {fap: VALUE}, warn=False)
+        shift = np.linalg.norm(pose.skin - head.vertices, axis=1)
+        other = sign * x < -side_ramp_width(fp[0]) - 1e-6
+        assert shift[other].max() < 1e-9, fap
+        assert shift[sign * x > 0].max() > 0.5 * VALUE * head.fapu0.unit(fap)
+
+
+def test_the_lips_do_not_follow_each_other(rig, head):
+    upper = [head.points[p].vertex for p in ("2.2", "8.1")]
+    lower = [head.points[p].vertex for p in ("2.3", "8.2")]
+    for fap, stay in ((5, upper), (52, upper), (10, upper), (16, upper), (4, lower), (51, lower), (17, lower)):
+        pose = deform(rig, {fap: 400}, warn=False)
+        assert np.abs(pose.skin[stay] - head.vertices[stay]).max() < 1e-6, fap
+
+
+def test_the_lids_do_not_follow_each_other(rig, head):
+    for fap, other in ((19, "3.3"), (20, "3.4"), (21, "3.1"), (22, "3.2")):
+        v = head.points[other].vertex
+        pose = deform(rig, {fap: 500}, warn=False)
+        assert np.abs(pose.skin[v] - head.vertices[v]).max() < 1e-6, fap
+
+
+def test_neighbouring_points_of_a_family_stay_exact(rig, head):
+    """Raising a whole brow: each point moves by its own FAP, not by the sum of the zones."""
+    values = {31: 200, 33: 300, 35: 100}
+    for fap, value in values.items():
+        d = moved(rig, values, ZONES[fap].fp)
+        assert d[1] == pytest.approx(value * head.fapu0.unit(fap), rel=0.01)
+
+
+def test_open_jaw_lowers_the_chin_and_the_upper_lip_stays(rig, head):
+    value = 600
+    d = moved(rig, {3: value}, "2.1")
+    assert -d[1] == pytest.approx(value * head.fapu0.unit(3), rel=0.001)
+    assert d[2] < 0  # the chin swings back about the joint
+    for fp in ("2.2", "8.1", "9.15", "3.1"):
+        assert np.linalg.norm(moved(rig, {3: value}, fp)) < 1e-6, fp
+    assert moved(rig, {3: value}, "2.3")[1] < -0.5 * value * head.fapu0.unit(3)
+
+
+def test_jaw_angle_solves_the_chin_drop(head):
+    drop = 0.012
+    theta = jaw_angle(head, drop)
+    assert 0 < theta < math.radians(40)
+
+
+def test_eyeballs_rotate_about_their_centres(rig, head):
+    # yaw_l positive looks to the face's left (+x); pitch positive looks down
+    for fap, axis, k in ((23, 0, +1), (24, 0, +1), (25, 1, -1), (26, 1, -1)):
+        fp = "3.5" if fap in (23, 25) else "3.6"
+        pose = deform(rig, {fap: 20000}, warn=False)
+        d = feature_point_position(rig, pose, fp) - head.point(fp)
+        assert k * d[axis] > 0.001, fap
+        side = "left" if fp == "3.5" else "right"
+        eye = head.eyes[side]
+        r0 = np.linalg.norm(eye.vertices - eye.centre, axis=1)
+        r1 = np.linalg.norm(pose.eyes[side] - eye.centre, axis=1)
+        np.testing.assert_allclose(r1, r0, atol=1e-9)
+        other = "right" if side == "left" else "left"
+        np.testing.assert_allclose(pose.eyes[other], head.eyes[other].vertices)
+
+
+def test_head_rotations_turn_about_7_1(rig, head):
+    c = head.point("7.1")
+    for fap, k, axis in ((48, -1, 1), (49, +1, 0), (50, -1, 0)):  # pitch down, yaw left, roll right
+        pose = deform(rig, {fap: 10000}, warn=False)
+        top = head.points["9.3"].vertex if fap != 50 else int(np.argmax(head.vertices[:, 1]))
+        d = pose.skin[top] - head.vertices[top]
+        assert k * d[axis] > 0, fap
+        r0 = np.linalg.norm(head.vertices[top] - c)
+        assert np.linalg.norm(pose.skin[top] - c) == pytest.approx(r0, rel=1e-9)
+    neck = int(np.argmin(head.vertices[:, 1]))
+    pose = deform(rig, {49: 20000}, warn=False)
+    assert np.linalg.norm(pose.skin[neck] - head.vertices[neck]) < 1e-9
+
+
+def test_closing_lids_do_not_cut_into_the_eyeball(rig, head):
+    pose = deform(rig, {19: 1080, 20: 1080, 41: 600, 42: 600}, warn=False)
+    for side, (near, floor, _) in rig.eye_guard.items():
+        r = np.linalg.norm(pose.skin[near] - head.eyes[side].centre, axis=1)
+        assert (r >= floor - 1e-9).all()
+
+
+def test_unsupported_faps_are_named(head):
+    got = unsupported_faps({44: 100, 29: 50, 3: 200, 65: 0}, head)
+    assert set(got) == {44, 29}
+    assert "tongue" in got[44] and "pupil" in got[29]
+    rig_missing = unsupported_faps({67: 10}, head)
+    assert "ear" in rig_missing[67]
+
+
+def test_deform_warns_about_what_it_cannot_show(rig):
+    with pytest.warns(FaceWarning, match="FAP 44"):
+        deform(rig, {44: 300, 3: 100})
+
+
+def test_implausible_values_warn_and_absurd_ones_fail(rig):
+    assert any("far outside" in w for w in check_values({31: 2000}))
+    assert check_values({31: 300, 49: 60000}) == []
+    with pytest.raises(FapValueError, match="more than 8 times"):
+        check_values({3: 100000})
+    with pytest.raises(FapValueError, match="degrees"):
+        deform(rig, {49: 400000})
+    with pytest.warns(FaceWarning, match="far outside"):
+        deform(rig, {5: 4000})
+
+
+def test_all_faps_at_once_is_finite_and_fast_enough_to_call(rig):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FaceWarning)
+        pose = deform(rig, {f: 150 for f in range(3, 69)})
+    assert np.isfinite(pose.skin).all() and np.isfinite(pose.normals).all()
