@@ -142,6 +142,7 @@ class Rig:
     supported: frozenset[int]
     unsupported: Mapping[int, str]
     normal_matrix: sp.csr_matrix  # (n, m) vertex <- face incidence, for normals
+    edge_matrices: tuple[sp.csr_matrix, sp.csr_matrix]  # (m, n): edges v1 - v0 and v2 - v0 per face
     eye_guard: Mapping[str, tuple[np.ndarray, np.ndarray, float]]  # side -> (vertices, floor r, R)
 
 
@@ -321,6 +322,9 @@ def build_rig(head: Head) -> Rig:
     f = head.faces
     m = len(f)
     normal_matrix = sp.csr_matrix((np.ones(3 * m), (f.T.ravel(), np.tile(np.arange(m), 3))), shape=(n, m))
+    rows = np.r_[np.arange(m), np.arange(m)]
+    edges = tuple(sp.csr_matrix((np.r_[np.ones(m), -np.ones(m)], (rows, np.r_[f[:, k], f[:, 0]])), shape=(m, n))
+                  for k in (1, 2))
     units = np.array([head.fapu0.unit(c) for c in cols])
     guard = {}
     for side, eye in head.eyes.items():
@@ -331,7 +335,7 @@ def build_rig(head: Head) -> Rig:
     return Rig(head=head, weights=weights, columns=tuple(cols),
                column_of=MappingProxyType({c: i for i, c in enumerate(cols)}), units=units,
                jaw=jaw, head_weight=head_weight, supported=supported,
-               unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix,
+               unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix, edge_matrices=edges,
                eye_guard=MappingProxyType(guard))
 
 
@@ -498,8 +502,12 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
 
 def vertex_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals of the deformed skin (one sparse product)."""
-    f = rig.head.faces
-    fn = np.cross(skin[f[:, 1]] - skin[f[:, 0]], skin[f[:, 2]] - skin[f[:, 0]])
+    a = rig.edge_matrices[0] @ skin
+    b = rig.edge_matrices[1] @ skin
+    fn = np.empty_like(a)
+    fn[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    fn[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    fn[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     n = rig.normal_matrix @ fn
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
 
