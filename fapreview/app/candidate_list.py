@@ -36,6 +36,8 @@ class CandidateList(QWidget):
         self.tree.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
         self.tree.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # arrows move the review, not the list
         self.tree.itemClicked.connect(self._clicked)
+        self.tree.setColumnWidth(0, 170)
+        self.tree.setColumnWidth(1, 55)
         self.count = QLabel("")
         top = QHBoxLayout()
         top.addWidget(QLabel("Show"))

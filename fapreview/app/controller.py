@@ -186,7 +186,11 @@ class ReviewController:
         if self.store is not None:
             self.store.ensure_reviewer(name)
         self.reviewer = name
-        self.refresh_statuses()
+        self._refresh_statuses_quiet()
+        if self.targets:  # a reviewer starts at their queue: the first target they have not judged
+            self.position = self._first_unjudged_from(0)
+            self._shown_since = self.clock()
+        self._changed("statuses", "position")
 
     def reload(self) -> None:
         """Read every candidate and this reviewer's statuses again."""
@@ -195,11 +199,11 @@ class ReviewController:
         self._by_id = {c.id: c for c in self.items}
         self.targets = sample_keys(self.items)
         self.position = None
+        self._refresh_statuses_quiet()
         if current in self.targets:
             self.position = self.targets.index(current)
         elif self.targets:
             self.position = self._first_unjudged_from(0)
-        self._refresh_statuses_quiet()
         self._shown_since = self.clock()
         self._changed("items", "statuses", "position")
 
@@ -372,13 +376,11 @@ class ReviewController:
     def neutral_key(self, size: int | None = None) -> RenderKey:
         return RenderKey.neutral(self.view, size or self.main_size)
 
-    def shown_key(self) -> RenderKey | None:
+    def shown_key(self) -> RenderKey:
         """What the large view should show now (the neutral face while Space is held)."""
         target = self.current_target
-        if self.neutral:
+        if self.neutral or target is None:  # nothing generated yet: the neutral head
             return self.neutral_key()
-        if target is None:
-            return None
         return self.key_for(target)
 
     def main_keys(self) -> list[RenderKey]:

@@ -49,6 +49,7 @@ class RenderQueue:
         self._failed: dict[RenderKey, BaseException] = {}
         self.renders_started = 0
         self.not_shown = 0
+        self.closed = False
 
     # -- what the app calls ----------------------------------------------------------------------
 
@@ -111,6 +112,16 @@ class RenderQueue:
         """Forget failed keys (after the render service was replaced), so they are tried again."""
         self._failed.clear()
 
+    def close(self) -> None:
+        """Stop: nothing more is submitted, and answers still on their way are ignored (the window
+        that owned this queue is gone)."""
+        self.closed = True
+        self._wanted.clear()
+        self._background.clear()
+        self._batch.clear()
+        self._on_ready = self._on_error = None
+        self._on_progress = None
+
     @property
     def busy(self) -> bool:
         return bool(self._in_flight or self._wanted or self._background)
@@ -143,7 +154,7 @@ class RenderQueue:
         return None
 
     def _pump(self) -> None:
-        while len(self._in_flight) < self._max_in_flight:
+        while not self.closed and len(self._in_flight) < self._max_in_flight:
             key = self._next_key()
             if key is None:
                 return
@@ -161,7 +172,8 @@ class RenderQueue:
                 self._settle(key, future)
             else:
                 future.add_done_callback(
-                    lambda f, k=key: self._post(lambda: self._settle(k, f)))
+                    lambda f, k=key: None if self.closed else
+                    self._post(lambda: self._settle(k, f)))
 
     def _settle(self, key: RenderKey, future: Future[Rendered]) -> None:
         try:
@@ -175,6 +187,8 @@ class RenderQueue:
                 error: BaseException | None) -> None:
         """On the GUI thread: cache, show if still wanted, count progress, start the next."""
         self._in_flight.discard(key)
+        if self.closed:
+            return
         if rendered is not None:
             self._remember(key, rendered)
             if rendered.png is not None and self.store is not None and self.port is not None \

@@ -93,8 +93,8 @@ class RequestForm(QWidget):
         self.progress = QProgressBar()
         self.progress.setObjectName("renderProgress")
         self.progress.setRange(0, 1)
-        self.progress.setValue(1)
-        self.progress.setFormat("renders %v/%m")
+        self.progress.setValue(0)
+        self.progress.setFormat("no renders queued")
         self.progress.setTextVisible(True)
 
         pair_row = QHBoxLayout()
@@ -208,4 +208,5 @@ class RequestForm(QWidget):
 
     def set_progress(self, done: int, total: int) -> None:
         self.progress.setRange(0, max(total, 1))
-        self.progress.setValue(done if total else 1)
+        self.progress.setValue(done if total else 0)
+        self.progress.setFormat("renders %v/%m" if total else "no renders queued")

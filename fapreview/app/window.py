@@ -44,7 +44,10 @@ class Poster(QObject):
         self.posted.connect(self._run, Qt.ConnectionType.QueuedConnection)
 
     def post(self, fn: Callable[[], None]) -> None:
-        self.posted.emit(fn)
+        try:
+            self.posted.emit(fn)
+        except RuntimeError:  # the window is gone (closed while a render was on its way)
+            pass
 
     @staticmethod
     def _run(fn: Callable[[], None]) -> None:
@@ -81,9 +84,6 @@ class MainWindow(QMainWindow):
         if render is not None and hasattr(render, "service_ready"):
             render.service_ready.add_done_callback(
                 lambda f: self.poster.post(lambda: self._service_started(f)))
-        elif render is None:
-            self.face.set_message("Rendering is unavailable (see the message): verdicts, the "
-                                  "FAP table and export still work.")
         self._on_changed({"items", "statuses", "position", "display"})
         self._update_title()
 
@@ -224,6 +224,10 @@ class MainWindow(QMainWindow):
         shown = c.shown_key()
         self.face.want(shown, "Rendering..." if shown is not None else
                        "No candidate yet: pick a word or a point on the wheel, then Generate")
+        if self.render is None:  # no renderer: said once at start; the review goes on without
+            self.face.set_message("Rendering is unavailable: verdicts, the FAP table and export "
+                                  "still work.")
+            return
         keys: list[RenderKey] = []
         if self.tabs.currentWidget() is self.grid:
             keys.extend(self.grid.keys())
@@ -361,6 +365,7 @@ class MainWindow(QMainWindow):
     def _set_reviewer(self, name: str) -> None:
         self.controller.set_reviewer(name)
         self._update_title()
+        self.activateWindow()  # the keyboard belongs to the review again
         self.face.setFocus()
 
     def show_help(self) -> None:
@@ -405,6 +410,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         # Verdicts are committed as they are given; nothing to save here.
+        self.queue.close()
         if self._filter_installed:
             QApplication.instance().removeEventFilter(self)
             self._filter_installed = False
