@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import re
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 from .errors import PolicyError
 
@@ -19,9 +18,8 @@ Status = Literal["approved", "rejected", "pending"]
 STATUSES: tuple[Status, ...] = ("approved", "rejected", "pending")
 
 
-@dataclass(frozen=True)
-class Tally:
-    """Reviewers' current verdicts on one target, counted."""
+class Tally(NamedTuple):
+    """Reviewers' current verdicts on one target, counted (a named tuple: cheap by the thousand)."""
 
     approvals: int = 0
     rejections: int = 0

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Literal, get_args
+from typing import Any, Literal, NamedTuple, get_args
 
 from .db import LATEST_VERSION, Database, default_db_path, utc_now
 from .errors import StoreError, UnknownTargetError
@@ -103,13 +103,13 @@ class RequestRow:
         return f"request {self.id}"
 
 
-@dataclass(frozen=True)
-class CandidateRow:
+class CandidateRow(NamedTuple):
     """A candidate as a list shows it: who it is and where its review stands under a policy.
 
     ``own_status`` is the policy over verdicts on the candidate itself; ``status`` also counts its
     samples (an undecided candidate with an approved sample is approved, see
     :func:`~fapreview.review.policy.profile_status`), and is what export and ``--status`` use.
+    A named tuple, not a dataclass: a list of 10,000 is built in a few milliseconds.
     """
 
     id: int
@@ -295,10 +295,10 @@ class Store:
             for cand in rows:
                 cur = conn.execute(
                     "INSERT INTO candidates (request_id, key, name, pair_a1, pair_a2, k, l, faps,"
-                    " trace, provenance) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    " trace, provenance, n_samples) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                     (request_id, cand["key"], cand["name"], *cand["pair"], *cand["profiles"],
                      canonical_json(cand["faps"]), canonical_json(cand["trace"]),
-                     canonical_json(cand["provenance"])),
+                     canonical_json(cand["provenance"]), len(cand["samples"])),
                 )
                 candidate_id = cur.lastrowid
                 conn.executemany(
@@ -526,7 +526,7 @@ class Store:
 
     def check(self) -> CheckReport:
         """Integrity, foreign keys, schema version and row counts."""
-        problems = self._db.integrity_problems()
+        problems = self._db.integrity_problems() + self._db.read(_derived_problems, doing="checking")
 
         def counts(conn: sqlite3.Connection) -> dict[str, int]:
             return {t: int(conn.execute(f"SELECT count(*) FROM {t}").fetchone()[0])
@@ -555,59 +555,87 @@ _HISTORY_SQL = (
     " LEFT JOIN samples s ON s.id = v.sample_id"
 )
 
-# Each reviewer's latest row per target (SQLite takes the bare columns from the max(id) row),
-# counted per target. Rows of undo-to-nothing have verdict NULL and count nowhere.
-_TALLY_SQL = (
-    "SELECT candidate_id, sample_id, sum(verdict = 'approve'), sum(verdict = 'reject'),"
-    " sum(verdict = 'skip') FROM ("
-    "  SELECT candidate_id, sample_id, verdict, max(id) FROM verdicts {where}"
-    "  GROUP BY candidate_id, sample_id, reviewer_id"
+# Tallies are kept by the trigger of migrations/0003 (sample_id 0 = the candidate itself);
+# _RECOUNT_SQL derives the same numbers from the verdict log alone, for `db check`. SQLite takes the
+# bare `verdict` column from the max(id) row of each group.
+_RECOUNT_SQL = (
+    "SELECT candidate_id, sample_id, sum(verdict IS 'approve'), sum(verdict IS 'reject'),"
+    " sum(verdict IS 'skip') FROM ("
+    "  SELECT candidate_id, coalesce(sample_id, 0) AS sample_id, verdict, max(id) FROM verdicts"
+    "  GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id"
     ") GROUP BY candidate_id, sample_id"
 )
 
 
-def _tallies(conn: sqlite3.Connection, candidate_ids: Sequence[int] | None = None,
-             ) -> dict[tuple[int, int | None], Tally]:
-    where, args = "", ()
-    if candidate_ids is not None:
-        where = f"WHERE candidate_id IN ({','.join('?' * len(candidate_ids))})"
-        args = tuple(candidate_ids)
-    return {(c, s): Tally(a or 0, r or 0, k or 0)
-            for c, s, a, r, k in conn.execute(_TALLY_SQL.format(where=where), args)}
+def _derived_problems(conn: sqlite3.Connection) -> list[str]:
+    """Where the tallies kept by the trigger differ from a recount of the verdict log."""
+    kept = {(c, s): (a, r, k) for c, s, a, r, k in conn.execute(
+        "SELECT candidate_id, sample_id, approvals, rejections, skips FROM tallies")}
+    recount = {(c, s): (a, r, k) for c, s, a, r, k in conn.execute(_RECOUNT_SQL)}
+    problems = []
+    for key in sorted(set(kept) | set(recount)):
+        if kept.get(key, (0, 0, 0)) != recount.get(key, (0, 0, 0)):
+            target = Target(key[0]) if key[1] == 0 else f"sample row {key[1]} of {key[0]}"
+            problems.append(f"the tally of {target} is {kept.get(key)} but the verdict log gives "
+                            f"{recount.get(key)}")
+    stale = conn.execute(
+        "SELECT count(*) FROM current_verdicts c WHERE c.verdict_id != (SELECT max(id) FROM verdicts v"
+        " WHERE v.candidate_id = c.candidate_id AND coalesce(v.sample_id, 0) = c.sample_id"
+        " AND v.reviewer_id = c.reviewer_id)").fetchone()[0]
+    if stale:
+        problems.append(f"{stale} current verdicts are not the latest row of the log")
+    return problems
+
+
+def _in(column: str, ids: Sequence[int] | None) -> tuple[str, tuple[int, ...]]:
+    if ids is None:
+        return "", ()
+    return f" AND {column} IN ({','.join('?' * len(ids))})", tuple(ids)
+
+
+def _sample_tallies(conn: sqlite3.Connection, ids: Sequence[int] | None = None) -> dict[int, Tally]:
+    """Sample row id -> tally, for the samples that have verdicts."""
+    where, args = _in("candidate_id", ids)
+    return {sid: Tally(a, r, k) for sid, a, r, k in conn.execute(
+        "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
 
 
 def _candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | None = None,
                     ids: Sequence[int] | None = None) -> list[CandidateRow]:
     sql = (
         "SELECT c.id, c.request_id, c.key, q.term, q.activation, q.evaluation, c.pair_a1, c.pair_a2,"
-        " c.k, c.l, (SELECT count(*) FROM samples s WHERE s.candidate_id = c.id)"
+        " c.k, c.l, c.n_samples, t.approvals, t.rejections, t.skips"
         " FROM candidates c JOIN requests q ON q.id = c.request_id"
+        " LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1"
     )
-    args: tuple[Any, ...] = ()
     if request_id is not None:
-        sql += " WHERE c.request_id = ?"
-        args = (request_id,)
-    elif ids is not None:
-        sql += f" WHERE c.id IN ({','.join('?' * len(ids))})"
-        args = tuple(ids)
-    tallies = _tallies(conn, ids)
-    sample_tallies: dict[int, list[Tally]] = {}
-    for (cid, sid), tally in tallies.items():
-        if sid is not None:
-            sample_tallies.setdefault(cid, []).append(tally)
+        where, args = " AND c.request_id = ?", (request_id,)
+        sample_where, sample_args = " AND candidate_id IN (SELECT id FROM candidates WHERE request_id = ?)", args
+    else:
+        where, args = _in("c.id", ids)
+        sample_where, sample_args = _in("candidate_id", ids)
+    decided: dict[int, list[Status]] = {}  # the samples' own decisions, per candidate
+    status_of: dict[tuple[int, int, int], Status] = {}  # tallies repeat: decide each once
+    for cid, a, r, k in conn.execute(
+            "SELECT candidate_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0"
+            + sample_where, sample_args):
+        st = status_of.get((a, r, k)) or status_of.setdefault((a, r, k), policy.status(Tally(a, r, k)))
+        decided.setdefault(cid, []).append(st)
     empty = Tally()
     rows = []
-    for cid, rid, key, term, a, e, p1, p2, k, l, n in conn.execute(sql + " ORDER BY c.id", args):
-        tally = tallies.get((cid, None), empty)
-        own = policy.status(tally)
-        decided = [policy.status(t) for t in sample_tallies.get(cid, ())]
-        if own == "approved":
-            approved = n - sum(1 for s in decided if s == "rejected")
+    for cid, rid, key, term, a, e, p1, p2, k, l, n, ta, tr, ts in conn.execute(sql + where + " ORDER BY c.id", args):
+        tally = empty if ta is None else Tally(ta, tr, ts)
+        own = status_of.get(tally) or status_of.setdefault(tally, policy.status(tally))
+        mine = decided.get(cid)
+        if mine is None:
+            approved = n if own == "approved" else 0
+        elif own == "approved":
+            approved = n - mine.count("rejected")
         else:
-            approved = sum(1 for s in decided if s == "approved")
+            approved = mine.count("approved")
         label = term or (f"({a:g}, {e:g})" if a is not None and e is not None else f"request {rid}")
-        pair, profiles = ((p1,), (k,)) if p2 is None else ((p1, p2), (k, l))
-        rows.append(CandidateRow(cid, rid, key, label, pair, profiles, n, tally, own, approved,
+        rows.append(CandidateRow(cid, rid, key, label, (p1,) if p2 is None else (p1, p2),
+                                 (k,) if p2 is None else (k, l), n, tally, own, approved,
                                  profile_status(own, approved)))
     return rows
 
@@ -618,7 +646,7 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
         return []
     chosen = [r.id for r in rows]
     marks = ",".join("?" * len(chosen))
-    tallies = _tallies(conn, chosen)
+    tallies = _sample_tallies(conn, chosen)
     requests = {r[0]: _request_row(r) for r in conn.execute(
         _REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE id IN ({marks}))", chosen)}
     payload = {r[0]: r[1:] for r in conn.execute(
@@ -637,7 +665,7 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
         name, faps_text, trace_text, provenance = payload[row.id]
         sample_rows = []
         for sid, idx, seed, values in samples.get(row.id, ()):
-            tally = tallies.get((row.id, sid), empty)
+            tally = tallies.get(sid, empty)
             own = policy.status(tally)
             sample_rows.append(SampleRow(sid, row.id, idx, seed, _int_keys(json.loads(values)),
                                          tally, own, effective_sample_status(own, row.own_status)))
@@ -652,10 +680,8 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
 
 def _judged_by(conn: sqlite3.Connection, reviewer: str) -> set[int]:
     rows = conn.execute(
-        "SELECT candidate_id FROM ("
-        " SELECT v.candidate_id, v.verdict, max(v.id) FROM verdicts v JOIN reviewers p"
-        " ON p.id = v.reviewer_id WHERE p.name = ? GROUP BY v.candidate_id, v.sample_id"
-        ") WHERE verdict IS NOT NULL",
+        "SELECT DISTINCT v.candidate_id FROM current_verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
+        " WHERE p.name = ? AND v.verdict IS NOT NULL",
         (reviewer,),
     )
     return {r[0] for r in rows}
@@ -691,9 +717,9 @@ def _resolve(conn: sqlite3.Connection, target: Target, path: Path) -> int | None
 def _latest(conn: sqlite3.Connection, reviewer_id: int, candidate_id: int,
             sample_id: int | None) -> tuple[int, str | None] | None:
     return conn.execute(
-        "SELECT id, verdict FROM verdicts WHERE candidate_id = ? AND sample_id IS ?"
-        " AND reviewer_id = ? ORDER BY id DESC LIMIT 1",
-        (candidate_id, sample_id, reviewer_id),
+        "SELECT verdict_id, verdict FROM current_verdicts WHERE candidate_id = ? AND sample_id = ?"
+        " AND reviewer_id = ?",
+        (candidate_id, sample_id or 0, reviewer_id),
     ).fetchone()
 
 

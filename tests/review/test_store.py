@@ -199,3 +199,14 @@ def test_check_and_backup(store: Store, tmp_path) -> None:
     with pytest.raises(StoreError, match="already exists"):
         store.backup(out)
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
+    store.add_result(make_result(), "anna")
+    store.record_verdict("anna", "1", "approve")
+    store.record_verdict("bob", "1/0", "reject")
+    assert store.check().problems == ()
+    with store.db.raw() as conn:  # damage the derived table behind the store's back
+        conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")
+    problems = store.check().problems
+    assert len(problems) == 1 and "tally of 1 is (3, 0, 0) but the verdict log gives (1, 0, 0)" in problems[0]

@@ -1,0 +1,64 @@
+-- Schema 3: listing 10,000 candidates with their status fast enough for the app (< 100 ms).
+-- The verdict log stays the record; two tables derived from it are kept in step by a trigger in
+-- the same transaction as each new verdict row, and `fapreview db check` recomputes them from the
+-- log to prove it:
+--   current_verdicts: each reviewer's latest row per target (sample_id 0 = the candidate itself);
+--   tallies:          per target, how many current verdicts approve, reject, skip.
+-- candidates.n_samples (fixed when the candidate is stored) and a narrow covering index keep the
+-- listing off the pages of the large JSON columns.
+
+CREATE TABLE current_verdicts (
+    candidate_id INTEGER NOT NULL,
+    sample_id    INTEGER NOT NULL,
+    reviewer_id  INTEGER NOT NULL,
+    verdict_id   INTEGER NOT NULL,
+    verdict      TEXT,
+    PRIMARY KEY (candidate_id, sample_id, reviewer_id)
+) WITHOUT ROWID;
+
+CREATE TABLE tallies (
+    candidate_id INTEGER NOT NULL,
+    sample_id    INTEGER NOT NULL,
+    approvals    INTEGER NOT NULL DEFAULT 0 CHECK (approvals >= 0),
+    rejections   INTEGER NOT NULL DEFAULT 0 CHECK (rejections >= 0),
+    skips        INTEGER NOT NULL DEFAULT 0 CHECK (skips >= 0),
+    PRIMARY KEY (candidate_id, sample_id)
+) WITHOUT ROWID;
+
+INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
+SELECT candidate_id, coalesce(sample_id, 0), reviewer_id, max(id), verdict
+FROM verdicts GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id;
+
+INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
+SELECT candidate_id, sample_id, sum(verdict IS 'approve'), sum(verdict IS 'reject'), sum(verdict IS 'skip')
+FROM current_verdicts GROUP BY candidate_id, sample_id;
+
+CREATE TRIGGER verdicts_keep_current AFTER INSERT ON verdicts
+BEGIN
+    -- the reviewer's previous verdict on this target leaves the tally...
+    UPDATE tallies SET
+        approvals  = approvals  - (p.verdict IS 'approve'),
+        rejections = rejections - (p.verdict IS 'reject'),
+        skips      = skips      - (p.verdict IS 'skip')
+    FROM (SELECT verdict FROM current_verdicts
+          WHERE candidate_id = NEW.candidate_id AND sample_id = coalesce(NEW.sample_id, 0)
+            AND reviewer_id = NEW.reviewer_id) AS p
+    WHERE tallies.candidate_id = NEW.candidate_id AND tallies.sample_id = coalesce(NEW.sample_id, 0);
+    -- ...the new one replaces it...
+    INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
+    VALUES (NEW.candidate_id, coalesce(NEW.sample_id, 0), NEW.reviewer_id, NEW.id, NEW.verdict)
+    ON CONFLICT (candidate_id, sample_id, reviewer_id)
+    DO UPDATE SET verdict_id = excluded.verdict_id, verdict = excluded.verdict;
+    -- ...and enters the tally.
+    INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
+    VALUES (NEW.candidate_id, coalesce(NEW.sample_id, 0),
+            NEW.verdict IS 'approve', NEW.verdict IS 'reject', NEW.verdict IS 'skip')
+    ON CONFLICT (candidate_id, sample_id) DO UPDATE SET
+        approvals  = approvals  + excluded.approvals,
+        rejections = rejections + excluded.rejections,
+        skips      = skips      + excluded.skips;
+END;
+
+ALTER TABLE candidates ADD COLUMN n_samples INTEGER NOT NULL DEFAULT 0;
+UPDATE candidates SET n_samples = (SELECT count(*) FROM samples WHERE samples.candidate_id = candidates.id);
+CREATE INDEX candidates_list ON candidates (id, request_id, key, pair_a1, pair_a2, k, l, n_samples);
