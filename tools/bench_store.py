@@ -128,6 +128,7 @@ def bench_listing(folder: Path, candidates: int, runs: int) -> tuple[float, floa
         base_times.append(_ms(baseline))
     filtered = [_ms(lambda: reader.candidates(status="approved")) for _ in range(max(3, runs // 3))]
     detail = [_ms(lambda: reader.candidate(rng.choice(ids))) for _ in range(runs)]
+    window = [_ms(lambda: reader.statuses("anna")) for _ in range(max(3, runs // 3))]
     reader.close()
     raw.close()
     s, b = statistics.median(store_times), statistics.median(base_times)
@@ -138,6 +139,8 @@ def bench_listing(folder: Path, candidates: int, runs: int) -> tuple[float, floa
           f"{'OK' if s < LIST_TARGET_MS else 'MISSED'}")
     print(f"list --status approved           store    median {statistics.median(filtered):7.3f} ms")
     print(f"one candidate's details          store    median {statistics.median(detail):7.3f} ms")
+    print(f"statuses of all candidates and samples (a window's list, {len(ids) * 5} targets)"
+          f"  median {statistics.median(window):7.3f} ms")
     return s, b
 
 

@@ -129,6 +129,13 @@ class CandidateRow(NamedTuple):
         return Target(self.id)
 
 
+class TargetStatus(NamedTuple):
+    """One reviewer's current verdict on a target (None: none yet) and the target's status."""
+
+    mine: Verdict | None
+    status: Status
+
+
 @dataclass(frozen=True)
 class SampleRow:
     """A sample of a candidate; ``status`` is its own decision if any, else the candidate's."""
@@ -257,6 +264,13 @@ class Store:
 
     def reviewers(self) -> list[str]:
         return self._db.read(lambda c: [r[0] for r in c.execute("SELECT name FROM reviewers ORDER BY name")])
+
+    def ensure_reviewer(self, name: str) -> str:
+        """Register a reviewer before their first verdict (the app's reviewer dialog); returns the
+        name as stored (trimmed). Recording a verdict registers its reviewer anyway."""
+        clean = _check_name(name)
+        self._db.write(lambda c: _reviewer_id(c, clean), doing="adding a reviewer to")
+        return clean
 
     # -- requests and candidates --------------------------------------------------------------
 
@@ -457,6 +471,31 @@ class Store:
             args.append(reviewer)
         sql = _HISTORY_SQL + (" WHERE " + " AND ".join(where) if where else "") + " ORDER BY v.id"
         return self._db.read(lambda c: [_verdict_row(r) for r in c.execute(sql, args)])
+
+    def statuses(self, reviewer: str | None = None, policy: Policy | str | None = None
+                 ) -> dict[Target, TargetStatus]:
+        """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``),
+        in two queries: what a review window needs to colour its whole list."""
+        rule = parse_policy(policy)
+
+        def read(conn: sqlite3.Connection) -> dict[Target, TargetStatus]:
+            mine: dict[tuple[int, int], Verdict] = {}
+            if reviewer is not None:
+                mine = {(c, s): v for c, s, v in conn.execute(
+                    "SELECT v.candidate_id, v.sample_id, v.verdict FROM current_verdicts v"
+                    " JOIN reviewers p ON p.id = v.reviewer_id WHERE p.name = ? AND v.verdict IS NOT NULL",
+                    (reviewer,))}
+            rows = _candidate_rows(conn, rule)
+            own = {r.id: r.own_status for r in rows}
+            out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
+            tallies = _sample_tallies(conn)
+            empty = Tally()
+            for sid, cid, idx in conn.execute("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
+                st = effective_sample_status(rule.status(tallies.get(sid, empty)), own[cid])
+                out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
+            return out
+
+        return self._db.read(read)
 
     def status(self, target: Target | str | int, policy: Policy | str | None = None) -> Status:
         """The review status of a candidate (as in :class:`CandidateRow`) or of a sample."""

@@ -210,3 +210,20 @@ def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
         conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")
     problems = store.check().problems
     assert len(problems) == 1 and "tally of 1 is (3, 0, 0) but the verdict log gives (1, 0, 0)" in problems[0]
+
+
+def test_statuses_for_a_review_window(store: Store) -> None:
+    store.add_result(make_result(candidates=2, samples=2), "anna")
+    assert store.ensure_reviewer(" dora ") == "dora" and "dora" in store.reviewers()
+    store.record_verdict("anna", "1", "approve")
+    store.record_verdict("anna", "1/1", "reject")
+    store.record_verdict("bob", "2/0", "approve")
+    got = store.statuses("anna")
+    assert got == {
+        Target(1): ("approve", "approved"), Target(1, 0): (None, "approved"),
+        Target(1, 1): ("reject", "rejected"), Target(2): (None, "approved"),
+        Target(2, 0): (None, "approved"), Target(2, 1): (None, "pending"),
+    }
+    assert store.statuses("bob", "unanimous")[Target(2, 0)] == ("approve", "approved")
+    # the same answers as the per-target API
+    assert all(store.status(t) == s.status for t, s in got.items())
