@@ -72,6 +72,7 @@ class MainWindow(QMainWindow):
         self.queue = RenderQueue(render, self.poster.post, store=controller.store,
                                  synchronous=synchronous)
         self._first_render_done = False
+        self.render_unavailable: str | None = None
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
         errors.show_in(self)
@@ -224,9 +225,10 @@ class MainWindow(QMainWindow):
         shown = c.shown_key()
         self.face.want(shown, "Rendering..." if shown is not None else
                        "No candidate yet: pick a word or a point on the wheel, then Generate")
-        if self.render is None:  # no renderer: said once at start; the review goes on without
-            self.face.set_message("Rendering is unavailable: verdicts, the FAP table and export "
-                                  "still work.")
+        if self.render is None or self.render_unavailable is not None:
+            # no renderer: said once; the review goes on without pictures
+            self.face.set_message("Rendering is unavailable: " + (self.render_unavailable or "")
+                                  + "\nVerdicts, the FAP table and export still work.")
             return
         keys: list[RenderKey] = []
         if self.tabs.currentWidget() is self.grid:
@@ -245,6 +247,10 @@ class MainWindow(QMainWindow):
             self.firstRender.emit()
 
     def _on_render_error(self, key: RenderKey, err: BaseException) -> None:
+        ready = getattr(self.render, "service_ready", None)
+        if ready is not None and ready.done() and ready.exception() is not None:
+            self._service_started(ready)  # the service never started: one message, said once
+            return
         text = message_for(err)
         if key == self.face.wanted:
             self.face.set_message(f"This face could not be rendered:\n{text}")
@@ -255,9 +261,11 @@ class MainWindow(QMainWindow):
     def _service_started(self, ready: Any) -> None:
         err = ready.exception()
         if err is not None:
-            self.face.set_message("Rendering is unavailable: " + message_for(err)
-                                  + "\nVerdicts, the FAP table and export still work.")
-            self._reported.add(message_for(err))
+            if self.render_unavailable is not None:
+                return
+            self.render_unavailable = message_for(err)
+            self.queue.close()
+            self._request_renders()
             self.errors.report(err, "No renderer")
         else:
             self.status.showMessage("Renderer ready", 3000)
