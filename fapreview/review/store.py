@@ -46,18 +46,20 @@ def canonical_json(obj: Any) -> str:
 # ---------------------------------------------------------------------------------- records
 
 
-@dataclass(frozen=True, order=True)
-class Target:
-    """What a verdict judges: candidate ``12`` as a whole, or its sample ``12/1``."""
+class Target(NamedTuple):
+    """What a verdict judges: candidate ``12`` as a whole, or its sample ``12/1``. A named tuple,
+    so ``(12, 1)`` names the same target and a window can key its list by either."""
 
     candidate_id: int
     sample_index: int | None = None
 
     @classmethod
-    def parse(cls, text: str | int | Target) -> Target:
-        """``"12"`` (a candidate) or ``"12/1"`` (its sample of index 1)."""
+    def parse(cls, text: str | int | tuple[int, int | None]) -> Target:
+        """``"12"`` or ``12`` (a candidate), ``"12/1"`` or ``(12, 1)`` (its sample of index 1)."""
         if isinstance(text, Target):
             return text
+        if isinstance(text, tuple) and len(text) == 2:  # (candidate id, sample index or None)
+            return cls(int(text[0]), None if text[1] is None else int(text[1]))
         if isinstance(text, int) and not isinstance(text, bool):
             return cls(text)
         match = re.fullmatch(r"\s*c?(\d+)\s*(?:[/:]\s*s?(\d+)\s*)?", str(text))
@@ -489,9 +491,9 @@ class Store:
             own = {r.id: r.own_status for r in rows}
             out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
             tallies = _sample_tallies(conn)
-            empty = Tally()
+            decided = {sid: rule.status(t) for sid, t in tallies.items()}
             for sid, cid, idx in conn.execute("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
-                st = effective_sample_status(rule.status(tallies.get(sid, empty)), own[cid])
+                st = effective_sample_status(decided.get(sid, "pending"), own[cid])
                 out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
             return out
 

@@ -224,6 +224,7 @@ def test_statuses_for_a_review_window(store: Store) -> None:
         Target(1, 1): ("reject", "rejected"), Target(2): (None, "approved"),
         Target(2, 0): (None, "approved"), Target(2, 1): (None, "pending"),
     }
-    assert store.statuses("bob", "unanimous")[Target(2, 0)] == ("approve", "approved")
+    assert store.statuses("bob", "unanimous")[(2, 0)] == ("approve", "approved")
+    assert store.status((2, 0)) == store.status("2/0") == "approved"
     # the same answers as the per-target API
     assert all(store.status(t) == s.status for t, s in got.items())
