@@ -43,7 +43,6 @@ class StoreAdapter:
 
     def __init__(self, store: Store) -> None:
         self.store = store
-        self._pending_reviewers: set[str] = set()
 
     @classmethod
     def open(cls, path: str | os.PathLike[str] | None) -> StoreAdapter:
@@ -54,17 +53,13 @@ class StoreAdapter:
         return self.store.path
 
     def reviewers(self) -> list[str]:
-        return sorted(set(self.store.reviewers()) | self._pending_reviewers)
+        return self.store.reviewers()
 
     def ensure_reviewer(self, name: str) -> None:
-        # The store creates a reviewer with their first verdict or request; until then the name is
-        # only offered in this session's list.
-        if name not in self.store.reviewers():
-            self._pending_reviewers.add(name)
+        self.store.ensure_reviewer(name)
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
         request_id = self.store.add_result(result, reviewer)
-        self._pending_reviewers.discard(reviewer)
         return [row.id for row in self.store.candidates(request_id=request_id)]
 
     def candidates(self) -> list[CandidateItem]:
@@ -77,22 +72,12 @@ class StoreAdapter:
         return items
 
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:
-        out: dict[Target, TargetStatus] = {}
-        for d in self.store.candidate_details(policy=None):
-            mine: dict[Target, Verdict] = {}
-            for v in d.current:
-                if v.reviewer == reviewer and v.verdict is not None:
-                    mine[(v.target.candidate_id, v.target.sample_index)] = v.verdict
-            out[(d.row.id, None)] = TargetStatus(mine.get((d.row.id, None)), d.row.status)
-            for s in d.samples:
-                t = (d.row.id, s.index)
-                out[t] = TargetStatus(mine.get(t), s.status)
-        return out
+        return {(t.candidate_id, t.sample_index): TargetStatus(st.mine, st.status)
+                for t, st in self.store.statuses(reviewer).items()}
 
     def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
                seconds: float | None) -> None:
         self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)
-        self._pending_reviewers.discard(reviewer)
 
     def undo(self, reviewer: str) -> Target | None:
         row = self.store.undo(reviewer)
