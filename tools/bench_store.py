@@ -13,7 +13,6 @@ Run: ``.venv/bin/python -m tools.bench_store`` (or ``make bench``); ``--quick`` 
 from __future__ import annotations
 
 import argparse
-import os
 import random
 import sqlite3
 import statistics

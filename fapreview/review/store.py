@@ -21,7 +21,6 @@ from typing import Any, Literal, NamedTuple, get_args
 from .db import LATEST_VERSION, Database, default_db_path, utc_now
 from .errors import StoreError, UnknownTargetError
 from .policy import (
-    DEFAULT_POLICY,
     STATUSES,
     Policy,
     Status,
