@@ -31,7 +31,8 @@ LIST_TARGET_MS = 100.0
 
 
 def _result(request: int, candidates: int, samples: int) -> dict[str, Any]:
-    faps = {str(f): [-100 - f, 100 + f] for f in (3, 5, 19, 20, 21, 22, 31, 32, 33, 34, 35, 36)}
+    faps = {str(f): [-100 - f, 100 + f] for f in (5, 19, 20, 21, 22, 31, 32, 33, 34, 35, 36)}
+    faps["3"] = [120, 230]  # open_jaw is unidirectional
     return {
         "request": {"term": f"term{request}", "pair": ["fear", "sadness"], "options": {"samples": samples}},
         "context": {"activation": -0.3, "evaluation": -2.5},

@@ -18,6 +18,8 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Literal, NamedTuple, get_args
 
+from ..core.errors import FapreviewError
+from ..core.profile import Profile
 from .db import LATEST_VERSION, Database, default_db_path, utc_now
 from .errors import StoreError, UnknownTargetError
 from .policy import (
@@ -96,12 +98,16 @@ class RequestRow:
 
     @property
     def label(self) -> str:
-        """The term, or the point (a, e) when the request gave no term."""
-        if self.term:
-            return self.term
-        if self.activation is not None and self.evaluation is not None:
-            return f"({self.activation:g}, {self.evaluation:g})"
-        return f"request {self.id}"
+        return request_label(self.term, self.activation, self.evaluation, self.id)
+
+
+def request_label(term: str | None, a: float | None, e: float | None, request_id: int) -> str:
+    """How lists name a request: its term, or its point (a, e) when it gave no term."""
+    if term:
+        return term
+    if a is not None and e is not None:
+        return f"({a:g}, {e:g})"
+    return f"request {request_id}"
 
 
 class CandidateRow(NamedTuple):
@@ -330,7 +336,7 @@ class Store:
         from ..core.jsonio import result_from_dict
 
         request = self.request(request_id)
-        details = [d for d in self.candidate_details(policy=None) if d.row.request_id == request_id]
+        details = self.candidate_details([r.id for r in self.candidates(request_id=request_id)])
         return result_from_dict({
             "request": dict(request.request), "context": dict(request.context),
             "lexicon_digest": request.lexicon_sha256 or "", "library_digest": request.library_sha256 or "",
@@ -627,10 +633,11 @@ def _derived_problems(conn: sqlite3.Connection) -> list[str]:
     return problems
 
 
-def _in(column: str, ids: Sequence[int] | None) -> tuple[str, tuple[int, ...]]:
+def _in(column: str, ids: Sequence[int] | None) -> tuple[str, tuple[str, ...]]:
+    """A filter on ``column`` (none for None), as one JSON parameter: no cap on the number of ids."""
     if ids is None:
         return "", ()
-    return f" AND {column} IN ({','.join('?' * len(ids))})", tuple(ids)
+    return f" AND {column} IN (SELECT value FROM json_each(?))", (json.dumps(list(ids)),)
 
 
 def _sample_tallies(conn: sqlite3.Connection, ids: Sequence[int] | None = None) -> dict[int, Tally]:
@@ -673,8 +680,7 @@ def _candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | 
             approved = n - mine.count("rejected")
         else:
             approved = mine.count("approved")
-        label = term or (f"({a:g}, {e:g})" if a is not None and e is not None else f"request {rid}")
-        rows.append(CandidateRow(cid, rid, key, label, (p1,) if p2 is None else (p1, p2),
+        rows.append(CandidateRow(cid, rid, key, request_label(term, a, e, rid), (p1,) if p2 is None else (p1, p2),
                                  (k,) if p2 is None else (k, l), n, tally, own, approved,
                                  profile_status(own, approved)))
     return rows
@@ -684,20 +690,21 @@ def _details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) ->
     rows = _candidate_rows(conn, policy, ids=ids)
     if not rows:
         return []
-    chosen = [r.id for r in rows]
-    marks = ",".join("?" * len(chosen))
-    tallies = _sample_tallies(conn, chosen)
+    c_where, args = _in("id", ids)
+    r_where, _ = _in("candidate_id", ids)
+    v_where, _ = _in("v.candidate_id", ids)
+    tallies = _sample_tallies(conn, ids)
     requests = {r[0]: _request_row(r) for r in conn.execute(
-        _REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE id IN ({marks}))", chosen)}
+        _REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1{c_where})", args)}
     payload = {r[0]: r[1:] for r in conn.execute(
-        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE id IN ({marks})", chosen)}
+        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1{c_where}", args)}
     samples: dict[int, list[tuple[int, int, int, str]]] = {}
     for sid, cid, idx, seed, values in conn.execute(
-            f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE candidate_id IN ({marks})"
-            " ORDER BY candidate_id, idx", chosen):
+            f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1{r_where}"
+            " ORDER BY candidate_id, idx", args):
         samples.setdefault(cid, []).append((sid, idx, seed, values))
     history: dict[int, list[VerdictRow]] = {}
-    for r in conn.execute(_HISTORY_SQL + f" WHERE v.candidate_id IN ({marks}) ORDER BY v.id", chosen):
+    for r in conn.execute(_HISTORY_SQL + f" WHERE 1{v_where} ORDER BY v.id", args):
         history.setdefault(r[2], []).append(_verdict_row(r))
     empty = Tally()
     out = []
@@ -858,10 +865,11 @@ def _candidate_fields(cand: Any, position: int) -> dict[str, Any]:
         raise StoreError(f"candidate {key!r} needs 'profiles': [k, l], one index per emotion of its pair")
     if not isinstance(faps, Mapping):
         raise StoreError(f"candidate {key!r} needs 'faps': {{\"3\": [lo, hi], ...}}")
-    try:
-        norm_faps = {str(int(f)): [int(r[0]), int(r[1])] for f, r in faps.items()}
-    except (TypeError, ValueError, IndexError):
-        raise StoreError(f"candidate {key!r}: 'faps' must map FAP numbers to [lo, hi]") from None
+    try:  # the core's own check: a profile a player or the rules could not use is refused here
+        profile = Profile.create(key, faps)
+    except FapreviewError as err:
+        raise StoreError(f"candidate {key!r} of the result: {err}") from None
+    norm_faps = {str(f): [lo, hi] for f, (lo, hi) in profile.faps.items()}
     samples = []
     for i, s in enumerate(cand.get("samples") or ()):
         if not isinstance(s, Mapping) or not isinstance(s.get("values"), Mapping):

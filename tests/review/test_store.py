@@ -57,6 +57,10 @@ def test_malformed_results_are_refused_whole(store: Store) -> None:
     assert store.candidates() == [] and store.requests() == []
     with pytest.raises(StoreError, match="candidates"):
         store.add_result({"request": {}}, "anna")
+    bad["candidates"][1]["faps"] = {"3": [-10, 20]}  # open_jaw cannot go below 0
+    with pytest.raises(StoreError, match=r"fear1\+sadness0.*unidirectional"):
+        store.add_result(bad, "anna")
+    assert store.candidates() == []
 
 
 def test_latest_verdict_per_reviewer_counts_and_history_stays(store: Store) -> None:
