@@ -433,7 +433,7 @@ class Database:
                     raise StoreError(f"the backup of {self.path} did not pass its check: {row[0]}")
             finally:
                 dest.close()
-            os.link(tmp, target)
+            _place(tmp, target)
         except sqlite3.Error as err:
             raise translate(err, target, "backing up to") from err
         except FileExistsError:
@@ -535,6 +535,19 @@ def _require_writable(path: Path) -> None:
         )
 
 
+def _place(tmp: Path, target: Path) -> None:
+    """Give the finished file ``tmp`` its name ``target`` without ever replacing an existing file:
+    a hard link fails if the name is taken; where links are not supported, rename after a check."""
+    try:
+        os.link(tmp, target)
+    except FileExistsError:
+        raise
+    except OSError:
+        if target.exists():
+            raise FileExistsError(target) from None
+        os.rename(tmp, target)
+
+
 def _create(path: Path, migrations: tuple[Migration, ...]) -> None:
     """Build a complete database in a temporary file beside ``path``, then link it into place; if
     another program won the race, theirs is kept and ours discarded."""
@@ -559,7 +572,7 @@ def _create(path: Path, migrations: tuple[Migration, ...]) -> None:
         finally:
             conn.close()
         try:
-            os.link(tmp, path)
+            _place(tmp, path)
         except FileExistsError:
             pass  # someone else created it first: use theirs
     except sqlite3.Error as err:
