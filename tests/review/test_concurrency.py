@@ -8,7 +8,7 @@ import sqlite3
 import subprocess
 from pathlib import Path
 
-from conftest import HERE, PYTHON, make_result
+from review_helpers import HERE, PYTHON, make_result
 from fapreview.review.store import Store
 
 WRITER = str(HERE / "verdict_writer.py")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import PYTHON, make_result, snapshot
+from review_helpers import PYTHON, make_result, snapshot
 from fapreview.core.fapfile import read_fap
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import PYTHON, make_result, sha256, snapshot
+from review_helpers import PYTHON, make_result, sha256, snapshot
 from fapreview.review.db import APPLICATION_ID, LATEST_VERSION, MIGRATIONS, Database, Migration
 from fapreview.review.errors import NotAStoreError, SchemaTooNewError, StoreError
 from fapreview.review.store import Store

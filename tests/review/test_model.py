@@ -10,7 +10,7 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import make_result
+from review_helpers import make_result
 from fapreview.review.policy import Tally
 from fapreview.review.store import Store, Target
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import make_result
+from review_helpers import make_result
 from fapreview.review.errors import PolicyError
 from fapreview.review.policy import (
     AtLeast,

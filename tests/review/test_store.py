@@ -7,7 +7,7 @@ import sqlite3
 
 import pytest
 
-from conftest import make_result
+from review_helpers import make_result
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.jsonio import dumps, result_to_dict
 from fapreview.core.lexicon import load_lexicon

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import sha256
+from review_helpers import sha256
 from fapreview.cli.main import main
 from fapreview.core.library import load_library
 from fapreview.review.db import DEFAULT_NAME, default_db_path
