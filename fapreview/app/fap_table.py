@@ -26,10 +26,18 @@ class FapTable(QTableWidget):
         self.setAlternatingRowColors(True)
         self.setMinimumWidth(340)
         header = self.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(1, QHeaderView.ResizeMode.Stretch)
+        header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
+        header.setStretchLastSection(True)
+        self._shown: tuple[tuple[int, int, int, str], ...] = ()
 
     def set_rows(self, rows: list[FapRow]) -> None:
+        """Show ``rows``. Moving between samples of one candidate changes only the values, so
+        only that column is rewritten (the review's "next" stays fast)."""
+        shape = tuple((r.fap, r.lo, r.hi, r.rule) for r in rows)
+        if shape == self._shown:
+            for i, row in enumerate(rows):
+                self.item(i, 3).setText("" if row.value is None else str(row.value))
+            return
         self.setUpdatesEnabled(False)
         self.setRowCount(len(rows))
         for i, row in enumerate(rows):
@@ -41,4 +49,6 @@ class FapTable(QTableWidget):
                 if j in (0, 3):
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 self.setItem(i, j, item)
+        self.resizeColumnsToContents()
         self.setUpdatesEnabled(True)
+        self._shown = shape

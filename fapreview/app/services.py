@@ -141,7 +141,13 @@ def qimage_of(rgb: np.ndarray) -> QImage:
     """A QImage that owns a copy of an (H, W, 3) uint8 array (safe off the GUI thread)."""
     rgb = np.ascontiguousarray(rgb[:, :, :3], dtype=np.uint8)
     h, w, _ = rgb.shape
-    return QImage(rgb.data, w, h, 3 * w, QImage.Format.Format_RGB888).copy()
+    # Copy into the QImage's own memory rather than wrap the array: wrapping a Python buffer
+    # (QImage(data, w, h, ...)) leaves PySide with a reference count it can get wrong at exit.
+    image = QImage(w, h, QImage.Format.Format_RGB888)
+    stride = image.bytesPerLine()
+    view = np.frombuffer(image.bits(), np.uint8, count=stride * h).reshape(h, stride)
+    view[:, :3 * w] = rgb.reshape(h, 3 * w)
+    return image
 
 
 class RenderAdapter:

@@ -1,0 +1,227 @@
+"""Benchmark of the review app (``python -m tools.bench_app``; ``make bench`` runs it too).
+
+Not a timed test: figures measured side by side with a baseline in the same run, repeated and
+interleaved, because the machines are shared and noisy. What it measures:
+
+1. From the "next" key (Right) to the next sample's render painted in the review, when it was
+   rendered ahead (target < 100 ms). Baseline: painting an image already in memory into the same
+   kind of widget in a bare window (Qt's floor). Also shown: "next" when the sample was *not*
+   rendered ahead (the cache cleared), which is what rendering ahead saves.
+2. From starting ``python -m fapreview.app`` to its first render on screen (target < 3 s), wall
+   clock from process spawn. Baseline: a bare process that imports Qt, starts the same render
+   service, renders the neutral head and paints it in a QLabel (no store, no window contents).
+
+Qt runs offscreen unless a display is given (DISPLAY with QT_QPA_PLATFORM=xcb).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+def _ms(xs: list[float]) -> str:
+    return f"median {statistics.median(xs) * 1000:.1f} ms (min {min(xs) * 1000:.1f}, " \
+           f"max {max(xs) * 1000:.1f}, n={len(xs)})"
+
+
+def _wait(app, cond, timeout: float = 30.0) -> None:
+    deadline = time.perf_counter() + timeout
+    while not cond():
+        app.processEvents()
+        if time.perf_counter() > deadline:
+            raise TimeoutError("the app did not get there in time")
+        time.sleep(0.0005)
+
+
+# ----------------------------------------------------------------------------- 1. next key
+
+
+def bench_next(steps: int = 30) -> int:
+    from PySide6.QtCore import Qt
+    from PySide6.QtGui import QImage
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication, QMainWindow
+
+    from fapreview.app.controller import ReviewController
+    from fapreview.app.errors import ErrorChannel
+    from fapreview.app.face_view import FaceView
+    from fapreview.app.ports import RenderKey
+    from fapreview.app.services import RenderAdapter, StoreAdapter
+    from fapreview.app.window import MainWindow
+    from fapreview.core.generate import Options, Request
+    from fapreview.core.lexicon import load_lexicon
+    from fapreview.core.library import load_library
+
+    app = QApplication.instance() or QApplication([])
+    tmp = tempfile.TemporaryDirectory()
+    store = StoreAdapter.open(Path(tmp.name) / "bench.sqlite3")
+    render = RenderAdapter()
+    render.service_ready.result(60)
+    controller = ReviewController(load_lexicon(), load_library(), store, "bench")
+    window = MainWindow(controller, render, ErrorChannel())
+    window.show()
+    window.activateWindow()
+    _wait(app, window.isActiveWindow, 10)
+    window.form.set_term("depressed")
+    window.form.samples.setValue(9)
+    window.generate()  # 4 candidates x 9 samples, rendered in the background
+    _wait(app, lambda: not window.queue.busy, 120)
+
+    # The baseline window: the same widget, an image already in memory.
+    bare = QMainWindow()
+    bare.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating)  # the review keeps the keys
+    view = FaceView()
+    bare.setCentralWidget(view)
+    bare.resize(window.face.size())
+    bare.show()
+    image = window.queue.cached(controller.key_for(controller.targets[0])).image
+    other = QImage(image)
+    other.fill(0)
+
+    ahead: list[float] = []
+    baseline: list[float] = []
+    cold: list[float] = []
+    for i in range(steps):
+        # the app, rendered ahead
+        if not window.isActiveWindow():
+            window.activateWindow()
+            _wait(app, window.isActiveWindow, 10)
+        before = controller.position
+        want = controller.key_for(controller.targets[before + 1])
+        assert window.queue.cached(want) is not None
+        t0 = time.perf_counter()
+        QTest.keyClick(window.face, Qt.Key.Key_Right)
+        _wait(app, lambda: window.face.painted_key == want)
+        ahead.append(window.face.painted_at - t0)
+        # the baseline, interleaved
+        key = RenderKey(((i, 1),))
+        t0 = time.perf_counter()
+        view.want(key)
+        view.offer(key, other if i % 2 else image)
+        _wait(app, lambda: view.painted_key == key)
+        baseline.append(view.painted_at - t0)
+        app.processEvents()
+    # not rendered ahead: a fresh queue with nothing cached in memory or in the store
+    window.queue._cache.clear()
+    window.queue.store = None
+    controller.ahead = 0
+    for _ in range(min(steps, 5)):
+        controller.go(-1 if controller.position else 1)  # settle on a sample
+        _wait(app, lambda: not window.queue.busy, 30)
+        want = controller.key_for(controller.targets[controller.position + 1])
+        window.queue._cache.pop(want, None)
+        window.face.setFocus()
+        t0 = time.perf_counter()
+        QTest.keyClick(window.face, Qt.Key.Key_Right)
+        _wait(app, lambda: window.face.painted_key == want, 30)
+        cold.append(window.face.painted_at - t0)
+        window.queue._cache.clear()
+
+    print("1. 'next' key -> next sample painted in the review (512 px renders, offscreen Qt)")
+    print(f"   rendered ahead:           {_ms(ahead)}   target < 100 ms")
+    print(f"   baseline (bare repaint):  {_ms(baseline)}")
+    print(f"   not rendered ahead:       {_ms(cold)}")
+    ratio = statistics.median(ahead) / statistics.median(baseline)
+    saved = statistics.median(cold) / statistics.median(ahead)
+    print(f"   ratio ahead / bare repaint = {ratio:.2f}; not-ahead / ahead = {saved:.1f}x")
+    ok = statistics.median(ahead) < 0.100
+    window.close()
+    bare.close()
+    render.close()
+    store.close()
+    tmp.cleanup()
+    # Tear the Qt objects down now, while the interpreter is whole (not at its exit).
+    window.queue._cache.clear()
+    for w in (window, bare):
+        w.deleteLater()
+    app.processEvents()
+    del window, bare, view, image, other
+    import gc
+    gc.collect()
+    return 0 if ok else 1
+
+
+# ------------------------------------------------------------------------- 2. start-up
+
+
+BARE = r"""
+import time, sys
+t0 = time.perf_counter()
+from fapreview.face.render import RenderService, RenderRequest
+from PySide6.QtWidgets import QApplication, QLabel
+from PySide6.QtGui import QImage, QPixmap
+app = QApplication([])
+svc = RenderService()
+img = svc.render(RenderRequest()).image
+h, w, _ = img.shape
+label = QLabel()
+label.setPixmap(QPixmap.fromImage(QImage(img.data, w, h, 3 * w, QImage.Format.Format_RGB888)))
+painted = []
+orig = label.paintEvent
+def paint(ev):
+    orig(ev)
+    if not painted:
+        painted.append(1)
+        print("first render on screen", flush=True)
+        from PySide6.QtCore import QTimer
+        QTimer.singleShot(0, app.quit)
+label.paintEvent = paint
+label.show()
+app.exec()
+svc.close()
+"""
+
+
+def _time_to_line(cmd: list[str], needle: str) -> float:
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                            text=True, env=os.environ.copy())
+    assert proc.stdout is not None
+    seen = None
+    for line in proc.stdout:
+        if needle in line and seen is None:
+            seen = time.perf_counter() - t0
+    proc.wait(60)
+    if seen is None:
+        raise RuntimeError(f"{cmd[:4]} never printed {needle!r}")
+    return seen
+
+
+def bench_start(runs: int = 4) -> int:
+    app_times: list[float] = []
+    bare_times: list[float] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(runs):
+            db = Path(tmp) / f"start{i}.sqlite3"
+            shot = Path(tmp) / f"start{i}.png"
+            app_times.append(_time_to_line(
+                [sys.executable, "-m", "fapreview.app", "--db", str(db), "--screenshot",
+                 str(shot), "--timeout", "30"], "first render on screen"))
+            bare_times.append(_time_to_line([sys.executable, "-c", BARE],
+                                            "first render on screen"))
+    print("2. process start -> first render on screen (wall clock from spawn)")
+    print(f"   fapreview.app:                       {_ms(app_times)}   target < 3000 ms")
+    print(f"   baseline (Qt + render service + one render in a QLabel): {_ms(bare_times)}")
+    print(f"   ratio app / baseline = "
+          f"{statistics.median(app_times) / statistics.median(bare_times):.2f}")
+    return 0 if statistics.median(app_times) < 3.0 else 1
+
+
+def main() -> int:
+    print(f"Qt platform: {os.environ.get('QT_QPA_PLATFORM')}; {os.cpu_count()} CPUs")
+    status = bench_next()
+    status |= bench_start()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
