@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# The main job. Until the review app exists: a demonstration of the generator on the paper's examples.
+# The main job: the expert review app. It needs a desktop session (X11 or Wayland).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV=${VENV:-.venv}
-exec "$VENV/bin/python" -m fapreview.cli.demo "$@"
+if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ] && [ "${QT_QPA_PLATFORM:-}" != "offscreen" ]; then
+  echo "run: no display (neither DISPLAY nor WAYLAND_DISPLAY is set): the review app needs a desktop session." >&2
+  echo "run: on a headless machine try: xvfb-run -a make run   (or use the command line: .venv/bin/fapreview --help)" >&2
+  exit 1
+fi
+exec "$VENV/bin/python" -m fapreview.app "$@"
