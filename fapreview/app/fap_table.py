@@ -6,7 +6,10 @@ each row holds the whole trace (inputs, r, w, raw range, notes). Display only.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from .controller import FapRow
@@ -30,10 +33,12 @@ class FapTable(QTableWidget):
         header.setStretchLastSection(True)
         self._shown: tuple[tuple[int, int, int, str], ...] = ()
 
-    def set_rows(self, rows: list[FapRow]) -> None:
-        """Show ``rows``. Moving between samples of one candidate changes only the values, so
-        only that column is rewritten (the review's "next" stays fast)."""
-        shape = tuple((r.fap, r.lo, r.hi, r.rule) for r in rows)
+    def set_rows(self, rows: list[FapRow], cannot_show: Mapping[int, str] | None = None) -> None:
+        """Show ``rows``; FAPs the head cannot show are marked, never hidden. Moving between
+        samples of one candidate changes only the values, so only that column is rewritten (the
+        review's "next" stays fast)."""
+        cannot_show = cannot_show or {}
+        shape = tuple((r.fap, r.lo, r.hi, r.rule, cannot_show.get(r.fap, "")) for r in rows)
         if shape == self._shown:
             for i, row in enumerate(rows):
                 self.item(i, 3).setText("" if row.value is None else str(row.value))
@@ -41,11 +46,15 @@ class FapTable(QTableWidget):
         self.setUpdatesEnabled(False)
         self.setRowCount(len(rows))
         for i, row in enumerate(rows):
+            why = cannot_show.get(row.fap)
+            rule = row.rule + (" — not shown by this head" if why else "")
             cells = (str(row.fap), row.name, f"[{row.lo}, {row.hi}]",
-                     "" if row.value is None else str(row.value), row.rule)
+                     "" if row.value is None else str(row.value), rule)
             for j, text in enumerate(cells):
                 item = QTableWidgetItem(text)
-                item.setToolTip(row.detail)
+                item.setToolTip(row.detail + (f"\nThis head cannot show it: {why}" if why else ""))
+                if why:
+                    item.setForeground(QBrush(QColor("#c92a2a")))
                 if j in (0, 3):
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 self.setItem(i, j, item)

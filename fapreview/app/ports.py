@@ -152,6 +152,9 @@ class RenderPort(Protocol):
     def from_png(self, png: bytes) -> Rendered:
         """Decode a cached PNG into what :meth:`submit` would have given."""
 
+    def cannot_show(self) -> dict[int, str]:
+        """FAP -> why the head cannot show it (empty until the service is up)."""
+
     def close(self) -> None: ...
 
 

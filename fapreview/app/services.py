@@ -216,6 +216,15 @@ class RenderAdapter:
         else:
             out.set_result(Rendered(image, png))
 
+    def cannot_show(self) -> dict[int, str]:
+        """FAP -> why this head cannot show it (tongue, pupils...), once the service is up (the
+        face builds the head's rig once; this reads the same cached rig)."""
+        if not (self.service_ready.done() and self.service_ready.exception() is None):
+            return {}
+        from ..face.deform import build_rig
+        from ..face.mesh import load_head
+        return dict(build_rig(load_head(self.mesh_dir)).unsupported)
+
     def from_png(self, png: bytes) -> Rendered:
         image = QImage()
         image.loadFromData(png, "PNG")

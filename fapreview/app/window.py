@@ -73,6 +73,7 @@ class MainWindow(QMainWindow):
                                  synchronous=synchronous)
         self._first_render_done = False
         self.render_unavailable: str | None = None
+        self.cannot_show: dict[int, str] = {}
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
         errors.show_in(self)
@@ -207,8 +208,14 @@ class MainWindow(QMainWindow):
         elif "position" in what:
             self.list.follow()
         if what & {"items", "position"}:
-            self.table.set_rows(c.fap_rows())
-        self.header.setText(c.describe_current())
+            self.table.set_rows(c.fap_rows(), self.cannot_show)
+        header = c.describe_current()
+        cand = c.current_candidate
+        hidden = sorted(f for f in (cand.faps if cand else ()) if f in self.cannot_show)
+        if hidden:
+            header += "\nThis head cannot show FAP " + ", ".join(map(str, hidden)) + \
+                " (marked in the table)"
+        self.header.setText(header)
         if self.tabs.currentWidget() is self.grid:
             self.grid.refresh(follow="position" in what or "items" in what)
         self.view_group.blockSignals(True)
@@ -268,6 +275,9 @@ class MainWindow(QMainWindow):
             self._request_renders()
             self.errors.report(err, "No renderer")
         else:
+            with self.errors.reporting():
+                self.cannot_show = self.render.cannot_show() if self.render else {}
+                self._on_changed({"position"})
             self.status.showMessage("Renderer ready", 3000)
 
     def _update_title(self) -> None:

@@ -58,8 +58,8 @@ def make_window(qtbot, lexicon, library, errors):
     """A real window over a store and a renderer (or none); closed after the test."""
     made: list[MainWindow] = []
 
-    def make(store, render, reviewer: str | None = None) -> MainWindow:
-        controller = ReviewController(lexicon, library, store, reviewer)
+    def make(store, render, reviewer: str | None = None, library_=None) -> MainWindow:
+        controller = ReviewController(lexicon, library_ or library, store, reviewer)
         window = MainWindow(controller, render, errors, open_store=StoreAdapter.open)
         qtbot.addWidget(window)
         with qtbot.waitActive(window):  # window shortcuts need the active window, offscreen too
