@@ -11,8 +11,8 @@ from typing import Any
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QImage
-from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSpinBox,
-                               QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
+                               QSpinBox, QVBoxLayout, QWidget)
 
 from .controller import ReviewController
 from .face_view import FaceView
@@ -34,10 +34,14 @@ class Cell(QWidget):
         self.face.clicked.connect(lambda: self.target and self.enlarge.emit(self.target))
         self.caption = QLabel("")
         self.caption.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.caption.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         buttons = QHBoxLayout()
         self.buttons: dict[str, QPushButton] = {}
         for verdict, text in (("approve", "Approve"), ("reject", "Reject"), ("skip", "Skip")):
             b = QPushButton(text)
+            b.setToolTip(f"{text} this sample")
+            b.setMinimumWidth(30)  # a cell may be narrow: the grid must fit a 1280-pixel screen
+            b.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             b.setObjectName(f"cell_{verdict}")
             b.clicked.connect(lambda _c=False, v=verdict: self.target and
