@@ -274,8 +274,17 @@ def choose_points(body: dict, eyes: dict, units: dict) -> tuple[dict, dict]:
     put("2.1", int(np.argmax(mo)), "vertex moved most by MakeHuman's mouth-open unit, on the midline "
         "at the bottom of the chin's front curve (gnathion)")
     boss = chin[(pos[chin, 1] < pos[v23, 1] - 0.015) & (pos[chin, 1] > pos[int(np.argmax(mo)), 1])]
-    put("2.10", int(boss[np.argmax(pos[boss, 2])]), "most anterior midline vertex of the chin between "
-        "the lower lip and 2.1 (pogonion, the chin boss)")
+    # below the labiomental sulcus (the deepest midline point under the lower lip): the highest
+    # point of the window is the lower lip's own bulge, not the chin
+    boss = boss[np.argsort(-pos[boss, 1])]  # downwards
+    k = 0
+    while k + 1 < len(boss) and pos[boss[k + 1], 2] <= pos[boss[k], 2]:
+        k += 1  # down the lower lip's bulge into the sulcus
+    boss = boss[k + 1:] if k + 1 < len(boss) else boss
+    put("2.10", int(boss[np.argmax(pos[boss, 2])]), "most anterior midline vertex of the chin below "
+        "the labiomental sulcus (where the midline profile, walked down from 15 mm under 2.3, first turns "
+        "forward again) "
+        "and above 2.1: pogonion, the chin boss")
 
     # --- eyes: the lid margin is the edge loop through the upper lid vertex moved most by closure
     closure = unit_magnitude(units, "eye-left-closure")
@@ -307,9 +316,12 @@ def choose_points(body: dict, eyes: dict, units: dict) -> tuple[dict, dict]:
     put("5.1", surface_near((p37[0] + p83[0]) / 2 + 0.008, (p33[1] + p83[1]) / 2 - 0.005),
         "front-most vertex near the middle of the cheek: x 8 mm lateral of halfway between 3.7 and "
         "8.3, y 5 mm below halfway between 3.3 and 8.3", uncertain=True)
-    put("5.3", surface_near(p37[0] - 0.004, p33[1] - 0.012),
-        "front-most vertex 12 mm below the lower lid and 4 mm medial of the outer eye corner "
-        "(the cheek bone's prominence)", uncertain=True)
+    # 20 mm (not 12) below the lid: lift_l_cheek moves 5.3 by up to ~18 mm (Greta's AU6, 400 ENS
+    # units); a point closer to the lid than that would have to pass the lower lid's margin, which
+    # no skin can do without folding. The malar prominence lies this far below the lid margin.
+    put("5.3", surface_near(p37[0] - 0.004, p33[1] - 0.020),
+        "front-most vertex 20 mm below the lower lid and 4 mm medial of the outer eye corner "
+        "(the cheek bone's prominence, below the infraorbital rim)", uncertain=True)
 
     for left, right in (("2.4", "2.5"), ("2.6", "2.7"), ("2.8", "2.9"), ("8.3", "8.4"), ("8.5", "8.6"),
                         ("8.7", "8.8"), ("3.1", "3.2"), ("3.3", "3.4"), ("3.7", "3.12"), ("3.11", "3.8"),
@@ -335,7 +347,8 @@ def choose_points(body: dict, eyes: dict, units: dict) -> tuple[dict, dict]:
                   "how": "estimate, not a surface point: on the midline at the height of the lip "
                          "corners (about the atlas), 35% of the way from the back to the front of the "
                          "neck's midline slice 1 cm below 2.1", "uncertain": True}
-    extras = {"jaw_rotation_fit": fit_jaw(pos, units)}
+    extras = {"jaw_rotation_fit": fit_jaw(pos, units), "lip_inner_loop": inner, "lid_loop_left": lid,
+              "lid_loop_right": topo.ring(mirror_vertex(pos, v31))}
     return pts, extras
 
 
@@ -456,6 +469,42 @@ def build(out_dir: Path, cache: Path) -> None:
     lid_l = np.clip(lid_l / lid_l[points["3.1"]["vertex"]], 0, 1)
     lid_r = np.clip(lid_r / lid_r[points["3.2"]["vertex"]], 0, 1)
 
+    # the corner puller (smile) unit: where the skin round a lip corner follows it (nasolabial
+    # region, cheek); one map for both sides, split by the deformation's side ramp
+    cp = unit_magnitude(units, "mouth-corner-puller")[keep]
+    cp = np.clip(cp / cp[points["8.3"]["vertex"]], 0.0, 1.0)
+    # contact arcs: the innermost lip loop (+1 upper arc, -1 lower arc, 0 at the two corners) and
+    # each eye's lid-margin loop (+1 upper lid, -1 lower lid, 0 at the corners), for the
+    # deformation's ordering guards (the upper lip never below the lower one, nor lid below lid)
+    def arcs(loop: list[int], y_split: float, corners: tuple[int, int]) -> np.ndarray:
+        out = np.zeros(len(keep))
+        for k in loop:
+            if k in corners or local[k] < 0:
+                continue
+            out[local[k]] = 1.0 if pos[k, 1] >= y_split else -1.0
+        return out
+
+    lip_loop = extras["lip_inner_loop"]
+    c_l, c_r = max(lip_loop, key=lambda k: pos[k, 0]), min(lip_loop, key=lambda k: pos[k, 0])
+    # the loop starts at 2.2 and leaves towards +x along the upper arc, reaches the left corner,
+    # comes back along the lower arc through 2.3 to the right corner and up to 2.2
+    i_l, i_r = lip_loop.index(c_l), lip_loop.index(c_r)
+    contact = np.zeros(len(keep))
+    for i, k in enumerate(lip_loop):
+        if k in (c_l, c_r):
+            continue
+        contact[local[k]] = 1.0 if (i < i_l or i > i_r) else -1.0
+    lid_maps = {}
+    for side, loop in (("left", extras["lid_loop_left"]), ("right", extras["lid_loop_right"])):
+        ends = (max(loop, key=lambda k: pos[k, 0]), min(loop, key=lambda k: pos[k, 0]))
+        a, b = pos[ends[0]], pos[ends[1]]
+        chord = lambda k: a[1] + (pos[k, 0] - a[0]) / (b[0] - a[0]) * (b[1] - a[1])  # noqa: E731
+        m = np.zeros(len(keep))
+        for k in loop:
+            if k not in ends:
+                m[local[k]] = 1.0 if pos[k, 1] > chord(k) else -1.0
+        lid_maps[side] = m
+
     # --- mouth interior: flood from inside the lips, walled by the innermost lip loop
     inner = set(topo.ring(points["2.2"]["source_vertex"]))
     allowed = np.zeros(N_BODY, bool)
@@ -512,6 +561,9 @@ def build(out_dir: Path, cache: Path) -> None:
         source_index=keep.astype(np.int32),
         map_jaw=jaw.astype(np.float32), map_lid_upper_left=lid_l.astype(np.float32),
         map_lid_upper_right=lid_r.astype(np.float32), map_mouth_interior=cav,
+        map_corner_puller=cp.astype(np.float32), map_lip_contact=contact.astype(np.float32),
+        map_lid_margin_left=lid_maps["left"].astype(np.float32),
+        map_lid_margin_right=lid_maps["right"].astype(np.float32),
         **{f"eye_{s}_{k}": (eyes[s][k].astype(np.int32) if k == "faces" else eyes[s][k].astype(np.float32))
            for s in ("left", "right") for k in ("vertices", "uv", "faces", "centre")},
     )
@@ -536,7 +588,11 @@ def build(out_dir: Path, cache: Path) -> None:
         "maps": {"jaw": "clip((m - 0.1) / 0.8, 0, 1), m = |mouth-open| / its largest value",
                  "lid_upper_left/right": "|eye-*-closure| / its value at 3.1 (3.2), clipped to 1",
                  "mouth_interior": "vertices reached from behind 2.2 without crossing the innermost "
-                                   "lip loop (drawn dark)"},
+                                   "lip loop (drawn dark)",
+                 "corner_puller": "|mouth-corner-puller| / its value at 8.3, clipped to 1 (both sides)",
+                 "lip_contact": "innermost lip loop: +1 upper arc, -1 lower arc, 0 corners and elsewhere",
+                 "lid_margin_left/right": "lid-margin loop: +1 upper lid, -1 lower lid (split by the "
+                                          "chord between the eye's corners), 0 corners and elsewhere"},
         "unsupported": {"6.1-6.4": "no tongue in this mesh", "9.8-9.11": "no teeth",
                         "10.x": "ears not rigged", "pupils": "iris and pupil are a texture"},
         "feature_points": dict(sorted(points.items(), key=lambda kv: [int(x) for x in kv[0].split(".")])),

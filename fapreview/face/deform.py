@@ -73,38 +73,45 @@ class Zone:
     family: str | None = None
     direction: str = "axis"
     squash_x: float = 1.0
+    kind: str = "raised"  # "raised" (raised cosine), "brow" (brow line + forehead), "cheek"
 
 
 def _zones() -> dict[int, Zone]:
     z: dict[int, Zone] = {}
-    # inner lip (group 2) and outer lip (group 8): vertical families per lip, corners in both
+    # every vertical mouth FAP - inner lip (group 2), outer lip (group 8), the corners and the
+    # chin - is one family: a partition of unity over all their feature points (masked per lip),
+    # so that each point moves exactly by its own FAP whatever its neighbours do, and the lower
+    # lip's FAPs do not add up with the corners' or the chin's at the same skin
     for fap, fp in ((4, "2.2"), (8, "2.6"), (9, "2.7"), (51, "8.1"), (55, "8.5"), (56, "8.6")):
-        z[fap] = Zone(fp, 0.42, "MW0", "lip_upper", "lip_upper_y")
+        z[fap] = Zone(fp, 0.42, "MW0", "lip_upper", "mouth_y")
     for fap, fp in ((5, "2.3"), (10, "2.8"), (11, "2.9"), (52, "8.2"), (57, "8.7"), (58, "8.8")):
-        z[fap] = Zone(fp, 0.42, "MW0", "lip_lower", "lip_lower_y")
+        z[fap] = Zone(fp, 0.42, "MW0", "lip_lower", "mouth_y")
+    # the corners reach into the nasolabial region and the cheek (MakeHuman's corner-puller unit)
     for fap, fp, side in ((12, "2.4", "left"), (13, "2.5", "right"), (59, "8.3", "left"), (60, "8.4", "right")):
-        z[fap] = Zone(fp, 0.5, "MW0", f"side_{side}", "lip_y")
+        z[fap] = Zone(fp, 0.9, "MW0", f"side_{side}", "mouth_y", kind="corner")
     for fap, fp, side in ((6, "2.4", "left"), (7, "2.5", "right"), (53, "8.3", "left"), (54, "8.4", "right")):
-        z[fap] = Zone(fp, 0.5, "MW0", f"side_{side}", "lip_x")
+        z[fap] = Zone(fp, 0.9, "MW0", f"side_{side}", "lip_x", kind="corner")
     z[16] = Zone("2.3", 0.45, "MW0", "lip_lower")
     z[17] = Zone("2.2", 0.45, "MW0", "lip_upper")
-    z[18] = Zone("2.10", 0.4, "MW0", "jaw")
+    z[18] = Zone("2.10", 0.4, "MW0", "jaw", "mouth_y")
     # lids: slide over the eyeball
     z[19] = Zone("3.1", 0.32, "ES0", "lid_upper_left", direction="lid", squash_x=0.6)
     z[20] = Zone("3.2", 0.32, "ES0", "lid_upper_right", direction="lid", squash_x=0.6)
     z[21] = Zone("3.3", 0.30, "ES0", "lid_lower_left", direction="lid", squash_x=0.6)
     z[22] = Zone("3.4", 0.30, "ES0", "lid_lower_right", direction="lid", squash_x=0.6)
-    # brows: one vertical family per brow, squeeze on the inner end
+    # brows: a lateral partition of unity along each brow times a vertical profile that is 1 on
+    # the brow line, 0 at the upper lid and fades slowly up the forehead (the frontalis lifts the
+    # whole forehead's skin; a short fall-off above the brow folds it for large raises)
     for fap, fp, side in ((31, "4.1", "left"), (33, "4.3", "left"), (35, "4.5", "left"),
                           (32, "4.2", "right"), (34, "4.4", "right"), (36, "4.6", "right")):
-        z[fap] = Zone(fp, 0.42, "ES0", f"brow_{side}", f"brow_{side}_y")
+        z[fap] = Zone(fp, BROW_REACH, "ES0", f"brow_{side}", f"brow_{side}_y", kind="brow")
     z[37] = Zone("4.1", 0.4, "ES0", "brow_left")
     z[38] = Zone("4.2", 0.4, "ES0", "brow_right")
-    # cheeks
+    # cheeks: 39/40 puff; 41/42 lift the cheek mass, the lower lid following only partly
     z[39] = Zone("5.1", 0.5, "ES0", "cheek_left")
     z[40] = Zone("5.2", 0.5, "ES0", "cheek_right")
-    z[41] = Zone("5.3", 0.45, "ES0", "cheek_left")
-    z[42] = Zone("5.4", 0.45, "ES0", "cheek_right")
+    z[41] = Zone("5.3", CHEEK_REACH, "ES0", "side_left", kind="cheek")
+    z[42] = Zone("5.4", CHEEK_REACH, "ES0", "side_right", kind="cheek")
     # nose
     z[61] = Zone("9.1", 0.25, "ENS0", "side_left")
     z[62] = Zone("9.2", 0.25, "ENS0", "side_right")
@@ -112,6 +119,17 @@ def _zones() -> dict[int, Zone]:
     z[64] = Zone("9.3", 0.35, "ENS0", "all")
     return z
 
+
+#: Reach of a brow raise's zone (x ES0): up the forehead, ~80 mm on the default head.
+BROW_REACH = 1.45
+#: How far above the brow line the forehead still follows a raise, in ES0 (~65 mm).
+FOREHEAD_HEIGHT = 1.1
+#: Reach of a cheek lift's zone (x ES0).
+CHEEK_REACH = 0.75
+#: Share of a cheek lift that the lower lid's margin takes (the rest is taken up by the skin
+#: between the cheek bone and the lid bunching up; it must stay well above 1 - distance/lift
+#: for the skin not to fold: on the default head 5.3 is 20 mm below the lid, a 400-ENS lift 18 mm).
+LID_FOLLOWS_CHEEK = 0.22
 
 ZONES: Mapping[int, Zone] = MappingProxyType(_zones())
 #: jaw translations share the jaw map as their zone
@@ -136,6 +154,7 @@ class Rig:
     weights: sp.csr_matrix
     columns: tuple[int, ...]
     column_of: Mapping[int, int]
+    negative_column_of: Mapping[int, int]  # FAP -> column used for its negative values
     units: np.ndarray  # (k,) model units per FAP value of each column
     jaw: np.ndarray | None  # (n,) jaw weight
     head_weight: np.ndarray  # (n,) how much of the head rotation each skin vertex takes
@@ -144,6 +163,48 @@ class Rig:
     normal_matrix: sp.csr_matrix  # (n, m) vertex <- face incidence, for normals
     edge_matrices: tuple[sp.csr_matrix, sp.csr_matrix]  # (m, n): edges v1 - v0 and v2 - v0 per face
     eye_guard: Mapping[str, tuple[np.ndarray, np.ndarray, float]]  # side -> (vertices, floor r, R)
+    order_guards: tuple[OrderGuard, ...] = ()
+
+
+@dataclass(frozen=True, eq=False)
+class OrderGuard:
+    """Keeps one arc above another (upper lip over lower lip, upper lid over lower lid).
+
+    ``upper``/``lower`` are paired vertices (same x in the neutral face); where a pose puts a
+    lower one higher than its partner minus ``gap``, the overlap is undone by moving the two
+    apart, each in proportion to how far the *other* one was driven: the arc a FAP pushes keeps
+    its place (its feature point stays exact) and the passive arc yields, as a lip pressed
+    against the other pushes it. The correction spreads smoothly to the skin round each arc
+    (``spread_*``, (n, pairs) sparse, 1 at the pair's own vertex)."""
+
+    name: str
+    upper: np.ndarray
+    lower: np.ndarray
+    gap: np.ndarray
+    spread_upper: sp.csr_matrix  # (n, distinct upper vertices)
+    spread_lower: sp.csr_matrix
+    upper_anchor: np.ndarray  # pair -> column of spread_upper
+    lower_anchor: np.ndarray
+
+    def apply(self, skin: np.ndarray, neutral: np.ndarray) -> np.ndarray:
+        over = skin[self.lower, 1] - skin[self.upper, 1] + self.gap
+        if not (over > 0).any():
+            return skin
+        du = np.abs(skin[self.upper, 1] - neutral[self.upper, 1])
+        dl = np.abs(skin[self.lower, 1] - neutral[self.lower, 1])
+        share_upper = (dl + 1e-7) / (du + dl + 2e-7)
+        for _ in range(3):
+            over = np.maximum(skin[self.lower, 1] - skin[self.upper, 1] + self.gap, 0.0)
+            if not (over > 1e-7).any():
+                break
+            # per arc vertex the largest push any of its pairs asks for
+            cu = np.zeros(self.spread_upper.shape[1])
+            cl = np.zeros(self.spread_lower.shape[1])
+            np.maximum.at(cu, self.upper_anchor, over * share_upper)
+            np.maximum.at(cl, self.lower_anchor, over * (1.0 - share_upper))
+            skin[:, 1] += self.spread_upper @ cu
+            skin[:, 1] -= self.spread_lower @ cl
+        return skin
 
 
 def masks(head: Head) -> dict[str, np.ndarray]:
@@ -227,14 +288,201 @@ def _lid_directions(head: Head, side: str, sign: float) -> np.ndarray:
 
 
 def _zone_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """(raised-cosine envelope times mask, distance to the feature point) for one zone."""
+    """(raised-cosine envelope times mask, distance to the feature point) for one zone.
+
+    A "corner" zone (lip corners) reaches further: where MakeHuman's corner-puller unit moves
+    the skin (nasolabial region, cheek) its normalised magnitude is the envelope, cut smoothly
+    to 0 at the zone's radius."""
     v = head.vertices
     p = head.point(zone.fp)
     delta = v - p
     delta[:, 0] *= zone.squash_x
     dist = np.linalg.norm(delta, axis=1)
     radius = zone.radius * getattr(head.fapu0, zone.scale)
-    return raised_cosine(dist / radius) * mk[zone.mask] * _side_ramp(head, zone), dist
+    if zone.kind == "corner":
+        env = raised_cosine(dist / (0.5 * head.fapu0.MW0))
+        if "corner_puller" in head.maps:
+            env = np.maximum(env, np.asarray(head.maps["corner_puller"]))
+        env = env * (1.0 - _smoothstep(dist, 0.7 * radius, radius))
+    else:
+        env = raised_cosine(dist / radius)
+    return env * mk[zone.mask] * _side_ramp(head, zone), dist
+
+
+def _arc(head: Head, key: str, sign: float) -> np.ndarray | None:
+    """Vertices of a contact arc (``map_<key>`` == sign), sorted by x; None if the head lacks it."""
+    if key not in head.maps:
+        return None
+    idx = np.nonzero(np.asarray(head.maps[key]) * sign > 0.5)[0]
+    if len(idx) < 2:
+        return None
+    return idx[np.argsort(head.vertices[idx, 0])]
+
+
+def _arc_height(head: Head, arc: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """y of an arc at each x (piecewise linear; its end heights beyond its ends)."""
+    return np.interp(x, head.vertices[arc, 0], head.vertices[arc, 1])
+
+
+def _brow_weights(head: Head, side: str) -> dict[str, np.ndarray] | None:
+    """Weights of one brow's three raise FAPs (by feature point), or None without 4.x points.
+
+    Lateral: smoothstep hats between the inner, middle and outer points (a partition of unity
+    along the brow: each point moves by exactly its own FAP, the brow between them follows
+    smoothly). Vertical: 1 on the brow line (through the three points), 0 just above the upper
+    lid's margin, and up the forehead a slow fall-off over FOREHEAD_HEIGHT x ES0, so that even a
+    raise of 25 mm (560 ENS units) stretches the forehead instead of folding it."""
+    names = ("4.1", "4.3", "4.5") if side == "left" else ("4.2", "4.4", "4.6")
+    if not all(n in head.points for n in names):
+        return None
+    v = head.vertices
+    sgn = 1.0 if side == "left" else -1.0
+    ax = sgn * v[:, 0]
+    pts = np.array([head.point(n) for n in names])
+    xi, xm, xo = sgn * pts[:, 0]
+    hats = {names[0]: 1.0 - _smoothstep(ax, xi, xm), names[2]: _smoothstep(ax, xm, xo)}
+    hats[names[1]] = 1.0 - hats[names[0]] - hats[names[2]]
+    y_brow = np.interp(ax, [xi, xm, xo], pts[:, 1])
+    u = v[:, 1] - y_brow
+    es = head.fapu0.ES0
+    up = 1.0 - _smoothstep(u, 0.004, FOREHEAD_HEIGHT * es)
+    arc = _arc(head, f"lid_margin_{side}", +1.0)
+    if arc is not None:
+        y_lid = np.interp(ax, sgn * v[arc, 0][::int(sgn)], v[arc, 1][::int(sgn)])
+    else:
+        top = "3.1" if side == "left" else "3.2"
+        y_lid = np.full(len(v), head.point(top)[1]) if top in head.points else y_brow - 0.012
+    down = _smoothstep(v[:, 1], y_lid + 0.0015, np.maximum(y_brow - 0.002, y_lid + 0.003))
+    vertical = np.where(u >= 0, up, down)
+    front = _smoothstep(v[:, 2], pts[0, 2] - 0.11, pts[0, 2] - 0.05)  # not the back of the head
+    lateral = 1.0 - _smoothstep(ax, xo + 0.15 * es, xo + 0.45 * es)
+    ramp = _smoothstep(ax, -side_ramp_width(pts[0, 0]), side_ramp_width(pts[0, 0]))
+    common = vertical * front * lateral * ramp
+    reach = BROW_REACH * es
+    out = {}
+    for n, h in hats.items():
+        d = np.linalg.norm(v - head.point(n), axis=1)
+        out[n] = np.clip(h, 0.0, 1.0) * common * (1.0 - _smoothstep(d, 0.85 * reach, reach))
+    return out
+
+
+def _cheek_weights(head: Head, zone: Zone) -> np.ndarray:
+    """Weight of a cheek lift (41/42): the cheek mass round 5.3/5.4 rises; the skin between it
+    and the lower lid takes up the difference evenly (a linear profile, so it bunches but never
+    folds while the lift stays below distance / (1 - LID_FOLLOWS_CHEEK)); the lower lid's margin
+    rises by LID_FOLLOWS_CHEEK of the lift, the upper lid not at all. Below 5.3 the weight falls
+    off over 0.55 ES0, sideways over 0.45 ES0."""
+    v = head.vertices
+    p = head.point(zone.fp)
+    side = "left" if p[0] > 0 else "right"
+    es = head.fapu0.ES0
+    arc = _arc(head, f"lid_margin_{side}", -1.0)
+    if arc is not None:
+        y_lid = _arc_height(head, arc, v[:, 0])
+    else:
+        low = "3.3" if side == "left" else "3.4"
+        y_lid = np.full(len(v), head.point(low)[1] if low in head.points else p[1] + 0.012)
+    y_lid = np.maximum(y_lid, p[1] + 0.004)
+    t = (v[:, 1] - p[1]) / (y_lid - p[1])
+    f = LID_FOLLOWS_CHEEK
+    below = raised_cosine((p[1] - v[:, 1]) / (0.55 * es))
+    between = 1.0 - (1.0 - f) * np.clip(t, 0.0, 1.0)
+    # above the lower lid's margin the share f fades out within 8 mm: the upper lid's margin (a
+    # lid gap, 8.5 mm, above) stays, the canthi and the skin beside the eye rise a little with
+    # the lower lid instead of tearing from it
+    above = f * (1.0 - _smoothstep(v[:, 1] - y_lid, 0.0, 0.008))
+    vertical = np.where(t <= 0, below, np.where(t <= 1.0, between, above))
+    lateral = raised_cosine(np.abs(v[:, 0] - p[0]) / (0.45 * es))
+    front = _smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
+    reach = 1.0 - _smoothstep(np.linalg.norm(v - p, axis=1), 0.85 * zone.radius * es, zone.radius * es)
+    return vertical * lateral * front * reach * _side_ramp(head, zone)
+
+
+def _lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
+    """Zone of a negative close_t_*_eyelid (raising the upper lid): the closure map is too narrow
+    for it (the skin over the lid would fold into itself); here the weight falls linearly from 1
+    at the margin to 0 just under the brow, across the lid's width as the closure map has it at
+    the margin."""
+    arc = _arc(head, f"lid_margin_{side}", +1.0)
+    brow = ("4.1", "4.3", "4.5") if side == "left" else ("4.2", "4.4", "4.6")
+    if arc is None or not all(b in head.points for b in brow):
+        return None
+    v = head.vertices
+    x = v[:, 0]
+    y_margin = _arc_height(head, arc, x)
+    bp = np.array([head.point(b) for b in brow])
+    order = np.argsort(bp[:, 0])
+    y_brow = np.interp(x, bp[order, 0], bp[order, 1]) - 0.002
+    t = (v[:, 1] - y_margin) / np.maximum(y_brow - y_margin, 0.004)
+    lateral = np.interp(x, v[arc, 0], closure[arc])
+    return np.clip(1.0 - t, 0.0, 1.0) * np.clip(lateral, 0.0, 1.0) * mask
+
+
+def masks_lid_upper(head: Head, side: str) -> np.ndarray:
+    """1 on the upper lid (above the chord between the eye's corners, within the eye's width),
+    0 elsewhere, soft at the edges."""
+    inner, outer = ("3.11", "3.7") if side == "left" else ("3.8", "3.12")
+    top = "3.1" if side == "left" else "3.2"
+    v = head.vertices
+    if not all(fp in head.points for fp in (inner, outer)):
+        return _smoothstep(v[:, 1] - head.point(top)[1], -0.005, -0.003)
+    a, b = head.point(inner), head.point(outer)
+    t = np.clip((v[:, 0] - a[0]) / (b[0] - a[0]), 0.0, 1.0)
+    chord = a[1] + t * (b[1] - a[1])
+    lo, hi = sorted((a[0], b[0]))
+    within = _smoothstep(v[:, 0], lo - 0.004, lo) * (1.0 - _smoothstep(v[:, 0], hi, hi + 0.004))
+    return _smoothstep(v[:, 1] - chord, -0.0008, 0.0008) * within
+
+
+def _eye_slide_directions(head: Head, side: str, sign: float) -> np.ndarray:
+    """Vertical motion that turns into sliding over the eyeball (tangent) near it: tangent within
+    3 mm of the ball, the plain axis from 10 mm on."""
+    d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1))
+    key = f"eye_{side}"
+    if key not in head.pivots or side not in head.eyes:
+        return d
+    eye = head.eyes[side]
+    radius = float(np.percentile(np.linalg.norm(eye.vertices - eye.centre, axis=1), 95))
+    r = np.linalg.norm(head.vertices - head.pivots[key], axis=1)
+    b = 1.0 - _smoothstep(r, radius + 0.003, radius + 0.010)
+    return d + b[:, None] * (_lid_directions(head, side, sign) - d)
+
+
+def _order_guard(head: Head, name: str, key: str, region_upper: np.ndarray, region_lower: np.ndarray,
+                 gap: float, radius: float) -> OrderGuard | None:
+    """Pairs of an arc's upper and lower vertices (nearest x, both ways) and their spreads."""
+    up, lo = _arc(head, key, +1.0), _arc(head, key, -1.0)
+    if up is None or lo is None:
+        return None
+    v = head.vertices
+    pairs = {(int(up[np.argmin(np.abs(v[up, 0] - v[k, 0]))]), int(k)) for k in lo}
+    pairs |= {(int(k), int(lo[np.argmin(np.abs(v[lo, 0] - v[k, 0]))])) for k in up}
+    pairs_a = np.array(sorted(pairs))
+    u_idx, l_idx = pairs_a[:, 0], pairs_a[:, 1]
+    neutral_gap = v[u_idx, 1] - v[l_idx, 1]
+    g = np.minimum(gap, np.maximum(neutral_gap, 0.0) * 0.5)
+    g = np.where(neutral_gap < 0, neutral_gap, g)  # never acts on the neutral face
+
+    def spread(anchors: np.ndarray, region: np.ndarray) -> sp.csr_matrix:
+        d = np.linalg.norm(v[:, None, :] - v[anchors][None, :, :], axis=2)  # (n, k)
+        near = (d.min(1) < radius) & (region > 0.5)
+        near[anchors] = True
+        rows = np.nonzero(near)[0]
+        dd = d[rows]
+        exact = dd < 1e-9
+        inv = 1.0 / np.maximum(dd, 1e-9) ** 2
+        has = exact.any(1)
+        inv[has] = exact[has] / exact[has].sum(1, keepdims=True)
+        phi = inv / inv.sum(1, keepdims=True)
+        env = raised_cosine(dd.min(1) / radius)
+        w = phi * env[:, None]
+        r, c = np.nonzero(w > 1e-6)
+        return sp.csr_matrix((w[r, c], (rows[r], c)), shape=(len(v), len(anchors)))
+
+    u_unique, u_inv = np.unique(u_idx, return_inverse=True)
+    l_unique, l_inv = np.unique(l_idx, return_inverse=True)
+    return OrderGuard(name, u_idx, l_idx, g, spread(u_unique, region_upper), spread(l_unique, region_lower),
+                      u_inv, l_inv)
 
 
 @functools.lru_cache(maxsize=4)
@@ -247,11 +495,18 @@ def build_rig(head: Head) -> Rig:
     per_fap: dict[int, np.ndarray] = {}
     fap_dirs: dict[int, np.ndarray] = {}
     raw: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    negative: dict[int, np.ndarray] = {}  # FAPs whose negative values use another zone
+    brows = {side: _brow_weights(head, side) for side in ("left", "right")}
     for fap, zone in ZONES.items():
         if zone.fp not in head.points:
             unsupported[fap] = f"feature point {zone.fp} is not on this head"
             continue
-        raw[fap] = _zone_weights(head, zone, mk)
+        if zone.kind == "brow" and brows[zone.mask[5:]] is not None:
+            per_fap[fap] = brows[zone.mask[5:]][zone.fp]
+        elif zone.kind == "cheek":
+            per_fap[fap] = _cheek_weights(head, zone)
+        else:
+            raw[fap] = _zone_weights(head, zone, mk)
     families: dict[str, list[int]] = {}
     for fap, zone in ZONES.items():
         if fap in raw:
@@ -275,12 +530,17 @@ def build_rig(head: Head) -> Rig:
         key = f"lid_upper_{side}"
         if fap in per_fap and key in head.maps:
             per_fap[fap] = np.asarray(head.maps[key]) * mk[key]
+            raise_map = _lid_raise_weights(head, side, np.asarray(head.maps[key]), mk[key])
+            if raise_map is not None:
+                negative[fap] = raise_map
     for fap in per_fap:
         zone = ZONES[fap]
         axis = np.asarray(FAPS[fap].axis, float)
         if zone.direction == "lid":
             side = "left" if fap % 2 == 1 else "right"
             fap_dirs[fap] = _lid_directions(head, side, axis[1])
+        elif zone.kind == "cheek":
+            fap_dirs[fap] = _eye_slide_directions(head, "left" if fap % 2 == 1 else "right", axis[1])
         else:
             fap_dirs[fap] = np.tile(axis, (n, 1))
     jaw = None
@@ -293,8 +553,11 @@ def build_rig(head: Head) -> Rig:
         for fap in (JAW_ROTATION, *JAW_TRANSLATIONS):
             unsupported[fap] = "the head has no jaw joint or no feature point 2.1"
     rows, colidx, data = [], [], []
-    for fap in sorted(per_fap):
-        w = per_fap[fap]
+    neg_cols: dict[int, int] = {}
+    for fap, w in [(f, per_fap[f]) for f in sorted(per_fap)] + [(-f, negative[f]) for f in sorted(negative)]:
+        if fap < 0:
+            neg_cols[-fap] = len(cols)
+            fap = -fap
         nz = np.nonzero(w > 1e-6)[0]
         j = len(cols)
         cols.append(fap)
@@ -332,11 +595,17 @@ def build_rig(head: Head) -> Rig:
         r0 = np.linalg.norm(head.vertices - eye.centre, axis=1)
         near = np.nonzero((r0 >= radius) & (r0 < radius + 0.012))[0]
         guard[side] = (near, np.minimum(r0[near], radius + 0.0006), radius)
+    order = [_order_guard(head, "lips", "lip_contact", mk["lip_upper"], mk["lip_lower"], 0.0, 0.006)]
+    for side in ("left", "right"):
+        upper = masks_lid_upper(head, side)
+        order.append(_order_guard(head, f"lids_{side}", f"lid_margin_{side}", upper, 1.0 - upper,
+                                  0.0003, 0.004))
     return Rig(head=head, weights=weights, columns=tuple(cols),
-               column_of=MappingProxyType({c: i for i, c in enumerate(cols)}), units=units,
+               column_of=MappingProxyType({c: i for i, c in enumerate(cols) if i not in neg_cols.values()}),
+               negative_column_of=MappingProxyType(neg_cols), units=units,
                jaw=jaw, head_weight=head_weight, supported=supported,
                unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix, edge_matrices=edges,
-               eye_guard=MappingProxyType(guard))
+               eye_guard=MappingProxyType(guard), order_guards=tuple(g for g in order if g is not None))
 
 
 # ------------------------------------------------------------------------------------ values
@@ -463,6 +732,8 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
     for fap, value in vals.items():
         j = rig.column_of.get(fap)
         if j is not None:
+            if value < 0 and fap in rig.negative_column_of:
+                j = rig.negative_column_of[fap]
             s[j] = value
     skin = head.vertices + (rig.weights @ (s * rig.units)).reshape(-1, 3)
     open_jaw = vals.get(JAW_ROTATION, 0)
@@ -471,6 +742,9 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
         joint = head.pivots["jaw"]
         moved = (skin - joint) @ rot_x(theta).T + joint
         skin = skin + rig.jaw[:, None] * (moved - skin)
+    # the upper lip stays over the lower one, each upper lid over its lower lid
+    for og in rig.order_guards:
+        og.apply(skin, head.vertices)
     # skin that was outside an eyeball stays outside it (a raised cheek or a closing lid slides
     # over the ball instead of cutting through it)
     for side, (near, floor, _) in rig.eye_guard.items():

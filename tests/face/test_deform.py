@@ -8,6 +8,7 @@ their vertical component is exact and the forward one is free).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 
@@ -27,6 +28,13 @@ def moved(rig, values, fp):
     return feature_point_position(rig, deform(rig, values, warn=False), fp) - rig.head.point(fp)
 
 
+@pytest.fixture(scope="module")
+def zones_only(rig):
+    """The rig without its ordering guards: the influence zones alone (the guards, which move a
+    passive lip or lid out of the way of a driven one, are tested on their own below)."""
+    return dataclasses.replace(rig, order_guards=())
+
+
 @pytest.mark.parametrize("fap", LINEAR)
 def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
     zone = ZONES[fap]
@@ -41,17 +49,17 @@ def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
     assert np.linalg.norm(off) <= 0.02 * expected + 1e-6, (fap, d)
 
 
-@pytest.mark.parametrize("fap", [4, 31, 19, 61, 12, 53, 39])
-def test_negative_values_move_the_other_way(rig, head, fap):
+@pytest.mark.parametrize("fap", [4, 31, 19, 61, 12, 53, 39, 41, 5, 20])
+def test_negative_values_move_the_other_way(zones_only, head, fap):
     fp = ZONES[fap].fp
-    d_pos = moved(rig, {fap: 200}, fp)
-    d_neg = moved(rig, {fap: -200}, fp)
+    d_pos = moved(zones_only, {fap: 200}, fp)
+    d_neg = moved(zones_only, {fap: -200}, fp)
     np.testing.assert_allclose(d_neg, -d_pos, atol=1e-7)
 
 
 @pytest.mark.parametrize("fap", LINEAR)
-def test_skin_outside_the_zone_does_not_move(rig, head, fap):
-    pose = deform(rig, {fap: VALUE}, warn=False)
+def test_skin_outside_the_zone_does_not_move(zones_only, head, fap):
+    pose = deform(zones_only, {fap: VALUE}, warn=False)
     zone = ZONES[fap]
     radius = zone.radius * getattr(head.fapu0, zone.scale)
     delta = head.vertices - head.point(zone.fp)
@@ -70,7 +78,8 @@ PAIRS = [(6, 7), (12, 13), (53, 54), (59, 60), (8, 9), (10, 11), (55, 56), (57, 
 
 
 @pytest.mark.parametrize("left,right", PAIRS)
-def test_left_and_right_are_not_swapped(rig, head, left, right):
+def test_left_and_right_are_not_swapped(zones_only, head, left, right):
+    rig = zones_only
     from fapreview.face.deform import side_ramp_width
 
     x = head.vertices[:, 0]
@@ -85,11 +94,32 @@ def test_left_and_right_are_not_swapped(rig, head, left, right):
 
 
 def test_the_lips_do_not_follow_each_other(rig, head):
+    """Parting (or pushing forward) one lip leaves the other where it is."""
     upper = [head.points[p].vertex for p in ("2.2", "8.1")]
     lower = [head.points[p].vertex for p in ("2.3", "8.2")]
-    for fap, stay in ((5, upper), (52, upper), (10, upper), (16, upper), (4, lower), (51, lower), (17, lower)):
-        pose = deform(rig, {fap: 400}, warn=False)
+    for fap, value, stay in ((5, -400, upper), (52, -400, upper), (10, -400, upper), (16, 400, upper),
+                             (4, -400, lower), (51, -400, lower), (17, 400, lower)):
+        pose = deform(rig, {fap: value}, warn=False)
         assert np.abs(pose.skin[stay] - head.vertices[stay]).max() < 1e-6, fap
+
+
+def lip_arcs(head):
+    """(upper, lower) vertex pairs of the innermost lip loop, matched by x in the neutral face."""
+    m = np.asarray(head.maps["lip_contact"])
+    up, lo = np.nonzero(m > 0.5)[0], np.nonzero(m < -0.5)[0]
+    x = head.vertices[:, 0]
+    return np.array([up[np.argmin(np.abs(x[up] - x[k]))] for k in lo]), lo
+
+
+def test_a_lip_pressed_against_the_other_pushes_it_and_keeps_its_own_place(rig, head):
+    up, lo = lip_arcs(head)
+    floor = np.minimum(head.vertices[up, 1] - head.vertices[lo, 1], 0.0)  # a few touch slightly crossed
+    for fap, value in ((5, 400), (10, 500), (4, 300), (8, 400), (52, 600)):
+        pose = deform(rig, {fap: value}, warn=False)
+        gap = pose.skin[up, 1] - pose.skin[lo, 1]
+        assert (gap - floor).min() > -1e-5, (fap, (gap - floor).min())
+        d = moved(rig, {fap: value}, ZONES[fap].fp)
+        assert d @ np.asarray(FAPS[fap].axis) == pytest.approx(value * head.fapu0.unit(fap), rel=0.01), fap
 
 
 def test_the_lids_do_not_follow_each_other(rig, head):
