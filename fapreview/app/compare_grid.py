@@ -91,6 +91,7 @@ class CompareGrid(QWidget):
         self.next_page.clicked.connect(lambda: self._turn(1))
         self.title = QLabel("")
         self.title.setObjectName("compareTitle")
+        self.title.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         top = QHBoxLayout()
         top.addWidget(self.title, 1)
         top.addWidget(QLabel("Grid"))

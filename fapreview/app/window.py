@@ -16,8 +16,8 @@ from PySide6.QtCore import QEvent, QObject, Qt, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QButtonGroup, QCheckBox,
                                QComboBox, QFileDialog, QHBoxLayout, QLabel, QLineEdit,
-                               QMainWindow, QPushButton, QRadioButton, QSplitter, QTabWidget,
-                               QTextEdit, QVBoxLayout, QWidget)
+                               QMainWindow, QPushButton, QRadioButton, QSizePolicy, QSplitter,
+                               QTabWidget, QTextEdit, QVBoxLayout, QWidget)
 
 from ..core.lexicon import ARCHETYPES
 from .candidate_list import CandidateList
@@ -109,6 +109,7 @@ class MainWindow(QMainWindow):
         self.header = QLabel("")
         self.header.setObjectName("reviewHeader")
         self.header.setWordWrap(True)
+        self.header.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.face = FaceView(minimum=256)
         self.face.setObjectName("face")
         self.face.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
