@@ -126,7 +126,8 @@ def bench_next(steps: int = 30) -> int:
         cold.append(window.face.painted_at - t0)
         window.queue._cache.clear()
 
-    print("1. 'next' key -> next sample painted in the review (512 px renders, offscreen Qt)")
+    print("1. 'next' key -> next sample painted in the review (512 px renders, Qt platform "
+          f"{QApplication.platformName()})")
     print(f"   rendered ahead:           {_ms(ahead)}   target < 100 ms")
     print(f"   baseline (bare repaint):  {_ms(baseline)}")
     print(f"   not rendered ahead:       {_ms(cold)}")
