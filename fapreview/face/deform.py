@@ -78,8 +78,8 @@ class Zone:
 
 def _zones() -> dict[int, Zone]:
     z: dict[int, Zone] = {}
-    # every vertical mouth FAP - inner lip (group 2), outer lip (group 8), the corners and the
-    # chin - is one family: a partition of unity over all their feature points (masked per lip),
+    # every vertical lip FAP - inner lip (group 2), outer lip (group 8) and the corners - is one
+    # family: a partition of unity over all their feature points (masked per lip),
     # so that each point moves exactly by its own FAP whatever its neighbours do, and the lower
     # lip's FAPs do not add up with the corners' or the chin's at the same skin
     for fap, fp in ((4, "2.2"), (8, "2.6"), (9, "2.7"), (51, "8.1"), (55, "8.5"), (56, "8.6")):
@@ -93,7 +93,10 @@ def _zones() -> dict[int, Zone]:
         z[fap] = Zone(fp, 0.9, "MW0", f"side_{side}", "lip_x", kind="corner")
     z[16] = Zone("2.3", 0.45, "MW0", "lip_lower")
     z[17] = Zone("2.2", 0.45, "MW0", "lip_upper")
-    z[18] = Zone("2.10", 0.4, "MW0", "jaw", "mouth_y")
+    # the chin boss is not an anchor of the mouth's partition: when depress_chin is not set, the
+    # chin's skin must follow a dropped lower lip rather than pin it (which folds it); its own
+    # zone is small so that it hardly reaches the lower lip's outer contour (8.2, 11 mm above)
+    z[18] = Zone("2.10", 0.3, "MW0", "jaw")
     # lids: slide over the eyeball
     z[19] = Zone("3.1", 0.32, "ES0", "lid_upper_left", direction="lid", squash_x=0.6)
     z[20] = Zone("3.2", 0.32, "ES0", "lid_upper_right", direction="lid", squash_x=0.6)
@@ -234,6 +237,14 @@ def masks(head: Head) -> dict[str, np.ndarray]:
         s = m[f"side_{side}"]
         m[f"lid_upper_{side}"] = above * s
         m[f"lid_lower_{side}"] = (1.0 - above) * s
+        arc = _arc(head, f"lid_margin_{side}", -1.0)
+        if arc is not None:
+            # the lower lid's FAPs fade out within a lid gap above its margin instead of at the
+            # corners' chord: at the canthi the upper lid rises a little with the lower one
+            # rather than the skin tearing between them (the lid guard keeps them apart)
+            y_low = _arc_height(head, arc, x)
+            gap = head.fapu0.IRISD0
+            m[f"lid_lower_{side}"] = (1.0 - _smoothstep(y - y_low, 0.0, 0.9 * gap)) * s
         brow_base = head.point(top)[1]
         m[f"brow_{side}"] = _smoothstep(y - brow_base, 0.002, 0.009) * s
         low = {"left": "3.3", "right": "3.4"}[side]
