@@ -37,6 +37,11 @@ def _store_target(target: Target) -> StoreTarget:
     return StoreTarget(int(target[0]), None if target[1] is None else int(target[1]))
 
 
+#: Seconds a verdict waits for another process holding the database before the window says so:
+#: a reviewer should not stare at a frozen window for the store's batch default of 30 s.
+INTERACTIVE_PATIENCE = 3.0
+
+
 class StoreAdapter:
     """:class:`~fapreview.app.ports.StorePort` over :class:`fapreview.review.store.Store`.
     Targets are (candidate id, sample index or None), as the store's ``Target`` is."""
@@ -45,8 +50,9 @@ class StoreAdapter:
         self.store = store
 
     @classmethod
-    def open(cls, path: str | os.PathLike[str] | None) -> StoreAdapter:
-        return cls(Store.open(path))
+    def open(cls, path: str | os.PathLike[str] | None,
+             patience: float = INTERACTIVE_PATIENCE) -> StoreAdapter:
+        return cls(Store.open(path, patience=patience))
 
     @property
     def path(self) -> Path:

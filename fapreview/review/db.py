@@ -203,13 +203,14 @@ def _too_new(path: Path, version: int) -> SchemaTooNewError:
 # ------------------------------------------------------------------------------- error mapping
 
 
-def translate(err: sqlite3.Error, path: Path, doing: str = "using") -> StoreError:
+def translate(err: sqlite3.Error, path: Path, doing: str = "using",
+              patience: float = PATIENCE) -> StoreError:
     """Turn SQLite's terse error into a message a reviewer can act on."""
     code = (getattr(err, "sqlite_errorcode", 0) or 0) & 0xFF
     text = str(err)
     if code in _BUSY or "locked" in text:
         return StoreBusyError(
-            f"{path} is busy: another fapreview has held it for more than {PATIENCE:.0f} s "
+            f"{path} is busy: another fapreview has held it for more than {patience:g} s "
             f"while {doing} it; try again"
         )
     if code == _READONLY or "readonly" in text:
@@ -245,17 +246,22 @@ class Database:
     share it; each window or process should still open its own.
     """
 
-    def __init__(self, conn: sqlite3.Connection, path: Path, readonly: bool) -> None:
+    def __init__(self, conn: sqlite3.Connection, path: Path, readonly: bool,
+                 patience: float = PATIENCE) -> None:
         self._conn = conn
         self.path = path
         self.readonly = readonly
+        #: How long a write waits for another process before giving up with a clear message; an
+        #: interactive window wants seconds, a batch script may wait the default.
+        self.patience = patience
         self._lock = threading.RLock()
 
     # -- opening ----------------------------------------------------------------------------
 
     @classmethod
     def open(cls, path: str | os.PathLike[str], *, readonly: bool = False,
-             migrations: tuple[Migration, ...] = MIGRATIONS) -> Database:
+             migrations: tuple[Migration, ...] = MIGRATIONS,
+             patience: float = PATIENCE) -> Database:
         """Open ``path`` (creating it unless ``readonly``), refusing anything that is not a
         fapreview database of this or an older schema; older ones are migrated first."""
         file = Path(path)
@@ -283,13 +289,13 @@ class Database:
                     "but the file is read-only, so it cannot be migrated"
                 )
             if readonly and version == latest:
-                return cls(probe, file, readonly=True)
+                return cls(probe, file, readonly=True, patience=patience)
         except BaseException:
             probe.close()
             raise
         probe.close()
         _require_writable(file)
-        db = cls(_connect(file, readonly=False), file, readonly=False)
+        db = cls(_connect(file, readonly=False), file, readonly=False, patience=patience)
         try:
             if version < latest:
                 db.migrate(migrations)
@@ -298,7 +304,7 @@ class Database:
             raise
         if readonly:  # migrated on the way: now reopen as asked
             db.close()
-            return cls.open(file, readonly=True, migrations=migrations)
+            return cls.open(file, readonly=True, migrations=migrations, patience=patience)
         return db
 
     # -- transactions -----------------------------------------------------------------------
@@ -321,14 +327,14 @@ class Database:
                 if self._conn.in_transaction:
                     self._conn.execute("ROLLBACK")
                 if isinstance(err, sqlite3.Error):
-                    raise translate(err, self.path, doing) from err
+                    raise translate(err, self.path, doing, self.patience) from err
                 raise
             return result
 
     def read(self, fn: Callable[[sqlite3.Connection], T], doing: str = "reading") -> T:
         """Run ``fn`` in one read transaction, so that several queries see one snapshot."""
         with self._lock:
-            deadline = time.monotonic() + PATIENCE
+            deadline = time.monotonic() + self.patience
             while True:
                 self._begin("BEGIN", doing)
                 try:
@@ -341,14 +347,14 @@ class Database:
                     if _is_busy(err) and time.monotonic() < deadline:
                         time.sleep(0.01)
                         continue
-                    raise translate(err, self.path, doing) from err
+                    raise translate(err, self.path, doing, self.patience) from err
                 except BaseException:
                     if self._conn.in_transaction:
                         self._conn.execute("ROLLBACK")
                     raise
 
     def _begin(self, statement: str, doing: str) -> None:
-        deadline = time.monotonic() + PATIENCE
+        deadline = time.monotonic() + self.patience
         delay = 0.005
         while True:
             try:
@@ -359,7 +365,7 @@ class Database:
                     time.sleep(delay)
                     delay = min(delay * 2, 0.2)
                     continue
-                raise translate(err, self.path, doing) from err
+                raise translate(err, self.path, doing, self.patience) from err
 
     # -- schema -------------------------------------------------------------------------------
 

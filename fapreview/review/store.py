@@ -239,11 +239,15 @@ class Store:
         self._db = db
 
     @classmethod
-    def open(cls, path: str | os.PathLike[str] | None = None, *, readonly: bool = False) -> Store:
+    def open(cls, path: str | os.PathLike[str] | None = None, *, readonly: bool = False,
+             patience: float | None = None) -> Store:
         """Open (or, unless ``readonly``, create) the database at ``path`` (default:
         :func:`default_db_path`). Raises a :class:`~fapreview.review.errors.StoreError` with a
-        clear message for a foreign, truncated, read-only or newer file, and leaves it untouched."""
-        return cls(Database.open(default_db_path() if path is None else path, readonly=readonly))
+        clear message for a foreign, truncated, read-only or newer file, and leaves it untouched.
+        ``patience``: seconds a write waits for another process (default :data:`db.PATIENCE`)."""
+        extra = {} if patience is None else {"patience": patience}
+        return cls(Database.open(default_db_path() if path is None else path, readonly=readonly,
+                                 **extra))
 
     @property
     def path(self) -> Path:

@@ -77,9 +77,10 @@ def test_open_another_database(qtbot, make_window, store, render, tmp_path):
 
 def test_locked_database_is_a_message_and_the_verdict_can_be_given_again(
         qtbot, make_window, store, render, db_path, errors, monkeypatch):
-    import fapreview.review.db as db
+    from fapreview.app.services import INTERACTIVE_PATIENCE
 
-    monkeypatch.setattr(db, "PATIENCE", 0.5)  # the store waits 30 s by default
+    assert store.store.db.patience == INTERACTIVE_PATIENCE  # the app does not wait 30 s
+    store.store.db.patience = 0.5  # keep the test short
     window = make_window(store, render, reviewer="dan")
     generate(window)
     holder = sqlite3.connect(db_path, timeout=0.1)
