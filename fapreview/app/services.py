@@ -227,9 +227,7 @@ class RenderAdapter:
         face builds the head's rig once; this reads the same cached rig)."""
         if not (self.service_ready.done() and self.service_ready.exception() is None):
             return {}
-        from ..face.deform import build_rig
-        from ..face.mesh import load_head
-        return dict(build_rig(load_head(self.mesh_dir)).unsupported)
+        return dict(self.service_ready.result().unsupported(self.mesh_dir))
 
     def from_png(self, png: bytes) -> Rendered:
         image = QImage()

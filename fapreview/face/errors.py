@@ -18,5 +18,9 @@ class FapValueError(FapreviewError, ValueError):
     """A FAP value so far outside any plausible range that rendering it would only mislead."""
 
 
+class RenderRequestError(FapreviewError, ValueError):
+    """A render request the service cannot serve (unknown view or mode, impossible size)."""
+
+
 class FaceWarning(UserWarning):
     """Something the face could not show as asked (a FAP it cannot show, an implausible value)."""

@@ -30,7 +30,7 @@ from typing import Literal
 import numpy as np
 
 from .deform import FapValues, Pose, as_dict, build_rig, check_values, deform
-from .errors import FaceWarning, RenderBackendError
+from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .heatmap import heat_colors
 from .mesh import Head, load_head
 
@@ -152,11 +152,11 @@ class RenderRequest:
         vals = as_dict(self.values)
         object.__setattr__(self, "values", tuple(sorted((f, v) for f, v in vals.items() if v != 0)))
         if self.view not in VIEWS:
-            raise ValueError(f"view {self.view!r}: use one of {', '.join(VIEWS)}")
+            raise RenderRequestError(f"view {self.view!r}: use one of {', '.join(VIEWS)}")
         if self.mode not in MODES:
-            raise ValueError(f"mode {self.mode!r}: use one of {', '.join(MODES)}")
+            raise RenderRequestError(f"mode {self.mode!r}: use one of {', '.join(MODES)}")
         if not (16 <= int(self.size) <= MAX_SIZE):
-            raise ValueError(f"size {self.size}: use 16-{MAX_SIZE} pixels")
+            raise RenderRequestError(f"size {self.size}: use 16-{MAX_SIZE} pixels")
 
     @classmethod
     def of(cls, values: FapValues, **kw) -> RenderRequest:
@@ -323,6 +323,12 @@ class RenderService:
         """Render synchronously (from any thread but the service's own)."""
         return self.submit(request).result()
 
+    def unsupported(self, mesh_dir: str | os.PathLike | None = None) -> Mapping[int, str]:
+        """FAP -> why this head cannot show it (tongue, pupils, ears...), for callers that must
+        say so wherever a profile uses one (the same cached rig the renders use)."""
+        head = load_head(self.default_mesh if mesh_dir is None else str(mesh_dir))
+        return dict(build_rig(head).unsupported)
+
     def close(self) -> None:
         if not self._closed:
             self._closed = True
@@ -362,7 +368,11 @@ class RenderService:
                 except BaseException as err:  # noqa: BLE001 - the caller gets it
                     fut.set_exception(err)
         finally:
-            renderer.delete()
+            # Deleting an EGL renderer tears down the EGL display that every other live renderer
+            # of the process shares (stack.md), so a second service would break; the context
+            # goes with the thread and the process. OSMesa contexts are independent.
+            if self.backend != "egl":
+                renderer.delete()
 
     def _scene(self, pr, scenes: dict, mesh_dir: str | None) -> _Scene:
         head = load_head(mesh_dir if mesh_dir is not None else self.default_mesh)

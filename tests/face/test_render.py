@@ -10,7 +10,8 @@ import sys
 import numpy as np
 import pytest
 
-from fapreview.face.render import RenderRequest, camera_pose
+from fapreview.face.errors import RenderRequestError
+from fapreview.face.render import RenderRequest, RenderService, camera_pose
 
 pytestmark = pytest.mark.render
 SIZE = 256
@@ -114,8 +115,26 @@ def test_requests_are_frozen_and_normalised():
     a = RenderRequest.of({31: 100, 3: 200, 4: 0})
     b = RenderRequest(values=((3, 200), (31, 100)))
     assert a == b and hash(a) == hash(b)
-    with pytest.raises(ValueError):
+    with pytest.raises(RenderRequestError, match="view 'side'"):
         RenderRequest(view="side")
+    with pytest.raises(RenderRequestError, match="size"):
+        RenderRequest(size=5)
+
+
+def test_service_names_what_the_head_cannot_show(service):
+    cannot = service.unsupported()
+    assert {43, 44, 45, 46, 47, 29, 30} <= set(cannot)  # tongue and pupils
+    assert 3 not in cannot and 31 not in cannot
+    assert all(isinstance(why, str) and why for why in cannot.values())
+
+
+@pytest.mark.filterwarnings("error::pytest.PytestUnhandledThreadExceptionWarning")
+def test_two_services_in_one_process_both_keep_working(service):
+    # Closing one EGL service must not tear down the display the other one renders with.
+    other = RenderService()
+    other.render(RenderRequest(size=32))
+    other.close()
+    assert service.render(RenderRequest(size=32)).image.std() > 5
 
 
 def test_osmesa_fallback_renders_too():
