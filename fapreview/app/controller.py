@@ -152,6 +152,7 @@ class ReviewController:
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateItem] = {}
         self.last_generated: list[Any] = []
+        self._seen_version: int | None = None  # the store's data_version when last synced
         if store is not None:
             self.reload()
 
@@ -175,6 +176,7 @@ class ReviewController:
         """Switch databases (the old one is closed by whoever opened it)."""
         self.store = store
         self.position = None
+        self._seen_version = None
         if store is not None and self.reviewer is not None:
             store.ensure_reviewer(self.reviewer)
         self.reload()
@@ -195,6 +197,8 @@ class ReviewController:
     def reload(self) -> None:
         """Read every candidate and this reviewer's statuses again."""
         current = self.current_target
+        # Read the version first: a write that lands while we read is noticed next time.
+        self._seen_version = self.store.data_version() if self.store is not None else None
         self.items = self.store.candidates() if self.store is not None else []
         self._by_id = {c.id: c for c in self.items}
         self.targets = sample_keys(self.items)
@@ -206,6 +210,16 @@ class ReviewController:
             self.position = self._first_unjudged_from(0)
         self._shown_since = self.clock()
         self._changed("items", "statuses", "position")
+
+    def sync(self) -> bool:
+        """Reload when another window or process has written to the database since we last
+        looked (new candidates, colleagues' verdicts); True when it did."""
+        if self.store is None:
+            return False
+        if self.store.data_version() == self._seen_version:
+            return False
+        self.reload()
+        return True
 
     def _refresh_statuses_quiet(self) -> None:
         if self.store is None or self.reviewer is None:

@@ -113,6 +113,9 @@ class StorePort(Protocol):
 
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]: ...
 
+    def data_version(self) -> int:
+        """Changes when another window or process has committed (not on this one's own writes)."""
+
     def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
                seconds: float | None) -> None:
         """Stored (committed) when this returns."""

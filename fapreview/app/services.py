@@ -81,6 +81,9 @@ class StoreAdapter:
         return {(t.candidate_id, t.sample_index): TargetStatus(st.mine, st.status)
                 for t, st in self.store.statuses(reviewer).items()}
 
+    def data_version(self) -> int:
+        return self.store.data_version()
+
     def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
                seconds: float | None) -> None:
         self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)

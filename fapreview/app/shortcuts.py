@@ -35,6 +35,8 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",
              "Request"),
     Shortcut("find_word", ("Ctrl+F",), "Search the lexicon", "Request"),
+    Shortcut("reload", ("F5",), "Reload candidates and verdicts from the database (other "
+             "windows' changes also appear by themselves within seconds)", "File"),
     Shortcut("export", ("Ctrl+E",), "Export the approved profiles...", "File"),
     Shortcut("open_database", ("Ctrl+O",), "Open another database...", "File"),
     Shortcut("choose_reviewer", ("Ctrl+Shift+R",), "Change reviewer...", "File"),

@@ -12,13 +12,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from PySide6.QtCore import QEvent, QObject, Qt, Signal
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QButtonGroup, QCheckBox,
                                QComboBox, QFileDialog, QHBoxLayout, QLabel, QLineEdit,
                                QMainWindow, QPushButton, QRadioButton, QSizePolicy, QSplitter,
                                QTabWidget, QTextEdit, QVBoxLayout, QWidget)
 
+from ..core.errors import FapreviewError
 from ..core.lexicon import ARCHETYPES
 from .candidate_list import CandidateList
 from .compare_grid import CompareGrid
@@ -32,6 +33,9 @@ from .render_queue import RenderQueue
 from .request_form import RequestForm
 from .reviewer_dialog import ReviewerDialog
 from .shortcuts import SHORTCUTS, HelpDialog
+
+#: How often a window looks for what other windows or processes stored (a cheap PRAGMA).
+SYNC_INTERVAL_MS = 2000
 
 
 class Poster(QObject):
@@ -88,6 +92,11 @@ class MainWindow(QMainWindow):
                 lambda f: self.poster.post(lambda: self._service_started(f)))
         self._on_changed({"items", "statuses", "position", "display"})
         self._update_title()
+        # Another window or process on the same database: notice its candidates and verdicts.
+        self.sync_timer = QTimer(self)
+        self.sync_timer.setInterval(SYNC_INTERVAL_MS)
+        self.sync_timer.timeout.connect(self._sync)
+        self.sync_timer.start()
 
     # -- building ------------------------------------------------------------------------------
 
@@ -295,6 +304,17 @@ class MainWindow(QMainWindow):
         self.status.showMessage(f"{verdict} stored for {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
 
+    def _sync(self) -> None:
+        try:
+            if self.controller.sync():
+                self.status.showMessage("updated with what another window or process stored", 4000)
+        except FapreviewError as err:  # a busy database now is no reason for a dialog every 2 s
+            self.status.showMessage(f"could not look for other windows' changes: {err}", 4000)
+
+    def reload(self) -> None:
+        self.controller.reload()
+        self.status.showMessage("reloaded from the database", 3000)
+
     def approve(self) -> None:
         self._judge("approve")
 
@@ -429,6 +449,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         # Verdicts are committed as they are given; nothing to save here.
+        self.sync_timer.stop()
         self.queue.close()
         if self._filter_installed:
             QApplication.instance().removeEventFilter(self)

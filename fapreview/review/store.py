@@ -483,6 +483,12 @@ class Store:
         sql = _HISTORY_SQL + (" WHERE " + " AND ".join(where) if where else "") + " ORDER BY v.id"
         return self._db.read(lambda c: [_verdict_row(r) for r in c.execute(sql, args)])
 
+    def data_version(self) -> int:
+        """A number that changes whenever another connection (another window or process) has
+        committed to the database since this one last looked; this store's own writes leave it
+        alone. Cheap enough to poll, so a window can notice a colleague's verdicts."""
+        return self._db.read(lambda c: int(c.execute("PRAGMA data_version").fetchone()[0]))
+
     def statuses(self, reviewer: str | None = None, policy: Policy | str | None = None
                  ) -> dict[Target, TargetStatus]:
         """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``),

@@ -232,3 +232,13 @@ def test_statuses_for_a_review_window(store: Store) -> None:
     assert store.status((2, 0)) == store.status("2/0") == "approved"
     # the same answers as the per-target API
     assert all(store.status(t) == s.status for t, s in got.items())
+
+
+def test_data_version_moves_only_for_other_connections_writes(store: Store) -> None:
+    # A window polls this to notice a colleague's verdicts; its own writes must not look foreign.
+    v0 = store.data_version()
+    store.add_result(make_result(), "ann")
+    assert store.data_version() == v0
+    with Store.open(store.path) as other:
+        other.record_verdict("bob", Target(store.candidates()[0].id, None), "approve")
+    assert store.data_version() != v0
