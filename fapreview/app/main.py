@@ -22,6 +22,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the review database (default: $FAPREVIEW_DB or db/fapreview.sqlite3)")
     p.add_argument("--reviewer", metavar="NAME", help="record verdicts under NAME (else asked)")
     p.add_argument("--library", metavar="FILE", help="an archetype profile library to use instead")
+    p.add_argument("--add-library", metavar="FILE", action="append", default=[],
+                   help="add the profiles of FILE (e.g. an export's profiles.json); repeatable")
     p.add_argument("--lexicon", metavar="FILE", help="a lexicon file that adds or overrides words")
     p.add_argument("--mesh", metavar="DIR", help="another head directory (same form as meshes/)")
     p.add_argument("--generate", metavar="TERM",
@@ -57,7 +59,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     errors = ErrorChannel()
     errors.install_hooks()
     try:
-        lexicon, library = load_lexicon(args.lexicon), load_library(args.library)
+        lexicon, library = load_lexicon(args.lexicon), load_library(args.library, args.add_library)
     except FapreviewError as err:
         QMessageBox.critical(None, "fapreview", f"{err}\n\nFix the file or start without it.")
         print(f"fapreview-app: {err}", file=sys.stderr)

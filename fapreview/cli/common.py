@@ -15,6 +15,9 @@ from ..core.library import Library, load_library
 def add_source_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--lexicon", metavar="FILE", help="a lexicon file that adds or overrides words")
     p.add_argument("--library", metavar="FILE", help="an archetype profile library to use instead")
+    p.add_argument("--add-library", metavar="FILE", action="append", default=[],
+                   help="add the profiles of FILE (e.g. an export's profiles.json) to the library; "
+                        "repeatable")
 
 
 def add_request_options(p: argparse.ArgumentParser, term_required: bool = False) -> None:
@@ -83,7 +86,8 @@ def request_from_args(args: argparse.Namespace) -> Request:
 
 
 def sources_from_args(args: argparse.Namespace) -> tuple[Lexicon, Library]:
-    return load_lexicon(getattr(args, "lexicon", None)), load_library(getattr(args, "library", None))
+    return (load_lexicon(getattr(args, "lexicon", None)),
+            load_library(getattr(args, "library", None), getattr(args, "add_library", None) or ()))
 
 
 def result_from_args(args: argparse.Namespace) -> Result:

@@ -14,7 +14,7 @@ from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
 from ..core.reproduce import table2_report
-from .common import add_request_options, add_source_options, result_from_args
+from .common import add_request_options, add_source_options, result_from_args, sources_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -134,7 +134,7 @@ def cmd_lexicon(args: argparse.Namespace) -> int:
 
 
 def cmd_archetypes(args: argparse.Namespace) -> int:
-    library = load_library(args.library)
+    library = load_library(args.library, args.add_library)
     print(f"library: {library.origin} (sha256 {library.digest[:12]})")
     for archetype in library:
         for p in library[archetype]:
@@ -165,6 +165,6 @@ def cmd_fap_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_table2(args: argparse.Namespace) -> int:
-    text, _ = table2_report(load_lexicon(args.lexicon), load_library(args.library))
+    text, _ = table2_report(*sources_from_args(args))
     print(text)
     return 0

@@ -126,8 +126,28 @@ def parse_library(text: str, origin: str) -> Library:
     return Library([profile_from_dict(raw, origin) for raw in profiles], origin)
 
 
-def load_library(path: str | Path | None = None) -> Library:
-    """The packaged library, or the one in ``path`` instead of it."""
+def load_library(path: str | Path | None = None,
+                 extra: Sequence[str | Path] = ()) -> Library:
+    """The packaged library, or the one in ``path`` instead of it, plus the profiles of every
+    ``extra`` file (an exported set of approved intermediates, say), which may add emotions but
+    not redefine one already loaded."""
+    base = _load_one(path)
+    if not extra:
+        return base
+    profiles = base.all_profiles()
+    origins = [base.origin]
+    for more in extra:
+        lib = _load_one(more)
+        clash = sorted(set(lib) & {str(p.archetype) for p in profiles})
+        if clash:
+            raise LibraryError(f"{lib.origin}: {', '.join(clash)} is already in the library "
+                               f"({', '.join(origins)}); an added file may only add emotions")
+        profiles += lib.all_profiles()
+        origins.append(lib.origin)
+    return Library(profiles, " + ".join(origins))
+
+
+def _load_one(path: str | Path | None) -> Library:
     if path is None:
         text = resources.files("fapreview.core").joinpath("data/archetypes.json").read_text("utf-8")
         return parse_library(text, PACKAGED)

@@ -188,3 +188,36 @@ def test_a_real_full_disk(judged: Store, tmp_path: Path) -> None:
         assert list(mount.iterdir()) == []
     finally:
         subprocess.run(["umount", str(mount)], check=False)
+
+
+def test_an_approved_intermediate_combines_with_an_archetype(tmp_path) -> None:
+    # The paper's future work: export an approved depressed, then build a point between it and
+    # anger from that export added to the packaged archetypes.
+    import json
+    import os
+    import subprocess
+    import sys
+
+    db, out = tmp_path / "r.sqlite3", tmp_path / "approved"
+
+    def cli(*args: str) -> subprocess.CompletedProcess:
+        proc = subprocess.run([sys.executable, "-m", "fapreview", *args], capture_output=True,
+                              text=True, timeout=120, env={**os.environ, "FAPREVIEW_DB": str(db)})
+        assert proc.returncode == 0, proc.stderr
+        return proc
+
+    cli("review", "add", "depressed", "--samples", "1", "--reviewer", "ann")
+    cli("review", "approve", "1/0", "--reviewer", "ann")
+    cli("export", "-o", str(out))
+    data = cli("generate", "suspicious", "--pair", "depressed,anger", "--samples", "0",
+               "--add-library", str(out / "profiles.json"), "--json").stdout
+    result = json.loads(data)
+    assert result["context"]["pair"] == ["depressed", "anger"]
+    assert 0 <= result["context"]["t"] <= 1
+    cand = result["candidates"][0]
+    assert cand["pair"] == ["depressed", "anger"] and cand["faps"]
+    proc = subprocess.run([sys.executable, "-m", "fapreview", "generate", "suspicious",
+                           "--add-library", str(out / "profiles.json"),
+                           "--add-library", str(out / "profiles.json")],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and "already in the library" in proc.stderr
