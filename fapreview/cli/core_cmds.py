@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 
 from ..core import jsonio
 from ..core.errors import FapreviewError
-from ..core.fapfile import format_static, read_fap, write_text_atomic
+from ..core.fapfile import file_token, format_static, read_fap, write_text_atomic
 from ..core.faps import FAPS
 from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
@@ -46,17 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     t.set_defaults(func=cmd_table2)
 
 
-def label_of(result: Result) -> str:
-    req = result.request
-    if req.term:
-        return req.term
-    return f"ae_{req.activation:g}_{req.evaluation:g}"
-
-
-def file_stem(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text)
-
-
 def candidate_table(c: Candidate) -> str:
     sources = " + ".join(f"{a} P({k})" for a, k in zip(c.pair, c.profiles))
     head = f"candidate {c.id}: {sources}, {len(c.faps)} FAPs"
@@ -78,9 +66,9 @@ def context_line(result: Result) -> str:
     ctx = result.context
     point = f"({ctx['activation']:g}, {ctx['evaluation']:g})"
     if ctx.get("mode") == "same category":
-        return (f"{label_of(result)} {point}: same category as {ctx['category']} "
+        return (f"{result.request.label} {point}: same category as {ctx['category']} "
                 f"(anchor {ctx['anchor']}), r = {ctx['r']:.3f}")
-    return (f"{label_of(result)} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
+    return (f"{result.request.label} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
             f"({ctx['omega1']:.1f} deg) + {ctx['pair'][1]} ({ctx['omega2']:.1f} deg), "
             f"{ctx['pair_reason']}; t = {ctx['t']:.3f}, w = ({ctx['w1']:.3f}, {ctx['w2']:.3f}), "
             f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
@@ -92,12 +80,12 @@ def write_outputs(result: Result, out: Path) -> list[Path]:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise FapreviewError(f"{out}: cannot create the output folder ({err.strerror})") from None
-    label = file_stem(label_of(result))
+    label = file_token(result.request.label)
     written = [out / f"{label}.json"]
     write_text_atomic(written[0], jsonio.dumps(jsonio.result_to_dict(result)))
     for c in result.candidates:
         for k, s in enumerate(c.samples):
-            path = out / f"{label}_{file_stem(c.id)}_s{k}.fap"
+            path = out / f"{label}_{file_token(c.id)}_s{k}.fap"
             write_text_atomic(path, format_static(f"{label}_{c.id}_s{k}", s.values))
             written.append(path)
     return written

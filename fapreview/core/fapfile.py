@@ -45,10 +45,14 @@ class FapSequence:
     frames: tuple[Frame, ...]
 
 
+def file_token(text: str) -> str:
+    """``text`` with every run of characters unsafe in a file name or a header token made ``_``."""
+    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text)
+
+
 def safe_name(name: str) -> str:
     """A header name token: no white space, short enough for every reader."""
-    token = re.sub(r"[^A-Za-z0-9_.+-]+", "_", name.strip()) or "fapreview"
-    return token[:48]
+    return (file_token(name.strip()) or "fapreview")[:48]
 
 
 def _check_values(values: Mapping[int, int]) -> dict[int, int]:

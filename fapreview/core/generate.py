@@ -69,6 +69,11 @@ class Options:
         return asdict(self)
 
 
+def request_label(term: str | None, activation: float | None, evaluation: float | None) -> str:
+    """How lists and file names call a request: its word, or its point."""
+    return term if term else f"ae_{activation:g}_{evaluation:g}"
+
+
 @dataclass(frozen=True)
 class Request:
     """A word, or a point (activation, evaluation), with an optional pair named by the user."""
@@ -91,6 +96,10 @@ class Request:
                     raise RuleError(f"{name} is {v}, not a finite number")
         if self.pair is not None and (len(self.pair) != 2 or self.pair[0] == self.pair[1]):
             raise RuleError(f"a pair names two different emotions, got {self.pair!r}")
+
+    @property
+    def label(self) -> str:
+        return request_label(self.term, self.activation, self.evaluation)
 
     def as_dict(self) -> dict[str, Any]:
         return {"term": self.term, "activation": self.activation, "evaluation": self.evaluation,

@@ -16,6 +16,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from .datafile import read_text
 from .errors import FapreviewError
 from .generate import Candidate, Options, Request, Result, Sample
 from .profile import Profile
@@ -114,11 +115,9 @@ def result_from_dict(data: Mapping[str, Any], origin: str = "<json>") -> Result:
 
 
 def read_result(path: str | Path) -> Result:
-    file = Path(path)
+    text = read_text(path, "candidates file", FapreviewError)
     try:
-        data = json.loads(file.read_text("utf-8"))
-    except OSError as err:
-        raise FapreviewError(f"{file}: cannot read ({err.strerror})") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise FapreviewError(f"{file}: not valid JSON ({err})") from None
-    return result_from_dict(data, str(file))
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise FapreviewError(f"{path}:{err.lineno}: not valid JSON ({err.msg})") from None
+    return result_from_dict(data, str(path))

@@ -18,6 +18,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from .datafile import parse_json, read_text
 from .errors import LexiconError, UnknownTermError
 
 ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
@@ -127,12 +128,7 @@ def parse_entry(raw: Any, origin: str) -> Entry:
 
 
 def _read_entries(text: str, origin: str) -> list[Entry]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise LexiconError(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise LexiconError(f"{origin}: not a lexicon file (expected \"format\": \"{FORMAT}\")")
+    data = parse_json(text, origin, FORMAT, "lexicon file", LexiconError)
     entries = data.get("entries")
     if not isinstance(entries, list):
         raise LexiconError(f"{origin}: 'entries' must be a list")
@@ -202,12 +198,7 @@ def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
     entries = {e.term: e for e in _read_entries(text, PACKAGED)}
     if user_file is not None:
         path = Path(user_file)
-        try:
-            user_text = path.read_text("utf-8")
-        except OSError as err:
-            raise LexiconError(f"{path}: cannot read the lexicon file ({err.strerror})") from None
-        except UnicodeDecodeError:
-            raise LexiconError(f"{path}: not a UTF-8 text file") from None
+        user_text = read_text(path, "lexicon file", LexiconError)
         for entry in _read_entries(user_text, str(path)):
             if entry.removed:
                 if entry.term not in entries:

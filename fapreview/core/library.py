@@ -16,6 +16,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from .datafile import parse_json, read_text
 from .errors import FapreviewError, LibraryError
 from .profile import Profile
 
@@ -114,12 +115,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
 
 
 def parse_library(text: str, origin: str) -> Library:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise LibraryError(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise LibraryError(f"{origin}: not a profile library (expected \"format\": \"{FORMAT}\")")
+    data = parse_json(text, origin, FORMAT, "profile library", LibraryError)
     profiles = data.get("profiles")
     if not isinstance(profiles, list) or not profiles:
         raise LibraryError(f"{origin}: 'profiles' must be a non-empty list")
@@ -151,11 +147,4 @@ def _load_one(path: str | Path | None) -> Library:
     if path is None:
         text = resources.files("fapreview.core").joinpath("data/archetypes.json").read_text("utf-8")
         return parse_library(text, PACKAGED)
-    file = Path(path)
-    try:
-        text = file.read_text("utf-8")
-    except OSError as err:
-        raise LibraryError(f"{file}: cannot read the library file ({err.strerror})") from None
-    except UnicodeDecodeError:
-        raise LibraryError(f"{file}: not a UTF-8 text file") from None
-    return parse_library(text, str(file))
+    return parse_library(read_text(path, "library file", LibraryError), str(Path(path)))

@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import Any
 
 from ..core.errors import FapreviewError
-from ..core.fapfile import DEFAULT_FPS, format_sequence, format_static
+from ..core.fapfile import DEFAULT_FPS, file_token, format_sequence, format_static
+from ..core.generate import request_label
 from ..core.jsonio import dumps
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
@@ -141,13 +142,11 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
 
 def _label(detail: CandidateDetail) -> str:
     req = detail.request
-    if req.term:
-        return req.term
-    return f"ae_{req.activation:g}_{req.evaluation:g}"
+    return request_label(req.term, req.activation, req.evaluation)
 
 
 def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text).lstrip(".") or "profile"
+    return file_token(text).lstrip(".") or "profile"
 
 
 def _verdict_dict(v: VerdictRow) -> dict[str, Any]:
