@@ -46,6 +46,16 @@ def add_request_options(p: argparse.ArgumentParser, term_required: bool = False)
     add_source_options(p)
 
 
+def add_animation_options(p: argparse.ArgumentParser) -> None:
+    """How `.fap` files are written: one frame, or an onset-apex-offset animation."""
+    p.add_argument("--animated", action="store_true",
+                   help="onset-apex-offset sequences instead of single frames")
+    p.add_argument("--fps", type=int, default=25, help="frames per second of the .fap files (25)")
+    p.add_argument("--onset", type=float, default=0.5, help="animated: seconds up to the apex (0.5)")
+    p.add_argument("--apex", type=float, default=1.0, help="animated: seconds held (1.0)")
+    p.add_argument("--offset", type=float, default=0.5, help="animated: seconds back to neutral (0.5)")
+
+
 def _floats(text: str, what: str, n: int = 2) -> tuple[float, ...]:
     parts = [s.strip() for s in text.split(",")]
     if len(parts) != n:

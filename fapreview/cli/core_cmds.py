@@ -7,13 +7,15 @@ from pathlib import Path
 
 from ..core import jsonio
 from ..core.errors import FapreviewError
-from ..core.fapfile import file_token, format_static, read_fap, write_text_atomic
+from ..core.fapfile import (file_token, format_sequence, format_static, read_fap,
+                            write_text_atomic)
 from ..core.faps import FAPS
 from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
 from ..core.reproduce import table2_report
-from .common import add_request_options, add_source_options, result_from_args, sources_from_args
+from .common import (add_animation_options, add_request_options, add_source_options,
+                     result_from_args, sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,6 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_request_options(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("-o", "--out", metavar="DIR", help="write one JSON file and one .fap per sample")
+    add_animation_options(p)
     p.set_defaults(func=cmd_generate)
 
     p = sub.add_parser("lexicon", help="list the words loaded (provisional ones marked)")
@@ -74,8 +77,8 @@ def context_line(result: Result) -> str:
             f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
 
 
-def write_outputs(result: Result, out: Path) -> list[Path]:
-    """One JSON file for the whole result and one static .fap per sample."""
+def write_outputs(result: Result, out: Path, args: argparse.Namespace) -> list[Path]:
+    """One JSON file for the whole result and one .fap per sample (static, or animated)."""
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:
@@ -86,7 +89,10 @@ def write_outputs(result: Result, out: Path) -> list[Path]:
     for c in result.candidates:
         for k, s in enumerate(c.samples):
             path = out / f"{label}_{file_token(c.id)}_s{k}.fap"
-            write_text_atomic(path, format_static(f"{label}_{c.id}_s{k}", s.values))
+            name = f"{label}_{c.id}_s{k}"
+            text = (format_sequence(name, s.values, args.fps, args.onset, args.apex, args.offset)
+                    if args.animated else format_static(name, s.values, args.fps))
+            write_text_atomic(path, text)
             written.append(path)
     return written
 
@@ -103,7 +109,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
             print()
             print(candidate_table(c))
     if args.out:
-        written = write_outputs(result, Path(args.out))
+        written = write_outputs(result, Path(args.out), args)
         print(f"wrote {len(written)} files to {args.out}", flush=True)
     return 0
 

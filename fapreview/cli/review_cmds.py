@@ -19,7 +19,7 @@ from ..review.db import LATEST_VERSION, default_db_path
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.store import CandidateDetail, CandidateRow, Store, VerdictRow
-from .common import add_request_options, result_from_args
+from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
@@ -86,12 +86,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
     p.add_argument("-o", "--out", required=True, metavar="DIR",
                    help="a new or empty folder, or an earlier export (replaced as a whole)")
-    p.add_argument("--animated", action="store_true",
-                   help="onset-apex-offset sequences instead of single frames")
-    p.add_argument("--fps", type=int, default=25, help="frames per second of the .fap files (25)")
-    p.add_argument("--onset", type=float, default=0.5, help="animated: seconds up to the apex (0.5)")
-    p.add_argument("--apex", type=float, default=1.0, help="animated: seconds held (1.0)")
-    p.add_argument("--offset", type=float, default=0.5, help="animated: seconds back to neutral (0.5)")
+    add_animation_options(p)
     _policy_arg(p)
     p.set_defaults(func=cmd_export)
 

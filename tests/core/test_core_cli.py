@@ -47,6 +47,18 @@ def test_generate_writes_json_and_one_fap_per_sample(tmp_path):
     assert {str(k): v for k, v in seq.frames[0].values.items()} == first["samples"][0]["values"]
 
 
+def test_generate_writes_animated_files(tmp_path):
+    run("generate", "worried", "--samples", "1", "--animated", "--fps", "10", "--onset", "0.3",
+        "--apex", "0.2", "--offset", "0.4", "-o", str(tmp_path))
+    data = json.loads((tmp_path / "worried.json").read_text())
+    first = data["candidates"][0]
+    seq = read_fap(tmp_path / f"worried_{first['id']}_s0.fap")
+    assert seq.fps == 10 and len(seq.frames) == 3 + 2 + 4
+    apex = {str(k): v for k, v in seq.frames[3].values.items()}
+    assert apex == first["samples"][0]["values"]
+    assert all(v == 0 for v in seq.frames[0].values.values())
+
+
 def test_same_seed_same_output():
     a = run("generate", "guilty", "--seed", "3", "--json").stdout
     assert a == run("generate", "guilty", "--seed", "3", "--json").stdout
