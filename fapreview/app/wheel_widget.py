@@ -15,6 +15,8 @@ from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QMouseEvent, QPainter, QPainterPath, QPaintEvent, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
+from ..core import wheel
+from ..core.errors import FapreviewError
 from .controller import WheelPoint
 
 RADIUS = 3.5  # wheel units from the centre to the rim (Whissell's scale is about -3..+3)
@@ -132,16 +134,17 @@ class WheelWidget(QWidget):
         p.end()
 
     def _draw_arc(self, p: QPainter, c: QPointF, r: float, a1: WheelPoint, a2: WheelPoint) -> None:
-        """The shorter arc between the two archetypes, on the rim."""
-        w1 = math.degrees(math.atan2(a1.activation, a1.evaluation))
-        w2 = math.degrees(math.atan2(a2.activation, a2.evaluation))
-        span = (w2 - w1) % 360.0
-        if span > 180.0:
-            span -= 360.0
+        """The arc between the two archetypes on the rim: the core's own arc, so that what is
+        drawn is what the rules weigh along (Qt's angles also run counter-clockwise from +x)."""
+        try:
+            arc = wheel.arc_between(wheel.angle(a1.activation, a1.evaluation),
+                                    wheel.angle(a2.activation, a2.evaluation))
+        except FapreviewError:  # opposite archetypes: no shorter arc to draw
+            return
         path = QPainterPath()
         rect = QRectF(c.x() - r, c.y() - r, 2 * r, 2 * r)
-        path.arcMoveTo(rect, w1)
-        path.arcTo(rect, w1, span)
+        path.arcMoveTo(rect, arc.start)
+        path.arcTo(rect, arc.start, arc.span)
         p.setPen(QPen(QColor(217, 72, 15, 150), 6))
         p.setBrush(Qt.BrushStyle.NoBrush)
         p.drawPath(path)
