@@ -42,6 +42,7 @@ class RequestForm(QWidget):
         self.words = QListWidget()
         self.words.setObjectName("wordList")
         self.words.setMaximumHeight(150)
+        self.words.setMinimumHeight(110)  # six or so words visible, not a sliver
         for term in sorted(lexicon):
             entry = lexicon[term]
             item = QListWidgetItem(entry_label(entry))
