@@ -24,7 +24,7 @@ import functools
 import math
 import warnings
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
@@ -720,6 +720,13 @@ class Pose:
     normals: np.ndarray  # (n, 3)
     eyes: Mapping[str, np.ndarray]
     local_displacement: np.ndarray  # (n,) metres
+    #: rigid 4x4 transforms of the head's teeth ("upper": the head's rotation; "lower": jaw
+    #: translation, jaw rotation, then the head's rotation); empty for a head without teeth
+    teeth: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
+    #: how far the inner lip contour is open beyond the neutral face (metres, the largest gap
+    #: in height between paired upper and lower contact-arc vertices, before the head rotation); 0 if
+    #: the head has no contact arcs
+    mouth_open: float = 0.0
 
 
 def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
@@ -748,11 +755,17 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
             s[j] = value
     skin = head.vertices + (rig.weights @ (s * rig.units)).reshape(-1, 3)
     open_jaw = vals.get(JAW_ROTATION, 0)
+    jaw_tf = np.eye(4)
+    if rig.jaw is not None:
+        for fap in JAW_TRANSLATIONS:
+            if vals.get(fap):
+                jaw_tf[:3, 3] += vals[fap] * head.fapu0.unit(fap) * np.asarray(FAPS[fap].axis, float)
     if open_jaw and rig.jaw is not None:
         theta = jaw_angle(head, open_jaw * head.fapu0.unit(JAW_ROTATION))
         joint = head.pivots["jaw"]
         moved = (skin - joint) @ rot_x(theta).T + joint
         skin = skin + rig.jaw[:, None] * (moved - skin)
+        jaw_tf = _about(rot_x(theta), joint) @ jaw_tf
     # the upper lip stays over the lower one, each upper lid over its lower lid
     for og in rig.order_guards:
         og.apply(skin, head.vertices)
@@ -767,6 +780,12 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
             idx = near[inside]
             skin[idx] = c + d[inside] * (floor[inside] / np.maximum(r[inside], 1e-12))[:, None]
     local = np.linalg.norm(skin - head.vertices, axis=1)
+    mouth_open = 0.0
+    for og in rig.order_guards:
+        if og.name == "lips":
+            d = skin[og.upper] - skin[og.lower]
+            d0 = head.vertices[og.upper] - head.vertices[og.lower]
+            mouth_open = max(0.0, float(np.max(d[:, 1] - d0[:, 1])))
     eyes: dict[str, np.ndarray] = {}
     for side, eye in head.eyes.items():
         yaw = vals.get(23 if side == "left" else 24, 0) * ANGLE_UNIT
@@ -775,14 +794,35 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
         r = rot_y(yaw) @ rot_x(pitch)
         eyes[side] = (eye.vertices - eye.centre) @ r.T + eye.centre + np.array([0.0, 0.0, thrust])
     angles = {name: vals.get(f, 0) * ANGLE_UNIT for f, name in HEAD_ROTATIONS.items()}
+    head_tf = np.eye(4)
     if any(angles.values()) and "7.1" in head.pivots:
         r = rot_y(angles["yaw"]) @ rot_x(angles["pitch"]) @ rot_z(angles["roll"])
         c = head.pivots["7.1"]
         moved = (skin - c) @ r.T + c
         skin = skin + rig.head_weight[:, None] * (moved - skin)
         eyes = {k: (e - c) @ r.T + c for k, e in eyes.items()}
+        head_tf = _about(r, c)
+    teeth = {}
+    if "upper" in head.teeth:
+        teeth["upper"] = head_tf
+    if "lower" in head.teeth:
+        teeth["lower"] = head_tf @ jaw_tf
     return Pose(skin=skin, normals=vertex_normals(rig, skin), eyes=MappingProxyType(eyes),
-                local_displacement=local)
+                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open)
+
+
+def _about(r: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """The 4x4 transform rotating by ``r`` about ``centre``."""
+    tf = np.eye(4)
+    tf[:3, :3] = r
+    tf[:3, 3] = centre - r @ centre
+    return tf
+
+
+def teeth_vertices(rig: Rig, pose: Pose, name: str) -> np.ndarray:
+    """Where an arch's vertices are in a pose ("upper" or "lower")."""
+    tf = pose.teeth[name]
+    return rig.head.teeth[name].vertices @ tf[:3, :3].T + tf[:3, 3]
 
 
 def vertex_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:

@@ -40,6 +40,8 @@ VIEWS: tuple[str, ...] = ("front", "three-quarter")
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
 BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
+#: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face.
+TEETH_SHOW_GAP = 0.0005
 
 _backend: str | None = None
 _backend_lock = threading.Lock()
@@ -231,7 +233,8 @@ class _BareRender:
 
 class _Scene:
     """One head's pyrender scene, owned by the render thread: skin and eyes are re-made per frame
-    (new vertex buffers), camera and lights are fixed."""
+    (new vertex buffers), the teeth (if the head has them) are fixed meshes moved by their node
+    poses, camera and lights are fixed."""
 
     def __init__(self, pyrender, head: Head) -> None:
         from PIL import Image
@@ -262,6 +265,15 @@ class _Scene:
         self.camera = pyrender.PerspectiveCamera(yfov=math.radians(16.5), znear=0.2, zfar=2.0)
         self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
         self.nodes: list = []
+        # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
+        self.teeth_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
+        self.teeth_nodes = {}
+        for name, arch in head.teeth.items():
+            prim = pyrender.Primitive(positions=arch.vertices.astype(np.float32),
+                                      normals=arch.normals.astype(np.float32), color_0=arch.colors,
+                                      indices=arch.faces, material=self.teeth_material)
+            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh([prim]))
         self.neutral = deform(self.rig, {}, warn=False)
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None) -> None:
@@ -282,6 +294,12 @@ class _Scene:
                                 texcoord_0=eye.uv if eye.uv is not None else None,
                                 indices=eye.faces, material=self.eye_material)
             self.nodes.append(self.scene.add(pr.Mesh([prim])))
+        # Through the hairline slit that the closed lips of a mesh leave, teeth would show as a
+        # white line where the dark cavity shows; so the teeth are drawn only once the lips part
+        show = pose.mouth_open > TEETH_SHOW_GAP
+        for name, node in self.teeth_nodes.items():
+            node.mesh.is_visible = show and name in pose.teeth
+            self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
@@ -386,6 +404,8 @@ class RenderService:
         renderer.viewport_width = renderer.viewport_height = req.size
         sc.set_view("front")
         sc.set_pose(sc.neutral)
+        for node in sc.teeth_nodes.values():  # the same static scene as a sample: teeth drawn
+            node.mesh.is_visible = True
         out = []
         for _ in range(req.repeat):
             t = time.perf_counter()
