@@ -37,6 +37,8 @@ from .mesh import Head, load_head
 View = Literal["front", "three-quarter"]
 Mode = Literal["expression", "pair", "heatmap"]
 VIEWS: tuple[str, ...] = ("front", "three-quarter")
+#: Vertical field of view of the camera: narrow, like a portrait lens, so the face is not distorted.
+FOV_DEGREES = 16.5
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
 BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
@@ -262,7 +264,7 @@ class _Scene:
                        pose=_light_pose([-0.6, -0.1, -0.8]))
         self.scene.add(pyrender.DirectionalLight(color=[1.0, 1.0, 1.0], intensity=0.5),
                        pose=_light_pose([0.0, 0.6, -0.8]))
-        self.camera = pyrender.PerspectiveCamera(yfov=math.radians(16.5), znear=0.2, zfar=2.0)
+        self.camera = pyrender.PerspectiveCamera(yfov=math.radians(FOV_DEGREES), znear=0.2, zfar=2.0)
         self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
         self.nodes: list = []
         # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes

@@ -12,18 +12,6 @@ from fapreview.app.controller import ReviewController
 from fapreview.app.errors import ErrorChannel
 from fapreview.app.services import RenderAdapter, StoreAdapter
 from fapreview.app.window import MainWindow
-from fapreview.core.lexicon import load_lexicon
-from fapreview.core.library import load_library
-
-
-@pytest.fixture(scope="session")
-def lexicon():
-    return load_lexicon()
-
-
-@pytest.fixture(scope="session")
-def library():
-    return load_library()
 
 
 @pytest.fixture(scope="session")

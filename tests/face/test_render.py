@@ -11,20 +11,10 @@ import numpy as np
 import pytest
 
 from fapreview.face.errors import RenderRequestError
-from fapreview.face.render import RenderRequest, RenderService, camera_pose
+from fapreview.face.render import RenderRequest, RenderService
+from face_helpers import SIZE, project
 
 pytestmark = pytest.mark.render
-SIZE = 256
-
-
-def project(head, point, view="front", size=SIZE):
-    """Pixel (col, row) of a 3-D point, with the camera of ``render.camera_pose``."""
-    import math
-
-    pose = camera_pose(head, view)
-    p = np.linalg.inv(pose) @ np.r_[point, 1.0]
-    f = (size / 2) / math.tan(math.radians(16.5) / 2)
-    return int(round(size / 2 + f * p[0] / -p[2])), int(round(size / 2 - f * p[1] / -p[2]))
 
 
 def patch(img, centre, r=3):

@@ -12,20 +12,9 @@ import pytest
 from fapreview.core.faps import FAPS
 from fapreview.face.deform import build_rig, deform, jaw_angle, rot_x, rot_y, teeth_vertices
 from fapreview.face.mesh import DEFAULT_MESH_DIR, load_head
-from fapreview.face.render import RenderRequest, camera_pose
+from fapreview.face.render import RenderRequest
 from fapreview.face.teeth import CLEARANCE, clearance
-
-SIZE = 256
-
-
-def project(head, point, view="front", size=SIZE):
-    """Pixel (col, row) of a 3-D point, with the camera of ``render.camera_pose`` (as test_render)."""
-    import math
-
-    pose = camera_pose(head, view)
-    p = np.linalg.inv(pose) @ np.r_[point, 1.0]
-    f = (size / 2) / math.tan(math.radians(16.5) / 2)
-    return int(round(size / 2 + f * p[0] / -p[2])), int(round(size / 2 - f * p[1] / -p[2]))
+from face_helpers import SIZE, project
 
 
 @pytest.fixture(scope="module")
