@@ -37,6 +37,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from fapreview.core.faps import fapu0_from_points  # noqa: E402
+from fapreview.face.mesh import vertex_normals  # noqa: E402
 from fapreview.face.teeth import make_teeth  # noqa: E402
 
 ZAE = Path("/usr/share/assimp/models/Collada/human.zae")
@@ -410,14 +411,6 @@ def fit_sphere(p: np.ndarray) -> np.ndarray:
     a = np.c_[2 * p, np.ones(len(p))]
     s = np.linalg.lstsq(a, (p ** 2).sum(1), rcond=None)[0]
     return s[:3]
-
-
-def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    out = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(out, f[:, k], n)
-    return out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
 
 
 def smoothstep(x: np.ndarray, a: float, b: float) -> np.ndarray:

@@ -171,7 +171,7 @@ def _load(path: Path) -> Head:
         if f"teeth_{name}_normals" in arrays:
             tn = _array(arrays, f"teeth_{name}_normals", npz, (len(tv), 3), "f")
         else:
-            tn = _readonly(_vertex_normals(tv, tf))
+            tn = _readonly(vertex_normals(tv, tf))
         if f"teeth_{name}_colors" in arrays:
             tc = _readonly(_array(arrays, f"teeth_{name}_colors", npz, (len(tv), 4), "").astype(np.uint8))
         else:
@@ -200,7 +200,9 @@ def _load(path: Path) -> Head:
                 document=MappingProxyType(doc), teeth=MappingProxyType(teeth))
 
 
-def _vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """(n, 3) unit normals: the area-weighted sum of the faces round each vertex, for meshes
+    that come without normals (teeth, a laboratory's head). Shared by the build and the loader."""
     fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
     n = np.zeros_like(v)
     for k in range(3):

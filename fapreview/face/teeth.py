@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .mesh import vertex_normals
+
 TEETH_RGB = (0.86, 0.84, 0.77)
 #: Least distance (metres) from any tooth vertex to the skin, on the mouth's air side.
 CLEARANCE = 0.0012
@@ -155,14 +157,6 @@ def rounded_box(half: np.ndarray, rings: int = 8, segments: int = 12, exponent: 
     if vol < 0:
         faces = faces[:, ::-1].copy()
     return verts, faces
-
-
-def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    n = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(n, f[:, k], fn)
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
 
 
 # ------------------------------------------------------------------------------------- arches
