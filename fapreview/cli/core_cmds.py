@@ -7,8 +7,7 @@ from pathlib import Path
 
 from ..core import jsonio
 from ..core.errors import FapreviewError
-from ..core.fapfile import (file_token, format_sequence, format_static, read_fap,
-                            write_text_atomic)
+from ..core.fapfile import file_token, format_expression, read_fap, write_text_atomic
 from ..core.faps import FAPS
 from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
@@ -90,9 +89,8 @@ def write_outputs(result: Result, out: Path, args: argparse.Namespace) -> list[P
         for k, s in enumerate(c.samples):
             path = out / f"{label}_{file_token(c.id)}_s{k}.fap"
             name = f"{label}_{c.id}_s{k}"
-            text = (format_sequence(name, s.values, args.fps, args.onset, args.apex, args.offset)
-                    if args.animated else format_static(name, s.values, args.fps))
-            write_text_atomic(path, text)
+            write_text_atomic(path, format_expression(name, s.values, args.animated, args.fps,
+                                                      args.onset, args.apex, args.offset))
             written.append(path)
     return written
 

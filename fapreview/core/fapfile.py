@@ -119,6 +119,16 @@ def format_sequence(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS
     return format_frames(name, frames, fps)
 
 
+def format_expression(name: str, values: Mapping[int, int], animated: bool = False,
+                      fps: int = DEFAULT_FPS, onset: float = 0.5, apex: float = 1.0,
+                      offset: float = 0.5) -> str:
+    """The static expression, or with ``animated`` its onset-apex-offset sequence: the one
+    choice the command line and the export both offer."""
+    if animated:
+        return format_sequence(name, values, fps, onset, apex, offset)
+    return format_static(name, values, fps)
+
+
 def write_text_atomic(path: str | Path, text: str) -> None:
     """Write ``text`` next to ``path`` then rename, so a failure never leaves half a file."""
     target = Path(path)

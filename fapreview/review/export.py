@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.errors import FapreviewError
-from ..core.fapfile import DEFAULT_FPS, file_token, format_sequence, format_static
+from ..core.fapfile import DEFAULT_FPS, file_token, format_expression
 from ..core.generate import request_label
 from ..core.jsonio import dumps
 from ..core.library import FORMAT as LIBRARY_FORMAT
@@ -97,8 +97,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
         for sample in approved_samples:
             stem = f"{_slug(label)}_c{row.id}_s{sample.index}"
             try:
-                text = (format_sequence(stem, sample.values, fps, onset, apex, offset) if animated
-                        else format_static(stem, sample.values, fps))
+                text = format_expression(stem, sample.values, animated, fps, onset, apex, offset)
             except FapreviewError as err:
                 raise ExportError(f"candidate {sample.target}: cannot write its .fap file: {err}") from None
             name = f"{stem}.fap"
