@@ -134,7 +134,3 @@ class Profile:
 
     def __getitem__(self, fap: int) -> Range:
         return self.faps[fap]
-
-    def mask(self) -> tuple[int, ...]:
-        """The 68-entry binary mask of the paper's output array (1 = FAP used)."""
-        return tuple(1 if n in self.faps else 0 for n in range(1, 69))

@@ -8,7 +8,6 @@ FAPs are clipped at 0.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -151,13 +150,3 @@ def same_category(p: Profile, r: float) -> tuple[dict[int, Range], dict[int, Tra
         if result is not None:
             faps[fap] = result
     return faps, trace
-
-
-def check_ratio(value: float, what: str) -> float:
-    if value != value or value in (float("inf"), float("-inf")):
-        raise RuleError(f"{what} is not finite")
-    return value
-
-
-def trace_to_dict(trace: Mapping[int, TraceEntry]) -> dict[str, Any]:
-    return {str(k): v.as_dict() for k, v in sorted(trace.items())}
