@@ -1,20 +1,18 @@
-"""Offscreen renders of a head in a pose: the only module that touches pyrender and OpenGL.
+"""Offscreen renders of a head in a pose; with :mod:`fapreview.face.gl`, the only module that
+touches pyrender and OpenGL.
 
 Why a service with its own thread: an EGL context belongs to the thread that made it (pyrender
-never releases it; a render from any other thread fails with ``EGL_BAD_ACCESS``), and deleting an
-EGL renderer tears down the shared display. So one :class:`RenderService` owns one renderer on one
-worker thread for its whole life, and everybody else (the command line now, the Qt app later)
-hands it frozen :class:`RenderRequest` objects and gets :class:`RenderResult` images back, through
-a :class:`concurrent.futures.Future` or synchronously.
-
-Back-end: EGL by default, OSMesa as the fallback, chosen before pyrender is first imported (PyOpenGL
-binds its platform at import); ``FAPREVIEW_GL=egl|osmesa`` or ``PYOPENGL_PLATFORM`` forces one.
+never releases it; a render from any other thread fails with ``EGL_BAD_ACCESS``). So one
+:class:`RenderService` owns one renderer on one worker thread, from the making of its context to
+its deletion when the service closes (``close()``, the ``with`` block, or the process's exit), and
+everybody else (the command line, the Qt app) hands it frozen :class:`RenderRequest` objects and
+gets :class:`RenderResult` images back, through a :class:`concurrent.futures.Future` or
+synchronously. Back-end choice: :func:`fapreview.face.gl.choose_backend`.
 """
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
+import atexit
 import io
 import math
 import os
@@ -22,6 +20,7 @@ import queue
 import threading
 import time
 import warnings
+import weakref
 from collections.abc import Mapping
 from concurrent.futures import Future
 from dataclasses import dataclass, field
@@ -31,6 +30,7 @@ import numpy as np
 
 from .deform import FapValues, Pose, as_dict, build_rig, check_values, deform
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
+from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import heat_colors
 from .mesh import Head, load_head
 
@@ -45,97 +45,8 @@ MAX_SIZE = 2048
 #: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face.
 TEETH_SHOW_GAP = 0.0005
 
-_backend: str | None = None
-_backend_lock = threading.Lock()
-
-
-# ------------------------------------------------------------------------------------ back-end
-def _egl_works() -> bool:
-    """Whether EGL can give a display, probed with ctypes so that PyOpenGL is not yet bound."""
-    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
-    try:
-        egl = ctypes.CDLL(name)
-    except OSError:
-        return False
-    get_proc = egl.eglGetProcAddress
-    get_proc.restype = ctypes.c_void_p
-    get_proc.argtypes = [ctypes.c_char_p]
-    query = get_proc(b"eglQueryDevicesEXT")
-    platform_display = get_proc(b"eglGetPlatformDisplayEXT")
-    if not query or not platform_display:
-        return False
-    query_fn = ctypes.CFUNCTYPE(ctypes.c_uint, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p),
-                                ctypes.POINTER(ctypes.c_int))(query)
-    n = ctypes.c_int(0)
-    if not query_fn(0, None, ctypes.byref(n)) or n.value < 1:
-        return False
-    devices = (ctypes.c_void_p * n.value)()
-    if not query_fn(n.value, devices, ctypes.byref(n)):
-        return False
-    display_fn = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_uint, ctypes.c_void_p,
-                                  ctypes.c_void_p)(platform_display)
-    display = display_fn(0x313F, devices[0], None)  # EGL_PLATFORM_DEVICE_EXT
-    if not display:
-        return False
-    egl.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_int)]
-    egl.eglInitialize.restype = ctypes.c_uint
-    major, minor = ctypes.c_int(), ctypes.c_int()
-    return bool(egl.eglInitialize(display, ctypes.byref(major), ctypes.byref(minor)))
-
-
-def _osmesa_works() -> bool:
-    for name in (ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so.6"):
-        if not name:
-            continue
-        try:
-            lib = ctypes.CDLL(name)
-        except OSError:
-            continue
-        return hasattr(lib, "OSMesaCreateContextAttribs")
-    return False
-
-
-def choose_backend() -> str:
-    """Pick and fix the OpenGL platform ("egl" or "osmesa") for this process, once.
-
-    Raises :class:`RenderBackendError` naming the Debian packages to install when neither works.
-    """
-    global _backend
-    with _backend_lock:
-        if _backend is not None:
-            return _backend
-        forced = os.environ.get("FAPREVIEW_GL") or os.environ.get("PYOPENGL_PLATFORM")
-        if forced:
-            if forced not in ("egl", "osmesa"):
-                raise RenderBackendError(f"OpenGL platform {forced!r} is not supported: use egl or osmesa")
-            if forced == "egl" and not _egl_works():
-                raise RenderBackendError("EGL was asked for but gives no display: install libegl1, "
-                                         "libegl-mesa0 and libgl1-mesa-dri")
-            if forced == "osmesa" and not _osmesa_works():
-                raise RenderBackendError("OSMesa was asked for but libOSMesa is missing: install libosmesa6")
-            choice = forced
-        elif _egl_works():
-            choice = "egl"
-        elif _osmesa_works():
-            choice = "osmesa"
-        else:
-            raise RenderBackendError(
-                "no OpenGL back-end: EGL gives no display (install libegl1, libegl-mesa0 and "
-                "libgl1-mesa-dri) and OSMesa is missing (install libosmesa6)")
-        os.environ["PYOPENGL_PLATFORM"] = choice
-        _backend = choice
-        return choice
-
-
-def _pyrender():
-    choose_backend()
-    if not hasattr(np, "infty"):
-        np.infty = np.inf  # pyrender 0.1.45 still uses the alias numpy 2 removed
-    try:
-        import pyrender
-    except ImportError as err:  # pyglet's X libraries, mostly
-        raise RenderBackendError(f"pyrender cannot be imported ({err}); install libxrender1") from None
-    return pyrender
+__all__ = ["RenderRequest", "RenderResult", "RenderService", "camera_pose", "choose_backend",
+           "to_png"]
 
 
 # ------------------------------------------------------------------------------------ requests
@@ -325,18 +236,21 @@ class RenderService:
         load_head(self.default_mesh)  # fail early, on the caller's thread, for a broken asset
         self._queue: queue.Queue = queue.Queue()
         self._closed = False
+        self._closing = threading.Lock()  # no request slips in behind the closing marker
         self._ready: Future = Future()
         self._thread = threading.Thread(target=self._run, name="fapreview-render", daemon=True)
         self._thread.start()
         self._ready.result()  # re-raises a failure to make the GL context
+        _live.add(self)
 
     # -- public
     def submit(self, request: RenderRequest) -> Future:
         """Queue a request; the future gives a :class:`RenderResult` (or the error)."""
-        if self._closed:
-            raise RuntimeError("the render service is closed")
         fut: Future = Future()
-        self._queue.put((request, fut))
+        with self._closing:
+            if self._closed:
+                raise RuntimeError("the render service is closed")
+            self._queue.put((request, fut))
         return fut
 
     def render(self, request: RenderRequest) -> RenderResult:
@@ -350,10 +264,16 @@ class RenderService:
         return dict(build_rig(head).unsupported)
 
     def close(self) -> None:
-        if not self._closed:
+        """Render what is queued, then delete the renderer and its GL context on the render
+        thread and wait for it: nothing of the service is left for a finaliser."""
+        with self._closing:
+            if self._closed:
+                return
             self._closed = True
             self._queue.put(None)
-            self._thread.join(timeout=30)
+        if threading.current_thread() is not self._thread:
+            self._thread.join()
+        _live.discard(self)
 
     def __enter__(self) -> RenderService:
         return self
@@ -364,8 +284,8 @@ class RenderService:
     # -- the render thread
     def _run(self) -> None:
         try:
-            pr = _pyrender()
-            renderer = pr.OffscreenRenderer(512, 512)
+            pr = pyrender_module()
+            renderer = make_offscreen(512)
         except Exception as err:  # noqa: BLE001 - handed to the caller's thread
             self._ready.set_exception(err if isinstance(err, RenderBackendError) else RenderBackendError(
                 f"cannot make an OpenGL context with {self.backend} ({err})"))
@@ -377,22 +297,22 @@ class RenderService:
                 item = self._queue.get()
                 if item is None:
                     break
-                request, fut = item
-                if not fut.set_running_or_notify_cancel():
-                    continue
-                try:
-                    if isinstance(request, _BareRender):
-                        fut.set_result(self._bare(pr, renderer, scenes, request))
-                    else:
-                        fut.set_result(self._render_one(pr, renderer, scenes, request))
-                except BaseException as err:  # noqa: BLE001 - the caller gets it
-                    fut.set_exception(err)
+                self._serve(pr, renderer, scenes, *item)
+                del item
         finally:
-            # Deleting an EGL renderer tears down the EGL display that every other live renderer
-            # of the process shares (stack.md), so a second service would break; the context
-            # goes with the thread and the process. OSMesa contexts are independent.
-            if self.backend != "egl":
-                renderer.delete()
+            scenes.clear()
+            renderer.delete()
+
+    def _serve(self, pr, renderer, scenes: dict, request, fut: Future) -> None:
+        if not fut.set_running_or_notify_cancel():
+            return
+        try:
+            if isinstance(request, _BareRender):
+                fut.set_result(self._bare(pr, renderer, scenes, request))
+            else:
+                fut.set_result(self._render_one(pr, renderer, scenes, request))
+        except BaseException as err:  # noqa: BLE001 - the caller gets it
+            fut.set_exception(err)
 
     def _scene(self, pr, scenes: dict, mesh_dir: str | None) -> _Scene:
         head = load_head(mesh_dir if mesh_dir is not None else self.default_mesh)
@@ -453,3 +373,14 @@ class RenderService:
         fut: Future = Future()
         self._queue.put((_BareRender(size, repeat), fut))
         return fut.result()
+
+
+#: Services not closed yet: the process's exit closes them, so that their GL contexts are deleted
+#: by their own threads rather than abandoned mid-use.
+_live: weakref.WeakSet[RenderService] = weakref.WeakSet()
+
+
+@atexit.register
+def _close_live_services() -> None:
+    for service in list(_live):
+        service.close()
