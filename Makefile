@@ -1,4 +1,5 @@
-# `make run` and `make test` each set everything up first (tools/setup.sh is idempotent).
+# Shortcuts for machines that have make; the README's two commands need only bash:
+# `bash tools/run-app.sh` and `bash tools/run-tests.sh` each set everything up first.
 SHELL := /bin/bash
 VENV ?= .venv
 PY := $(VENV)/bin/python
@@ -8,10 +9,10 @@ PY := $(VENV)/bin/python
 setup:
 	@bash tools/setup.sh
 
-run: setup
+run:
 	@bash tools/run-app.sh
 
-test: setup
+test:
 	@bash tools/run-tests.sh
 
 lint: setup

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Idempotent set-up for a Debian/Ubuntu machine: system packages (apt-get, with sudo when not
 # root), a Python >= 3.11 virtual environment in .venv, the pinned packages of requirements.lock and
-# fapreview itself. A second run installs nothing.
+# fapreview itself. A second run installs nothing. Needs only bash, apt and coreutils, so it runs
+# on a minimal Debian (debootstrap --variant=minbase), which has neither make nor Python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -55,11 +56,14 @@ if command -v dpkg-query >/dev/null 2>&1; then
   if [ -z "$PY" ]; then missing+=(python3 python3-venv); fi
   if [ ${#missing[@]} -gt 0 ]; then
     say "installing system packages: ${missing[*]}"
-    as_root apt-get update -qq
-    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    command -v apt-get >/dev/null 2>&1 || { say "no apt-get here: install ${missing[*]} yourself"; exit 1; }
+    as_root apt-get update -qq ||
+      { say "apt-get update failed: check the network and /etc/apt/sources.list, then run again"; exit 1; }
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" ||
+      { say "apt-get could not install: ${missing[*]} (see its message above)"; exit 1; }
   fi
 else
-  say "no dpkg here: install the equivalents of ${SYSTEM_PACKAGES[*]} yourself"
+  say "no dpkg here (not Debian or Ubuntu): install the equivalents of ${SYSTEM_PACKAGES[*]} yourself"
 fi
 
 PY=$(pick_python) || { say "no Python >= 3.11 with venv found (on Ubuntu 22.04: apt-get install python3.11 python3.11-venv)"; exit 1; }
@@ -73,7 +77,9 @@ stamp="$VENV/.fapreview-installed"
 want=$(cat requirements.lock pyproject.toml | sha256sum | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   say "installing the pinned Python packages into $VENV"
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps -r requirements.lock
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e .
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps -r requirements.lock ||
+    { say "pip could not install requirements.lock from PyPI (no network, or a proxy to set?)"; exit 1; }
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . ||
+    { say "pip could not install fapreview itself into $VENV"; exit 1; }
   echo "$want" > "$stamp"
 fi
