@@ -16,8 +16,8 @@ from PIL import Image
 pytestmark = [pytest.mark.xvfb, pytest.mark.render]
 
 
-@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed")
 def test_real_window_shows_a_render_and_saves_a_screenshot(tmp_path: Path) -> None:
+    assert shutil.which("xvfb-run"), "xvfb-run is missing: tools/setup.sh installs Debian's xvfb"
     shot = tmp_path / "window.png"
     db = tmp_path / "review.sqlite3"
     env = {k: v for k, v in os.environ.items() if not k.startswith("QT_")}
