@@ -34,7 +34,8 @@ def _profile_values() -> dict[int, int]:
 
 
 def bench_deform(repeat: int = 300) -> None:
-    from fapreview.face.deform import build_rig, deform
+    from fapreview.face.pose import deform
+    from fapreview.face.rig import build_rig
     from fapreview.face.errors import FaceWarning
     from fapreview.face.mesh import load_head
 

@@ -66,8 +66,8 @@ def _add_image_options(p: argparse.ArgumentParser, default_size: int = 512) -> N
 
 # ------------------------------------------------------------------------------------ mesh info
 def cmd_mesh_info(args: argparse.Namespace) -> int:
-    from ..face.deform import build_rig
     from ..face.mesh import head_info, load_head
+    from ..face.rig import build_rig
 
     head = load_head(args.mesh)
     info = head_info(head)
@@ -178,9 +178,10 @@ def cmd_render(args: argparse.Namespace) -> int:
 def cmd_sheet(args: argparse.Namespace) -> int:
     from PIL import Image
 
-    from ..face.deform import check_values, unsupported_faps
+    from ..core.values import check_values
     from ..face.mesh import load_head
     from ..face.render import RenderService
+    from ..face.rig import unsupported_faps
     from ..face.sheet import AheadWorker, SheetRow, contact_sheet
 
     if not args.term and not getattr(args, "ae", None):

@@ -37,6 +37,10 @@ class RuleError(FapreviewError, ValueError):
     """A request the rules cannot answer (a pair whose arc does not hold the point...)."""
 
 
+class FapValueError(FapreviewError, ValueError):
+    """A FAP value so far outside any plausible range that rendering it would only mislead."""
+
+
 class FapFileError(FapreviewError, ValueError):
     """A malformed `.fap` file; the message names the file and the line."""
 

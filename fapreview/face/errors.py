@@ -14,10 +14,6 @@ class RenderBackendError(FapreviewError):
     """Neither EGL nor OSMesa could make an OpenGL context; names the missing system package."""
 
 
-class FapValueError(FapreviewError, ValueError):
-    """A FAP value so far outside any plausible range that rendering it would only mislead."""
-
-
 class RenderRequestError(FapreviewError, ValueError):
     """A render request the service cannot serve (unknown view or mode, impossible size)."""
 

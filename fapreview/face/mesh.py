@@ -2,7 +2,7 @@
 
 A head is a directory holding ``head.npz`` (arrays), ``feature_points.json`` (points, pivots,
 provenance) and optionally ``eye_texture.png``; ``meshes/build_head.py`` writes the default one
-from MakeHuman's CC0 head. Everything is checked here, once, so that later layers can trust the
+from MakeHuman's CC0 head. Everything is checked here, once, so that the layers above can trust the
 arrays (shapes, index ranges, finite values) and a broken asset fails with a message naming the
 file instead of a crash inside OpenGL.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 import os
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -39,6 +39,9 @@ class Eyeball:
     faces: np.ndarray  # (m, 3) int
     uv: np.ndarray | None  # (n, 2) float
     centre: np.ndarray  # (3,) float
+    #: (metres) the 95th percentile of the vertices' distances from the centre: the ball's
+    #: surface that the skin must stay outside, without the cornea's bulge
+    radius: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,17 +117,40 @@ def _array(z: Mapping[str, np.ndarray], key: str, where: Path, shape: tuple, kin
 
 @functools.lru_cache(maxsize=4)
 def _load(path: Path) -> Head:
+    npz = path / "head.npz"
+    arrays = _read_arrays(path, npz)
+    v, f, colors = _skin(arrays, npz)
+    maps, eyes, teeth = _maps(arrays, npz, len(v)), _eyes(arrays, npz), _teeth(arrays, npz)
+    doc = read_document(path / "feature_points.json")
+    where = str(path / "feature_points.json")
+    points = parse_feature_points(doc, len(v), v, where)
+    try:
+        fapu0 = fapu0_from_points({k: p.position for k, p in points.items()})
+    except FapreviewError as err:
+        raise MeshError(f"{where}: {err}") from None
+    texture = path / "eye_texture.png"
+    return Head(path=path, vertices=v, faces=f, colors=colors, eyes=MappingProxyType(eyes),
+                eye_texture=texture if texture.is_file() else None,
+                maps=MappingProxyType(maps), points=points,
+                pivots=MappingProxyType(_pivots(doc, eyes, points)), fapu0=fapu0,
+                document=MappingProxyType(doc), teeth=MappingProxyType(teeth))
+
+
+def _read_arrays(path: Path, npz: Path) -> dict[str, np.ndarray]:
     if not path.is_dir():
         raise MeshError(f"{path}: head directory not found (a head is a directory with head.npz and "
                         "feature_points.json)")
-    npz = path / "head.npz"
     if not npz.is_file():
         raise MeshError(f"{npz}: head mesh missing")
     try:
         with np.load(npz, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
+            return {k: z[k] for k in z.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
         raise MeshError(f"{npz}: not a readable head mesh ({err})") from None
+
+
+def _skin(arrays: Mapping[str, np.ndarray], npz: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The skin's vertices, triangles and colours (a plain skin tone for a head without them)."""
     v = _array(arrays, "vertices", npz, (None, 3), "f")
     f = _array(arrays, "faces", npz, (None, 3), "i")
     n = len(v)
@@ -132,11 +158,18 @@ def _load(path: Path) -> Head:
         raise MeshError(f"{npz}: the mesh is empty")
     if f.min() < 0 or f.max() >= n:
         raise MeshError(f"{npz}: faces index vertices outside 0-{n - 1}")
-    if "colors" in arrays:
-        colors = _array(arrays, "colors", npz, (n, 4), "")
-        colors = _readonly(colors.astype(np.uint8))
-    else:
-        colors = _readonly(np.tile(np.array([150, 112, 86, 255], np.uint8), (n, 1)))
+    return v, f, _colors(arrays, "colors", npz, n, (150, 112, 86, 255))
+
+
+def _colors(arrays: Mapping[str, np.ndarray], key: str, npz: Path, n: int,
+            default: tuple[int, int, int, int]) -> np.ndarray:
+    if key in arrays:
+        return _readonly(_array(arrays, key, npz, (n, 4), "").astype(np.uint8))
+    return _readonly(np.tile(np.array(default, np.uint8), (n, 1)))
+
+
+def _maps(arrays: Mapping[str, np.ndarray], npz: Path, n: int) -> dict[str, np.ndarray]:
+    """The optional per-vertex maps (``map_<name>``) by name."""
     maps = {}
     for key in arrays:
         if key.startswith("map_"):
@@ -147,44 +180,47 @@ def _load(path: Path) -> Head:
             if not np.all(np.isfinite(a)):
                 raise MeshError(f"{npz}: per-vertex map {key!r} holds NaN or infinite values")
             maps[key[4:]] = _readonly(a)
+    return maps
+
+
+def _parts(arrays: Mapping[str, np.ndarray], kind: str, names: tuple[str, str], npz: Path, what: str
+           ) -> Iterator[tuple[str, str, np.ndarray, np.ndarray]]:
+    """(name, key prefix, vertices, triangles) of each rigid part ``<kind>_<name>_*`` the head
+    has: eyeballs and dental arches are optional, but one that is there must be whole."""
+    for name in names:
+        prefix = f"{kind}_{name}"
+        if f"{prefix}_vertices" not in arrays:
+            continue
+        pv = _array(arrays, f"{prefix}_vertices", npz, (None, 3), "f")
+        pf = _array(arrays, f"{prefix}_faces", npz, (None, 3), "i")
+        if len(pf) == 0 or pf.min() < 0 or pf.max() >= len(pv):
+            raise MeshError(f"{npz}: {prefix}_faces index vertices outside {what}")
+        yield name, prefix, pv, pf
+
+
+def _eyes(arrays: Mapping[str, np.ndarray], npz: Path) -> dict[str, Eyeball]:
     eyes = {}
-    for side in ("left", "right"):
-        if f"eye_{side}_vertices" not in arrays:
-            continue
-        ev = _array(arrays, f"eye_{side}_vertices", npz, (None, 3), "f")
-        ef = _array(arrays, f"eye_{side}_faces", npz, (None, 3), "i")
-        if ef.min() < 0 or ef.max() >= len(ev):
-            raise MeshError(f"{npz}: eye_{side}_faces index vertices outside the eyeball")
-        uv = (_array(arrays, f"eye_{side}_uv", npz, (len(ev), 2), "f")
-              if f"eye_{side}_uv" in arrays else None)
-        centre = _array(arrays, f"eye_{side}_centre", npz, (3,), "f")
-        eyes[side] = Eyeball(side, ev, ef, uv, centre)
+    for side, prefix, ev, ef in _parts(arrays, "eye", ("left", "right"), npz, "the eyeball"):
+        uv = _array(arrays, f"{prefix}_uv", npz, (len(ev), 2), "f") if f"{prefix}_uv" in arrays else None
+        centre = _array(arrays, f"{prefix}_centre", npz, (3,), "f")
+        radius = float(np.percentile(np.linalg.norm(ev - centre, axis=1), 95))
+        eyes[side] = Eyeball(side, ev, ef, uv, centre, radius)
+    return eyes
 
+
+def _teeth(arrays: Mapping[str, np.ndarray], npz: Path) -> dict[str, Teeth]:
     teeth = {}
-    for name in ("upper", "lower"):
-        if f"teeth_{name}_vertices" not in arrays:
-            continue
-        tv = _array(arrays, f"teeth_{name}_vertices", npz, (None, 3), "f")
-        tf = _array(arrays, f"teeth_{name}_faces", npz, (None, 3), "i")
-        if len(tf) == 0 or tf.min() < 0 or tf.max() >= len(tv):
-            raise MeshError(f"{npz}: teeth_{name}_faces index vertices outside the arch")
-        if f"teeth_{name}_normals" in arrays:
-            tn = _array(arrays, f"teeth_{name}_normals", npz, (len(tv), 3), "f")
-        else:
-            tn = _readonly(vertex_normals(tv, tf))
-        if f"teeth_{name}_colors" in arrays:
-            tc = _readonly(_array(arrays, f"teeth_{name}_colors", npz, (len(tv), 4), "").astype(np.uint8))
-        else:
-            tc = _readonly(np.tile(np.array([219, 214, 196, 255], np.uint8), (len(tv), 1)))
+    for name, prefix, tv, tf in _parts(arrays, "teeth", ("upper", "lower"), npz, "the arch"):
+        tn = (_array(arrays, f"{prefix}_normals", npz, (len(tv), 3), "f") if f"{prefix}_normals" in arrays
+              else _readonly(vertex_normals(tv, tf)))
+        tc = _colors(arrays, f"{prefix}_colors", npz, len(tv), (219, 214, 196, 255))
         teeth[name] = Teeth(name, tv, tf, tn, tc)
+    return teeth
 
-    doc = read_document(path / "feature_points.json")
-    where = str(path / "feature_points.json")
-    points = parse_feature_points(doc, n, v, where)
-    try:
-        fapu0 = fapu0_from_points({k: p.position for k, p in points.items()})
-    except FapreviewError as err:
-        raise MeshError(f"{where}: {err}") from None
+
+def _pivots(doc: Mapping, eyes: Mapping[str, Eyeball], points: Mapping[str, FeaturePoint]
+            ) -> dict[str, np.ndarray]:
+    """The centres the rigid parts turn about: the jaw's joint, the eyeballs' centres, 7.1."""
     pivots: dict[str, np.ndarray] = {}
     piv = doc.get("pivots", {})
     if isinstance(piv.get("jaw"), Mapping) and "joint" in piv["jaw"]:
@@ -193,11 +229,7 @@ def _load(path: Path) -> Head:
         pivots[f"eye_{side}"] = eye.centre
     if "7.1" in points:
         pivots["7.1"] = _readonly(np.asarray(points["7.1"].position))
-    texture = path / "eye_texture.png"
-    return Head(path=path, vertices=v, faces=f, colors=colors, eyes=MappingProxyType(eyes),
-                eye_texture=texture if texture.is_file() else None, maps=MappingProxyType(maps),
-                points=points, pivots=MappingProxyType(pivots), fapu0=fapu0,
-                document=MappingProxyType(doc), teeth=MappingProxyType(teeth))
+    return pivots
 
 
 def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:

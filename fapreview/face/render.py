@@ -29,10 +29,12 @@ from typing import Literal
 
 import numpy as np
 
-from .deform import FapValues, Pose, as_dict, build_rig, check_values, deform
+from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .heatmap import heat_colors
 from .mesh import Head, load_head
+from .pose import Pose, deform
+from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
 Mode = Literal["expression", "pair", "heatmap"]

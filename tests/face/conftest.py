@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from fapreview.face.deform import build_rig
+from fapreview.face.rig import build_rig
 from fapreview.face.mesh import load_head
 
 

@@ -19,7 +19,7 @@ from fapreview.core.faps import FAPS
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
-from fapreview.face.deform import deform, feature_point_position
+from fapreview.face.pose import deform, feature_point_position
 
 WORDS = ("joy", "sadness", "anger", "fear", "disgust", "surprise", "depressed", "suspicious")
 

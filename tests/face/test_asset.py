@@ -105,7 +105,8 @@ def test_missing_fapu_point(copy):
 
 def test_another_head_without_optional_maps_still_deforms(copy):
     """A laboratory's head with only vertices, faces and points: the jaw map is guessed."""
-    from fapreview.face.deform import build_rig, deform, unsupported_faps
+    from fapreview.face.pose import deform
+    from fapreview.face.rig import build_rig, unsupported_faps
 
     with np.load(copy / "head.npz") as z:
         arrays = {k: z[k] for k in ("vertices", "faces")}

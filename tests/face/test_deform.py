@@ -16,9 +16,12 @@ import numpy as np
 import pytest
 
 from fapreview.core.faps import FAPS
-from fapreview.face.deform import (
-    ZONES, check_values, deform, feature_point_position, jaw_angle, unsupported_faps)
-from fapreview.face.errors import FaceWarning, FapValueError
+from fapreview.core.errors import FapValueError
+from fapreview.core.values import check_values
+from fapreview.face.errors import FaceWarning
+from fapreview.face.pose import deform, feature_point_position, jaw_angle
+from fapreview.face.rig import unsupported_faps
+from fapreview.face.zones import ZONES
 
 VALUE = 150  # big enough to measure, small enough that no skin reaches an eyeball (the guard wins there)
 LINEAR = sorted(ZONES)  # every skin FAP with a zone
@@ -80,7 +83,7 @@ PAIRS = [(6, 7), (12, 13), (53, 54), (59, 60), (8, 9), (10, 11), (55, 56), (57, 
 @pytest.mark.parametrize("left,right", PAIRS)
 def test_left_and_right_are_not_swapped(zones_only, head, left, right):
     rig = zones_only
-    from fapreview.face.deform import side_ramp_width
+    from fapreview.face.regions import side_ramp_width
 
     x = head.vertices[:, 0]
     for fap, sign in ((left, 1), (right, -1)):

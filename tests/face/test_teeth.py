@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from fapreview.core.faps import FAPS
-from fapreview.face.deform import build_rig, deform, jaw_angle, rot_x, rot_y, teeth_vertices
+from fapreview.face.pose import deform, jaw_angle, rot_x, rot_y, teeth_vertices
+from fapreview.face.rig import build_rig
 from fapreview.face.mesh import DEFAULT_MESH_DIR, load_head
 from fapreview.face.render import RenderRequest
 from fapreview.face.teeth import CLEARANCE, clearance

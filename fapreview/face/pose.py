@@ -1,0 +1,229 @@
+"""FAP values to a deformed head: the hot path of every render.
+
+The skin FAPs are one sparse product with the rig's matrix (``rig.py``); then the rigid parts
+turn: the jaw about its joint (open_jaw, blended by the jaw map), each eyeball about its centre
+(23-26), the whole head about 7.1 (48-50, blended into the neck). The guards (``guards.py``) run
+between the jaw and the head rotation, on the face as the FAPs shaped it.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from ..core.faps import ANGLE_UNIT, FAPS
+from ..core.values import FapValues, as_dict, check_values
+from .errors import FaceWarning
+from .guards import keep_outside_eyes
+from .mesh import Head
+from .rig import Rig
+from .zones import HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS
+
+
+@dataclass(frozen=True, eq=False)
+class Pose:
+    """A deformed head: skin vertices and normals, eyeball vertices, and how far the skin moved
+    before the head rotation (for heat maps)."""
+
+    skin: np.ndarray  # (n, 3)
+    normals: np.ndarray  # (n, 3)
+    eyes: Mapping[str, np.ndarray]
+    local_displacement: np.ndarray  # (n,) metres
+    #: rigid 4x4 transforms of the head's teeth ("upper": the head's rotation; "lower": jaw
+    #: translation, jaw rotation, then the head's rotation); empty for a head without teeth
+    teeth: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
+    #: how far the inner lip contour is open beyond the neutral face (metres, the largest gap
+    #: in height between paired upper and lower contact-arc vertices, before the head rotation); 0 if
+    #: the head has no contact arcs
+    mouth_open: float = 0.0
+
+
+def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
+    """Apply FAP values to the head: skin FAPs (one sparse product), then jaw, eyes, head.
+
+    FAPs the head cannot show are skipped with a :class:`FaceWarning` naming them (``warn``);
+    absurd values raise :class:`~fapreview.core.errors.FapValueError`.
+    """
+    head = rig.head
+    vals = as_dict(values)
+    problems = check_values(vals)
+    if warn:
+        _warn(rig, vals, problems)
+    skin = head.vertices + (rig.weights @ (_column_values(rig, vals) * rig.units)).reshape(-1, 3)
+    skin, jaw_tf = _open_jaw(rig, vals, skin)
+    # the upper lip stays over the lower one, each upper lid over its lower lid
+    for og in rig.order_guards:
+        og.apply(skin, head.vertices)
+    keep_outside_eyes(skin, head, rig.eye_guard)
+    local = np.linalg.norm(skin - head.vertices, axis=1)
+    mouth_open = _mouth_open(rig, skin)
+    eyes = _turn_eyes(head, vals)
+    skin, eyes, head_tf = _turn_head(rig, vals, skin, eyes)
+    teeth = {}
+    if "upper" in head.teeth:
+        teeth["upper"] = head_tf
+    if "lower" in head.teeth:
+        teeth["lower"] = head_tf @ jaw_tf
+    return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
+                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open)
+
+
+def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
+    """Say (to whoever called :func:`deform`) what the pose will not show as asked."""
+    for msg in problems:
+        warnings.warn(msg, FaceWarning, stacklevel=3)
+    missing = {f: r for f, r in rig.unsupported.items() if vals.get(f)}
+    if missing:
+        warnings.warn("not shown by this head: " + "; ".join(f"FAP {f} ({FAPS[f].name}): {r}"
+                                                               for f, r in sorted(missing.items())),
+                      FaceWarning, stacklevel=3)
+
+
+def _column_values(rig: Rig, vals: dict[int, int]) -> np.ndarray:
+    """The FAP values laid out as the rig's columns (a negative value in its own zone's column)."""
+    s = np.zeros(len(rig.columns))
+    for fap, value in vals.items():
+        j = rig.column_of.get(fap)
+        if j is not None:
+            if value < 0 and fap in rig.negative_column_of:
+                j = rig.negative_column_of[fap]
+            s[j] = value
+    return s
+
+
+def _open_jaw(rig: Rig, vals: dict[int, int], skin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The skin with the jaw turned by open_jaw, and the lower teeth's transform (translations,
+    then the rotation)."""
+    head = rig.head
+    jaw_tf = np.eye(4)
+    if rig.jaw is None:
+        return skin, jaw_tf
+    for fap in JAW_TRANSLATIONS:
+        if vals.get(fap):
+            jaw_tf[:3, 3] += vals[fap] * head.fapu0.unit(fap) * np.asarray(FAPS[fap].axis, float)
+    open_jaw = vals.get(JAW_ROTATION, 0)
+    if open_jaw:
+        theta = jaw_angle(head, open_jaw * head.fapu0.unit(JAW_ROTATION))
+        joint = head.pivots["jaw"]
+        moved = (skin - joint) @ rot_x(theta).T + joint
+        skin = skin + rig.jaw[:, None] * (moved - skin)
+        jaw_tf = about(rot_x(theta), joint) @ jaw_tf
+    return skin, jaw_tf
+
+
+def _mouth_open(rig: Rig, skin: np.ndarray) -> float:
+    """How far the lips' contact arcs are apart beyond the neutral face (0 without them)."""
+    mouth_open = 0.0
+    head = rig.head
+    for og in rig.order_guards:
+        if og.name == "lips":
+            d = skin[og.upper] - skin[og.lower]
+            d0 = head.vertices[og.upper] - head.vertices[og.lower]
+            mouth_open = max(0.0, float(np.max(d[:, 1] - d0[:, 1])))
+    return mouth_open
+
+
+def _turn_eyes(head: Head, vals: dict[int, int]) -> dict[str, np.ndarray]:
+    """Each eyeball's vertices turned about its centre (yaw, pitch) and thrust forward."""
+    eyes: dict[str, np.ndarray] = {}
+    for side, eye in head.eyes.items():
+        yaw = vals.get(23 if side == "left" else 24, 0) * ANGLE_UNIT
+        pitch = vals.get(25 if side == "left" else 26, 0) * ANGLE_UNIT
+        thrust = vals.get(27 if side == "left" else 28, 0) * head.fapu0.unit(27)
+        r = rot_y(yaw) @ rot_x(pitch)
+        eyes[side] = (eye.vertices - eye.centre) @ r.T + eye.centre + np.array([0.0, 0.0, thrust])
+    return eyes
+
+
+def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str, np.ndarray]
+               ) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
+    """Skin, eyes and the head's 4x4 transform after the head rotation about 7.1."""
+    head = rig.head
+    angles = {name: vals.get(f, 0) * ANGLE_UNIT for f, name in HEAD_ROTATIONS.items()}
+    if not (any(angles.values()) and "7.1" in head.pivots):
+        return skin, eyes, np.eye(4)
+    r = rot_y(angles["yaw"]) @ rot_x(angles["pitch"]) @ rot_z(angles["roll"])
+    c = head.pivots["7.1"]
+    moved = (skin - c) @ r.T + c
+    skin = skin + rig.head_weight[:, None] * (moved - skin)
+    eyes = {k: (e - c) @ r.T + c for k, e in eyes.items()}
+    return skin, eyes, about(r, c)
+
+
+def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals of a deformed skin through the rig's precomputed sparse
+    operators (per frame; ``mesh.vertex_normals`` is the from-scratch version for any mesh)."""
+    a = rig.edge_matrices[0] @ skin
+    b = rig.edge_matrices[1] @ skin
+    fn = np.empty_like(a)
+    fn[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    fn[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    fn[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    n = rig.normal_matrix @ fn
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+
+
+# ---------------------------------------------------------------------------------- rotations
+def rot_x(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def rot_y(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def rot_z(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def about(r: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """The 4x4 transform rotating by ``r`` about ``centre``."""
+    tf = np.eye(4)
+    tf[:3, :3] = r
+    tf[:3, 3] = centre - r @ centre
+    return tf
+
+
+def jaw_angle(head: Head, drop: float) -> float:
+    """The jaw rotation (radians about +x through the joint) that lowers 2.1 by ``drop`` metres.
+
+    Opening rotates the chin down and back on a circle about the joint; MPEG-4 measures
+    open_jaw as the chin's vertical displacement, so the angle is solved from it exactly.
+    """
+    if drop == 0:
+        return 0.0
+    r = head.point("2.1") - head.pivots["jaw"]
+    ry, rz = r[1], r[2]
+    radius = math.hypot(ry, rz)
+    phi = math.atan2(rz, ry)
+    # the chin cannot drop further than the circle's bottom
+    target = min(max((ry - drop) / radius, -1.0), 1.0)
+    return math.acos(target) - phi
+
+
+# ---------------------------------------------------------------------------------- queries
+def teeth_vertices(rig: Rig, pose: Pose, name: str) -> np.ndarray:
+    """Where an arch's vertices are in a pose ("upper" or "lower")."""
+    tf = pose.teeth[name]
+    return rig.head.teeth[name].vertices @ tf[:3, :3].T + tf[:3, 3]
+
+
+def feature_point_position(rig: Rig, pose: Pose, name: str) -> np.ndarray:
+    """Where a skin feature point is in a pose (pupils: where the eyeball took it)."""
+    fp = rig.head.points[name]
+    if fp.vertex is not None:
+        return pose.skin[fp.vertex]
+    if fp.mesh and fp.mesh.startswith("eye_"):
+        side = fp.mesh[4:]
+        eye = rig.head.eyes[side]
+        j = int(np.argmin(np.linalg.norm(eye.vertices - np.asarray(fp.position), axis=1)))
+        return pose.eyes[side][j]
+    return np.asarray(fp.position)

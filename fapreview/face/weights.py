@@ -1,0 +1,190 @@
+"""Per-vertex weights and motion directions of the skin FAPs, one builder per kind of zone.
+
+Why several builders: one raised cosine per FAP is right for a nostril or a lip point, but a brow
+raise must lift the whole forehead without folding it, a cheek lift must bunch the skin under the
+lower lid rather than push it through, and a lid must slide over the eyeball rather than cut into
+it. Where several FAPs of one feature line push along the same axis (the points of a lip, of a
+brow) their zones are blended as a partition of unity (:func:`blend_family`), so that each
+feature point still moves exactly as its own FAP says when its neighbours move too.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .falloff import raised_cosine, smoothstep
+from .mesh import Head
+from .regions import arc_height, contact_arc, side_ramp, side_ramp_width
+from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
+
+#: The brow's (inner, middle, outer) feature points on each side.
+BROW_POINTS = {"left": ("4.1", "4.3", "4.5"), "right": ("4.2", "4.4", "4.6")}
+
+
+def zone_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(raised-cosine envelope times mask, distance to the feature point) for one zone.
+
+    A "corner" zone (lip corners) reaches further: where MakeHuman's corner-puller unit moves
+    the skin (nasolabial region, cheek) its normalised magnitude is the envelope, cut smoothly
+    to 0 at the zone's radius."""
+    v = head.vertices
+    p = head.point(zone.fp)
+    delta = v - p
+    delta[:, 0] *= zone.squash_x
+    dist = np.linalg.norm(delta, axis=1)
+    radius = zone.radius * getattr(head.fapu0, zone.scale)
+    if zone.kind == "corner":
+        env = raised_cosine(dist / (0.5 * head.fapu0.MW0))
+        if "corner_puller" in head.maps:
+            env = np.maximum(env, np.asarray(head.maps["corner_puller"]))
+        env = env * (1.0 - smoothstep(dist, 0.7 * radius, radius))
+    else:
+        env = raised_cosine(dist / radius)
+    return env * mk[zone.mask] * side_ramp(head, zone), dist
+
+
+def blend_family(raw: list[tuple[np.ndarray, np.ndarray]]) -> list[np.ndarray]:
+    """Weights of the FAPs of one family from their (envelope, distance) pairs: inverse-square
+    distance shares that sum to 1 (exactly 1 at each member's own feature point), times the
+    members' joint envelope."""
+    env = np.stack([e for e, _ in raw])  # (k, n)
+    dist = np.stack([d for _, d in raw])
+    at_fp = dist < 1e-9
+    inv = env / np.maximum(dist, 1e-9) ** 2
+    inv[:, at_fp.any(0)] = at_fp[:, at_fp.any(0)].astype(float)
+    total = inv.sum(0)
+    phi = np.divide(inv, total, out=np.zeros_like(inv), where=total > 0)
+    envelope = np.minimum(env.sum(0), 1.0)
+    return [phi[i] * envelope for i in range(len(raw))]
+
+
+def brow_weights(head: Head, side: str) -> dict[str, np.ndarray] | None:
+    """Weights of one brow's three raise FAPs (by feature point), or None without 4.x points.
+
+    Lateral: smoothstep hats between the inner, middle and outer points (a partition of unity
+    along the brow: each point moves by exactly its own FAP, the brow between them follows
+    smoothly). Vertical: 1 on the brow line (through the three points), 0 just above the upper
+    lid's margin, and up the forehead a slow fall-off over FOREHEAD_HEIGHT x ES0, so that even a
+    raise of 25 mm (560 ENS units) stretches the forehead instead of folding it."""
+    names = BROW_POINTS[side]
+    if not all(n in head.points for n in names):
+        return None
+    v = head.vertices
+    sgn = 1.0 if side == "left" else -1.0
+    ax = sgn * v[:, 0]
+    pts = np.array([head.point(n) for n in names])
+    xi, xm, xo = sgn * pts[:, 0]
+    hats = {names[0]: 1.0 - smoothstep(ax, xi, xm), names[2]: smoothstep(ax, xm, xo)}
+    hats[names[1]] = 1.0 - hats[names[0]] - hats[names[2]]
+    y_brow = np.interp(ax, [xi, xm, xo], pts[:, 1])
+    es = head.fapu0.ES0
+    front = smoothstep(v[:, 2], pts[0, 2] - 0.11, pts[0, 2] - 0.05)  # not the back of the head
+    lateral = 1.0 - smoothstep(ax, xo + 0.15 * es, xo + 0.45 * es)
+    ramp = smoothstep(ax, -side_ramp_width(pts[0, 0]), side_ramp_width(pts[0, 0]))
+    common = _brow_vertical(head, side, ax, y_brow) * front * lateral * ramp
+    reach = BROW_REACH * es
+    out = {}
+    for n, h in hats.items():
+        d = np.linalg.norm(v - head.point(n), axis=1)
+        out[n] = np.clip(h, 0.0, 1.0) * common * (1.0 - smoothstep(d, 0.85 * reach, reach))
+    return out
+
+
+def _brow_vertical(head: Head, side: str, ax: np.ndarray, y_brow: np.ndarray) -> np.ndarray:
+    """A brow raise's vertical profile: 1 on the brow line, down to 0 just above the upper lid's
+    margin, and a slow fall-off up the forehead."""
+    v = head.vertices
+    sgn = 1.0 if side == "left" else -1.0
+    u = v[:, 1] - y_brow
+    up = 1.0 - smoothstep(u, 0.004, FOREHEAD_HEIGHT * head.fapu0.ES0)
+    arc = contact_arc(head, f"lid_margin_{side}", +1.0)
+    if arc is not None:
+        y_lid = np.interp(ax, sgn * v[arc, 0][::int(sgn)], v[arc, 1][::int(sgn)])
+    else:
+        top = "3.1" if side == "left" else "3.2"
+        y_lid = np.full(len(v), head.point(top)[1]) if top in head.points else y_brow - 0.012
+    down = smoothstep(v[:, 1], y_lid + 0.0015, np.maximum(y_brow - 0.002, y_lid + 0.003))
+    return np.where(u >= 0, up, down)
+
+
+def cheek_weights(head: Head, zone: Zone) -> np.ndarray:
+    """Weight of a cheek lift (41/42): the cheek mass round 5.3/5.4 rises; the skin between it
+    and the lower lid takes up the difference evenly (a linear profile, so it bunches but never
+    folds while the lift stays below distance / (1 - LID_FOLLOWS_CHEEK)); the lower lid's margin
+    rises by LID_FOLLOWS_CHEEK of the lift, the upper lid not at all. Below 5.3 the weight falls
+    off over 0.55 ES0, sideways over 0.45 ES0."""
+    v = head.vertices
+    p = head.point(zone.fp)
+    side = "left" if p[0] > 0 else "right"
+    es = head.fapu0.ES0
+    arc = contact_arc(head, f"lid_margin_{side}", -1.0)
+    if arc is not None:
+        y_lid = arc_height(head, arc, v[:, 0])
+    else:
+        low = "3.3" if side == "left" else "3.4"
+        y_lid = np.full(len(v), head.point(low)[1] if low in head.points else p[1] + 0.012)
+    y_lid = np.maximum(y_lid, p[1] + 0.004)
+    t = (v[:, 1] - p[1]) / (y_lid - p[1])
+    f = LID_FOLLOWS_CHEEK
+    below = raised_cosine((p[1] - v[:, 1]) / (0.55 * es))
+    between = 1.0 - (1.0 - f) * np.clip(t, 0.0, 1.0)
+    # above the lower lid's margin the share f fades out within 8 mm: the upper lid's margin (a
+    # lid gap, 8.5 mm, above) stays, the canthi and the skin beside the eye rise a little with
+    # the lower lid instead of tearing from it
+    above = f * (1.0 - smoothstep(v[:, 1] - y_lid, 0.0, 0.008))
+    vertical = np.where(t <= 0, below, np.where(t <= 1.0, between, above))
+    lateral = raised_cosine(np.abs(v[:, 0] - p[0]) / (0.45 * es))
+    front = smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
+    reach = 1.0 - smoothstep(np.linalg.norm(v - p, axis=1), 0.85 * zone.radius * es, zone.radius * es)
+    return vertical * lateral * front * reach * side_ramp(head, zone)
+
+
+def lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
+    """Zone of a negative close_t_*_eyelid (raising the upper lid): the closure map is too narrow
+    for it (the skin over the lid would fold into itself); here the weight falls linearly from 1
+    at the margin to 0 just under the brow, across the lid's width as the closure map has it at
+    the margin."""
+    arc = contact_arc(head, f"lid_margin_{side}", +1.0)
+    brow = BROW_POINTS[side]
+    if arc is None or not all(b in head.points for b in brow):
+        return None
+    v = head.vertices
+    x = v[:, 0]
+    y_margin = arc_height(head, arc, x)
+    bp = np.array([head.point(b) for b in brow])
+    order = np.argsort(bp[:, 0])
+    y_brow = np.interp(x, bp[order, 0], bp[order, 1]) - 0.002
+    t = (v[:, 1] - y_margin) / np.maximum(y_brow - y_margin, 0.004)
+    lateral = np.interp(x, v[arc, 0], closure[arc])
+    return np.clip(1.0 - t, 0.0, 1.0) * np.clip(lateral, 0.0, 1.0) * mask
+
+
+def lid_directions(head: Head, side: str, sign: float) -> np.ndarray:
+    """Per-vertex motion for a lid FAP: "down" (sign -1) or "up" projected onto the eyeball's
+    tangent plane, scaled so that its vertical component is exactly 1 (the FAP's own measure)."""
+    n = head.n_vertices
+    d = np.tile([0.0, sign, 0.0], (n, 1))
+    key = f"eye_{side}"
+    if key not in head.pivots:
+        return d
+    r = head.vertices - head.pivots[key]
+    r /= np.maximum(np.linalg.norm(r, axis=1, keepdims=True), 1e-12)
+    t = d - (d * r).sum(1, keepdims=True) * r
+    ty = np.abs(t[:, 1])
+    ok = ty > 0.5
+    t[ok] /= ty[ok, None]
+    t[~ok] = d[~ok]
+    return t
+
+
+def eye_slide_directions(head: Head, side: str, sign: float) -> np.ndarray:
+    """Vertical motion that turns into sliding over the eyeball (tangent) near it: tangent within
+    3 mm of the ball, the plain axis from 10 mm on."""
+    d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1))
+    key = f"eye_{side}"
+    if key not in head.pivots or side not in head.eyes:
+        return d
+    radius = head.eyes[side].radius
+    r = np.linalg.norm(head.vertices - head.pivots[key], axis=1)
+    b = 1.0 - smoothstep(r, radius + 0.003, radius + 0.010)
+    return d + b[:, None] * (lid_directions(head, side, sign) - d)
