@@ -32,6 +32,8 @@ as a white line.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .mesh import vertex_normals
@@ -202,10 +204,25 @@ def _place(pts: np.ndarray, normal: np.ndarray, table, edges, y_contact: float, 
     return out
 
 
-def _tooth_mesh(centre, tan, nrm, half):
+def _tooth_mesh(centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, half: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
     v, f = rounded_box(half)
     basis = np.stack([tan, [0.0, 1.0, 0.0], nrm])  # rows: u, v, w
     return v @ basis + centre, f
+
+
+@dataclass(frozen=True)
+class _Mouth:
+    """The skin round the mouth that the teeth must stay inside."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    near: np.ndarray  # triangles within 6 cm of the lip contact (for the clearance test)
+    y_contact: float  # height of the lips' contact line
+    z_lip: float  # the inner lip contour's front on the midline
+
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        return clearance(points, self.vertices, self.faces, self.near)
 
 
 def make_teeth(vertices: np.ndarray, faces: np.ndarray, points: dict[str, np.ndarray],
@@ -216,65 +233,84 @@ def make_teeth(vertices: np.ndarray, faces: np.ndarray, points: dict[str, np.nda
     the contact line); ``mw0`` is the head's mouth width FAPU. Raises ValueError when a tooth
     cannot be fitted inside the mouth."""
     p22, p23 = np.asarray(points["2.2"], float), np.asarray(points["2.3"], float)
-    y_c = (p22[1] + p23[1]) / 2
-    z_lip = min(p22[2], p23[2])
-    # triangles near the mouth (for the clearance test): within 6 cm of the lip contact
     centre = (p22 + p23) / 2
     near = np.linalg.norm(vertices[faces].mean(1) - centre, axis=1) < 0.06
-    # z0: the front-most possible labial face, just behind the upper lip's inner wall on the
-    # midline over the incisors' height (found by probing backwards from the lip contact)
+    mouth = _Mouth(vertices, faces, near, (p22[1] + p23[1]) / 2, min(p22[2], p23[2]))
+    z0 = _front_of_arch(mouth)
+    upper, lower = _arches(z0, mw0, mouth.y_contact)
+    out: dict[str, np.ndarray] = {}
+    for name, teeth in (("upper", upper), ("lower", lower)):
+        v, f, colors = _arch_mesh(name, teeth, mouth, z0, mw0)
+        out[f"{name}_vertices"] = v
+        out[f"{name}_faces"] = f
+        out[f"{name}_normals"] = vertex_normals(v, f)
+        out[f"{name}_colors"] = colors
+    return out
+
+
+def _front_of_arch(mouth: _Mouth) -> float:
+    """z0: the front-most possible labial face, just behind the upper lip's inner wall on the
+    midline over the incisors' height (found by probing backwards from the lip contact)."""
     h = UPPER[0][2] * 1e-3
-    probe_y = np.linspace(y_c + UPPER_EDGE[0] * 1e-3, y_c + UPPER_EDGE[0] * 1e-3 + h, 8)
-    z0 = None
-    for z in np.arange(z_lip, z_lip - 0.02, -0.00025):
+    y_edge = mouth.y_contact + UPPER_EDGE[0] * 1e-3
+    probe_y = np.linspace(y_edge, y_edge + h, 8)
+    for z in np.arange(mouth.z_lip, mouth.z_lip - 0.02, -0.00025):
         pts = np.c_[np.zeros_like(probe_y), probe_y, np.full_like(probe_y, z)]
-        if clearance(pts, vertices, faces, near).min() >= CLEARANCE:
-            z0 = z
-            break
-    if z0 is None:
-        raise ValueError("no room for teeth behind the upper lip")
-    half_width, depth = 0.55 * mw0, 0.85 * mw0
-    up_pts, up_n = _curve(z0, half_width, depth)
-    up_len = _arc_length(up_pts)[-1]
-    upper = _place(up_pts, up_n, UPPER, UPPER_EDGE, y_c, True, up_len)
-    # the lower labial curve: the upper one moved inward by LOWER_INSET (interpolated along it)
+        if mouth.clearance(pts).min() >= CLEARANCE:
+            return float(z)
+    raise ValueError("no room for teeth behind the upper lip")
+
+
+def _arches(z0: float, mw0: float, y_contact: float) -> tuple[list, list]:
+    """The upper and lower teeth of the left side: the upper ones along the U-shaped curve, the
+    lower ones along that curve moved inward by LOWER_INSET (interpolated along it)."""
+    up_pts, up_n = _curve(z0, 0.55 * mw0, 0.85 * mw0)
     s_up = _arc_length(up_pts)
+    up_len = s_up[-1]
+    upper = _place(up_pts, up_n, UPPER, UPPER_EDGE, y_contact, True, up_len)
     anchors = np.cumsum([0.0] + [t[0] for t in UPPER])
     anchors = (anchors[:-1] + anchors[1:]) / 2 / anchors[-1] * up_len
     inset = np.interp(s_up, anchors, np.array(LOWER_INSET) * 1e-3)
     lo_pts = up_pts - up_n * inset[:, None]
     lo_pts[0, 0] = 0.0
-    lo_n = up_n
     lo_len = _arc_length(lo_pts)[-1] * 0.97
-    lower = _place(lo_pts, lo_n, LOWER, LOWER_EDGE, y_c, False, lo_len)
-    out: dict[str, np.ndarray] = {}
-    for name, teeth in (("upper", upper), ("lower", lower)):
-        vs, fs, cs = [], [], []
-        offset = 0
-        for side in (1.0, -1.0):
-            for centre_t, tan, nrm, half in teeth:
-                flip = np.array([side, 1.0, 1.0])
-                c, t_, n_ = centre_t * flip, tan * flip, nrm * flip
-                for _ in range(60):
-                    v, f = _tooth_mesh(c, t_, n_, half)
-                    if clearance(v, vertices, faces, near).min() >= CLEARANCE:
-                        break
-                    c = c - n_ * 0.00025
-                else:
-                    raise ValueError(f"a {name} tooth at x = {c[0] * 1000:.1f} mm does not fit inside the mouth")
-                if side < 0:
-                    f = f[:, ::-1]  # mirroring flips the winding
-                vs.append(v)
-                fs.append(f + offset)
-                offset += len(v)
-                # darker towards the back of the mouth (no shadows in the renderer)
-                depth_in = np.clip((z0 - v[:, 2]) / (0.6 * mw0), 0.0, 1.0)
-                shade = 1.0 - 0.8 * depth_in ** 0.7
-                cs.append(np.c_[np.round(np.outer(shade, TEETH_RGB) * 255), np.full(len(v), 255)])
-        v = np.vstack(vs)
-        f = np.vstack(fs).astype(np.int32)
-        out[f"{name}_vertices"] = v
-        out[f"{name}_faces"] = f
-        out[f"{name}_normals"] = vertex_normals(v, f)
-        out[f"{name}_colors"] = np.vstack(cs).astype(np.uint8)
-    return out
+    lower = _place(lo_pts, up_n, LOWER, LOWER_EDGE, y_contact, False, lo_len)
+    return upper, lower
+
+
+def _arch_mesh(name: str, teeth: list, mouth: _Mouth, z0: float, mw0: float
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One arch's vertices, triangles and colours: the left teeth and their mirror images, each
+    fitted inside the mouth."""
+    vs, fs, cs = [], [], []
+    offset = 0
+    for side in (1.0, -1.0):
+        flip = np.array([side, 1.0, 1.0])
+        for centre, tan, nrm, half in teeth:
+            v, f = _fit_tooth(name, centre * flip, tan * flip, nrm * flip, half, mouth)
+            if side < 0:
+                f = f[:, ::-1]  # mirroring flips the winding
+            vs.append(v)
+            fs.append(f + offset)
+            offset += len(v)
+            cs.append(_tooth_colors(v, z0, mw0))
+    return np.vstack(vs), np.vstack(fs).astype(np.int32), np.vstack(cs).astype(np.uint8)
+
+
+def _fit_tooth(name: str, centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, half: np.ndarray,
+               mouth: _Mouth) -> tuple[np.ndarray, np.ndarray]:
+    """A tooth's mesh, moved inward along the arch's normal in 0.25 mm steps until every vertex
+    keeps CLEARANCE from the skin."""
+    for _ in range(60):
+        v, f = _tooth_mesh(centre, tan, nrm, half)
+        if mouth.clearance(v).min() >= CLEARANCE:
+            return v, f
+        centre = centre - nrm * 0.00025
+    raise ValueError(f"a {name} tooth at x = {centre[0] * 1000:.1f} mm does not fit inside the mouth")
+
+
+def _tooth_colors(v: np.ndarray, z0: float, mw0: float) -> np.ndarray:
+    """Off-white, darker towards the back of the mouth (no shadows in the renderer)."""
+    depth_in = np.clip((z0 - v[:, 2]) / (0.6 * mw0), 0.0, 1.0)
+    shade = 1.0 - 0.8 * depth_in ** 0.7
+    return np.c_[np.round(np.outer(shade, TEETH_RGB) * 255), np.full(len(v), 255)]
