@@ -167,80 +167,91 @@ def parse_fap(text: str, path: str | None = None) -> FapSequence:
         i += 1  # comments (and blank lines) before the header
     if i == len(lines):
         raise FapFileError("the file is empty: no header line", path)
-    header = lines[i].split()
-    if len(header) != 4:
-        raise FapFileError(
-            f"the header must be '<version> <name> <fps> <frames>', got {lines[i]!r}", path, i + 1)
-    version, name, fps_text, count_text = header
-    try:
-        float(version)
-    except ValueError:
-        raise FapFileError(f"the version {version!r} is not a number (write 2.1)", path, i + 1) from None
-    try:
-        fps = float(fps_text)
-    except ValueError:
-        raise FapFileError(f"the frame rate {fps_text!r} is not a number", path, i + 1) from None
-    if not (math.isfinite(fps) and fps > 0):
-        raise FapFileError(f"the frame rate must be positive, got {fps_text}", path, i + 1)
-    if not _INT.match(count_text) or int(count_text) < 1:
-        raise FapFileError(f"the frame count {count_text!r} is not a whole number >= 1", path, i + 1)
-    count = int(count_text)
+    version, name, fps, count = _header(lines[i], path, i + 1)
     body = lines[i + 1:]
     first = i + 2  # line number of body[0]
     frames: list[Frame] = []
     for j in range(0, len(body), 2):
-        mask_no, value_no = first + j, first + j + 1
-        mask_line = body[j]
-        if not mask_line.strip():
-            raise FapFileError("blank line where a mask line was expected", path, mask_no)
-        if mask_line.lstrip().startswith("#"):
-            raise FapFileError("comment after the header (players accept them only before it)",
-                               path, mask_no)
-        flags = mask_line.split()
-        if len(flags) != N_FAPS:
-            raise FapFileError(f"a mask line has 68 flags, this one has {len(flags)}", path, mask_no)
-        if any(f not in ("0", "1") for f in flags):
-            bad = next(f for f in flags if f not in ("0", "1"))
-            raise FapFileError(f"mask flags are 0 or 1, got {bad!r}", path, mask_no)
-        mask = tuple(f == "1" for f in flags)
+        mask = _mask(body[j], path, first + j)
         if j + 1 >= len(body):
             raise FapFileError("the file ends after a mask line: its value line is missing",
-                               path, mask_no)
-        value_line = body[j + 1]
-        if not value_line.strip():
-            raise FapFileError("blank line where a value line was expected", path, value_no)
-        tokens = _ints(value_line.split(), path, value_no, "value line")
-        number, rest = tokens[0], tokens[1:]
-        if number != len(frames):
-            raise FapFileError(f"frame number {number}, expected {len(frames)} (frames are "
-                               "numbered 0, 1, ... in order)", path, value_no)
-        values: dict[int, int] = {}
-        high: dict[int, tuple[int, ...]] = {}
-        pos = 0
-        for fap in range(1, N_FAPS + 1):
-            if not mask[fap - 1]:
-                continue
-            width = SUBFIELDS.get(fap, 1)
-            if pos + width > len(rest):
-                raise FapFileError(
-                    f"frame {number}: the mask sets {sum(mask)} FAPs but the values stop at "
-                    f"FAP {fap}", path, value_no)
-            if fap in SUBFIELDS:
-                high[fap] = tuple(rest[pos:pos + width])
-            else:
-                values[fap] = rest[pos]
-                if fap in UNIDIRECTIONAL and rest[pos] < 0:
-                    raise FapFileError(f"frame {number}: FAP {fap} ({FAPS[fap].name}) is "
-                                       f"unidirectional but is {rest[pos]}", path, value_no)
-            pos += width
-        if pos != len(rest):
-            raise FapFileError(f"frame {number}: {len(rest) - pos} more values than the mask sets",
-                               path, value_no)
-        frames.append(Frame(number, mask, values, high))
+                               path, first + j)
+        frames.append(_frame(mask, body[j + 1], len(frames), path, first + j + 1))
     if len(frames) != count:
         raise FapFileError(f"the header says {count} frames, the file holds {len(frames)}",
                            path, i + 1)
     return FapSequence(version, name, fps, tuple(frames))
+
+
+def _header(line: str, path: str | None, lineno: int) -> tuple[str, str, float, int]:
+    """(version, name, frame rate, frame count) of the header line."""
+    header = line.split()
+    if len(header) != 4:
+        raise FapFileError(
+            f"the header must be '<version> <name> <fps> <frames>', got {line!r}", path, lineno)
+    version, name, fps_text, count_text = header
+    try:
+        float(version)
+    except ValueError:
+        raise FapFileError(f"the version {version!r} is not a number (write 2.1)", path, lineno) from None
+    try:
+        fps = float(fps_text)
+    except ValueError:
+        raise FapFileError(f"the frame rate {fps_text!r} is not a number", path, lineno) from None
+    if not (math.isfinite(fps) and fps > 0):
+        raise FapFileError(f"the frame rate must be positive, got {fps_text}", path, lineno)
+    if not _INT.match(count_text) or int(count_text) < 1:
+        raise FapFileError(f"the frame count {count_text!r} is not a whole number >= 1", path, lineno)
+    return version, name, fps, int(count_text)
+
+
+def _mask(line: str, path: str | None, lineno: int) -> tuple[bool, ...]:
+    """The 68 flags of a mask line."""
+    if not line.strip():
+        raise FapFileError("blank line where a mask line was expected", path, lineno)
+    if line.lstrip().startswith("#"):
+        raise FapFileError("comment after the header (players accept them only before it)",
+                           path, lineno)
+    flags = line.split()
+    if len(flags) != N_FAPS:
+        raise FapFileError(f"a mask line has 68 flags, this one has {len(flags)}", path, lineno)
+    if any(f not in ("0", "1") for f in flags):
+        bad = next(f for f in flags if f not in ("0", "1"))
+        raise FapFileError(f"mask flags are 0 or 1, got {bad!r}", path, lineno)
+    return tuple(f == "1" for f in flags)
+
+
+def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, lineno: int) -> Frame:
+    """One frame from its mask and its value line: the frame number, then the value (or, for the
+    high-level FAPs, the subfields) of each FAP the mask sets, in FAP order."""
+    if not line.strip():
+        raise FapFileError("blank line where a value line was expected", path, lineno)
+    tokens = _ints(line.split(), path, lineno, "value line")
+    number, rest = tokens[0], tokens[1:]
+    if number != expected:
+        raise FapFileError(f"frame number {number}, expected {expected} (frames are "
+                           "numbered 0, 1, ... in order)", path, lineno)
+    values: dict[int, int] = {}
+    high: dict[int, tuple[int, ...]] = {}
+    pos = 0
+    for fap in (f for f in range(1, N_FAPS + 1) if mask[f - 1]):
+        width = SUBFIELDS.get(fap, 1)
+        if pos + width > len(rest):
+            raise FapFileError(
+                f"frame {number}: the mask sets {sum(mask)} FAPs but the values stop at "
+                f"FAP {fap}", path, lineno)
+        if fap in SUBFIELDS:
+            high[fap] = tuple(rest[pos:pos + width])
+        else:
+            values[fap] = rest[pos]
+            if fap in UNIDIRECTIONAL and rest[pos] < 0:
+                raise FapFileError(f"frame {number}: FAP {fap} ({FAPS[fap].name}) is "
+                                   f"unidirectional but is {rest[pos]}", path, lineno)
+        pos += width
+    if pos != len(rest):
+        raise FapFileError(f"frame {number}: {len(rest) - pos} more values than the mask sets",
+                           path, lineno)
+    return Frame(number, mask, values, high)
 
 
 def read_fap(path: str | Path) -> FapSequence:
