@@ -1,6 +1,6 @@
 """How fapreview authored the archetype profiles that the paper does not print.
 
-The paper's reference [7] holds the full tables, but they could not be found (METHOD.md 6), so
+The paper's reference [7] holds the full tables, but they could not be found, so
 joy, anger, disgust and surprise, and second profiles of fear and sadness, are built here from
 public facts: Greta's FAP values per action unit and its (or Ekman and Friesen's) action-unit
 combinations. The numbers are derived by code, not typed in, so that the packaged library can be

@@ -1,6 +1,6 @@
 """ASCII `.fap` files, as MPEG-4 players (Greta, Xface, VREng...) read them.
 
-The writer emits the subset every examined reader agrees on (reference mpeg4.md 4.4): header
+The writer emits the subset every examined reader agrees on: header
 ``2.1 <name> <fps> <frames>``, then per frame 68 mask flags and ``<frame> <values>``; integers
 only, frames 0..N-1, FAPs 1 and 2 off, no comments or blank lines, LF line ends. The reader is
 strict but accepts every valid file, including comments before the header, CRLF line ends and the

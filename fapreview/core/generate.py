@@ -25,13 +25,14 @@ Activation = Literal["shifted", "signed", "magnitude"]
 WEIGHTS: tuple[str, ...] = ("proximity", "as-printed")
 ACTIVATIONS: tuple[str, ...] = ("shifted", "signed", "magnitude")
 ANGLES: tuple[str, ...] = ("atan2", "atan")
-#: act(a) = a + SHIFT puts the paper's -3..+3 activation on a 1..7 scale (METHOD.md 3.2).
+#: act(a) = a + SHIFT puts the paper's -3..+3 activation on a 1..7 scale (always positive).
 SHIFT = 4.0
 
 
 @dataclass(frozen=True)
 class Options:
-    """Every choice METHOD.md leaves to the user; the defaults are METHOD.md's."""
+    """Every choice the paper leaves open, as an option; the defaults are fapreview's reading
+    (README.md, "How the method is read")."""
 
     weights: Weights = "proximity"
     activation: Activation = "shifted"
@@ -152,7 +153,7 @@ def act(a: float, form: Activation) -> float:
 
 
 def ratio(a_i: float, a_arch: float, form: Activation, name: str) -> float:
-    """r = act(a_I) / act(a_A) (METHOD.md 3.2)."""
+    """r = act(a_I) / act(a_A): how much stronger the intermediate is than the archetype."""
     denominator = act(a_arch, form)
     if denominator == 0:
         raise RuleError(

@@ -1,6 +1,6 @@
 """The lexicon: emotion words as points (activation, evaluation) on Whissell's wheel.
 
-The packaged file holds the paper's Table 1 plus the two provisional entries METHOD.md 2 allows; a
+The packaged file holds the paper's Table 1 plus two provisional entries (disgusted, guilty); a
 user file adds or overrides entries. Every entry says where its numbers came from, and provisional
 ones say why they exist, because a reviewer must be able to tell a published figure from a stand-in.
 """

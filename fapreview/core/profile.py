@@ -1,8 +1,8 @@
 """Profiles: immutable maps from FAP number to an integer range of variation [lo, hi].
 
 A profile is what the rules read and write and what experts approve, so a bad one must be refused at
-the door, with a message that names the profile and the FAP, rather than surface later as a strange
-face or a file a player cannot read.
+the door, with a message that names the profile and the FAP, rather than surface downstream as a
+strange face or a file a player cannot read.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ Range = tuple[int, int]
 
 
 def round_half_away(x: float) -> int:
-    """Round half away from zero (METHOD.md 3.3), unlike Python's round-half-to-even."""
+    """Round half away from zero, as the rules round their bounds, unlike Python's round-half-to-even."""
     return int(math.copysign(math.floor(abs(x) + 0.5), x))
 
 

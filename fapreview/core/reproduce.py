@@ -1,7 +1,8 @@
 """The project's depressed candidate beside the paper's Table 2, bound by bound.
 
-METHOD.md 3.4: Table 2's FAP set and signs follow from the rules, its numbers follow from no
-reading of them. This module reports the comparison rather than bending the defaults to fit it.
+Table 2's FAP set and signs follow from the rules, its numbers follow from no reading of them
+(README.md, "How the method is read"). This module reports the comparison rather than bending the
+defaults to fit it.
 """
 
 from __future__ import annotations

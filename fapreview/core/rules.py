@@ -1,7 +1,7 @@
 """The paper's four rules (and the same-category rule) that merge two archetype profiles.
 
 Every output FAP carries a :class:`TraceEntry` (rule, input ranges, r1, r2, w1, w2, result): users
-judge a candidate better when they can see why it looks as it does (METHOD.md 3.3). The arithmetic
+judge a candidate better when they can see why it looks as it does. The arithmetic
 stays in floats until the very end, where bounds are rounded half away from zero and unidirectional
 FAPs are clipped at 0.
 """
@@ -67,7 +67,7 @@ def scale(r: float, rng: FloatRange) -> FloatRange:
 
 
 def sign(rng: FloatRange) -> int:
-    """The sign of a range is the sign of its centre (METHOD.md 3.3)."""
+    """The sign of a range is the sign of its centre: how the rules tell an increase from a decrease."""
     c = centre(rng)
     return (c > 0) - (c < 0)
 
