@@ -14,6 +14,7 @@ import os
 import zipfile
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 
@@ -24,10 +25,28 @@ from ..core.faps import Fapu0, fapu0_from_points
 from .errors import MeshError
 from .featurepoints import FeaturePoint, parse_feature_points, read_document
 
-#: The committed MakeHuman head (``meshes/makehuman`` at the top of the repository).
-DEFAULT_MESH_DIR = Path(__file__).resolve().parents[2] / "meshes" / "makehuman"
+#: The committed MakeHuman head at the top of a checkout: the source ``meshes/build_head.py``
+#: writes, read in place by a checkout and an editable install.
+CHECKOUT_MESH_DIR = Path(__file__).resolve().parents[2] / "meshes" / "makehuman"
+#: Where a built wheel carries its copy of that head, inside this package (``setup.py`` copies it).
+PACKAGED_MESH = ("assets", "makehuman")
 #: Environment variable that points fapreview at another head directory.
 MESH_ENV = "FAPREVIEW_MESH"
+
+
+def default_mesh_dir() -> Path:
+    """The checkout's head when there is one (so that a rebuilt asset is used at once), else the
+    copy an installed wheel carries; a head must be a real directory, never a zipped package."""
+    if (CHECKOUT_MESH_DIR / "head.npz").is_file():
+        return CHECKOUT_MESH_DIR
+    packaged = resources.files("fapreview.face")
+    for part in PACKAGED_MESH:
+        packaged = packaged / part
+    return packaged if isinstance(packaged, Path) else CHECKOUT_MESH_DIR
+
+
+#: The head used when neither ``--mesh`` nor ``$FAPREVIEW_MESH`` names one.
+DEFAULT_MESH_DIR = default_mesh_dir()
 
 
 @dataclass(frozen=True, eq=False)
