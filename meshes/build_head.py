@@ -37,7 +37,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from fapreview.core.faps import fapu0_from_points  # noqa: E402
+from fapreview.core.faps import Fapu0, fapu0_from_points  # noqa: E402
 from fapreview.face.falloff import smoothstep  # noqa: E402
 from fapreview.face.mesh import vertex_normals  # noqa: E402
 from fapreview.face.teeth import make_teeth  # noqa: E402
@@ -659,7 +659,7 @@ def write_arrays(path: Path, cut: Cut, rgba: np.ndarray, maps: dict[str, np.ndar
     )
 
 
-def asset_document(cut: Cut, wheel_name: str, fapu0, extras: dict, eyes: dict, points: dict) -> dict:
+def asset_document(cut: Cut, wheel_name: str, fapu0: Fapu0, extras: dict, eyes: dict, points: dict) -> dict:
     """``feature_points.json``: provenance, FAPU0, pivots, what each map is, and the points."""
     return {
         "format": "fapreview head 1",

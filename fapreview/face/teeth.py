@@ -53,6 +53,8 @@ LOWER_EDGE = (-0.5, -0.5, -0.8, -1.4, -1.4, -1.4, -1.4)
 #: How far (mm) the lower arch's labial curve lies inside the upper one, per upper tooth.
 LOWER_INSET = (4.5, 4.5, 6.0, 4.0, 3.0, 3.0, 3.0)
 ARCH_POWER = 2.6
+#: The teeth of one side of an arch: (centre, tangent, outward normal, half-extents) each.
+Placed = list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 
 
 # ----------------------------------------------------------------------------------- geometry
@@ -177,8 +179,9 @@ def _arc_length(pts: np.ndarray) -> np.ndarray:
     return np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))]
 
 
-def _place(pts: np.ndarray, normal: np.ndarray, table, edges, y_contact: float, upper: bool,
-           length: float, gap: float = 0.00025):
+def _place(pts: np.ndarray, normal: np.ndarray, table: tuple[tuple[float, float, float], ...],
+           edges: tuple[float, ...], y_contact: float, upper: bool, length: float,
+           gap: float = 0.00025) -> Placed:
     """Teeth of one side along the curve: list of (centre, tangent, normal, half-extents)."""
     s = _arc_length(pts)
     widths = np.array([t[0] for t in table]) * 1e-3
@@ -261,7 +264,7 @@ def _front_of_arch(mouth: _Mouth) -> float:
     raise ValueError("no room for teeth behind the upper lip")
 
 
-def _arches(z0: float, mw0: float, y_contact: float) -> tuple[list, list]:
+def _arches(z0: float, mw0: float, y_contact: float) -> tuple[Placed, Placed]:
     """The upper and lower teeth of the left side: the upper ones along the U-shaped curve, the
     lower ones along that curve moved inward by LOWER_INSET (interpolated along it)."""
     up_pts, up_n = _curve(z0, 0.55 * mw0, 0.85 * mw0)
@@ -278,7 +281,7 @@ def _arches(z0: float, mw0: float, y_contact: float) -> tuple[list, list]:
     return upper, lower
 
 
-def _arch_mesh(name: str, teeth: list, mouth: _Mouth, z0: float, mw0: float
+def _arch_mesh(name: str, teeth: Placed, mouth: _Mouth, z0: float, mw0: float
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One arch's vertices, triangles and colours: the left teeth and their mirror images, each
     fitted inside the mouth."""
