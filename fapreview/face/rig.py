@@ -199,6 +199,8 @@ def _normal_operators(head: Head) -> tuple[sp.csr_matrix, tuple[sp.csr_matrix, s
     n, m = head.n_vertices, len(f)
     normal_matrix = sp.csr_matrix((np.ones(3 * m), (f.T.ravel(), np.tile(np.arange(m), 3))), shape=(n, m))
     rows = np.r_[np.arange(m), np.arange(m)]
-    edges = tuple(sp.csr_matrix((np.r_[np.ones(m), -np.ones(m)], (rows, np.r_[f[:, k], f[:, 0]])), shape=(m, n))
-                  for k in (1, 2))
-    return normal_matrix, edges  # type: ignore[return-value]
+
+    def edge(k: int) -> sp.csr_matrix:
+        return sp.csr_matrix((np.r_[np.ones(m), -np.ones(m)], (rows, np.r_[f[:, k], f[:, 0]])), shape=(m, n))
+
+    return normal_matrix, (edge(1), edge(2))
