@@ -28,11 +28,13 @@ from typing import Literal
 
 import numpy as np
 
-from .deform import FapValues, Pose, as_dict, build_rig, check_values, deform
+from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import heat_colors
 from .mesh import Head, load_head
+from .pose import Pose, deform
+from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
 Mode = Literal["expression", "pair", "heatmap"]
