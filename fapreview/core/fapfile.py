@@ -17,12 +17,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from .animation import DEFAULT_FPS, Timing
 from .errors import FapFileError
 from .faps import FAPS, HIGH_LEVEL, N_FAPS, UNIDIRECTIONAL
 from .profile import round_half_away
 
 VERSION = "2.1"
-DEFAULT_FPS = 25
 #: Sub-field counts of the high-level FAPs (viseme, expression) in a value line.
 SUBFIELDS = {1: 4, 2: 6}
 MAX_HEADER = 79  # VREng crashes on a header of 80 characters or more
@@ -67,6 +67,9 @@ def _check_values(values: Mapping[int, int]) -> dict[int, int]:
                 value = int(value)
             else:
                 raise FapFileError(f"FAP {fap}: value {value!r} is not an integer")
+        if fap in UNIDIRECTIONAL and value < 0:  # what the reader refuses is never written
+            raise FapFileError(f"FAP {fap} ({FAPS[fap].name}) is unidirectional and cannot be "
+                               f"{value}")
         out[fap] = int(value)
     return dict(sorted(out.items()))
 
@@ -98,25 +101,11 @@ def format_static(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS) 
     return format_frames(name, [values], fps)
 
 
-def envelope(fps: int, onset: float, apex: float, offset: float) -> list[float]:
-    """Intensity per frame of an onset-apex-offset animation, from neutral back to neutral."""
-    for what, secs in (("onset", onset), ("apex", apex), ("offset", offset)):
-        if not (math.isfinite(secs) and 0 <= secs <= 60):
-            raise FapFileError(f"{what} must be 0-60 seconds, got {secs}")
-    n_on, n_apex, n_off = (round_half_away(s * fps) for s in (onset, apex, offset))
-    ramp_up = [i / n_on for i in range(n_on)] if n_on else []
-    hold = [1.0] * max(n_apex, 1)
-    ramp_down = [1.0 - (i + 1) / n_off for i in range(n_off)] if n_off else []
-    return ramp_up + hold + ramp_down
-
-
 def format_sequence(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS,
                     onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> str:
-    """The animated expression: neutral, up to ``values`` (linear onset), held, back down."""
-    checked = _check_values(values)
-    frames = [{f: round_half_away(v * k) for f, v in checked.items()}
-              for k in envelope(fps, onset, apex, offset)]
-    return format_frames(name, frames, fps)
+    """The animated expression: neutral, up to ``values`` (linear onset), held, back down; the
+    frames of :class:`~fapreview.core.animation.Timing`, which the app and clips play too."""
+    return format_frames(name, Timing(fps, onset, apex, offset).frames(_check_values(values)), fps)
 
 
 def format_expression(name: str, values: Mapping[int, int], animated: bool = False,

@@ -3,9 +3,10 @@
 import pytest
 from hypothesis import given, strategies as st
 
+from fapreview.core.animation import Timing
 from fapreview.core.errors import FapFileError
-from fapreview.core.fapfile import (envelope, format_sequence, format_static, parse_fap,
-                                    read_fap, write_text_atomic)
+from fapreview.core.fapfile import (format_sequence, format_static, parse_fap, read_fap,
+                                    write_text_atomic)
 from fapreview.core.faps import LOW_LEVEL, UNIDIRECTIONAL
 
 from pathlib import Path
@@ -44,8 +45,8 @@ def test_sequence_onset_apex_offset():
     opening = [f.values[3] for f in seq.frames[:6]]
     assert opening == sorted(opening)                            # monotonic onset
     # 0.5 s at 25 fps is 12.5 frames, rounded half away from zero to 13: frame 12 is 12/13 up
-    assert envelope(25, 0.5, 1.0, 0.5)[12] == pytest.approx(12 / 13)
-    assert len(envelope(25, 0.5, 1.0, 0.5)) == 13 + 25 + 13
+    assert Timing(25, 0.5, 1.0, 0.5).envelope()[12] == pytest.approx(12 / 13)
+    assert len(Timing(25, 0.5, 1.0, 0.5).envelope()) == 13 + 25 + 13
 
 
 @given(st.dictionaries(st.sampled_from(LOW_LEVEL), st.integers(-5000, 5000), min_size=1))
