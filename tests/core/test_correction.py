@@ -13,7 +13,7 @@ PARENT = Profile.create("sadness-0", {19: (-310, -110), 21: (-310, -110), 31: (4
 
 
 def test_set_drop_and_add_give_the_hand_computed_profile_and_diff():
-    c = parse_correction("the eyes should close, not open", sets=["19=50:150", "close_b_l_eyelid=0:40"],
+    c = parse_correction("the eyes should close, not open", sets=["19=50:150", "close_b_r_eyelid=0:40"],
                          drops=["3"])
     done = c.revise(PARENT, "sadness-0 r1", {"kind": "corrected"})
     assert dict(done.profile.faps) == {19: (50, 150), 21: (-310, -110), 31: (40, 160), 22: (0, 40)}
