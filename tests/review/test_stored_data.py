@@ -1,0 +1,79 @@
+"""A database written before the store took typed objects still reads the same: ``data/schema3``
+holds an SQL dump of a schema-3 file that the earlier code wrote from real core results (through
+the store's API, as ``review add`` and the app do) and what list, show, history, the results and
+the exports gave for it then (``make_fixture.py`` made both, with that code)."""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from fapreview.cli.main import main
+from fapreview.core.jsonio import dumps
+from fapreview.core.jsonio import result_to_dict
+from fapreview.review.store import Store
+
+DATA = Path(__file__).resolve().parent / "data" / "schema3"
+EXPECTED = json.loads((DATA / "expected.json").read_text("utf-8"))
+APPLICATION_ID = 0x46415052
+
+
+@pytest.fixture(scope="module")
+def old_db(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("schema3") / "old.sqlite3"
+    conn = sqlite3.connect(path)
+    conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+    conn.executescript((DATA / "dump.sql").read_text("utf-8"))
+    conn.execute("PRAGMA user_version = 3")
+    conn.close()
+    return path
+
+
+def _run(db: Path, *argv: str) -> str:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        code = main([*argv, "--db", str(db)])
+    return f"exit {code}\n" + out.getvalue()
+
+
+def _sha(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@pytest.mark.parametrize(("name", "argv"), [
+    ("list", ("review", "list")),
+    ("list unanimous", ("review", "list", "--policy", "unanimous")),
+    ("list todo anna", ("review", "list", "--todo", "--reviewer", "anna")),
+    ("list approved", ("review", "list", "--status", "approved")),
+    ("history", ("review", "history")),
+    ("show policy", ("review", "show", "1", "--policy", "at-least-2")),
+])
+def test_listings_read_the_same(old_db: Path, name: str, argv: tuple[str, ...]) -> None:
+    assert _run(old_db, *argv) == EXPECTED[name]
+
+
+def test_every_candidate_shows_the_same(old_db: Path) -> None:
+    for cid, text in EXPECTED["show"].items():
+        assert _run(old_db, "review", "show", cid) == text, f"review show {cid}"
+
+
+def test_results_read_back_the_same(old_db: Path) -> None:
+    with Store.open(old_db, readonly=True) as store:
+        got = {rid: _sha(dumps(result_to_dict(store.result(int(rid)))))
+               for rid in EXPECTED["result sha256"]}
+    assert got == EXPECTED["result sha256"]
+
+
+@pytest.mark.parametrize("kind", ["static", "animated"])
+def test_exports_are_the_same_bytes(old_db: Path, tmp_path: Path, kind: str) -> None:
+    out = tmp_path / "out"
+    line = _run(old_db, "export", "-o", str(out), *(["--animated"] if kind == "animated" else []))
+    assert line.replace(str(out), "OUT") == EXPECTED["export"][kind]["stdout"]
+    files = {p.name: _sha(p.read_text()) for p in sorted(out.iterdir())}
+    assert files == EXPECTED["export"][kind]["files sha256"]
