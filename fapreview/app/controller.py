@@ -18,6 +18,7 @@ from ..core.errors import FapreviewError, RuleError
 from ..core.faps import FAPS
 from ..core.lexicon import Entry, Lexicon
 from ..core.library import Library
+from ..core.profile import centre_value
 from ..core.wheel import angle
 from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
                     Verdict, View, sample_keys)
@@ -378,7 +379,7 @@ class ReviewController:
         cand = self._by_id[target[0]]
         if target[1] is not None:
             return next(s for s in cand.samples if s.id == target[1]).values
-        return {f: int(round((lo + hi) / 2)) for f, (lo, hi) in cand.faps.items()}
+        return {f: centre_value(r) for f, r in cand.faps.items()}
 
     def key_for(self, target: Target, size: int | None = None, view: View | None = None,
                 heatmap: bool | None = None) -> RenderKey:

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..core import jsonio
+from ..core.datafile import dumps
 from ..core.errors import FapreviewError
 from ..core.fapfile import file_token, format_expression, read_fap, write_text_atomic
 from ..core.faps import FAPS
@@ -68,9 +69,9 @@ def context_line(result: Result) -> str:
     ctx = result.context
     point = f"({ctx['activation']:g}, {ctx['evaluation']:g})"
     if ctx.get("mode") == "same category":
-        return (f"{result.request.label} {point}: same category as {ctx['category']} "
+        return (f"{result.request.label.token} {point}: same category as {ctx['category']} "
                 f"(anchor {ctx['anchor']}), r = {ctx['r']:.3f}")
-    return (f"{result.request.label} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
+    return (f"{result.request.label.token} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
             f"({ctx['omega1']:.1f} deg) + {ctx['pair'][1]} ({ctx['omega2']:.1f} deg), "
             f"{ctx['pair_reason']}; t = {ctx['t']:.3f}, w = ({ctx['w1']:.3f}, {ctx['w2']:.3f}), "
             f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
@@ -82,9 +83,9 @@ def write_outputs(result: Result, out: Path, args: argparse.Namespace) -> list[P
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise FapreviewError(f"{out}: cannot create the output folder ({err.strerror})") from None
-    label = file_token(result.request.label)
+    label = file_token(result.request.label.token)
     written = [out / f"{label}.json"]
-    write_text_atomic(written[0], jsonio.dumps(jsonio.result_to_dict(result)))
+    write_text_atomic(written[0], dumps(jsonio.result_to_dict(result)))
     for c in result.candidates:
         for k, s in enumerate(c.samples):
             path = out / f"{label}_{file_token(c.id)}_s{k}.fap"
@@ -98,7 +99,7 @@ def write_outputs(result: Result, out: Path, args: argparse.Namespace) -> list[P
 def cmd_generate(args: argparse.Namespace) -> int:
     result = result_from_args(args)
     if args.json:
-        print(jsonio.dumps(jsonio.result_to_dict(result)), end="")
+        print(dumps(jsonio.result_to_dict(result)), end="")
     else:
         print(context_line(result))
         for note in result.context.get("notes", []):

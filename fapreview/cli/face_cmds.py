@@ -16,7 +16,7 @@ from ..core.errors import FapreviewError
 from ..core.fapfile import read_fap
 from ..core.faps import FAPS, fap_number
 from ..core.generate import Candidate, Result
-from ..core.profile import centre, round_half_away
+from ..core.profile import centre_value
 from .common import add_request_options, result_from_args
 
 
@@ -125,7 +125,7 @@ def candidate_of(result: Result, which: str) -> Candidate:
 def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
     """Sample K (1-based) of a candidate, or with K = 0 the centres of its ranges."""
     if sample == 0:
-        return {f: round_half_away(centre(r)) for f, r in candidate.faps.items()}
+        return {f: centre_value(r) for f, r in candidate.faps.items()}
     if not 1 <= sample <= len(candidate.samples):
         raise FapreviewError(f"candidate {candidate.id} has samples 1-{len(candidate.samples)}, not {sample} "
                              "(use --samples N to draw more, or --sample 0 for the range centres)")

@@ -10,7 +10,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 from . import rules, wheel
 from .errors import RuleError
@@ -70,9 +70,21 @@ class Options:
         return asdict(self)
 
 
-def request_label(term: str | None, activation: float | None, evaluation: float | None) -> str:
-    """How lists and file names call a request: its word, or its point."""
-    return term if term else f"ae_{activation:g}_{evaluation:g}"
+class RequestLabel(NamedTuple):
+    """What a request is called: ``text`` where people read it (lists, the app, ``review show``),
+    ``token`` where it becomes part of a name (output files, profile names, exported profile ids),
+    which a point's parentheses, comma and space would spoil."""
+
+    text: str
+    token: str
+
+
+def request_label(term: str | None, activation: float | None,
+                  evaluation: float | None) -> RequestLabel:
+    """A word is called by itself; a point (a, e) is ``(a, e)`` for people, ``ae_a_e`` in names."""
+    if term:
+        return RequestLabel(term, term)
+    return RequestLabel(f"({activation:g}, {evaluation:g})", f"ae_{activation:g}_{evaluation:g}")
 
 
 @dataclass(frozen=True)
@@ -99,7 +111,7 @@ class Request:
             raise RuleError(f"a pair names two different emotions, got {self.pair!r}")
 
     @property
-    def label(self) -> str:
+    def label(self) -> RequestLabel:
         return request_label(self.term, self.activation, self.evaluation)
 
     def as_dict(self) -> dict[str, Any]:
@@ -234,7 +246,7 @@ def generate(request: Request, lexicon: Lexicon, library: Library) -> Result:
     context.update({"mode": "pair", "pair": [a1, a2], "pair_reason": why, "omega": omega_i,
                     "omega1": omega1, "omega2": omega2, "t": t, "r1": r1, "r2": r2,
                     "w1": w1, "w2": w2, "notes": list(notes)})
-    label = request.term or f"({a_i:g},{e_i:g})"
+    label = request.label.token
     candidates = []
     for p1 in p1s:
         for p2 in p2s:

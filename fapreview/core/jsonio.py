@@ -4,13 +4,13 @@
 "faps": {"3": [lo, hi], ...}, "trace": {...}, "samples": [{"seed": ..., "values": {"3": v}}]}]}``
 
 plus ``context`` (angles, t, r, w), ``provenance`` per candidate and the lexicon and library digests.
-:func:`dumps` is canonical (sorted keys, fixed separators) so equal data gives equal bytes.
+The review store keeps its columns in the same shape, through the part readers here, so a stored
+candidate and a candidates file can never drift apart.
 """
 
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from types import MappingProxyType
@@ -19,10 +19,14 @@ from typing import Any
 from .datafile import read_text
 from .errors import FapreviewError
 from .generate import Candidate, Options, Request, Result, Sample
-from .profile import Profile
+from .profile import Profile, ranges_to_dict
 from .rules import TraceEntry
 
 FORMAT = "fapreview-candidates"
+
+
+def trace_to_dict(trace: Mapping[int, TraceEntry]) -> dict[str, dict[str, Any]]:
+    return {str(k): v.as_dict() for k, v in sorted(trace.items())}
 
 
 def candidate_to_dict(c: Candidate) -> dict[str, Any]:
@@ -31,9 +35,9 @@ def candidate_to_dict(c: Candidate) -> dict[str, Any]:
         "pair": list(c.pair),
         "profiles": list(c.profiles),
         "name": c.profile.name,
-        "faps": {str(k): [lo, hi] for k, (lo, hi) in c.profile.faps.items()},
+        "faps": ranges_to_dict(c.profile.faps),
         "provenance": dict(c.profile.provenance),
-        "trace": {str(k): v.as_dict() for k, v in sorted(c.trace.items())},
+        "trace": trace_to_dict(c.trace),
         "samples": [s.as_dict() for s in c.samples],
     }
 
@@ -50,23 +54,7 @@ def result_to_dict(result: Result) -> dict[str, Any]:
     }
 
 
-def _finite(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        raise FapreviewError(f"cannot write {obj} to JSON")
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
-
-
-def dumps(obj: Any, indent: int | None = 1) -> str:
-    """Canonical JSON text: sorted keys, no NaN, a final newline."""
-    return json.dumps(_finite(obj), sort_keys=True, indent=indent, allow_nan=False,
-                      ensure_ascii=False) + "\n"
-
-
-def _trace_from(raw: Mapping[str, Any], fap: int) -> TraceEntry:
+def _trace_entry(raw: Mapping[str, Any], fap: int) -> TraceEntry:
     def rng(x: Any) -> tuple[int, int] | None:
         return None if x is None else (int(x[0]), int(x[1]))
 
@@ -78,36 +66,57 @@ def _trace_from(raw: Mapping[str, Any], fap: int) -> TraceEntry:
         result=rng(raw.get("result")), notes=tuple(raw.get("notes") or ()))
 
 
+def trace_from_dict(raw: Mapping[str, Any]) -> Mapping[int, TraceEntry]:
+    """A trace keyed by FAP number; raises KeyError, TypeError or ValueError when malformed."""
+    return MappingProxyType({int(k): _trace_entry(v, int(k)) for k, v in raw.items()})
+
+
+def values_from_dict(raw: Mapping[str, Any]) -> Mapping[int, int]:
+    """A sample's FAP values keyed by FAP number, in FAP order."""
+    return MappingProxyType({int(k): int(v) for k, v in sorted(raw.items(), key=lambda kv: int(kv[0]))})
+
+
+def sample_from_dict(raw: Mapping[str, Any]) -> Sample:
+    return Sample(int(raw["seed"]), values_from_dict(raw["values"]))
+
+
+def _named(raw: Any) -> str:
+    """`` (its id)`` for a message about a candidate, when it has one."""
+    key = raw.get("id") if isinstance(raw, Mapping) else None
+    return f" ({key})" if isinstance(key, str) and key else ""
+
+
 def candidate_from_dict(raw: Mapping[str, Any], origin: str = "<json>") -> Candidate:
     try:
         name = raw.get("name") or raw["id"]
         profile = Profile.create(name, raw["faps"], None, None, raw.get("provenance") or {})
-        trace = {int(k): _trace_from(v, int(k)) for k, v in (raw.get("trace") or {}).items()}
-        samples = tuple(
-            Sample(int(s["seed"]), MappingProxyType({int(k): int(v) for k, v in s["values"].items()}))
-            for s in raw.get("samples") or ())
+        samples = tuple(sample_from_dict(s) for s in raw.get("samples") or ())
         return Candidate(str(raw["id"]), tuple(raw.get("pair") or ()),
                          tuple(int(k) for k in raw.get("profiles") or ()), profile,
-                         MappingProxyType(trace), samples)
+                         trace_from_dict(raw.get("trace") or {}), samples)
     except FapreviewError as err:
-        raise FapreviewError(f"{origin}: {err}") from None
-    except (KeyError, TypeError, ValueError, IndexError) as err:
-        raise FapreviewError(f"{origin}: a candidate is malformed ({type(err).__name__}: {err})") from None
+        raise FapreviewError(f"{origin}{_named(raw)}: {err}") from None
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as err:
+        raise FapreviewError(
+            f"{origin}{_named(raw)}: a candidate is malformed ({type(err).__name__}: {err})") from None
+
+
+def request_from_dict(raw: Mapping[str, Any], origin: str = "<json>") -> Request:
+    try:
+        opts = Options(**(raw.get("options") or {}))
+        pair = tuple(raw["pair"]) if raw.get("pair") else None
+        return Request(raw.get("term"), raw.get("activation"), raw.get("evaluation"),
+                       pair, opts)  # type: ignore[arg-type]
+    except FapreviewError as err:
+        raise FapreviewError(f"{origin}: the request is not valid: {err}") from None
+    except (TypeError, AttributeError) as err:
+        raise FapreviewError(f"{origin}: the request is malformed ({err})") from None
 
 
 def result_from_dict(data: Mapping[str, Any], origin: str = "<json>") -> Result:
     if not isinstance(data, Mapping) or not isinstance(data.get("candidates"), list):
         raise FapreviewError(f"{origin}: not a fapreview candidates file (no 'candidates' list)")
-    req = data.get("request") or {}
-    try:
-        opts = Options(**(req.get("options") or {}))
-        pair = tuple(req["pair"]) if req.get("pair") else None
-        request = Request(req.get("term"), req.get("activation"), req.get("evaluation"),
-                          pair, opts)  # type: ignore[arg-type]
-    except FapreviewError as err:
-        raise FapreviewError(f"{origin}: the request is not valid: {err}") from None
-    except TypeError as err:
-        raise FapreviewError(f"{origin}: the request is malformed ({err})") from None
+    request = request_from_dict(data.get("request") or {}, origin)
     cands = tuple(candidate_from_dict(c, f"{origin}: candidate {i}")
                   for i, c in enumerate(data["candidates"]))
     return Result(request, cands, MappingProxyType(dict(data.get("context") or {})),

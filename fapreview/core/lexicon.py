@@ -8,8 +8,6 @@ ones say why they exist, because a reviewer must be able to tell a published fig
 from __future__ import annotations
 
 import difflib
-import hashlib
-import json
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -18,7 +16,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from .datafile import parse_json, read_text
+from .datafile import canonical_sha256, parse_json, read_text
 from .errors import LexiconError, UnknownTermError
 
 ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
@@ -183,9 +181,7 @@ class Lexicon(Mapping[str, Entry]):
     @property
     def digest(self) -> str:
         """sha256 of the entries in canonical form, recorded with every request."""
-        canon = json.dumps([self._entries[k].as_dict() for k in sorted(self._entries)],
-                           sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(canon.encode()).hexdigest()
+        return canonical_sha256([self._entries[k].as_dict() for k in sorted(self._entries)])
 
 
 PACKAGED = "fapreview/core/data/lexicon.json"

@@ -8,17 +8,15 @@ the same way, so an approved intermediate can itself be combined (the paper's fu
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Iterator, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from .datafile import parse_json, read_text
+from .datafile import canonical_sha256, parse_json, read_text
 from .errors import FapreviewError, LibraryError
-from .profile import Profile
+from .profile import Profile, ranges_to_dict
 
 FORMAT = "fapreview-library"
 PACKAGED = "fapreview/core/data/archetypes.json"
@@ -29,7 +27,7 @@ def profile_to_dict(profile: Profile) -> dict[str, Any]:
         "id": profile.name,
         "archetype": profile.archetype,
         "index": profile.index,
-        "faps": {str(k): [lo, hi] for k, (lo, hi) in profile.faps.items()},
+        "faps": ranges_to_dict(profile.faps),
         "provenance": dict(profile.provenance),
     }
 
@@ -110,8 +108,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
     @property
     def digest(self) -> str:
         """sha256 of the profiles in canonical form, recorded with every request."""
-        canon = json.dumps(self.to_dict()["profiles"], sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(canon.encode()).hexdigest()
+        return canonical_sha256(self.to_dict()["profiles"])
 
 
 def parse_library(text: str, origin: str) -> Library:

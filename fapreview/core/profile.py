@@ -28,8 +28,19 @@ def centre(rng: tuple[float, float]) -> float:
     return (rng[0] + rng[1]) / 2.0
 
 
+def centre_value(rng: tuple[float, float]) -> int:
+    """The FAP value that shows a range's centre: rounded half away from zero like every bound, so
+    the app and the command line show the same face for [-151, -110] (-131, not -130)."""
+    return round_half_away(centre(rng))
+
+
 def length(rng: tuple[float, float]) -> float:
     return rng[1] - rng[0]
+
+
+def ranges_to_dict(faps: Mapping[int, Range]) -> dict[str, list[int]]:
+    """Ranges in the JSON shape of every file and column that holds them: ``{"3": [lo, hi]}``."""
+    return {str(k): [lo, hi] for k, (lo, hi) in faps.items()}
 
 
 def _as_int(value: Any, what: str) -> int:

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..core.datafile import dumps
 from ..core.errors import FapreviewError
 from ..core.fapfile import DEFAULT_FPS, file_token, format_expression
 from ..core.generate import request_label
-from ..core.jsonio import dumps
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
 from .errors import ExportError
@@ -141,7 +141,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
 
 def _label(detail: CandidateDetail) -> str:
     req = detail.request
-    return request_label(req.term, req.activation, req.evaluation)
+    return request_label(req.term, req.activation, req.evaluation).token
 
 
 def _slug(text: str) -> str:

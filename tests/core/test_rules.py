@@ -6,8 +6,8 @@ import pytest
 
 from fapreview.core import rules, wheel
 from fapreview.core.errors import RuleError
-from fapreview.core.generate import Options, Request, generate
-from fapreview.core.profile import Profile, round_half_away
+from fapreview.core.generate import Options, Request, generate, request_label
+from fapreview.core.profile import Profile, centre_value, round_half_away
 from fapreview.core.rules import Factors
 
 
@@ -18,6 +18,18 @@ def prof(name, faps):
 def test_round_half_away_from_zero():
     assert [round_half_away(x) for x in (0.5, 1.5, 2.5, -0.5, -2.5, 2.49, -2.51)] == \
         [1, 2, 3, -1, -3, 2, -3]
+
+
+def test_a_range_centre_is_rounded_half_away_from_zero():
+    # (-151 + -110) / 2 = -130.5: -131 (half away from zero), not Python's round-half-to-even -130
+    assert centre_value((-151, -110)) == -131
+    assert [centre_value(r) for r in ((110, 151), (-150, -110), (0, 1), (-1, 0))] == [131, -130, 1, -1]
+
+
+def test_a_request_is_called_one_way_for_people_and_one_way_in_names():
+    assert request_label("depressed", None, None) == ("depressed", "depressed")
+    assert request_label(None, -0.3, -2.5) == ("(-0.3, -2.5)", "ae_-0.3_-2.5")
+    assert Request(None, 0.4, -2.1).label.token == "ae_0.4_-2.1"
 
 
 def test_rule2_known_weights_and_ratios():

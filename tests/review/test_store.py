@@ -9,7 +9,8 @@ import pytest
 
 from review_helpers import make_result
 from fapreview.core.generate import Options, Request, generate
-from fapreview.core.jsonio import dumps, result_to_dict
+from fapreview.core.datafile import dumps
+from fapreview.core.jsonio import result_to_dict
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.review.errors import StoreError, UnknownTargetError

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from fapreview.cli.main import main
-from fapreview.core.jsonio import dumps
+from fapreview.core.datafile import dumps
 from fapreview.core.jsonio import result_to_dict
 from fapreview.review.store import Store
 
