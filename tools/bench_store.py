@@ -23,6 +23,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from fapreview.core.generate import Result
+from fapreview.core.jsonio import result_from_dict
 from fapreview.review.db import utc_now
 from fapreview.review.store import Store
 
@@ -30,10 +32,10 @@ VERDICT_TARGET_MS = 5.0
 LIST_TARGET_MS = 100.0
 
 
-def _result(request: int, candidates: int, samples: int) -> dict[str, Any]:
+def _result(request: int, candidates: int, samples: int) -> Result:
     faps = {str(f): [-100 - f, 100 + f] for f in (5, 19, 20, 21, 22, 31, 32, 33, 34, 35, 36)}
     faps["3"] = [120, 230]  # open_jaw is unidirectional
-    return {
+    return result_from_dict({
         "request": {"term": f"term{request}", "pair": ["fear", "sadness"], "options": {"samples": samples}},
         "context": {"activation": -0.3, "evaluation": -2.5},
         "candidates": [
@@ -43,7 +45,7 @@ def _result(request: int, candidates: int, samples: int) -> dict[str, Any]:
                          for i in range(samples)]}
             for k in range(candidates)
         ],
-    }
+    }, "bench")
 
 
 def _ms(fn: Callable[[], object]) -> float:
@@ -92,25 +94,26 @@ def bench_listing(folder: Path, candidates: int, runs: int) -> tuple[float, floa
     per_request = 100
     for r in range(candidates // per_request):
         store.add_result(_result(r, per_request, 4), "anna")
+    store.close()
     rng = random.Random(1)
     verdicts = ("approve", "reject", "skip")
-    with store.db.raw() as conn:  # set-up only: bulk verdicts in one transaction
-        conn.execute("BEGIN")
-        ids = [r[0] for r in conn.execute("SELECT id FROM candidates")]
-        for name in ("anna", "bob", "carl"):
-            conn.execute("INSERT OR IGNORE INTO reviewers (name, created) VALUES (?, ?)", (name, utc_now()))
-        reviewers = [r[0] for r in conn.execute("SELECT id FROM reviewers")]
-        rows = []
-        for cid in ids:
-            for who in rng.sample(reviewers, 2):
-                sample = rng.choice([None, None, 0, 1])
-                sid = None if sample is None else conn.execute(
-                    "SELECT id FROM samples WHERE candidate_id = ? AND idx = ?", (cid, sample)).fetchone()[0]
-                rows.append((who, cid, sid, rng.choice(verdicts), utc_now()))
-        conn.executemany("INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict,"
-                         " created) VALUES (?, ?, ?, 'verdict', ?, ?)", rows)
-        conn.execute("COMMIT")
-    store.close()
+    conn = sqlite3.connect(path, isolation_level=None)  # set-up only: bulk verdicts at once
+    conn.execute("BEGIN")
+    ids = [r[0] for r in conn.execute("SELECT id FROM candidates")]
+    for name in ("anna", "bob", "carl"):
+        conn.execute("INSERT OR IGNORE INTO reviewers (name, created) VALUES (?, ?)", (name, utc_now()))
+    reviewers = [r[0] for r in conn.execute("SELECT id FROM reviewers")]
+    rows = []
+    for cid in ids:
+        for who in rng.sample(reviewers, 2):
+            sample = rng.choice([None, None, 0, 1])
+            sid = None if sample is None else conn.execute(
+                "SELECT id FROM samples WHERE candidate_id = ? AND idx = ?", (cid, sample)).fetchone()[0]
+            rows.append((who, cid, sid, rng.choice(verdicts), utc_now()))
+    conn.executemany("INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict,"
+                     " created) VALUES (?, ?, ?, 'verdict', ?, ?)", rows)
+    conn.execute("COMMIT")
+    conn.close()
 
     reader = Store.open(path, readonly=True)
     raw = sqlite3.connect(f"file:{path}?mode=ro", uri=True)

@@ -15,9 +15,10 @@ from typing import Any
 
 from ..core.errors import FapreviewError
 from ..core.faps import FAPS
-from ..review.db import LATEST_VERSION, default_db_path
+from ..review.db import default_db_path
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
+from ..review.schema import LATEST_VERSION
 from ..review.store import CandidateDetail, CandidateRow, Store, VerdictRow
 from .common import add_animation_options, add_request_options, result_from_args
 

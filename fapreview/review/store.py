@@ -20,7 +20,8 @@ from typing import Any, Literal, NamedTuple, get_args
 
 from ..core.errors import FapreviewError
 from ..core.profile import Profile
-from .db import LATEST_VERSION, Database, default_db_path, utc_now
+from .db import default_db_path, utc_now
+from .engine.sqlite import Database
 from .errors import StoreError, UnknownTargetError
 from .policy import (
     STATUSES,
@@ -31,6 +32,7 @@ from .policy import (
     parse_policy,
     profile_status,
 )
+from .schema import LATEST_VERSION
 
 Verdict = Literal["approve", "reject", "skip"]
 VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
@@ -487,7 +489,7 @@ class Store:
         """A number that changes whenever another connection (another window or process) has
         committed to the database since this one last looked; this store's own writes leave it
         alone. Cheap enough to poll, so a window can notice a colleague's verdicts."""
-        return self._db.read(lambda c: int(c.execute("PRAGMA data_version").fetchone()[0]))
+        return self._db.data_version()
 
     def statuses(self, reviewer: str | None = None, policy: Policy | str | None = None
                  ) -> dict[Target, TargetStatus]:

@@ -14,7 +14,9 @@ from pathlib import Path
 import pytest
 
 from review_helpers import PYTHON, make_result, sha256, snapshot
-from fapreview.review.db import APPLICATION_ID, LATEST_VERSION, MIGRATIONS, Database, Migration
+from fapreview.review.engine.sqlite import Database
+from fapreview.review.engine.sqlite_file import APPLICATION_ID
+from fapreview.review.schema import LATEST_VERSION, MIGRATIONS, Migration
 from fapreview.review.errors import NotAStoreError, SchemaTooNewError, StoreError
 from fapreview.review.store import Store
 
@@ -174,8 +176,9 @@ def test_an_older_schema_is_migrated_and_keeps_its_data(db_path: Path) -> None:
         assert store.status("1") == "approved"
         assert store.history()[0].created == "2026-01-01T00:00:01.000Z"
         store.cache_render("1/0", "front", (64, 64), "head", b"\x89PNG\r\n\x1a\nxx")  # table of v2
-        with store.db.raw() as conn:
-            steps = conn.execute("SELECT version, name FROM migrations ORDER BY version").fetchall()
+        conn = sqlite3.connect(db_path)
+        steps = conn.execute("SELECT version, name FROM migrations ORDER BY version").fetchall()
+        conn.close()
         assert steps == [(m.version, m.name) for m in MIGRATIONS]
         assert store.check().ok
 

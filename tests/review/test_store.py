@@ -85,11 +85,12 @@ def test_latest_verdict_per_reviewer_counts_and_history_stays(store: Store) -> N
 def test_verdicts_cannot_be_edited_or_deleted_in_place(store: Store) -> None:
     store.add_result(make_result(), "anna")
     store.record_verdict("anna", "1", "approve")
-    with store.db.raw() as conn:
-        for sql in ("UPDATE verdicts SET verdict = 'reject'", "DELETE FROM verdicts"):
-            with pytest.raises(sqlite3.DatabaseError, match="append-only"):
-                conn.execute(sql)
-        assert conn.execute("SELECT verdict FROM verdicts").fetchall() == [("approve",)]
+    conn = sqlite3.connect(store.path)
+    for sql in ("UPDATE verdicts SET verdict = 'reject'", "DELETE FROM verdicts"):
+        with pytest.raises(sqlite3.DatabaseError, match="append-only"):
+            conn.execute(sql)
+    assert conn.execute("SELECT verdict FROM verdicts").fetchall() == [("approve",)]
+    conn.close()
 
 
 def test_undo_walks_back_and_restores_what_was_replaced(store: Store) -> None:
@@ -211,8 +212,9 @@ def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
     store.record_verdict("anna", "1", "approve")
     store.record_verdict("bob", "1/0", "reject")
     assert store.check().problems == ()
-    with store.db.raw() as conn:  # damage the derived table behind the store's back
-        conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")
+    conn = sqlite3.connect(store.path, isolation_level=None)  # damage the derived table
+    conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")  # behind the store's back
+    conn.close()
     problems = store.check().problems
     assert len(problems) == 1 and "tally of 1 is (3, 0, 0) but the verdict log gives (1, 0, 0)" in problems[0]
 
