@@ -20,7 +20,6 @@ import numpy as np
 from PySide6.QtGui import QImage
 
 from ..core.generate import Result
-from ..core.jsonio import candidate_from_dict
 from ..review.errors import ExportError
 from ..review.export import build_export, export
 from ..review.policy import parse_policy
@@ -71,10 +70,10 @@ class StoreAdapter:
     def candidates(self) -> list[CandidateItem]:
         items = []
         for d in self.store.candidate_details(policy=None):
-            core = candidate_from_dict(d.to_dict(), f"{self.path}: candidate {d.row.id}")
-            samples = tuple(SampleItem(s.index, s.index, s.seed, s.values) for s in d.samples)
-            items.append(CandidateItem(d.row.id, d.row.label, d.row.key, d.faps, core.trace,
-                                       samples))
+            samples = tuple(SampleItem(s.index, s.index, s.sample.seed, s.sample.values)
+                            for s in d.samples)
+            items.append(CandidateItem(d.row.id, d.row.label, d.row.key, d.candidate.faps,
+                                       d.candidate.trace, samples))
         return items
 
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:

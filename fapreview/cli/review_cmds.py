@@ -18,8 +18,9 @@ from ..core.faps import FAPS
 from ..review.db import default_db_path
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
+from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.schema import LATEST_VERSION
-from ..review.store import CandidateDetail, CandidateRow, Store, VerdictRow
+from ..review.store import Store
 from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
@@ -174,33 +175,37 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def _show(detail: CandidateDetail) -> list[str]:
-    row, req = detail.row, detail.request
+    row, req, cand = detail.row, detail.request, detail.candidate
     sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+    options = req.request.options.as_dict()
     lines = [
         f"candidate {row.id} ({row.key}) of request {req.id}: {row.label}, {sources}",
         f"status: {_status_text(row)}; on the candidate itself {row.own_status} "
         f"({row.tally.approvals} approve, {row.tally.rejections} reject, {row.tally.skips} skip)",
-        f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_sha256)[:12]}, "
-        f"library {str(req.library_sha256)[:12]}; options "
-        + ", ".join(f"{k}={v}" for k, v in sorted(req.options.items())),
+        f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_digest)[:12]}, "
+        f"library {str(req.library_digest)[:12]}; options "
+        + ", ".join(f"{k}={v}" for k, v in sorted(options.items())),
         "",
         f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
         + "".join(f" {'s' + str(s.index):>6}" for s in detail.samples),
     ]
-    faps = sorted(set(detail.faps) | {int(k) for k in detail.trace})
-    for fap in faps:
-        trace: Any = detail.trace.get(str(fap), {})
-        rule = trace.get("rule", "") if isinstance(trace, dict) else ""
-        rng = detail.faps.get(fap)
+    for fap in sorted(set(cand.faps) | set(cand.trace)):
+        entry = cand.trace.get(fap)
+        rng = cand.faps.get(fap)
         text = "dropped" if rng is None else f"[{rng[0]}, {rng[1]}]"
         name = FAPS[fap].name if fap in FAPS else "?"
-        line = f"{fap:>4} {name:<22} {rule:<13} {text:>14}"
-        line += "".join(f" {s.values.get(fap, ''):>6}" for s in detail.samples)
+        line = f"{fap:>4} {name:<22} {entry.rule if entry else '':<13} {text:>14}"
+        line += "".join(f" {s.sample.values.get(fap, ''):>6}" for s in detail.samples)
         lines.append(line)
+    return lines + _samples_and_verdicts(detail)
+
+
+def _samples_and_verdicts(detail: CandidateDetail) -> list[str]:
+    lines = []
     if detail.samples:
         lines.append("")
         for s in detail.samples:
-            lines.append(f"sample {s.target}: seed {s.seed}, {s.status}"
+            lines.append(f"sample {s.target}: seed {s.sample.seed}, {s.status}"
                          + (f" (own verdicts: {s.tally.approvals} approve, {s.tally.rejections} reject)"
                             if s.tally.reviewers else ""))
     lines.append("")

@@ -26,12 +26,14 @@ from typing import Any
 from ..core.datafile import dumps
 from ..core.errors import FapreviewError
 from ..core.fapfile import DEFAULT_FPS, file_token, format_expression
-from ..core.generate import request_label
+from ..core.jsonio import trace_to_dict
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
+from ..core.profile import ranges_to_dict
 from .errors import ExportError
 from .policy import Policy, parse_policy
-from .store import CandidateDetail, SampleRow, Store, VerdictRow
+from .records import CandidateDetail, SampleRow, VerdictRow
+from .store import Store
 
 PROFILES_FILE = "profiles.json"
 SUMMARY_FILE = "summary.csv"
@@ -81,42 +83,60 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
                  ) -> tuple[dict[str, bytes], int, list[str]]:
     """The export's files in memory (name -> bytes), the number of profiles and the `.fap` names."""
     details = store.candidate_details(policy=policy)
+    motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
-    fap_names: list[str] = []
     profiles: list[dict[str, Any]] = []
     rows: list[dict[str, Any]] = []
     next_index: dict[str, int] = {}
     for detail in details:
-        row = detail.row
         approved_samples = [s for s in detail.samples if s.status == "approved"]
-        if row.status != "approved" and not approved_samples:
+        if detail.row.status != "approved" and not approved_samples:
             continue
-        label = _label(detail)
+        label = detail.request.request.label.token
+        sample_files = _fap_files(detail, approved_samples, label, motion, files)
         profile_id = ""
-        sample_files: dict[int, str] = {}
-        for sample in approved_samples:
-            stem = f"{_slug(label)}_c{row.id}_s{sample.index}"
-            try:
-                text = format_expression(stem, sample.values, animated, fps, onset, apex, offset)
-            except FapreviewError as err:
-                raise ExportError(f"candidate {sample.target}: cannot write its .fap file: {err}") from None
-            name = f"{stem}.fap"
-            files[name] = text.encode("ascii")
-            fap_names.append(name)
-            sample_files[sample.index] = name
-        if row.status == "approved":
+        if detail.row.status == "approved":
             index = next_index.get(label, 0)
             next_index[label] = index + 1
             profile_id = f"{label}-{index}"
             profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files))
-        for sample in approved_samples:
-            rows.append(_csv_row(detail, sample, label, sample_files[sample.index], profile_id))
+        rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id) for s in approved_samples]
+    fap_names = list(files)
     if not profiles and not fap_names:
         counts = {s: sum(1 for d in details if d.row.status == s) for s in ("pending", "rejected")}
         raise ExportError(
             f"nothing is approved under the {policy.name} policy ({counts['pending']} pending, "
             f"{counts['rejected']} rejected candidates); nothing was exported"
         )
+    files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
+    # last: the largest, and the marker of a whole export
+    files[PROFILES_FILE] = _library_text(store, policy, motion, profiles).encode("utf-8")
+    return files, len(profiles), fap_names
+
+
+# --------------------------------------------------------------------------------- contents
+
+
+def _fap_files(detail: CandidateDetail, samples: list[SampleRow], label: str,
+               motion: tuple[bool, int, float, float, float], files: dict[str, bytes]
+               ) -> dict[int, str]:
+    """One `.fap` per approved sample, added to ``files``; sample index -> its file name."""
+    names: dict[int, str] = {}
+    for sample in samples:
+        stem = f"{_slug(label)}_c{detail.row.id}_s{sample.index}"
+        try:
+            text = format_expression(stem, sample.sample.values, *motion)
+        except FapreviewError as err:
+            raise ExportError(f"candidate {sample.target}: cannot write its .fap file: {err}") from None
+        names[sample.index] = f"{stem}.fap"
+        files[names[sample.index]] = text.encode("ascii")
+    return names
+
+
+def _library_text(store: Store, policy: Policy, motion: tuple[bool, int, float, float, float],
+                  profiles: list[dict[str, Any]]) -> str:
+    """``profiles.json``, checked to load back as a library, which is its promise."""
+    animated, fps, onset, apex, offset = motion
     library = {
         "format": LIBRARY_FORMAT,
         "version": 1,
@@ -127,21 +147,11 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     }
     text = dumps(library)
     if profiles:
-        try:  # the promise of this file: it loads back as a library
+        try:
             parse_library(text, PROFILES_FILE)
         except FapreviewError as err:
             raise ExportError(f"the exported profile set would not load as a library: {err}") from None
-    files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
-    files[PROFILES_FILE] = text.encode("utf-8")  # last: the largest, and the marker of a whole export
-    return files, len(profiles), fap_names
-
-
-# --------------------------------------------------------------------------------- contents
-
-
-def _label(detail: CandidateDetail) -> str:
-    req = detail.request
-    return request_label(req.term, req.activation, req.evaluation).token
+    return text
 
 
 def _slug(text: str) -> str:
@@ -159,25 +169,25 @@ def _tally_dict(t: Any) -> dict[str, int]:
 
 def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: str,
                    policy: Policy, sample_files: Mapping[int, str]) -> dict[str, Any]:
-    row, req = detail.row, detail.request
+    row, req, profile = detail.row, detail.request, detail.candidate.profile
     return {
         "id": profile_id,
         "archetype": label,
         "index": index,
-        "faps": {str(k): [lo, hi] for k, (lo, hi) in detail.faps.items()},
+        "faps": ranges_to_dict(profile.faps),
         "provenance": {
             "kind": "approved",
             "source": f"approved by experts in fapreview review ({policy.name} policy)",
-            "from": list(detail.provenance.get("from", [])),
-            "generated": dict(detail.provenance),
-            "candidate": {"store_id": row.id, "key": row.key, "name": detail.name,
+            "from": list(profile.provenance.get("from", [])),
+            "generated": dict(profile.provenance),
+            "candidate": {"store_id": row.id, "key": row.key, "name": profile.name,
                           "pair": list(row.pair), "profiles": list(row.profiles)},
-            "request": dict(req.request),
-            "options": dict(req.options),
+            "request": req.request.as_dict(),
+            "options": req.request.options.as_dict(),
             "context": dict(req.context),
-            "lexicon_digest": req.lexicon_sha256,
-            "library_digest": req.library_sha256,
-            "trace": dict(detail.trace),
+            "lexicon_digest": req.lexicon_digest,
+            "library_digest": req.library_digest,
+            "trace": trace_to_dict(detail.candidate.trace),
         },
         "review": {
             "policy": policy.name,
@@ -187,7 +197,7 @@ def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: 
             "verdicts": [_verdict_dict(v) for v in detail.current],
         },
         "samples": [
-            {"index": s.index, "seed": s.seed, "values": {str(k): v for k, v in s.values.items()},
+            {"index": s.index, "seed": s.sample.seed, "values": s.sample.as_dict()["values"],
              "status": s.status, "file": sample_files.get(s.index)}
             for s in detail.samples
         ],
@@ -204,7 +214,8 @@ def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
         "activation": "" if req.activation is None else f"{req.activation:g}",
         "evaluation": "" if req.evaluation is None else f"{req.evaluation:g}",
         "pair": "+".join(row.pair), "profiles": "+".join(str(k) for k in row.profiles),
-        "candidate": row.id, "candidate_key": row.key, "sample": sample.index, "seed": sample.seed,
+        "candidate": row.id, "candidate_key": row.key, "sample": sample.index,
+        "seed": sample.sample.seed,
         "candidate_status": row.status, "sample_status": sample.status,
         "candidate_approvals": row.tally.approvals, "candidate_rejections": row.tally.rejections,
         "sample_approvals": sample.tally.approvals, "sample_rejections": sample.tally.rejections,

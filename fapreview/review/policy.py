@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Literal, NamedTuple
 
 from .errors import PolicyError
@@ -112,6 +113,38 @@ def parse_policy(text: str | Policy | None) -> Policy:
     if match:
         return AtLeast(int(match[1]))
     raise PolicyError(f"unknown approval policy {text!r}; use {POLICY_HELP}")
+
+
+class Decisions(dict[Tally, Status]):
+    """Tally -> status under one policy, each distinct tally decided once: a listing of 10,000
+    candidates holds only a few distinct tallies, and a dict lookup is what keeps it fast."""
+
+    def __init__(self, policy: Policy) -> None:
+        super().__init__()
+        self.policy = policy
+
+    def __missing__(self, tally: Tally) -> Status:
+        status = self[tally] = self.policy.status(tally)
+        return status
+
+
+def candidate_status(own: Status, n_samples: int,
+                     sample_statuses: Sequence[Status] | None) -> tuple[int, Status]:
+    """How many of a candidate's samples count as approved, and the candidate's status.
+
+    ``own`` is the policy over verdicts on the candidate itself, ``sample_statuses`` the samples'
+    own decisions (None when no sample has a verdict). A sample's own decision wins; an undecided
+    sample follows its candidate (:func:`effective_sample_status`), so an approved candidate counts
+    all its samples but the rejected ones, and an undecided one only the approved ones, which then
+    approve it (:func:`profile_status`).
+    """
+    if sample_statuses is None:
+        approved = n_samples if own == "approved" else 0
+    elif own == "approved":
+        approved = n_samples - sample_statuses.count("rejected")
+    else:
+        approved = sample_statuses.count("approved")
+    return approved, profile_status(own, approved)
 
 
 def effective_sample_status(own: Status, candidate: Status) -> Status:

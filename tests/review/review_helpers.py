@@ -1,5 +1,6 @@
-"""Helpers of the store tests: hand-made results in the core's JSON shape (so the store is tested
-on exactly what it stores) and file hashes. A module of its own (not conftest) with a name unique in
+"""Helpers of the store tests: hand-made results, written in the core's JSON shape and read by the
+core's own reader (so the store is tested on the typed objects a candidates file gives), and file
+hashes. A module of its own (not conftest) with a name unique in
 the suite, so that ``from review_helpers import ...`` cannot pick up another folder's conftest."""
 
 from __future__ import annotations
@@ -9,11 +10,20 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from fapreview.core.generate import Result
+from fapreview.core.jsonio import result_from_dict
+
 HERE = Path(__file__).resolve().parent
 PYTHON = sys.executable
 
 
 def make_result(term: str = "depressed", candidates: int = 2, samples: int = 2,
+                pair: tuple[str, str] = ("fear", "sadness")) -> Result:
+    """A small core result (see :func:`result_dict`)."""
+    return result_from_dict(result_dict(term, candidates, samples, pair), "make_result")
+
+
+def result_dict(term: str = "depressed", candidates: int = 2, samples: int = 2,
                 pair: tuple[str, str] = ("fear", "sadness")) -> dict[str, Any]:
     """A small result dict in the shape of ``fapreview.core.jsonio.result_to_dict``."""
     return {

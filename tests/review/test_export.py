@@ -75,7 +75,7 @@ def test_the_profile_set_loads_back_as_a_library(store: Store, tmp_path: Path) -
     approved = load_library(tmp_path / "out" / "profiles.json")
     assert {a: [p.name for p in ps] for a, ps in approved.items()} == {
         "depressed": ["depressed-0", "depressed-1"], "ae_0.4_-2.1": ["ae_0.4_-2.1-0"]}
-    assert approved["depressed"][0].faps == store.candidate(1).faps
+    assert approved["depressed"][0].faps == store.candidate(1).candidate.faps
     assert approved["depressed"][0].provenance["kind"] == "approved"
 
 

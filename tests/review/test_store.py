@@ -4,13 +4,15 @@ status, render cache, and the round trip back to the core's objects."""
 from __future__ import annotations
 
 import sqlite3
+from dataclasses import replace
 
 import pytest
 
-from review_helpers import make_result
-from fapreview.core.generate import Options, Request, generate
+from review_helpers import make_result, result_dict
 from fapreview.core.datafile import dumps
-from fapreview.core.jsonio import result_to_dict
+from fapreview.core.errors import FapreviewError
+from fapreview.core.generate import Options, Request, generate
+from fapreview.core.jsonio import result_from_dict, result_to_dict
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.review.errors import StoreError, UnknownTargetError
@@ -27,15 +29,16 @@ def test_add_result_stores_request_candidates_and_samples(store: Store) -> None:
     assert rows[1].key == "fear1+sadness0" and rows[1].profiles == (1, 0)
     assert all(r.n_samples == 2 and r.status == "pending" for r in rows)
     req = store.request(request_id)
-    assert req.term == "depressed" and req.pair == ("fear", "sadness")
+    assert req.request.term == "depressed" and req.request.pair == ("fear", "sadness")
     assert (req.activation, req.evaluation) == (-0.3, -2.5)  # the point used, from the context
-    assert req.lexicon_sha256 == "a" * 64 and req.library_sha256 == "b" * 64
-    assert req.options["seed"] == 7 and req.created_by == "anna"
+    assert req.lexicon_digest == "a" * 64 and req.library_digest == "b" * 64
+    assert req.request.options.seed == 7 and req.created_by == "anna"
     detail = store.candidate(2)
-    assert dict(detail.faps) == {3: (161, 230), 19: (-310, -111)}
-    assert detail.trace["3"]["rule"] == "rule 4"
-    assert [(s.index, s.seed, dict(s.values)) for s in detail.samples] == [
+    assert dict(detail.candidate.faps) == {3: (161, 230), 19: (-310, -111)}
+    assert detail.candidate.trace[3].rule == "rule 4"
+    assert [(s.index, s.sample.seed, dict(s.sample.values)) for s in detail.samples] == [
         (0, 1000, {3: 190, 19: -201}), (1, 1001, {3: 191, 19: -201})]
+    assert [s.sample for s in detail.samples] == list(detail.candidate.samples)
 
 
 def test_real_core_result_round_trip(store: Store) -> None:
@@ -51,16 +54,18 @@ def test_real_core_result_round_trip(store: Store) -> None:
 
 
 def test_malformed_results_are_refused_whole(store: Store) -> None:
-    bad = make_result()
-    bad["candidates"][1]["faps"] = "nonsense"
-    with pytest.raises(StoreError, match="faps"):
+    good = make_result()
+    second = replace(good.candidates[1], profiles=(1,))  # a pair of two with one profile index
+    bad = replace(good, candidates=(good.candidates[0], second))
+    with pytest.raises(StoreError, match="profiles"):
         store.add_result(bad, "anna")
-    assert store.candidates() == [] and store.requests() == []
+    assert store.candidates() == [] and store.check().counts["requests"] == 0
     with pytest.raises(StoreError, match="candidates"):
-        store.add_result({"request": {}}, "anna")
-    bad["candidates"][1]["faps"] = {"3": [-10, 20]}  # open_jaw cannot go below 0
-    with pytest.raises(StoreError, match=r"fear1\+sadness0.*unidirectional"):
-        store.add_result(bad, "anna")
+        store.add_result({"request": {}}, "anna")  # type: ignore[arg-type]  # a dict is no Result
+    raw = result_dict()
+    raw["candidates"][1]["faps"] = {"3": [-10, 20]}  # open_jaw cannot go below 0
+    with pytest.raises(FapreviewError, match=r"fear1\+sadness0.*unidirectional"):
+        result_from_dict(raw)  # the core refuses it before any store can see it
     assert store.candidates() == []
 
 

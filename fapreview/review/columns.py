@@ -1,0 +1,120 @@
+"""How the core's typed objects sit in the store's tables, both ways: a :class:`Result` written as
+rows (:func:`insert_result`) and rows read back as a :class:`RequestRow` and a :class:`Candidate`.
+
+The only place in the store where JSON appears: the JSON columns hold canonical compact JSON in
+the shape of :mod:`fapreview.core.jsonio` (the same part readers and writers), so a stored
+candidate and a candidates file cannot drift apart, and what the earlier store wrote still reads.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Sequence
+from types import MappingProxyType
+from typing import Any
+
+from ..core.datafile import dumps
+from ..core.errors import FapreviewError
+from ..core.generate import Candidate, Result, Sample
+from ..core.jsonio import request_from_dict, trace_from_dict, trace_to_dict, values_from_dict
+from ..core.profile import Profile, ranges_to_dict
+from .errors import StoreError
+from .records import RequestRow
+
+#: The columns of ``requests`` that :func:`request_row` reads, in its order (``p`` is the
+#: reviewer who asked).
+REQUEST_COLUMNS = ("q.id, q.created, p.name, q.activation, q.evaluation, q.lexicon_sha256,"
+                   " q.library_sha256, q.request, q.context")
+
+
+# ------------------------------------------------------------------------------------ writing
+
+
+def check_result(result: Result) -> None:
+    """Refuse, before anything is written, a result the tables cannot hold: each candidate has an
+    id, a pair of one or two emotions and one profile index per emotion (the columns pair_a1,
+    pair_a2, k and l). The profiles themselves were checked when the core built them."""
+    if not isinstance(result, Result):
+        raise StoreError(f"the store takes the core's Result, not a {type(result).__name__}; "
+                         "a candidates file becomes one with fapreview.core.jsonio.read_result")
+    for position, c in enumerate(result.candidates):
+        if not c.id:
+            raise StoreError(f"candidate {position} of the result has no id")
+        if not (1 <= len(c.pair) <= 2 and all(isinstance(a, str) and a for a in c.pair)):
+            raise StoreError(f"candidate {c.id!r} needs a pair of one or two emotion names, "
+                             f"not {c.pair!r}")
+        if len(c.profiles) != len(c.pair):
+            raise StoreError(f"candidate {c.id!r} needs profiles: one index per emotion of its pair "
+                             f"{c.pair!r}, not {c.profiles!r}")
+
+
+def insert_result(conn: sqlite3.Connection, result: Result, reviewer_id: int, created: str) -> int:
+    """Write a checked result (:func:`check_result`) as one request row with its candidates and
+    samples; the new request's id."""
+    request = result.request
+    activation, evaluation = request.activation, request.evaluation
+    if activation is None:  # a word's point comes from the lexicon: record the point actually used
+        activation, evaluation = (_number(result.context.get(axis)) for axis in ("activation", "evaluation"))
+    pair = request.pair or (None, None)
+    cur = conn.execute(
+        "INSERT INTO requests (created, created_by, term, activation, evaluation, pair_a1, pair_a2,"
+        " options, lexicon_sha256, library_sha256, request, context)"
+        " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        (created, reviewer_id, request.term, activation, evaluation, pair[0], pair[1],
+         dumps(request.options.as_dict(), None), result.lexicon_digest or None,
+         result.library_digest or None, dumps(request.as_dict(), None),
+         dumps(dict(result.context), None)),
+    )
+    request_id = int(cur.lastrowid or 0)
+    for c in result.candidates:
+        pair_a1, pair_a2 = (*c.pair, None)[:2]
+        k, l = (*c.profiles, None)[:2]
+        cur = conn.execute(
+            "INSERT INTO candidates (request_id, key, name, pair_a1, pair_a2, k, l, faps, trace,"
+            " provenance, n_samples) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            (request_id, c.id, c.profile.name, pair_a1, pair_a2, k, l,
+             dumps(ranges_to_dict(c.profile.faps), None), dumps(trace_to_dict(c.trace), None),
+             dumps(dict(c.profile.provenance), None), len(c.samples)),
+        )
+        conn.executemany(
+            "INSERT INTO samples (candidate_id, idx, seed, fap_values) VALUES (?, ?, ?, ?)",
+            [(cur.lastrowid, i, s.seed, dumps(s.as_dict()["values"], None))
+             for i, s in enumerate(c.samples)],
+        )
+    return request_id
+
+
+def _number(value: Any) -> float | None:
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+# ------------------------------------------------------------------------------------ reading
+
+
+def request_row(r: Sequence[Any]) -> RequestRow:
+    """A row of :data:`REQUEST_COLUMNS` as the typed request it stores."""
+    rid = r[0]
+    try:
+        request = request_from_dict(json.loads(r[7]), f"request {rid}")
+        context = MappingProxyType(json.loads(r[8]))
+    except (FapreviewError, ValueError) as err:
+        raise StoreError(f"the stored request {rid} cannot be read: {err}") from None
+    return RequestRow(rid, r[1], r[2], request, r[3], r[4], context, r[5], r[6])
+
+
+def sample_of(seed: int, values: str) -> Sample:
+    """A stored sample (its seed and its ``fap_values`` column) as the core's sample."""
+    return Sample(seed, values_from_dict(json.loads(values)))
+
+
+def candidate_of(cid: int, key: str, name: str | None, pair: tuple[str, ...],
+                 profiles: tuple[int, ...], faps: str, trace: str, provenance: str,
+                 samples: tuple[Sample, ...]) -> Candidate:
+    """A stored candidate (its identity and JSON columns) as the core's candidate; the profile is
+    checked again by the core, as when it was first built."""
+    try:
+        profile = Profile.create(name or key, json.loads(faps), None, None, json.loads(provenance))
+        return Candidate(key, pair, profiles, profile, trace_from_dict(json.loads(trace)), samples)
+    except (FapreviewError, KeyError, TypeError, ValueError, IndexError) as err:
+        raise StoreError(f"the stored candidate {cid} ({key}) cannot be read: {err}") from None

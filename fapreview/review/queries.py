@@ -1,0 +1,191 @@
+"""The SQL that reads the review: listings with statuses, one or many candidates in full, the
+verdict log, and every target's status for a review window. Each function runs inside a
+transaction the store opened, so what it reads is one snapshot."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Sequence
+from typing import Any
+
+from ..core.generate import Sample, request_label
+from .columns import REQUEST_COLUMNS, candidate_of, request_row, sample_of
+from .policy import Decisions, Policy, Status, Tally, candidate_status, effective_sample_status
+from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
+                      Verdict, VerdictRow)
+
+REQUEST_SQL = f"SELECT {REQUEST_COLUMNS} FROM requests q JOIN reviewers p ON p.id = q.created_by"
+
+HISTORY_SQL = (
+    "SELECT v.id, p.name, v.candidate_id, s.idx, v.action, v.verdict, v.comment, v.seconds,"
+    " v.created, v.supersedes, v.undoes"
+    " FROM verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
+    " LEFT JOIN samples s ON s.id = v.sample_id"
+)
+
+_LIST_SQL = (
+    "SELECT c.id, c.request_id, c.key, q.term, q.activation, q.evaluation, c.pair_a1, c.pair_a2,"
+    " c.k, c.l, c.n_samples, t.approvals, t.rejections, t.skips"
+    " FROM candidates c JOIN requests q ON q.id = c.request_id"
+    " LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1"
+)
+
+
+def in_ids(column: str, ids: Sequence[int] | None) -> tuple[str, tuple[str, ...]]:
+    """A filter on ``column`` (none for None), as one JSON parameter: no cap on the number of ids."""
+    if ids is None:
+        return "", ()
+    return f" AND {column} IN (SELECT value FROM json_each(?))", (json.dumps(list(ids)),)
+
+
+def request(conn: sqlite3.Connection, request_id: int) -> RequestRow | None:
+    row = conn.execute(REQUEST_SQL + " WHERE q.id = ?", (request_id,)).fetchone()
+    return None if row is None else request_row(row)
+
+
+def sample_tallies(conn: sqlite3.Connection, ids: Sequence[int] | None = None) -> dict[int, Tally]:
+    """Sample row id -> tally, for the samples that have verdicts."""
+    where, args = in_ids("candidate_id", ids)
+    return {sid: Tally(a, r, k) for sid, a, r, k in conn.execute(
+        "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
+
+
+def _sample_decisions(conn: sqlite3.Connection, decide: Decisions, where: str,
+                      args: tuple[Any, ...]) -> dict[int, list[Status]]:
+    """Candidate id -> its samples' own decisions, for the candidates with judged samples."""
+    decided: dict[int, list[Status]] = {}
+    for cid, a, r, k in conn.execute(
+            "SELECT candidate_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0"
+            + where, args):
+        decided.setdefault(cid, []).append(decide[Tally(a, r, k)])
+    return decided
+
+
+def candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | None = None,
+                   ids: Sequence[int] | None = None) -> list[CandidateRow]:
+    """Candidates in id order with their status under ``policy``: all, one request's or ``ids``."""
+    if request_id is not None:
+        where, args = " AND c.request_id = ?", (request_id,)
+        sample_where = " AND candidate_id IN (SELECT id FROM candidates WHERE request_id = ?)"
+    else:
+        where, args = in_ids("c.id", ids)
+        sample_where, _ = in_ids("candidate_id", ids)
+    decide = Decisions(policy)
+    decided = _sample_decisions(conn, decide, sample_where, args)
+    labels: dict[int, str] = {}  # a request's candidates share its label
+    empty = Tally()
+    rows = []
+    for cid, rid, key, term, a, e, p1, p2, k, l, n, ta, tr, ts in conn.execute(
+            _LIST_SQL + where + " ORDER BY c.id", args):
+        tally = empty if ta is None else Tally(ta, tr, ts)
+        own = decide[tally]
+        approved, status = candidate_status(own, n, decided.get(cid))
+        label = labels.get(rid) or labels.setdefault(rid, request_label(term, a, e).text)
+        rows.append(CandidateRow(cid, rid, key, label, (p1,) if p2 is None else (p1, p2),
+                                 (k,) if p2 is None else (k, l), n, tally, own, approved, status))
+    return rows
+
+
+def details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) -> list[CandidateDetail]:
+    """Everything about the candidates ``ids`` (all for None), typed, in id order."""
+    rows = candidate_rows(conn, policy, ids=ids)
+    if not rows:
+        return []
+    c_where, args = in_ids("id", ids)
+    requests = {r.id: r for r in map(request_row, conn.execute(
+        REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1{c_where})", args))}
+    payload = {r[0]: r[1:] for r in conn.execute(
+        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1{c_where}", args)}
+    samples = _samples(conn, ids)
+    history = _history_by_candidate(conn, ids)
+    tallies = sample_tallies(conn, ids)
+    decide = Decisions(policy)
+    empty = Tally()
+    out = []
+    for row in rows:
+        stored = samples.get(row.id, ())
+        core_samples = tuple(sample for _, _, sample in stored)
+        name, faps, trace, provenance = payload[row.id]
+        candidate = candidate_of(row.id, row.key, name, row.pair, row.profiles, faps, trace,
+                                 provenance, core_samples)
+        sample_rows = []
+        for sid, idx, sample in stored:
+            tally = tallies.get(sid, empty)
+            own = decide[tally]
+            sample_rows.append(SampleRow(sid, row.id, idx, sample, tally, own,
+                                         effective_sample_status(own, row.own_status)))
+        out.append(CandidateDetail(row, requests[row.request_id], candidate, tuple(sample_rows),
+                                   tuple(history.get(row.id, ()))))
+    return out
+
+
+def _samples(conn: sqlite3.Connection, ids: Sequence[int] | None) -> dict[int, list[tuple[int, int, Sample]]]:
+    """Candidate id -> its samples in index order, as (row id, index, core sample)."""
+    where, args = in_ids("candidate_id", ids)
+    out: dict[int, list[tuple[int, int, Sample]]] = {}
+    for sid, cid, idx, seed, values in conn.execute(
+            f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1{where}"
+            " ORDER BY candidate_id, idx", args):
+        out.setdefault(cid, []).append((sid, idx, sample_of(seed, values)))
+    return out
+
+
+def _history_by_candidate(conn: sqlite3.Connection, ids: Sequence[int] | None) -> dict[int, list[VerdictRow]]:
+    where, args = in_ids("v.candidate_id", ids)
+    out: dict[int, list[VerdictRow]] = {}
+    for r in conn.execute(HISTORY_SQL + f" WHERE 1{where} ORDER BY v.id", args):
+        out.setdefault(r[2], []).append(verdict_row(r))
+    return out
+
+
+def history(conn: sqlite3.Connection, target: Target | None, reviewer: str | None) -> list[VerdictRow]:
+    """The verdict log, oldest first, of one target (a candidate's includes its samples') and/or
+    one reviewer."""
+    where: list[str] = []
+    args: list[Any] = []
+    if target is not None:
+        where.append("v.candidate_id = ?")
+        args.append(target.candidate_id)
+        if target.is_sample:
+            where.append("s.idx = ?")
+            args.append(target.sample_index)
+    if reviewer is not None:
+        where.append("p.name = ?")
+        args.append(reviewer)
+    sql = HISTORY_SQL + (" WHERE " + " AND ".join(where) if where else "") + " ORDER BY v.id"
+    return [verdict_row(r) for r in conn.execute(sql, args)]
+
+
+def verdict_row(r: Sequence[Any]) -> VerdictRow:
+    return VerdictRow(r[0], r[1], Target(r[2], r[3]), r[4], r[5], r[6], r[7], r[8], r[9], r[10])
+
+
+def judged_by(conn: sqlite3.Connection, reviewer: str) -> set[int]:
+    """The candidates on which ``reviewer`` has a current verdict (on it or on a sample)."""
+    rows = conn.execute(
+        "SELECT DISTINCT v.candidate_id FROM current_verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
+        " WHERE p.name = ? AND v.verdict IS NOT NULL",
+        (reviewer,),
+    )
+    return {r[0] for r in rows}
+
+
+def statuses(conn: sqlite3.Connection, policy: Policy,
+             reviewer: str | None) -> dict[Target, TargetStatus]:
+    """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``)."""
+    mine: dict[tuple[int, int], Verdict] = {}
+    if reviewer is not None:
+        mine = {(c, s): v for c, s, v in conn.execute(
+            "SELECT v.candidate_id, v.sample_id, v.verdict FROM current_verdicts v"
+            " JOIN reviewers p ON p.id = v.reviewer_id WHERE p.name = ? AND v.verdict IS NOT NULL",
+            (reviewer,))}
+    rows = candidate_rows(conn, policy)
+    own = {r.id: r.own_status for r in rows}
+    out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
+    decide = Decisions(policy)
+    decided = {sid: decide[t] for sid, t in sample_tallies(conn).items()}
+    for sid, cid, idx in conn.execute("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
+        st = effective_sample_status(decided.get(sid, "pending"), own[cid])
+        out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
+    return out

@@ -1,0 +1,179 @@
+"""What the review store hands out: the core's own typed objects (a :class:`Request`, a
+:class:`Candidate` with its profile, trace and samples) wrapped with what only the store knows:
+ids, who and when, tallies, statuses and the verdict history.
+
+A candidate keeps one form from the core to a widget; JSON exists only in files and in the
+store's columns (:mod:`fapreview.review.columns`).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, NamedTuple, get_args
+
+from ..core.generate import Candidate, Request, Sample
+from .errors import UnknownTargetError
+from .policy import Status, Tally
+
+Verdict = Literal["approve", "reject", "skip"]
+VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
+Action = Literal["verdict", "undo"]
+
+
+class Target(NamedTuple):
+    """What a verdict judges: candidate ``12`` as a whole, or its sample ``12/1``. A named tuple,
+    so ``(12, 1)`` names the same target and a window can key its list by either."""
+
+    candidate_id: int
+    sample_index: int | None = None
+
+    @classmethod
+    def parse(cls, text: str | int | tuple[int, int | None]) -> Target:
+        """``"12"`` or ``12`` (a candidate), ``"12/1"`` or ``(12, 1)`` (its sample of index 1)."""
+        if isinstance(text, Target):
+            return text
+        if isinstance(text, tuple) and len(text) == 2:  # (candidate id, sample index or None)
+            return cls(int(text[0]), None if text[1] is None else int(text[1]))
+        if isinstance(text, int) and not isinstance(text, bool):
+            return cls(text)
+        match = re.fullmatch(r"\s*c?(\d+)\s*(?:[/:]\s*s?(\d+)\s*)?", str(text))
+        if not match:
+            raise UnknownTargetError(
+                f"{text!r} is not a candidate or sample id: write 12 for candidate 12, "
+                "12/0 for its first sample"
+            )
+        return cls(int(match[1]), None if match[2] is None else int(match[2]))
+
+    @property
+    def is_sample(self) -> bool:
+        return self.sample_index is not None
+
+    def __str__(self) -> str:
+        return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.sample_index}"
+
+
+@dataclass(frozen=True)
+class RequestRow:
+    """One stored generation request: the core's request, who asked and when, and what made its
+    candidates: the point used (a word's comes from the lexicon, so ``request`` has none), the
+    core's context (angles, t, r, w) and the digests of the lexicon and the library."""
+
+    id: int
+    created: str
+    created_by: str
+    request: Request
+    activation: float | None
+    evaluation: float | None
+    context: Mapping[str, Any]
+    lexicon_digest: str | None
+    library_digest: str | None
+
+    @property
+    def label(self) -> str:
+        return self.request.label.text
+
+
+class CandidateRow(NamedTuple):
+    """A candidate as a list shows it: who it is and where its review stands under a policy.
+
+    ``own_status`` is the policy over verdicts on the candidate itself; ``status`` also counts its
+    samples (an undecided candidate with an approved sample is approved, see
+    :func:`~fapreview.review.policy.candidate_status`), and is what export and ``--status`` use.
+    A named tuple, not a dataclass: a list of 10,000 is built in a few milliseconds.
+    """
+
+    id: int
+    request_id: int
+    key: str
+    label: str
+    pair: tuple[str, ...]
+    profiles: tuple[int, ...]
+    n_samples: int
+    tally: Tally
+    own_status: Status
+    approved_samples: int
+    status: Status
+
+    @property
+    def target(self) -> Target:
+        return Target(self.id)
+
+
+class TargetStatus(NamedTuple):
+    """One reviewer's current verdict on a target (None: none yet) and the target's status."""
+
+    mine: Verdict | None
+    status: Status
+
+
+@dataclass(frozen=True)
+class SampleRow:
+    """A core sample as stored: its row id and index, and its review; ``status`` is its own
+    decision if any, else the candidate's."""
+
+    id: int
+    candidate_id: int
+    index: int
+    sample: Sample
+    tally: Tally
+    own_status: Status
+    status: Status
+
+    @property
+    def target(self) -> Target:
+        return Target(self.candidate_id, self.index)
+
+
+@dataclass(frozen=True)
+class VerdictRow:
+    """One row of the append-only verdict log; ``verdict`` is the reviewer's verdict on the target
+    after this act (None after undoing a first verdict)."""
+
+    id: int
+    reviewer: str
+    target: Target
+    action: Action
+    verdict: Verdict | None
+    comment: str | None
+    seconds: float | None
+    created: str
+    supersedes: int | None
+    undoes: int | None
+
+
+@dataclass(frozen=True)
+class CandidateDetail:
+    """Everything about one candidate: the core's candidate (profile, trace per FAP, samples), its
+    request, the review of it and of each sample, and the whole verdict history."""
+
+    row: CandidateRow
+    request: RequestRow
+    candidate: Candidate
+    samples: tuple[SampleRow, ...]
+    history: tuple[VerdictRow, ...]
+
+    @property
+    def current(self) -> tuple[VerdictRow, ...]:
+        """Each reviewer's latest verdict on the candidate and on each sample (not undone to none)."""
+        latest: dict[tuple[str, Target], VerdictRow] = {}
+        for row in self.history:
+            latest[(row.reviewer, row.target)] = row
+        return tuple(sorted((r for r in latest.values() if r.verdict), key=lambda r: r.id))
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """What ``fapreview db check`` prints."""
+
+    path: Path
+    schema_version: int
+    latest_version: int
+    problems: tuple[str, ...]
+    counts: Mapping[str, int] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems and self.schema_version == self.latest_version
