@@ -50,10 +50,6 @@ class Store:
         return self._db.path
 
     @property
-    def readonly(self) -> bool:
-        return self._db.readonly
-
-    @property
     def db(self) -> Database:
         """The engine's connection, for maintenance (schema version, backup)."""
         return self._db
@@ -96,7 +92,9 @@ class Store:
         """A stored request and its candidates back as the core's ``Result`` (to render or
         re-export), read in one snapshot."""
         def read(conn: sqlite3.Connection) -> tuple[RequestRow, list[CandidateDetail]]:
-            request = self._request(conn, request_id)
+            request = queries.request(conn, request_id)
+            if request is None:
+                raise UnknownTargetError(f"there is no request {request_id} in {self.path}")
             ids = [r.id for r in queries.candidate_rows(conn, parse_policy(None), request_id=request_id)]
             return request, queries.details(conn, parse_policy(None), ids)
 
@@ -104,14 +102,6 @@ class Store:
         return Result(request.request, tuple(d.candidate for d in details), request.context,
                       request.lexicon_digest or "", request.library_digest or "")
 
-    def request(self, request_id: int) -> RequestRow:
-        return self._db.read(lambda conn: self._request(conn, request_id))
-
-    def _request(self, conn: sqlite3.Connection, request_id: int) -> RequestRow:
-        row = queries.request(conn, request_id)
-        if row is None:
-            raise UnknownTargetError(f"there is no request {request_id} in {self.path}")
-        return row
 
     def candidates(self, status: Status | None = None, request_id: int | None = None,
                    policy: Policy | str | None = None, *, unjudged_by: str | None = None

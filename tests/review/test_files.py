@@ -186,7 +186,7 @@ def test_an_older_schema_is_migrated_and_keeps_its_data(db_path: Path) -> None:
 def test_a_reading_command_migrates_a_writable_old_file(db_path: Path) -> None:
     _v1_database(db_path)
     with Store.open(db_path, readonly=True) as store:
-        assert store.readonly and store.db.schema_version == LATEST_VERSION
+        assert store.db.readonly and store.db.schema_version == LATEST_VERSION
 
 
 def test_a_failed_migration_leaves_the_previous_version(db_path: Path) -> None:

@@ -28,8 +28,8 @@ def test_add_result_stores_request_candidates_and_samples(store: Store) -> None:
     assert {r.request_id for r in rows} == {request_id}
     assert rows[1].key == "fear1+sadness0" and rows[1].profiles == (1, 0)
     assert all(r.n_samples == 2 and r.status == "pending" for r in rows)
-    req = store.request(request_id)
-    assert req.request.term == "depressed" and req.request.pair == ("fear", "sadness")
+    req = store.candidate(1).request
+    assert req.id == request_id and req.request.term == "depressed" and req.request.pair == ("fear", "sadness")
     assert (req.activation, req.evaluation) == (-0.3, -2.5)  # the point used, from the context
     assert req.lexicon_digest == "a" * 64 and req.library_digest == "b" * 64
     assert req.request.options.seed == 7 and req.created_by == "anna"
