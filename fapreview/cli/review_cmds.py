@@ -49,6 +49,17 @@ def _policy_arg(p: argparse.ArgumentParser) -> None:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``review``, ``export`` and ``db`` to the fapreview parser."""
     common = _common()
+    _register_review(sub, common)
+    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
+    p.add_argument("-o", "--out", required=True, metavar="DIR",
+                   help="a new or empty folder, or an earlier export (replaced as a whole)")
+    add_animation_options(p)
+    _policy_arg(p)
+    p.set_defaults(func=cmd_export)
+    _register_db(sub, common)
+
+
+def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     review = sub.add_parser("review", help="review candidates headless: add, list, show, judge, undo")
     rsub = review.add_subparsers(dest="review_command", metavar="ACTION", required=True)
 
@@ -85,13 +96,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
     p.set_defaults(func=cmd_history)
 
-    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
-    p.add_argument("-o", "--out", required=True, metavar="DIR",
-                   help="a new or empty folder, or an earlier export (replaced as a whole)")
-    add_animation_options(p)
-    _policy_arg(p)
-    p.set_defaults(func=cmd_export)
 
+def _register_db(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     db = sub.add_parser("db", help="the review database: check, backup, path")
     dsub = db.add_subparsers(dest="db_command", metavar="ACTION", required=True)
     p = dsub.add_parser("check", parents=[common], help="integrity, foreign keys and schema version")
