@@ -105,10 +105,11 @@ class StoreAdapter:
 
     def export_preview(self, policy: str, animated: bool) -> ExportSummary:
         try:
-            files, profiles, faps = build_export(self.store, parse_policy(policy), animated)
+            report = build_export(self.store, parse_policy(policy), animated)
         except ExportError as err:
             return ExportSummary(None, (), 0, 0, str(err))
-        names = tuple(sorted(files))
+        names = tuple(sorted(report.contents))
+        profiles, faps = report.profiles, report.fap_files
         return ExportSummary(None, names, profiles, len(faps),
                              f"{profiles} approved profile(s) and {len(faps)} approved sample(s): "
                              f"{len(faps)} .fap file(s) "

@@ -19,7 +19,6 @@ from ..review.db import default_db_path
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
-from ..review.schema import LATEST_VERSION
 from ..review.store import Store
 from .common import add_animation_options, add_request_options, result_from_args
 
@@ -279,7 +278,7 @@ def cmd_db_check(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         report = store.check()
     counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
-    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {LATEST_VERSION})")
+    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {report.latest_version})")
     if report.problems:
         print(f"integrity: {len(report.problems)} problems")
         for problem in report.problems[:20]:

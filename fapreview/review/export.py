@@ -19,8 +19,9 @@ import re
 import secrets
 import shutil
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from ..core.datafile import dumps
@@ -50,12 +51,15 @@ CSV_COLUMNS = (
 
 @dataclass(frozen=True)
 class ExportReport:
-    """What an export wrote."""
+    """One export, before or after it is written: its files in memory (name -> bytes), how many
+    approved profiles and which `.fap` files they make, under which policy; ``out_dir`` once
+    written. The app previews the same object that :func:`export` then writes."""
 
-    out_dir: Path
+    contents: Mapping[str, bytes]
     policy: str
     profiles: int
     fap_files: tuple[str, ...]
+    out_dir: Path | None = None
 
     @property
     def files(self) -> tuple[str, ...]:
@@ -70,18 +74,16 @@ def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str |
     ``out_dir`` must be new, empty, or an earlier export (which is then replaced as a whole).
     ``animated`` writes onset-apex-offset sequences instead of single frames.
     """
-    rule = parse_policy(policy)
     out = Path(out_dir)
-    files, n_profiles, faps = build_export(store, rule, animated, fps, onset, apex, offset)
+    report = build_export(store, parse_policy(policy), animated, fps, onset, apex, offset)
     _check_destination(out)
-    _write_all(out, files)
-    return ExportReport(out, rule.name, n_profiles, tuple(faps))
+    _write_all(out, report.contents)
+    return replace(report, out_dir=out)
 
 
 def build_export(store: Store, policy: Policy, animated: bool = False, fps: int = DEFAULT_FPS,
-                 onset: float = 0.5, apex: float = 1.0, offset: float = 0.5
-                 ) -> tuple[dict[str, bytes], int, list[str]]:
-    """The export's files in memory (name -> bytes), the number of profiles and the `.fap` names."""
+                 onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> ExportReport:
+    """The export of what ``store`` approves under ``policy``, in memory, not written yet."""
     details = store.candidate_details(policy=policy)
     motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
@@ -111,7 +113,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
     # last: the largest, and the marker of a whole export
     files[PROFILES_FILE] = _library_text(store, policy, motion, profiles).encode("utf-8")
-    return files, len(profiles), fap_names
+    return ExportReport(MappingProxyType(files), policy.name, len(profiles), tuple(fap_names))
 
 
 # --------------------------------------------------------------------------------- contents

@@ -152,7 +152,7 @@ except ExportError as err:
 def test_a_full_disk_leaves_no_partial_files(judged: Store, tmp_path: Path, existing: bool) -> None:
     """RLIMIT_FSIZE caps every file this process writes: the small .fap files fit, profiles.json
     does not, as on a disk that fills up half-way through the export."""
-    files, _, _ = build_export(judged, parse_policy(None))
+    files = build_export(judged, parse_policy(None)).contents
     small = max(len(v) for k, v in files.items() if k.endswith(".fap"))
     assert small < len(files["profiles.json"])
     out = tmp_path / "out"
@@ -176,7 +176,7 @@ def test_a_real_full_disk(judged: Store, tmp_path: Path) -> None:
     """The same on a small tmpfs (needs root and mount; skipped elsewhere)."""
     mount = tmp_path / "tiny"
     mount.mkdir()
-    files, _, _ = build_export(judged, parse_policy(None))
+    files = build_export(judged, parse_policy(None)).contents
     size_kb = max(8, sum(len(v) for v in files.values()) // 2 // 1024)  # about half of what is needed
     result = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size_kb}k", "tmpfs", str(mount)],
                             capture_output=True, text=True)
