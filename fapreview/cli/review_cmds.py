@@ -11,7 +11,6 @@ import argparse
 import getpass
 import os
 from pathlib import Path
-from typing import Any
 
 from ..core.errors import FapreviewError
 from ..core.faps import FAPS
@@ -155,8 +154,8 @@ def cmd_add(args: argparse.Namespace) -> int:
     with _open(args) as store:
         request_id = store.add_result(result, reviewer(args))
         rows = store.candidates(request_id=request_id)
-    label = rows[0].label if rows else (result.request.term or "request")
-    print(f"request {request_id}: {label}, {len(rows)} candidates stored in {db_path(args)}")
+    print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
+          f"{db_path(args)}")
     for row in rows:
         sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
         print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")

@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import RuleError
 from .faps import FAPS, UNIDIRECTIONAL
 from .profile import Profile, Range, centre, length, round_half_away
 
