@@ -115,16 +115,18 @@ def parse_policy(text: str | Policy | None) -> Policy:
     raise PolicyError(f"unknown approval policy {text!r}; use {POLICY_HELP}")
 
 
-class Decisions(dict[Tally, Status]):
+class Decisions(dict[tuple[int, int, int], Status]):
     """Tally -> status under one policy, each distinct tally decided once: a listing of 10,000
-    candidates holds only a few distinct tallies, and a dict lookup is what keeps it fast."""
+    candidates holds only a few distinct tallies, and a dict lookup is what keeps it fast. A plain
+    ``(approvals, rejections, skips)`` row of the database is a key as good as its :class:`Tally`
+    (equal and of equal hash), so a listing need not build a Tally for every sample."""
 
     def __init__(self, policy: Policy) -> None:
         super().__init__()
         self.policy = policy
 
-    def __missing__(self, tally: Tally) -> Status:
-        status = self[tally] = self.policy.status(tally)
+    def __missing__(self, counts: tuple[int, int, int]) -> Status:
+        status = self[counts] = self.policy.status(Tally(*counts))
         return status
 
 

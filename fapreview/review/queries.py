@@ -58,7 +58,7 @@ def _sample_decisions(conn: sqlite3.Connection, decide: Decisions, where: str,
     for cid, a, r, k in conn.execute(
             "SELECT candidate_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0"
             + where, args):
-        decided.setdefault(cid, []).append(decide[Tally(a, r, k)])
+        decided.setdefault(cid, []).append(decide[a, r, k])
     return decided
 
 
