@@ -54,26 +54,33 @@ def result_to_dict(result: Result) -> dict[str, Any]:
     }
 
 
-def _trace_entry(raw: Mapping[str, Any], fap: int) -> TraceEntry:
-    def rng(x: Any) -> tuple[int, int] | None:
-        return None if x is None else (int(x[0]), int(x[1]))
+def _range(x: Any) -> tuple[int, int] | None:
+    return None if x is None else (int(x[0]), int(x[1]))
 
-    inputs = raw.get("inputs") or [None, None]
+
+def _trace_entry(raw: Mapping[str, Any], fap: int) -> TraceEntry:
+    get = raw.get
+    inputs = get("inputs") or (None, None)
+    span = get("raw")
     return TraceEntry(
-        fap=fap, rule=str(raw["rule"]), inputs=(rng(inputs[0]), rng(inputs[1])),
-        r=(raw.get("r1"), raw.get("r2")), w=(raw.get("w1"), raw.get("w2")),
-        raw=None if raw.get("raw") is None else (float(raw["raw"][0]), float(raw["raw"][1])),
-        result=rng(raw.get("result")), notes=tuple(raw.get("notes") or ()))
+        fap, str(raw["rule"]), (_range(inputs[0]), _range(inputs[1])),
+        (get("r1"), get("r2")), (get("w1"), get("w2")),
+        None if span is None else (float(span[0]), float(span[1])),
+        _range(get("result")), tuple(get("notes") or ()))
 
 
 def trace_from_dict(raw: Mapping[str, Any]) -> Mapping[int, TraceEntry]:
     """A trace keyed by FAP number; raises KeyError, TypeError or ValueError when malformed."""
-    return MappingProxyType({int(k): _trace_entry(v, int(k)) for k, v in raw.items()})
+    trace = {}
+    for key, entry in raw.items():
+        fap = int(key)
+        trace[fap] = _trace_entry(entry, fap)
+    return MappingProxyType(trace)
 
 
 def values_from_dict(raw: Mapping[str, Any]) -> Mapping[int, int]:
     """A sample's FAP values keyed by FAP number, in FAP order."""
-    return MappingProxyType({int(k): int(v) for k, v in sorted(raw.items(), key=lambda kv: int(kv[0]))})
+    return MappingProxyType(dict(sorted((int(k), int(v)) for k, v in raw.items())))
 
 
 def sample_from_dict(raw: Mapping[str, Any]) -> Sample:

@@ -66,7 +66,12 @@ def _as_int(value: Any, what: str) -> int:
     raise ProfileError(f"{what} is {value!r}, not an integer")
 
 
-def _fap_key(key: Any, where: str) -> int:
+def _fap_key(key: Any, name: str) -> int:
+    if type(key) is str and key.isdigit():
+        key = int(key)  # a JSON key
+    if type(key) is int and key in FAPS and key not in HIGH_LEVEL:
+        return key  # the common case, without building a message
+    where = f"profile {name!r}"
     if isinstance(key, bool):
         raise ProfileError(f"{where}: {key!r} is not a FAP number")
     if isinstance(key, str):
@@ -89,7 +94,11 @@ def _fap_key(key: Any, where: str) -> int:
 
 def check_range(name: str, fap: Any, rng: Any) -> tuple[int, Range]:
     """Validate one (FAP, [lo, hi]) entry of profile ``name`` and return it normalised."""
-    num = _fap_key(fap, f"profile {name!r}")
+    num = _fap_key(fap, name)
+    if isinstance(rng, (list, tuple)) and len(rng) == 2 and type(rng[0]) is int and type(rng[1]) is int:
+        lo, hi = rng  # the common case, without building a message
+        if lo <= hi and (lo >= 0 or num not in UNIDIRECTIONAL):
+            return num, (lo, hi)
     where = f"profile {name!r}, FAP {num} ({FAPS[num].name})"
     if isinstance(rng, (str, bytes)) or not hasattr(rng, "__len__") or len(rng) != 2:
         raise ProfileError(f"{where}: a range is two numbers [lo, hi], got {rng!r}")
