@@ -17,7 +17,7 @@ from typing import Any
 
 from .errors import FapreviewError, ProfileError
 from .faps import FAPS, HIGH_LEVEL, fap_number
-from .profile import Profile, Range, centre, check_range, round_half_away
+from .profile import Profile, Range, centre_value, check_range
 
 MAX_REASON = 2000
 
@@ -123,7 +123,7 @@ class Correction:
             if fap not in corrected.faps:
                 raise CorrectionError(f"--value {fap}: FAP {fap} ({FAPS[fap].name}) is not in the "
                                       "corrected profile; add its range with --set")
-        out = {f: self.values.get(f, on_screen.get(f, round_half_away(centre(r))))
+        out = {f: self.values.get(f, on_screen.get(f, centre_value(r)))
                for f, r in corrected.faps.items()}
         for fap, value in out.items():
             lo, hi = corrected.faps[fap]
