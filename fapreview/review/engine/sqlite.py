@@ -116,8 +116,8 @@ class Database:
         """Run ``fn`` in one ``BEGIN IMMEDIATE`` transaction: all of it is stored or none.
 
         IMMEDIATE takes the write lock up front, so SQLite's busy handler can wait for it (a
-        deferred transaction that upgrades later fails at once instead); past the busy timeout we
-        retry until the patience runs out.
+        deferred transaction that must upgrade to a write lock fails at once instead); past the
+        busy timeout we retry until the patience runs out.
         """
         if self.readonly:
             raise ReadOnlyStoreError(f"{self.path} was opened read-only; {doing} it is not possible")
