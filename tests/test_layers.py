@@ -22,6 +22,7 @@ sys.meta_path.insert(0, Block())
     ("fapreview.core.fapfile", ["PySide6", "OpenGL", "pyrender", "pyglet", "trimesh"]),
     ("fapreview.core.reproduce", ["PySide6", "OpenGL", "pyrender", "pyglet", "trimesh"]),
     ("fapreview.core.values", ["PySide6", "OpenGL", "pyrender", "pyglet", "trimesh"]),
+    ("fapreview.review", ["PySide6", "shiboken6", "OpenGL", "pyrender", "pyglet", "trimesh"]),
     ("fapreview.cli.main", ["PySide6", "shiboken6"]),
 ])
 def test_imports_without_forbidden_packages(module, blocked):
