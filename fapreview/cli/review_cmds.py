@@ -11,14 +11,14 @@ import argparse
 import getpass
 import os
 from pathlib import Path
-from typing import Any
 
 from ..core.errors import FapreviewError
 from ..core.faps import FAPS
-from ..review.db import LATEST_VERSION, default_db_path
+from ..review.db import default_db_path
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
-from ..review.store import CandidateDetail, CandidateRow, Store, VerdictRow
+from ..review.records import CandidateDetail, CandidateRow, VerdictRow
+from ..review.store import Store
 from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
@@ -47,6 +47,17 @@ def _policy_arg(p: argparse.ArgumentParser) -> None:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``review``, ``export`` and ``db`` to the fapreview parser."""
     common = _common()
+    _register_review(sub, common)
+    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
+    p.add_argument("-o", "--out", required=True, metavar="DIR",
+                   help="a new or empty folder, or an earlier export (replaced as a whole)")
+    add_animation_options(p)
+    _policy_arg(p)
+    p.set_defaults(func=cmd_export)
+    _register_db(sub, common)
+
+
+def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     review = sub.add_parser("review", help="review candidates headless: add, list, show, judge, undo")
     rsub = review.add_subparsers(dest="review_command", metavar="ACTION", required=True)
 
@@ -83,13 +94,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
     p.set_defaults(func=cmd_history)
 
-    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
-    p.add_argument("-o", "--out", required=True, metavar="DIR",
-                   help="a new or empty folder, or an earlier export (replaced as a whole)")
-    add_animation_options(p)
-    _policy_arg(p)
-    p.set_defaults(func=cmd_export)
 
+def _register_db(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     db = sub.add_parser("db", help="the review database: check, backup, path")
     dsub = db.add_subparsers(dest="db_command", metavar="ACTION", required=True)
     p = dsub.add_parser("check", parents=[common], help="integrity, foreign keys and schema version")
@@ -148,8 +154,8 @@ def cmd_add(args: argparse.Namespace) -> int:
     with _open(args) as store:
         request_id = store.add_result(result, reviewer(args))
         rows = store.candidates(request_id=request_id)
-    label = rows[0].label if rows else (result.request.term or "request")
-    print(f"request {request_id}: {label}, {len(rows)} candidates stored in {db_path(args)}")
+    print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
+          f"{db_path(args)}")
     for row in rows:
         sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
         print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")
@@ -173,33 +179,37 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def _show(detail: CandidateDetail) -> list[str]:
-    row, req = detail.row, detail.request
+    row, req, cand = detail.row, detail.request, detail.candidate
     sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+    options = req.request.options.as_dict()
     lines = [
         f"candidate {row.id} ({row.key}) of request {req.id}: {row.label}, {sources}",
         f"status: {_status_text(row)}; on the candidate itself {row.own_status} "
         f"({row.tally.approvals} approve, {row.tally.rejections} reject, {row.tally.skips} skip)",
-        f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_sha256)[:12]}, "
-        f"library {str(req.library_sha256)[:12]}; options "
-        + ", ".join(f"{k}={v}" for k, v in sorted(req.options.items())),
+        f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_digest)[:12]}, "
+        f"library {str(req.library_digest)[:12]}; options "
+        + ", ".join(f"{k}={v}" for k, v in sorted(options.items())),
         "",
         f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
         + "".join(f" {'s' + str(s.index):>6}" for s in detail.samples),
     ]
-    faps = sorted(set(detail.faps) | {int(k) for k in detail.trace})
-    for fap in faps:
-        trace: Any = detail.trace.get(str(fap), {})
-        rule = trace.get("rule", "") if isinstance(trace, dict) else ""
-        rng = detail.faps.get(fap)
+    for fap in sorted(set(cand.faps) | set(cand.trace)):
+        entry = cand.trace.get(fap)
+        rng = cand.faps.get(fap)
         text = "dropped" if rng is None else f"[{rng[0]}, {rng[1]}]"
         name = FAPS[fap].name if fap in FAPS else "?"
-        line = f"{fap:>4} {name:<22} {rule:<13} {text:>14}"
-        line += "".join(f" {s.values.get(fap, ''):>6}" for s in detail.samples)
+        line = f"{fap:>4} {name:<22} {entry.rule if entry else '':<13} {text:>14}"
+        line += "".join(f" {s.sample.values.get(fap, ''):>6}" for s in detail.samples)
         lines.append(line)
+    return lines + _samples_and_verdicts(detail)
+
+
+def _samples_and_verdicts(detail: CandidateDetail) -> list[str]:
+    lines = []
     if detail.samples:
         lines.append("")
         for s in detail.samples:
-            lines.append(f"sample {s.target}: seed {s.seed}, {s.status}"
+            lines.append(f"sample {s.target}: seed {s.sample.seed}, {s.status}"
                          + (f" (own verdicts: {s.tally.approvals} approve, {s.tally.rejections} reject)"
                             if s.tally.reviewers else ""))
     lines.append("")
@@ -267,7 +277,7 @@ def cmd_db_check(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         report = store.check()
     counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
-    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {LATEST_VERSION})")
+    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {report.latest_version})")
     if report.problems:
         print(f"integrity: {len(report.problems)} problems")
         for problem in report.problems[:20]:

@@ -4,12 +4,15 @@ status, render cache, and the round trip back to the core's objects."""
 from __future__ import annotations
 
 import sqlite3
+from dataclasses import replace
 
 import pytest
 
-from review_helpers import make_result
+from review_helpers import make_result, result_dict
+from fapreview.core.datafile import dumps
+from fapreview.core.errors import FapreviewError
 from fapreview.core.generate import Options, Request, generate
-from fapreview.core.jsonio import dumps, result_to_dict
+from fapreview.core.jsonio import result_from_dict, result_to_dict
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.review.errors import StoreError, UnknownTargetError
@@ -25,16 +28,17 @@ def test_add_result_stores_request_candidates_and_samples(store: Store) -> None:
     assert {r.request_id for r in rows} == {request_id}
     assert rows[1].key == "fear1+sadness0" and rows[1].profiles == (1, 0)
     assert all(r.n_samples == 2 and r.status == "pending" for r in rows)
-    req = store.request(request_id)
-    assert req.term == "depressed" and req.pair == ("fear", "sadness")
+    req = store.candidate(1).request
+    assert req.id == request_id and req.request.term == "depressed" and req.request.pair == ("fear", "sadness")
     assert (req.activation, req.evaluation) == (-0.3, -2.5)  # the point used, from the context
-    assert req.lexicon_sha256 == "a" * 64 and req.library_sha256 == "b" * 64
-    assert req.options["seed"] == 7 and req.created_by == "anna"
+    assert req.lexicon_digest == "a" * 64 and req.library_digest == "b" * 64
+    assert req.request.options.seed == 7 and req.created_by == "anna"
     detail = store.candidate(2)
-    assert dict(detail.faps) == {3: (161, 230), 19: (-310, -111)}
-    assert detail.trace["3"]["rule"] == "rule 4"
-    assert [(s.index, s.seed, dict(s.values)) for s in detail.samples] == [
+    assert dict(detail.candidate.faps) == {3: (161, 230), 19: (-310, -111)}
+    assert detail.candidate.trace[3].rule == "rule 4"
+    assert [(s.index, s.sample.seed, dict(s.sample.values)) for s in detail.samples] == [
         (0, 1000, {3: 190, 19: -201}), (1, 1001, {3: 191, 19: -201})]
+    assert [s.sample for s in detail.samples] == list(detail.candidate.samples)
 
 
 def test_real_core_result_round_trip(store: Store) -> None:
@@ -50,16 +54,18 @@ def test_real_core_result_round_trip(store: Store) -> None:
 
 
 def test_malformed_results_are_refused_whole(store: Store) -> None:
-    bad = make_result()
-    bad["candidates"][1]["faps"] = "nonsense"
-    with pytest.raises(StoreError, match="faps"):
+    good = make_result()
+    second = replace(good.candidates[1], profiles=(1,))  # a pair of two with one profile index
+    bad = replace(good, candidates=(good.candidates[0], second))
+    with pytest.raises(StoreError, match="profiles"):
         store.add_result(bad, "anna")
-    assert store.candidates() == [] and store.requests() == []
+    assert store.candidates() == [] and store.check().counts["requests"] == 0
     with pytest.raises(StoreError, match="candidates"):
-        store.add_result({"request": {}}, "anna")
-    bad["candidates"][1]["faps"] = {"3": [-10, 20]}  # open_jaw cannot go below 0
-    with pytest.raises(StoreError, match=r"fear1\+sadness0.*unidirectional"):
-        store.add_result(bad, "anna")
+        store.add_result({"request": {}}, "anna")  # type: ignore[arg-type]  # a dict is no Result
+    raw = result_dict()
+    raw["candidates"][1]["faps"] = {"3": [-10, 20]}  # open_jaw cannot go below 0
+    with pytest.raises(FapreviewError, match=r"fear1\+sadness0.*unidirectional"):
+        result_from_dict(raw)  # the core refuses it before any store can see it
     assert store.candidates() == []
 
 
@@ -84,11 +90,12 @@ def test_latest_verdict_per_reviewer_counts_and_history_stays(store: Store) -> N
 def test_verdicts_cannot_be_edited_or_deleted_in_place(store: Store) -> None:
     store.add_result(make_result(), "anna")
     store.record_verdict("anna", "1", "approve")
-    with store.db.raw() as conn:
-        for sql in ("UPDATE verdicts SET verdict = 'reject'", "DELETE FROM verdicts"):
-            with pytest.raises(sqlite3.DatabaseError, match="append-only"):
-                conn.execute(sql)
-        assert conn.execute("SELECT verdict FROM verdicts").fetchall() == [("approve",)]
+    conn = sqlite3.connect(store.path)
+    for sql in ("UPDATE verdicts SET verdict = 'reject'", "DELETE FROM verdicts"):
+        with pytest.raises(sqlite3.DatabaseError, match="append-only"):
+            conn.execute(sql)
+    assert conn.execute("SELECT verdict FROM verdicts").fetchall() == [("approve",)]
+    conn.close()
 
 
 def test_undo_walks_back_and_restores_what_was_replaced(store: Store) -> None:
@@ -210,8 +217,9 @@ def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
     store.record_verdict("anna", "1", "approve")
     store.record_verdict("bob", "1/0", "reject")
     assert store.check().problems == ()
-    with store.db.raw() as conn:  # damage the derived table behind the store's back
-        conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")
+    conn = sqlite3.connect(store.path, isolation_level=None)  # damage the derived table
+    conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")  # behind the store's back
+    conn.close()
     problems = store.check().problems
     assert len(problems) == 1 and "tally of 1 is (3, 0, 0) but the verdict log gives (1, 0, 0)" in problems[0]
 
