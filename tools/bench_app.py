@@ -21,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -42,6 +43,21 @@ def _wait(app, cond, timeout: float = 30.0) -> None:
         time.sleep(0.0005)
 
 
+def _wait_started(render, timeout: float = 60.0) -> None:
+    """Until the render service is up (its port says so from its start thread)."""
+    done = threading.Event()
+    render.when_started(lambda error: done.set())
+    if not done.wait(timeout):
+        raise TimeoutError("the render service did not start in time")
+
+
+def _idle(window, controller) -> bool:
+    """The background batch is done and what the review wants is rendered."""
+    done, total = window.queue.progress
+    return done == total and all(window.queue.cached(k) is not None
+                                 for k in controller.main_keys())
+
+
 # ----------------------------------------------------------------------------- 1. next key
 
 
@@ -51,13 +67,13 @@ def bench_next(steps: int = 30) -> int:
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QApplication, QMainWindow
 
-    from fapreview.app.controller import ReviewController
-    from fapreview.app.errors import ErrorChannel
-    from fapreview.app.face_view import FaceView
-    from fapreview.app.ports import RenderKey
-    from fapreview.app.services import RenderAdapter, StoreAdapter
-    from fapreview.app.window import MainWindow
-    from fapreview.core.generate import Options, Request
+    from fapreview.app.adapters.render import RenderAdapter
+    from fapreview.app.adapters.store import StoreAdapter
+    from fapreview.app.model.controller import ReviewController
+    from fapreview.app.model.ports import RenderKey
+    from fapreview.app.widgets.errors import ErrorChannel
+    from fapreview.app.widgets.face_view import FaceView
+    from fapreview.app.widgets.window import MainWindow
     from fapreview.core.lexicon import load_lexicon
     from fapreview.core.library import load_library
 
@@ -65,21 +81,24 @@ def bench_next(steps: int = 30) -> int:
     tmp = tempfile.TemporaryDirectory()
     store = StoreAdapter.open(Path(tmp.name) / "bench.sqlite3")
     render = RenderAdapter()
-    render.service_ready.result(60)
+    _wait_started(render)
     controller = ReviewController(load_lexicon(), load_library(), store, "bench")
     window = MainWindow(controller, render, ErrorChannel())
+    painted: dict[str, tuple[RenderKey, float]] = {}  # the latest picture each view painted, when
+    window.face.painted.connect(lambda key: painted.__setitem__("app", (key, time.perf_counter())))
     window.show()
     window.activateWindow()
     _wait(app, window.isActiveWindow, 10)
     window.form.set_term("depressed")
     window.form.samples.setValue(9)
     window.generate()  # 4 candidates x 9 samples, rendered in the background
-    _wait(app, lambda: not window.queue.busy, 120)
+    _wait(app, lambda: _idle(window, controller), 120)
 
     # The baseline window: the same widget, an image already in memory.
     bare = QMainWindow()
     bare.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating)  # the review keeps the keys
     view = FaceView()
+    view.painted.connect(lambda key: painted.__setitem__("bare", (key, time.perf_counter())))
     bare.setCentralWidget(view)
     bare.resize(window.face.size())
     bare.show()
@@ -100,30 +119,30 @@ def bench_next(steps: int = 30) -> int:
         assert window.queue.cached(want) is not None
         t0 = time.perf_counter()
         QTest.keyClick(window.face, Qt.Key.Key_Right)
-        _wait(app, lambda: window.face.painted_key == want)
-        ahead.append(window.face.painted_at - t0)
+        _wait(app, lambda: painted.get("app", (None,))[0] == want)
+        ahead.append(painted["app"][1] - t0)
         # the baseline, interleaved
         key = RenderKey(((i, 1),))
         t0 = time.perf_counter()
         view.want(key)
         view.offer(key, other if i % 2 else image)
-        _wait(app, lambda: view.painted_key == key)
-        baseline.append(view.painted_at - t0)
+        _wait(app, lambda: painted.get("bare", (None,))[0] == key)
+        baseline.append(painted["bare"][1] - t0)
         app.processEvents()
     # not rendered ahead: a fresh queue with nothing cached in memory or in the store
     window.queue._cache.clear()
-    window.queue.store = None
+    window.queue.cache = None
     controller.ahead = 0
     for _ in range(min(steps, 5)):
         controller.go(-1 if controller.position else 1)  # settle on a sample
-        _wait(app, lambda: not window.queue.busy, 30)
+        _wait(app, lambda: _idle(window, controller), 30)
         want = controller.key_for(controller.targets[controller.position + 1])
         window.queue._cache.pop(want, None)
         window.face.setFocus()
         t0 = time.perf_counter()
         QTest.keyClick(window.face, Qt.Key.Key_Right)
-        _wait(app, lambda: window.face.painted_key == want, 30)
-        cold.append(window.face.painted_at - t0)
+        _wait(app, lambda: painted.get("app", (None,))[0] == want, 30)
+        cold.append(painted["app"][1] - t0)
         window.queue._cache.clear()
 
     print("1. 'next' key -> next sample painted in the review (512 px renders, Qt platform "

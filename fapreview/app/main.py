@@ -1,7 +1,9 @@
 """``fapreview-app`` / ``python -m fapreview.app``: the expert review window.
 
-Start-up order matters for the time to the first face: the render service (GL context, head) is
-started on its own thread first, then Qt and the window are built while it warms up.
+The one module that composes the app's rooms: the model, the adapters over the store and the
+render service, and the widgets. Start-up order matters for the time to the first face: the render
+service (GL context, head) is started on its own thread first, then Qt and the window are built
+while it warms up.
 """
 
 from __future__ import annotations
@@ -10,6 +12,17 @@ import argparse
 import sys
 import time
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from PySide6.QtWidgets import QApplication
+
+    from ..core.lexicon import Lexicon
+    from ..core.library import Library
+    from .adapters.render import RenderAdapter
+    from .adapters.store import StoreAdapter
+    from .widgets.errors import ErrorChannel
+    from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
 
@@ -41,52 +54,95 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
 
-    from .services import RenderAdapter, StoreAdapter
+    from .adapters.render import RenderAdapter
     render = None if args.no_render else RenderAdapter(args.mesh)  # warms up while Qt starts
 
-    from PySide6.QtCore import QTimer
-    from PySide6.QtWidgets import QApplication, QMessageBox
+    from PySide6.QtWidgets import QApplication
 
-    from ..core.errors import FapreviewError
-    from ..core.lexicon import load_lexicon
-    from ..core.library import load_library
-    from .controller import ReviewController
-    from .errors import ErrorChannel
-    from .window import MainWindow
+    from .widgets.errors import ErrorChannel
 
     app = QApplication.instance() or QApplication([sys.argv[0]])
     app.setApplicationName("fapreview")
     errors = ErrorChannel()
     errors.install_hooks()
+    data = _load_data(args)
+    if data is None:
+        return 2
+    window = _make_window(args, data, render, errors)
+    status = _schedule(args, app, window, errors)
     try:
-        lexicon, library = load_lexicon(args.lexicon), load_library(args.library, args.add_library)
+        app.exec()
+    finally:
+        window.close()
+        if render is not None:
+            render.close()
+        window.controller.close()
+    return status["code"]
+
+
+def _load_data(args: argparse.Namespace) -> tuple[Lexicon, Library] | None:
+    """The lexicon and the library; None (after saying why) when a file given cannot be used."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from ..core.errors import FapreviewError
+    from ..core.lexicon import load_lexicon
+    from ..core.library import load_library
+
+    try:
+        return load_lexicon(args.lexicon), load_library(args.library, args.add_library)
     except FapreviewError as err:
         QMessageBox.critical(None, "fapreview", f"{err}\n\nFix the file or start without it.")
         print(f"fapreview-app: {err}", file=sys.stderr)
-        return 2
+        return None
 
-    store = None
+
+def _open_store(path: str | None, errors: ErrorChannel) -> StoreAdapter | None:
+    """The database, or None when it cannot be opened: the window then says why and offers
+    File > Open database."""
+    from ..core.errors import FapreviewError
+    from .adapters.store import StoreAdapter
+
     try:
-        store = StoreAdapter.open(args.db)
+        return StoreAdapter.open(path)
     except FapreviewError as err:
         errors.report(err, "Cannot open the database")
+        return None
+
+
+def _make_window(args: argparse.Namespace, data: tuple[Lexicon, Library],
+                 render: RenderAdapter | None, errors: ErrorChannel) -> MainWindow:
+    """The window over a controller of the database, shown, with its reviewer (asked for when
+    none is given and a database is open)."""
+    from .adapters.store import StoreAdapter
+    from .model.controller import ReviewController
+    from .widgets.window import MainWindow
+
+    store = _open_store(args.db, errors)
     reviewer = args.reviewer or ("demo" if args.generate and args.screenshot else None)
-    controller = ReviewController(lexicon, library, store)
+    controller = ReviewController(*data, store)
     window = MainWindow(controller, render, errors, open_store=StoreAdapter.open)
     if reviewer:
         with errors.reporting():
-            window._set_reviewer(reviewer)
+            window.set_reviewer(reviewer)
     window.show()
     if not reviewer and store is not None and not args.screenshot:
         window.choose_reviewer()
+    return window
+
+
+def _schedule(args: argparse.Namespace, app: QApplication, window: MainWindow,
+              errors: ErrorChannel) -> dict[str, int]:
+    """What happens once the event loop runs: --generate, the first-render line the benchmark
+    reads, and --screenshot. The exit status is filled in as it happens."""
+    from PySide6.QtCore import QTimer
+
+    status = {"code": 0}
     if args.generate:
         def start() -> None:
             with errors.reporting():
                 window.form.set_term(args.generate)
                 window.generate()
         QTimer.singleShot(0, start)
-
-    status = {"code": 0}
 
     def first_render() -> None:
         print(f"first render on screen after {time.perf_counter() - T0:.3f} s "
@@ -104,15 +160,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         # a short pause after the first render lets the background fill the compare grid, etc.
         window.firstRender.connect(lambda: QTimer.singleShot(300, lambda: grab(True)))
         QTimer.singleShot(int(args.timeout * 1000), lambda: grab(False))
-    try:
-        app.exec()
-    finally:
-        window.close()
-        if render is not None:
-            render.close()
-        if controller.store is not None:
-            controller.store.close()
-    return status["code"]
+    return status
 
 
 if __name__ == "__main__":

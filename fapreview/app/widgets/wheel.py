@@ -15,9 +15,9 @@ from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QMouseEvent, QPainter, QPainterPath, QPaintEvent, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from ..core import wheel
-from ..core.errors import FapreviewError
-from .controller import WheelPoint
+from ...core import wheel
+from ...core.errors import FapreviewError
+from ..model.request_choices import WheelPoint
 
 RADIUS = 3.5  # wheel units from the centre to the rim (Whissell's scale is about -3..+3)
 

@@ -5,20 +5,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import Signal
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
                                QHBoxLayout, QLabel, QLineEdit, QPushButton, QRadioButton,
                                QVBoxLayout, QWidget)
 
+from ..model.ports import StorePort
 from .errors import ErrorChannel
-from .ports import ExportSummary, StorePort
 
 POLICIES = ("majority", "unanimous", "at-least-2")
 
 
 class ExportDialog(QDialog):
-    exported = Signal(object)  # ExportSummary
-
     def __init__(self, store: StorePort, default_dir: Path, report: ErrorChannel,
                  parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -83,13 +80,10 @@ class ExportDialog(QDialog):
                                            if s.files else ""))
             self.export_button.setEnabled(bool(s.files))
 
-    def do_export(self) -> ExportSummary | None:
+    def do_export(self) -> None:
         """Export now; a failure is reported through the error channel and nothing is left half
         written (the store guarantees it)."""
-        out: ExportSummary | None = None
         with self.report.reporting("Export failed"):
             out = self.store.export(Path(self.folder.text()).expanduser(),
                                     self.policy.currentText(), self.animated.isChecked())
             self.result.setText(out.text)
-            self.exported.emit(out)
-        return out

@@ -27,7 +27,7 @@ def test_real_window_shows_a_render_and_saves_a_screenshot(tmp_path: Path) -> No
         ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", sys.executable, "-m", "fapreview.app",
          "--screenshot", str(shot), "--db", str(db), "--timeout", "60"],
         env=env, capture_output=True, text=True, timeout=120,
-        cwd=Path(__file__).resolve().parents[2])
+        cwd=Path(__file__).resolve().parents[3])
     assert proc.returncode == 0, proc.stderr
     assert "first render on screen" in proc.stdout
     image = np.asarray(Image.open(shot).convert("RGB")).astype(float)

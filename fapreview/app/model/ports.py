@@ -1,26 +1,26 @@
 """What the app needs from the store and the render service, as plain types and protocols.
 
-The controller and the widgets are written against these, not against the store's or the face's
-classes, so that the app can be built and tested while those layers change, and so that the one
-place that knows their real APIs is :mod:`fapreview.app.services` (a thin adapter, no logic).
+The model and the widgets are written against these, not against the store's or the face's
+classes, so that the app is built and tested while those layers change, and so that the only
+places that know their real APIs are :mod:`fapreview.app.adapters.store` and
+:mod:`fapreview.app.adapters.render` (thin adapters, no logic).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Protocol
 
-from ..core.generate import Result
-from ..core.rules import TraceEntry
+from ...core.generate import Result
+from ...core.rules import TraceEntry
 
 Verdict = Literal["approve", "reject", "skip"]
-VERDICTS: tuple[Verdict, ...] = ("approve", "reject", "skip")
 View = Literal["front", "three-quarter"]
 VIEWS: tuple[View, ...] = ("front", "three-quarter")
-Mode = Literal["plain", "neutral", "heatmap"]
+Mode = Literal["plain", "heatmap"]
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,16 @@ class RenderKey:
         return cls((), view, size, "plain", None)
 
 
-class StorePort(Protocol):
+class PngCache(Protocol):
+    """Where finished renders of samples are kept across sessions (the store's render cache), so a
+    sample judged yesterday shows at once today."""
+
+    def cached_png(self, key: RenderKey, head: str) -> bytes | None: ...
+
+    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None: ...
+
+
+class StorePort(PngCache, Protocol):
     """The review store as the app uses it; every call is quick and synchronous (SQLite)."""
 
     @property
@@ -123,10 +132,6 @@ class StorePort(Protocol):
     def undo(self, reviewer: str) -> Target | None:
         """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
 
-    def cached_png(self, key: RenderKey, head: str) -> bytes | None: ...
-
-    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None: ...
-
     def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
 
     def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary: ...
@@ -149,6 +154,11 @@ class RenderPort(Protocol):
     @property
     def head(self) -> str:
         """Names the head (model and digest) for the store's render cache."""
+
+    def when_started(self, callback: Callable[[BaseException | None], None]) -> None:
+        """Call ``callback`` once, from any thread, with None when the service is up or with the
+        error that kept it from starting (at once when that is known already): the service starts
+        in the background so that the window appears while the GL context and the head load."""
 
     def submit(self, key: RenderKey) -> Future[Rendered]: ...
 

@@ -13,8 +13,8 @@ from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel, QTreeWidget,
                                QTreeWidgetItem, QVBoxLayout, QWidget)
 
-from .controller import FILTERS, ReviewController
-from .ports import Target
+from ..model.controller import FILTERS, ReviewController
+from ..model.ports import Target
 
 COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96"}
 
@@ -48,9 +48,6 @@ class CandidateList(QWidget):
         layout.addLayout(top)
         layout.addWidget(self.tree)
         self._items: dict[Target, QTreeWidgetItem] = {}
-
-    def set_filter(self, name: str) -> None:
-        self.filter.setCurrentText(name)
 
     def refresh(self) -> None:
         """Rebuild from the controller (after a generation, a verdict, a filter change)."""

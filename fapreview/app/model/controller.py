@@ -1,8 +1,9 @@
 """The review's state and every decision the window makes, without Qt.
 
 What is current (candidate, sample), what the keys do (judge, undo, move), what to render and in
-which order, and what the FAP table shows all live here, so that they are tested without a window
-and the widgets only display the controller's state and call its methods (the ndv split).
+which order, what the FAP table and the header above the render show, and which database is open
+all live here, so that they are tested without a window and the widgets only display the
+controller's state and call its methods (the ndv split).
 """
 
 from __future__ import annotations
@@ -10,16 +11,14 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from typing import Any
 
-from ..core import generate as gen
-from ..core.errors import FapreviewError, RuleError
-from ..core.faps import FAPS
-from ..core.lexicon import Entry, Lexicon
-from ..core.library import Library
-from ..core.profile import centre_value
-from ..core.wheel import angle
+from ...core import generate as gen
+from ...core.errors import FapreviewError, RuleError
+from ...core.lexicon import Lexicon
+from ...core.library import Library
+from ...core.profile import centre_value
+from .fap_rows import FapRow, fap_rows
 from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
                     Verdict, View, sample_keys)
 
@@ -34,6 +33,10 @@ FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
 }
 
 
+#: Size in pixels of the review's large render (the compare grid asks for its own sizes).
+MAIN_SIZE = 512
+
+
 class NoStoreError(FapreviewError):
     """An action that needs the database while none is open."""
 
@@ -42,106 +45,26 @@ class NoStoreError(FapreviewError):
                          "(or start with --db PATH)")
 
 
-@dataclass(frozen=True)
-class FapRow:
-    """One line of the FAP table: the range, the sampled value, and the rule that made it."""
-
-    fap: int
-    name: str
-    lo: int
-    hi: int
-    value: int | None
-    rule: str
-    detail: str
-
-
-@dataclass(frozen=True)
-class WheelPoint:
-    """A word or an archetype as the wheel plots it."""
-
-    term: str
-    activation: float
-    evaluation: float
-    archetype: str | None
-    provisional: bool
-
-
-def trace_detail(entry: Any) -> str:
-    """The trace of one FAP in words, for the table's tooltip."""
-    if entry is None:
-        return "no trace recorded"
-    parts = [entry.rule]
-    ins = [f"X{i + 1} = {list(x)}" for i, x in enumerate(entry.inputs) if x is not None]
-    if ins:
-        parts.append(", ".join(ins))
-    for name, pair in (("r", entry.r), ("w", entry.w)):
-        vals = [f"{name}{i + 1} = {v:.3f}" for i, v in enumerate(pair) if v is not None]
-        if vals:
-            parts.append(", ".join(vals))
-    if entry.raw is not None:
-        parts.append(f"raw [{entry.raw[0]:.2f}, {entry.raw[1]:.2f}]")
-    parts.extend(entry.notes)
-    return "; ".join(parts)
-
-
-def fap_rows(candidate: CandidateItem, sample: SampleItem | None) -> list[FapRow]:
-    """The FAP table of a candidate (and the values of one of its samples)."""
-    rows = []
-    for fap, (lo, hi) in sorted(candidate.faps.items()):
-        entry = candidate.trace.get(fap)
-        value = None if sample is None else sample.values.get(fap)
-        rows.append(FapRow(fap, FAPS[fap].name, lo, hi, value,
-                           entry.rule if entry is not None else "", trace_detail(entry)))
-    return rows
-
-
-def wheel_points(lexicon: Lexicon) -> list[WheelPoint]:
-    """Every lexicon word with its position; anchors carry their archetype."""
-    return [WheelPoint(e.term, e.activation, e.evaluation, e.anchor_of, e.provisional)
-            for e in sorted(lexicon.values(), key=lambda e: e.term)]
-
-
-def wheel_pair(lexicon: Lexicon, library: Library, activation: float, evaluation: float,
-               options: gen.Options | None = None) -> tuple[str, str] | None:
-    """The two archetypes whose arc holds the point, as the core picks them (None at the origin
-    or when the core cannot pick)."""
-    try:
-        omega = angle(activation, evaluation, "atan2")
-        req = gen.Request(None, activation, evaluation, None, options or gen.Options())
-        pair, _why = gen.choose_pair(req, lexicon, library, None, omega)
-    except FapreviewError:
-        return None
-    return pair
-
-
-def entry_label(entry: Entry) -> str:
-    """How the word picker lists an entry: provisional ones are marked."""
-    tags = []
-    if entry.anchor_of:
-        tags.append(f"anchor of {entry.anchor_of}")
-    if entry.provisional:
-        tags.append("provisional")
-    suffix = f"  ({', '.join(tags)})" if tags else ""
-    return f"{entry.term}  a={entry.activation:+.1f} e={entry.evaluation:+.1f}{suffix}"
-
-
 class ReviewController:
     """One reviewer's review session over one store.
 
+    The controller owns the store it is given: switching databases closes the one it replaces and
+    :meth:`close` the last, and the render queue reads the store's PNG cache through the
+    controller (:meth:`cached_png`), so that one call switches everything.
+
     Listeners get a set of what changed: ``items``, ``statuses``, ``position``, ``display``
-    (view, heat map, neutral)."""
+    (view, heat map, neutral), ``head`` (what the head cannot show)."""
 
     def __init__(self, lexicon: Lexicon, library: Library, store: StorePort | None = None,
                  reviewer: str | None = None, *, clock: Callable[[], float] = time.monotonic,
-                 main_size: int = 512, ahead: int = 2, auto_advance: bool = True) -> None:
+                 ahead: int = 2) -> None:
         self.lexicon = lexicon
         self.library = library
         self.store = store
         self.reviewer = reviewer
         self.clock = clock
-        self.main_size = main_size
+        self.main_size = MAIN_SIZE
         self.ahead = ahead
-        self.auto_advance = auto_advance
         self.items: list[CandidateItem] = []
         self.targets: list[Target] = []
         self.statuses: dict[Target, TargetStatus] = {}
@@ -149,10 +72,10 @@ class ReviewController:
         self.view: View = "front"
         self.heatmap = False
         self.neutral = False
+        self.cannot_show: Mapping[int, str] = {}
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateItem] = {}
-        self.last_generated: list[Any] = []
         self._seen_version: int | None = None  # the store's data_version when last synced
         if store is not None:
             self.reload()
@@ -174,13 +97,22 @@ class ReviewController:
         return self.store
 
     def set_store(self, store: StorePort | None) -> None:
-        """Switch databases (the old one is closed by whoever opened it)."""
+        """Switch databases: review and render cache move to ``store`` at once, and the store it
+        replaces is closed (the controller owns what it is given)."""
+        old = self.store
         self.store = store
         self.position = None
         self._seen_version = None
         if store is not None and self.reviewer is not None:
             store.ensure_reviewer(self.reviewer)
         self.reload()
+        if old is not None and old is not store:
+            old.close()
+
+    def close(self) -> None:
+        """Close the open database (the app is quitting)."""
+        if self.store is not None:
+            self.store.close()
 
     def set_reviewer(self, name: str) -> None:
         name = name.strip()
@@ -228,10 +160,6 @@ class ReviewController:
         else:
             self.statuses = self.store.statuses(self.reviewer)
 
-    def refresh_statuses(self) -> None:
-        self._refresh_statuses_quiet()
-        self._changed("statuses")
-
     def status(self, target: Target) -> TargetStatus:
         return self.statuses.get(target, TargetStatus())
 
@@ -249,7 +177,6 @@ class ReviewController:
         if not result.candidates:
             raise RuleError("the request gave no candidate (the library holds no profile for it)")
         ids = store.add_result(result, self.reviewer)
-        self.last_generated = list(ids)
         self.reload()
         new = [self._by_id[i] for i in ids if i in self._by_id]
         if new:
@@ -264,9 +191,6 @@ class ReviewController:
         if self.position is None or not self.targets:
             return None
         return self.targets[self.position]
-
-    def candidate(self, cid: Any) -> CandidateItem:
-        return self._by_id[cid]
 
     @property
     def current_candidate(self) -> CandidateItem | None:
@@ -331,7 +255,7 @@ class ReviewController:
         store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
         self._refresh_statuses_quiet()
         what = {"statuses"}
-        if target == current and self.auto_advance and self.position is not None \
+        if target == current and self.position is not None \
                 and self.position + 1 < len(self.targets):
             self.position += 1
             self._shown_since = self.clock()
@@ -427,7 +351,22 @@ class ReviewController:
 
     def fap_rows(self) -> list[FapRow]:
         cand = self.current_candidate
-        return [] if cand is None else fap_rows(cand, self.current_sample)
+        return [] if cand is None else fap_rows(cand, self.current_sample, self.cannot_show)
+
+    # -- the head and its render cache -----------------------------------------------------------
+
+    def set_cannot_show(self, cannot_show: Mapping[int, str]) -> None:
+        """What the render service's head cannot show (FAP -> why), once the service is up: the
+        FAP table marks those FAPs and the header names the current candidate's."""
+        self.cannot_show = dict(cannot_show)
+        self._changed("head")
+
+    def cached_png(self, key: RenderKey, head: str) -> bytes | None:
+        return None if self.store is None else self.store.cached_png(key, head)
+
+    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
+        if self.store is not None:
+            self.store.cache_png(key, head, png)
 
     def describe_current(self) -> str:
         """A line above the render: which candidate and sample, and its status."""
@@ -441,3 +380,14 @@ class ReviewController:
         mine = st.mine or "not judged"
         return (f"{cand.label} — {which} — yours: {mine}; status: {st.status} "
                 f"({n}/{len(self.targets)})")
+
+    def header(self) -> str:
+        """The text above the render: :meth:`describe_current`, and the FAPs of the current
+        candidate that this head cannot show (they are marked in the table, never dropped)."""
+        text = self.describe_current()
+        cand = self.current_candidate
+        hidden = sorted(f for f in (cand.faps if cand else ()) if f in self.cannot_show)
+        if hidden:
+            text += ("\nThis head cannot show FAP " + ", ".join(map(str, hidden))
+                     + " (marked in the table)")
+        return text

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt
 
-from fapreview.app.services import StoreAdapter
-from fapreview.app.window import SYNC_INTERVAL_MS
+from fapreview.app.adapters.store import StoreAdapter
+from fapreview.app.widgets.window import SYNC_INTERVAL_MS
 from fapreview.core.generate import Options, Request
 
 
@@ -49,9 +49,3 @@ def test_two_windows_share_one_database(qtbot, make_window, db_path, render, err
     finally:
         first.close()
         second.close()
-
-
-def test_reload_shortcut_is_listed():
-    from fapreview.app.shortcuts import SHORTCUTS
-
-    assert any(s.name == "reload" and "F5" in s.keys for s in SHORTCUTS)

@@ -7,9 +7,7 @@ import sqlite3
 
 from PySide6.QtCore import Qt
 
-from fapreview.app.errors import message_for
-from fapreview.app.services import RenderAdapter, StoreAdapter
-from fapreview.core.errors import FapreviewError
+from fapreview.app.adapters.render import RenderAdapter
 
 
 def key(qtbot, window, k, modifier=Qt.KeyboardModifier.NoModifier) -> None:
@@ -77,7 +75,7 @@ def test_open_another_database(qtbot, make_window, store, render, tmp_path):
 
 def test_locked_database_is_a_message_and_the_verdict_can_be_given_again(
         qtbot, make_window, store, render, db_path, errors, monkeypatch):
-    from fapreview.app.services import INTERACTIVE_PATIENCE
+    from fapreview.app.adapters.store import INTERACTIVE_PATIENCE
 
     assert store.store.db.patience == INTERACTIVE_PATIENCE  # the app does not wait 30 s
     store.store.db.patience = 0.5  # keep the test short
@@ -126,12 +124,6 @@ def test_export_with_nothing_approved_says_so(qtbot, make_window, store, render)
     dialog = window.dialogs["export"]
     assert "nothing is approved" in dialog.summary.text()
     assert not dialog.export_button.isEnabled()
-
-
-def test_messages_say_what_to_do():
-    assert message_for(FapreviewError("x is wrong; do y")) == "x is wrong; do y"
-    text = message_for(RuntimeError("eglInitialize failed: EGL_NOT_INITIALIZED"))
-    assert "libegl1" in text
 
 
 def test_actions_without_a_database_explain(qtbot, make_window, errors):

@@ -2,8 +2,9 @@
 candidate list over one :class:`ReviewController` and one :class:`RenderQueue`.
 
 The window holds no rule, render or SQL logic: it forwards input to the controller, asks the queue
-for the renders the controller lists, and shows what comes back. Every slot runs under the error
-channel, so a failure becomes a message and the window stays usable.
+for the renders the controller lists, and shows what comes back. It knows the render service and
+the store only through their ports. Every slot runs under the error channel, so a failure becomes
+a message and the window stays usable.
 """
 
 from __future__ import annotations
@@ -15,57 +16,44 @@ from typing import Any
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QButtonGroup, QCheckBox,
-                               QComboBox, QFileDialog, QHBoxLayout, QLabel, QLineEdit,
+                               QComboBox, QFileDialog, QHBoxLayout, QLabel, QLayout, QLineEdit,
                                QMainWindow, QPushButton, QRadioButton, QSizePolicy, QSplitter,
                                QTabWidget, QTextEdit, QVBoxLayout, QWidget)
 
-from ..core.errors import FapreviewError
-from ..core.lexicon import ARCHETYPES
+from ...core.errors import FapreviewError
+from ...core.lexicon import ARCHETYPES
+from ..model.compare import ComparePages
+from ..model.controller import ReviewController
+from ..model.messages import message_for
+from ..model.ports import VIEWS, RenderKey, Rendered, RenderPort, StorePort, Target
+from ..model.render_queue import RenderQueue
+from ..model.request_choices import wheel_pair
+from ..model.shortcuts import SHORTCUTS
 from .candidate_list import CandidateList
 from .compare_grid import CompareGrid
-from .controller import ReviewController, wheel_pair
-from .errors import ErrorChannel, message_for
+from .errors import ErrorChannel
 from .export_dialog import ExportDialog
 from .face_view import FaceView
 from .fap_table import FapTable
-from .ports import VIEWS, RenderKey, Rendered, RenderPort, StorePort, Target
-from .render_queue import RenderQueue
+from .help_dialog import HelpDialog
+from .poster import Poster
 from .request_form import RequestForm
 from .reviewer_dialog import ReviewerDialog
-from .shortcuts import SHORTCUTS, HelpDialog
 
 #: How often a window looks for what other windows or processes stored (a cheap PRAGMA).
 SYNC_INTERVAL_MS = 2000
 
-
-class Poster(QObject):
-    """Hands a callable from any thread to the GUI thread (a queued signal)."""
-
-    posted = Signal(object)
-
-    def __init__(self, parent: QObject | None = None) -> None:
-        super().__init__(parent)
-        self.posted.connect(self._run, Qt.ConnectionType.QueuedConnection)
-
-    def post(self, fn: Callable[[], None]) -> None:
-        try:
-            self.posted.emit(fn)
-        except RuntimeError:  # the window is gone (closed while a render was on its way)
-            pass
-
-    @staticmethod
-    def _run(fn: Callable[[], None]) -> None:
-        fn()
+#: The review tab's buttons: (action name, label); the names are the window's methods.
+REVIEW_BUTTONS = (("previous", "< Prev"), ("approve", "Approve (A)"), ("reject", "Reject (R)"),
+                  ("skip", "Skip (S)"), ("undo", "Undo"), ("next", "Next >"))
 
 
 class MainWindow(QMainWindow):
     firstRender = Signal()  # the large view painted its first wanted render
-    rendered = Signal(object)  # a RenderKey painted in the large view (once per new picture)
 
     def __init__(self, controller: ReviewController, render: RenderPort | None,
                  errors: ErrorChannel, *,
-                 open_store: Callable[[str], StorePort] | None = None,
-                 synchronous: bool = False) -> None:
+                 open_store: Callable[[str], StorePort] | None = None) -> None:
         super().__init__()
         self.controller = controller
         self.render = render
@@ -73,11 +61,9 @@ class MainWindow(QMainWindow):
         self.open_store = open_store
         self.setObjectName("mainWindow")
         self.poster = Poster(self)
-        self.queue = RenderQueue(render, self.poster.post, store=controller.store,
-                                 synchronous=synchronous)
+        self.queue = RenderQueue(render, self.poster.post, cache=controller,
+                                 on_started=self._render_started)
         self._first_render_done = False
-        self.render_unavailable: str | None = None
-        self.cannot_show: dict[int, str] = {}
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
         errors.show_in(self)
@@ -87,9 +73,6 @@ class MainWindow(QMainWindow):
         controller.subscribe(self._on_changed)
         QApplication.instance().installEventFilter(self)
         self._filter_installed = True
-        if render is not None and hasattr(render, "service_ready"):
-            render.service_ready.add_done_callback(
-                lambda f: self.poster.post(lambda: self._service_started(f)))
         self._on_changed({"items", "statuses", "position", "display"})
         self._update_title()
         # Another window or process on the same database: notice its candidates and verdicts.
@@ -101,20 +84,43 @@ class MainWindow(QMainWindow):
     # -- building ------------------------------------------------------------------------------
 
     def _build(self) -> None:
+        self.tabs = QTabWidget()
+        self.tabs.setObjectName("tabs")
+        self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.tabs.addTab(self._build_review_tab(), "Review")
+        self.tabs.addTab(self._build_compare_tab(), "Compare")
+        self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
+        self.table = FapTable()
+        splitter = QSplitter(Qt.Orientation.Horizontal)
+        splitter.addWidget(self._build_request_side())
+        splitter.addWidget(self.tabs)
+        splitter.addWidget(self.table)
+        for i, stretch in enumerate((0, 1, 0)):
+            splitter.setStretchFactor(i, stretch)
+        splitter.setSizes([300, 620, 340])
+        self.setCentralWidget(splitter)
+        self.status = self.statusBar()
+        self.resize(1280, 860)
+        self.face.setFocus()
+
+    def _build_request_side(self) -> QWidget:
+        """Left: the request form above the candidate list."""
         c = self.controller
         emotions = sorted(set(ARCHETYPES) | set(c.library))
         self.form = RequestForm(c.lexicon, emotions,
                                 lambda a, e: wheel_pair(c.lexicon, c.library, a, e))
         self.form.generateRequested.connect(self.generate)
         self.list = CandidateList(c)
-        self.list.targetChosen.connect(self.errors.guard(self.controller.go_to))
+        self.list.targetChosen.connect(self.errors.guard(c.go_to))
         left = QSplitter(Qt.Orientation.Vertical)
         left.addWidget(self.form)
         left.addWidget(self.list)
         left.setStretchFactor(0, 3)
         left.setStretchFactor(1, 2)
+        return left
 
-        # Review tab
+    def _build_review_tab(self) -> QWidget:
+        """Centre: the header, the large face, the view controls, the comment and the buttons."""
         self.header = QLabel("")
         self.header.setObjectName("reviewHeader")
         self.header.setWordWrap(True)
@@ -123,6 +129,21 @@ class MainWindow(QMainWindow):
         self.face.setObjectName("face")
         self.face.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.face.painted.connect(self._painted)
+        self.comment = QLineEdit()
+        self.comment.setObjectName("comment")
+        self.comment.setPlaceholderText("Comment for the next verdict (C)")
+        self.comment.returnPressed.connect(self.face.setFocus)
+        review = QWidget()
+        rl = QVBoxLayout(review)
+        rl.addWidget(self.header)
+        rl.addWidget(self.face, 1)
+        rl.addLayout(self._build_view_controls())
+        rl.addWidget(self.comment)
+        rl.addLayout(self._build_review_buttons())
+        return review
+
+    def _build_view_controls(self) -> QLayout:
+        """Front / three-quarter and the heat map: they set the controller's display state."""
         self.view_front = QRadioButton("front")
         self.view_three = QRadioButton("three-quarter")
         self.view_group = QButtonGroup(self)
@@ -137,62 +158,31 @@ class MainWindow(QMainWindow):
         self.heat.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.heat.toggled.connect(self.errors.guard(self.controller.set_heatmap))
         controls = QHBoxLayout()
-        controls.addWidget(QLabel("View:"))
-        controls.addWidget(self.view_front)
-        controls.addWidget(self.view_three)
-        controls.addWidget(self.heat)
+        for widget in (QLabel("View:"), self.view_front, self.view_three, self.heat):
+            controls.addWidget(widget)
         controls.addStretch(1)
         controls.addWidget(QLabel("hold Space: neutral"))
-        self.comment = QLineEdit()
-        self.comment.setObjectName("comment")
-        self.comment.setPlaceholderText("Comment for the next verdict (C)")
-        self.comment.returnPressed.connect(self.face.setFocus)
+        return controls
+
+    def _build_review_buttons(self) -> QLayout:
         buttons = QHBoxLayout()
         self.verdict_buttons: dict[str, QPushButton] = {}
-        for name, text in (("previous", "< Prev"), ("approve", "Approve (A)"),
-                           ("reject", "Reject (R)"), ("skip", "Skip (S)"), ("undo", "Undo"),
-                           ("next", "Next >")):
+        for name, text in REVIEW_BUTTONS:
             b = QPushButton(text)
             b.setObjectName(f"button_{name}")
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             b.clicked.connect(lambda _c=False, n=name: getattr(self, n)())
             buttons.addWidget(b)
             self.verdict_buttons[name] = b
-        review = QWidget()
-        rl = QVBoxLayout(review)
-        rl.addWidget(self.header)
-        rl.addWidget(self.face, 1)
-        rl.addLayout(controls)
-        rl.addWidget(self.comment)
-        rl.addLayout(buttons)
+        return buttons
 
-        # Compare tab
-        self.grid = CompareGrid(self.controller)
+    def _build_compare_tab(self) -> QWidget:
+        self.grid = CompareGrid(ComparePages(self.controller))
         self.grid.setObjectName("compareGrid")
         self.grid.verdictGiven.connect(self.errors.guard(self._grid_verdict))
         self.grid.enlarge.connect(self.errors.guard(self._enlarge))
         self.grid.keysChanged.connect(self._request_renders)
-
-        self.tabs = QTabWidget()
-        self.tabs.setObjectName("tabs")
-        self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
-        self.tabs.addTab(review, "Review")
-        self.tabs.addTab(self.grid, "Compare")
-        self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
-
-        self.table = FapTable()
-        splitter = QSplitter(Qt.Orientation.Horizontal)
-        splitter.addWidget(left)
-        splitter.addWidget(self.tabs)
-        splitter.addWidget(self.table)
-        splitter.setStretchFactor(0, 0)
-        splitter.setStretchFactor(1, 1)
-        splitter.setStretchFactor(2, 0)
-        splitter.setSizes([300, 620, 340])
-        self.setCentralWidget(splitter)
-        self.status = self.statusBar()
-        self.resize(1280, 860)
-        self.face.setFocus()
+        return self.grid
 
     def _make_actions(self) -> None:
         menus: dict[str, Any] = {}
@@ -217,15 +207,9 @@ class MainWindow(QMainWindow):
             self.list.refresh()
         elif "position" in what:
             self.list.follow()
-        if what & {"items", "position"}:
-            self.table.set_rows(c.fap_rows(), self.cannot_show)
-        header = c.describe_current()
-        cand = c.current_candidate
-        hidden = sorted(f for f in (cand.faps if cand else ()) if f in self.cannot_show)
-        if hidden:
-            header += "\nThis head cannot show FAP " + ", ".join(map(str, hidden)) + \
-                " (marked in the table)"
-        self.header.setText(header)
+        if what & {"items", "position", "head"}:
+            self.table.set_rows(c.fap_rows())
+        self.header.setText(c.header())
         if self.tabs.currentWidget() is self.grid:
             self.grid.refresh(follow="position" in what or "items" in what)
         self.view_group.blockSignals(True)
@@ -242,9 +226,9 @@ class MainWindow(QMainWindow):
         shown = c.shown_key()
         self.face.want(shown, "Rendering..." if shown is not None else
                        "No candidate yet: pick a word or a point on the wheel, then Generate")
-        if self.render is None or self.render_unavailable is not None:
+        if self.queue.unavailable is not None:
             # no renderer: said once; the review goes on without pictures
-            self.face.set_message("Rendering is unavailable: " + (self.render_unavailable or "")
+            self.face.set_message("Rendering is unavailable: " + self.queue.unavailable
                                   + "\nVerdicts, the FAP table and export still work.")
             return
         keys: list[RenderKey] = []
@@ -257,17 +241,12 @@ class MainWindow(QMainWindow):
         self.face.offer(key, rendered.image)
         self.grid.offer(key, rendered.image)
 
-    def _painted(self, key: RenderKey) -> None:
-        self.rendered.emit(key)
+    def _painted(self, _key: RenderKey) -> None:
         if not self._first_render_done:
             self._first_render_done = True
             self.firstRender.emit()
 
     def _on_render_error(self, key: RenderKey, err: BaseException) -> None:
-        ready = getattr(self.render, "service_ready", None)
-        if ready is not None and ready.done() and ready.exception() is not None:
-            self._service_started(ready)  # the service never started: one message, said once
-            return
         text = message_for(err)
         if key == self.face.wanted:
             self.face.set_message(f"This face could not be rendered:\n{text}")
@@ -275,20 +254,14 @@ class MainWindow(QMainWindow):
             self._reported.add(text)
             self.errors.report(err, "Rendering failed")
 
-    def _service_started(self, ready: Any) -> None:
-        err = ready.exception()
-        if err is not None:
-            if self.render_unavailable is not None:
-                return
-            self.render_unavailable = message_for(err)
-            self.queue.close()
-            self._request_renders()
-            self.errors.report(err, "No renderer")
-        else:
-            with self.errors.reporting():
-                self.cannot_show = self.render.cannot_show() if self.render else {}
-                self._on_changed({"position"})
-            self.status.showMessage("Renderer ready", 3000)
+    def _render_started(self, error: BaseException | None) -> None:
+        if error is not None:
+            self._request_renders()  # says that rendering is unavailable, and why
+            self.errors.report(error, "No renderer")
+            return
+        with self.errors.reporting():
+            self.controller.set_cannot_show(self.render.cannot_show() if self.render else {})
+        self.status.showMessage("Renderer ready", 3000)
 
     def _update_title(self) -> None:
         c = self.controller
@@ -296,7 +269,7 @@ class MainWindow(QMainWindow):
         who = c.reviewer or "no reviewer"
         self.setWindowTitle(f"fapreview review — {who} — {db}")
 
-    # -- actions (names match shortcuts.SHORTCUTS) ----------------------------------------------
+    # -- actions (names match model.shortcuts.SHORTCUTS) ----------------------------------------
 
     def _judge(self, verdict: str) -> None:
         target = self.controller.judge(verdict, self.comment.text())  # type: ignore[arg-type]
@@ -384,11 +357,7 @@ class MainWindow(QMainWindow):
             if not path:
                 return
         new = self.open_store(path)  # a foreign or locked file raises here; the old one stays
-        old = self.controller.store
-        self.queue.store = new
-        self.controller.set_store(new)
-        if old is not None:
-            old.close()
+        self.controller.set_store(new)  # the review and the render cache move; the old one closes
         self._update_title()
         self.status.showMessage(f"opened {new.path}", 4000)
 
@@ -396,12 +365,13 @@ class MainWindow(QMainWindow):
         names = self.controller.store.reviewers() if self.controller.store is not None else []
         db = str(self.controller.store.path) if self.controller.store is not None else "none"
         dialog = ReviewerDialog(names, db, self.controller.reviewer, self)
-        dialog.accepted.connect(self.errors.guard(lambda: self._set_reviewer(dialog.chosen())))
+        dialog.accepted.connect(self.errors.guard(lambda: self.set_reviewer(dialog.chosen())))
         self.dialogs["reviewer"] = dialog
         dialog.open()
         return dialog
 
-    def _set_reviewer(self, name: str) -> None:
+    def set_reviewer(self, name: str) -> None:
+        """Record every verdict under ``name`` from now on (the reviewer dialog, or --reviewer)."""
         self.controller.set_reviewer(name)
         self._update_title()
         self.activateWindow()  # the keyboard belongs to the review again

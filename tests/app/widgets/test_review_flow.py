@@ -9,8 +9,8 @@ import sqlite3
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDialogButtonBox
 
-from fapreview.app.controller import FILTERS
-from fapreview.app.shortcuts import SHORTCUTS, HelpDialog, help_rows
+from fapreview.app.model.shortcuts import SHORTCUTS, help_rows
+from fapreview.app.widgets.help_dialog import HelpDialog
 from fapreview.review.store import Store
 
 
@@ -132,13 +132,13 @@ def test_reviewer_generate_judge_undo_compare_export(qtbot, make_window, store, 
     wait_render(qtbot, window)
 
     # The list shows each one's status and filters.
-    window.list.set_filter("approved")
+    window.list.filter.setCurrentText("approved")
     shown = {window.list.tree.topLevelItem(i).child(j).data(0, Qt.ItemDataRole.UserRole)
              for i in range(window.list.tree.topLevelItemCount())
              for j in range(window.list.tree.topLevelItem(i).childCount())}
     approved = {t for t in c.targets if c.status(t).status == "approved"}
     assert shown == approved == {(cid0, 0), (cid0, 2), (cand.id, 1)}
-    window.list.set_filter("all")
+    window.list.filter.setCurrentText("all")
 
     # Export: exactly what was approved.
     key(qtbot, window, Qt.Key.Key_E, Qt.KeyboardModifier.ControlModifier)
@@ -167,10 +167,6 @@ def test_every_shortcut_is_listed_under_help(qtbot, make_window, store):
     assert window.dialogs["help"].table.rowCount() == len(help_rows())
     menus = [a.text() for a in window.menuBar().actions()]
     assert "Help" in menus
-
-
-def test_filters_exist_for_every_status():
-    assert {"all", "approved", "rejected", "pending", "not judged by me"} <= set(FILTERS)
 
 
 def test_wheel_click_highlights_the_pair_and_generates(qtbot, make_window, store, render):
@@ -203,7 +199,7 @@ def test_provisional_words_are_marked(qtbot, make_window, store):
 
 
 def test_verdicts_survive_closing(qtbot, make_window, db_path, lexicon, library, render):
-    from fapreview.app.services import StoreAdapter
+    from fapreview.app.adapters.store import StoreAdapter
 
     store = StoreAdapter.open(db_path)
     window = make_window(store, render, reviewer="eve")
@@ -235,7 +231,7 @@ def test_faps_the_head_cannot_show_are_listed_not_dropped(qtbot, make_window, st
          "faps": {"3": [0, 200], "31": [-80, -20], "43": [10, 60]},
          "provenance": {"source": "a test profile with a tongue FAP"}}]}))
     window = make_window(store, render, reviewer="tia", library_=load_library(lib))
-    qtbot.waitUntil(lambda: bool(window.cannot_show), timeout=20000)
+    qtbot.waitUntil(lambda: bool(window.controller.cannot_show), timeout=20000)
     window.form.set_term("sad")
     window.form.samples.setValue(1)
     window.generate()

@@ -2,21 +2,20 @@
 
 The grid size is configurable (3x3 by default) and pages when a candidate has more samples than
 cells. The current sample has a border (the keyboard's verdicts apply to it, as in the review);
-clicking a face enlarges it in the review tab. Display only: cells show what the window gives them.
+clicking a face enlarges it in the review tab. Display only: which samples are on the page, their
+captions and render keys come from :class:`~fapreview.app.model.compare.ComparePages`.
 """
 
 from __future__ import annotations
-
-from typing import Any
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
                                QSpinBox, QVBoxLayout, QWidget)
 
-from .controller import ReviewController
+from ..model.compare import CompareCell, ComparePages
+from ..model.ports import RenderKey, Target
 from .face_view import FaceView
-from .ports import RenderKey, Target, Verdict
 
 STATUS_COLOURS = {"approve": QColor("#2b8a3e"), "reject": QColor("#c92a2a"),
                   "skip": QColor("#f08c00")}
@@ -54,14 +53,15 @@ class Cell(QWidget):
         layout.addWidget(self.caption)
         layout.addLayout(buttons)
 
-    def show_target(self, target: Target | None, caption: str, mine: str | None,
-                    current: bool, key: RenderKey | None) -> None:
-        self.target = target
-        self.setVisible(target is not None)
-        self.caption.setText(caption)
-        self.face.want(key)
+    def show_cell(self, cell: CompareCell | None) -> None:
+        """Show one face of the page, or hide this cell (None: the page has fewer faces)."""
+        self.target = None if cell is None else cell.target
+        self.setVisible(cell is not None)
+        self.caption.setText("" if cell is None else cell.caption)
+        self.face.want(None if cell is None else cell.key)
+        mine = None if cell is None else cell.mine
         colour = STATUS_COLOURS.get(mine or "")
-        self.face.set_border(QColor("#4dabf7") if current else colour)
+        self.face.set_border(QColor("#4dabf7") if cell is not None and cell.current else colour)
         for v, b in self.buttons.items():
             b.setStyleSheet("font-weight: bold" if v == mine else "")
 
@@ -71,18 +71,17 @@ class CompareGrid(QWidget):
     enlarge = Signal(object)
     keysChanged = Signal()  # the window should ask the render queue again
 
-    def __init__(self, controller: ReviewController, parent: QWidget | None = None,
-                 rows: int = 3, cols: int = 3) -> None:
+    def __init__(self, pages: ComparePages, parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.controller = controller
-        self.page = 0
+        self.pages = pages
         self.rows = QSpinBox()
         self.cols = QSpinBox()
-        for box, value, name in ((self.rows, rows, "gridRows"), (self.cols, cols, "gridCols")):
+        for box, value, name in ((self.rows, pages.rows, "gridRows"),
+                                 (self.cols, pages.cols, "gridCols")):
             box.setRange(1, 8)
             box.setValue(value)
             box.setObjectName(name)
-            box.valueChanged.connect(self._resize_grid)
+            box.valueChanged.connect(self._reshape)
         self.prev_page = QPushButton("< Page")
         self.next_page = QPushButton("Page >")
         for b in (self.prev_page, self.next_page):
@@ -108,92 +107,43 @@ class CompareGrid(QWidget):
         self.cells: list[Cell] = []
         self._build()
 
-    @property
-    def cell_count(self) -> int:
-        return self.rows.value() * self.cols.value()
-
-    @property
-    def cell_size(self) -> int:
-        """Render size of a cell: big enough for the cell on screen, from a few fixed sizes so the
-        cache is shared between grid shapes."""
-        longest = max(self.rows.value(), self.cols.value())
-        return 384 if longest <= 2 else 256 if longest <= 4 else 128
-
     def _build(self) -> None:
         for cell in self.cells:
             self.grid.removeWidget(cell)
             cell.deleteLater()
         self.cells = []
-        for i in range(self.cell_count):
+        for i in range(self.pages.cell_count):
             cell = Cell(self)
             cell.verdict.connect(self.verdictGiven)
             cell.enlarge.connect(self.enlarge)
-            self.grid.addWidget(cell, i // self.cols.value(), i % self.cols.value())
+            self.grid.addWidget(cell, i // self.pages.cols, i % self.pages.cols)
             self.cells.append(cell)
 
-    def _resize_grid(self) -> None:
+    def _reshape(self) -> None:
+        self.pages.set_shape(self.rows.value(), self.cols.value())
         self._build()
-        self.page = 0
-        self.refresh(follow=True)
+        self.refresh(follow=False)  # set_shape has turned to the current sample's page
         self.keysChanged.emit()
 
     def _turn(self, delta: int) -> None:
-        cand = self.controller.current_candidate
-        if cand is None:
+        if self.pages.controller.current_candidate is None:
             return
-        pages = max(1, -(-max(len(cand.samples), 1) // self.cell_count))
-        self.page = min(max(self.page + delta, 0), pages - 1)
+        self.pages.turn(delta)
         self.refresh(follow=False)
         self.keysChanged.emit()
 
-    def targets(self) -> list[Target]:
-        """The targets of the page on screen."""
-        cand = self.controller.current_candidate
-        if cand is None:
-            return []
-        all_targets: list[Target] = ([(cand.id, s.id) for s in cand.samples]
-                                     if cand.samples else [(cand.id, None)])
-        start = self.page * self.cell_count
-        return all_targets[start:start + self.cell_count]
-
     def keys(self) -> list[RenderKey]:
-        c = self.controller
-        return [c.key_for(t, size=self.cell_size) for t in self.targets()]
+        return self.pages.keys()
 
     def refresh(self, follow: bool = True) -> None:
         """Show the current candidate; with ``follow`` the page turns to the current sample."""
-        c = self.controller
-        cand = c.current_candidate
-        current = c.current_target
-        if cand is None:
-            self.title.setText("Nothing to compare yet")
-            for cell in self.cells:
-                cell.show_target(None, "", None, False, None)
-            return
-        if follow and current is not None and cand.samples:
-            ids = [s.id for s in cand.samples]
-            if current[1] in ids:
-                self.page = ids.index(current[1]) // self.cell_count
-        targets = self.targets()
-        approved = sum(1 for s in cand.samples if c.status((cand.id, s.id)).mine == "approve")
-        self.title.setText(f"{cand.label}: {len(cand.samples)} samples, "
-                           f"{approved} approved by you")
-        by_id: dict[Any, Any] = {s.id: s for s in cand.samples}
+        if follow:
+            self.pages.follow()
+        self.title.setText(self.pages.title())
+        shown = self.pages.cells()
         for i, cell in enumerate(self.cells):
-            if i < len(targets):
-                t = targets[i]
-                s = by_id.get(t[1])
-                st = c.status(t)
-                caption = (f"sample {s.index + 1} · {st.mine or 'not judged'}" if s is not None
-                           else f"centre · {st.mine or 'not judged'}")
-                cell.show_target(t, caption, st.mine, t == current,
-                                 c.key_for(t, size=self.cell_size))
-            else:
-                cell.show_target(None, "", None, False, None)
+            cell.show_cell(shown[i] if i < len(shown) else None)
 
     def offer(self, key: RenderKey, image: QImage) -> None:
         for cell in self.cells:
             cell.face.offer(key, image)
-
-    def verdict_for(self, target: Target, verdict: Verdict) -> None:
-        self.verdictGiven.emit(target, verdict)

@@ -7,10 +7,10 @@ from PySide6.QtCore import Qt, QTimer
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
-from fapreview.app.controller import ReviewController
-from fapreview.app.errors import ErrorChannel
-from fapreview.app.services import StoreAdapter
-from fapreview.app.window import MainWindow
+from fapreview.app.adapters.store import StoreAdapter
+from fapreview.app.model.controller import ReviewController
+from fapreview.app.widgets.errors import ErrorChannel
+from fapreview.app.widgets.window import MainWindow
 from fapreview.core.generate import Options, Request
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library

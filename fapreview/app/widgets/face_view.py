@@ -1,19 +1,18 @@
 """A render on screen: a QImage drawn scaled into a plain widget (never a GL widget).
 
-A Qt GL context on the GUI thread would clash with the render service's EGL context (stack.md), so
-renders arrive as images and are painted here. The widget remembers which render key it shows and
-when it was painted, which the benchmark reads.
+A Qt GL context on the GUI thread would clash with the render service's EGL context (an EGL
+context belongs to the thread that made it, and the render service keeps its own on its render
+thread), so renders arrive as images and are painted here. The widget remembers which render key
+it shows, and says when a wanted picture was first painted (the window's first render).
 """
 
 from __future__ import annotations
-
-import time
 
 from PySide6.QtCore import QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QImage, QMouseEvent, QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from .ports import RenderKey
+from ..model.ports import RenderKey
 
 
 class FaceView(QWidget):
@@ -27,8 +26,7 @@ class FaceView(QWidget):
         self.wanted: RenderKey | None = None
         self.placeholder = "No render yet"
         self.border: QColor | None = None
-        self.painted_at: float | None = None
-        self.painted_key: RenderKey | None = None
+        self._painted_key: RenderKey | None = None
         self.setMinimumSize(minimum, minimum)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
 
@@ -85,9 +83,8 @@ class FaceView(QWidget):
             p.drawImage(target, self.image)
             if not self.showing_wanted:
                 p.fillRect(self.rect(), QColor(32, 33, 36, 110))
-            elif self.painted_key != self.key:
-                self.painted_at = time.perf_counter()
-                self.painted_key = self.key
+            elif self._painted_key != self.key:
+                self._painted_key = self.key
                 self.painted.emit(self.key)
         if not self.showing_wanted:
             p.setPen(QColor("#e8eaed"))

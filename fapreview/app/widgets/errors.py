@@ -1,9 +1,10 @@
 """The one error channel of the app: every failure the user can act on ends up here, once.
 
-Widgets and the controller raise :class:`FapreviewError` (whose ``str`` says what is wrong and what
-to do); slots wrap their work in :func:`reporting`; uncaught exceptions of any thread are routed here
-too. The channel is connected to a non-modal message box once, in the window, so the window stays
-usable after any error, and tests read :attr:`ErrorChannel.messages` instead of clicking boxes.
+Widgets and the model raise :class:`FapreviewError` (whose ``str`` says what is wrong and what to
+do); slots wrap their work in :meth:`ErrorChannel.reporting`; uncaught exceptions of any thread are
+routed here too. The channel is connected to a non-modal message box once, by the window, so the
+window stays usable after any error, and tests read :attr:`ErrorChannel.messages` instead of
+clicking boxes.
 """
 
 from __future__ import annotations
@@ -19,28 +20,8 @@ from typing import Any
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QMessageBox, QWidget
 
-from ..core.errors import FapreviewError
-
-#: What to do about the failures that are not FapreviewErrors but that we know well.
-HINTS: tuple[tuple[str, str], ...] = (
-    ("EGL", "rendering needs OpenGL on the CPU: install libegl1 libegl-mesa0 libgl1-mesa-dri "
-            "(or libosmesa6 and set PYOPENGL_PLATFORM=osmesa)"),
-    ("OSMesa", "install libosmesa6, or the EGL packages libegl1 libegl-mesa0 libgl1-mesa-dri"),
-    ("database is locked", "another program holds the database; close it, or open another "
-                           "database (File > Open database...)"),
-)
-
-
-def message_for(err: BaseException) -> str:
-    """The one-line text shown for an error: the message itself for our own errors, the type and
-    message plus a hint for the rest (so a bug is still reported, not swallowed)."""
-    if isinstance(err, FapreviewError):
-        return str(err)
-    text = f"{type(err).__name__}: {err}"
-    for needle, hint in HINTS:
-        if needle.lower() in text.lower():
-            return f"{text}\n\nWhat to do: {hint}."
-    return text
+from ...core.errors import FapreviewError
+from ..model.messages import message_for
 
 
 class ErrorChannel(QObject):
@@ -51,7 +32,7 @@ class ErrorChannel(QObject):
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.messages: list[str] = []
-        self._box: QMessageBox | None = None
+        self.box: QMessageBox | None = None  # the message box on screen, if one was opened
         self._parent_widget: QWidget | None = None
         self.raised.connect(self._record, Qt.ConnectionType.QueuedConnection)
 
@@ -72,9 +53,9 @@ class ErrorChannel(QObject):
         self._parent_widget = widget
 
     def _show(self, title: str, text: str) -> None:
-        box = self._box
+        box = self.box
         if box is not None and box.isVisible():
-            # One box at a time: later messages are appended, never stacked up as modal dialogs.
+            # One box at a time: messages that follow are appended, never stacked up as dialogs.
             box.setText(box.text() + "\n\n" + text)
             return
         box = QMessageBox(QMessageBox.Icon.Warning, title, text, QMessageBox.StandardButton.Ok,
@@ -82,11 +63,7 @@ class ErrorChannel(QObject):
         box.setWindowModality(Qt.WindowModality.NonModal)
         box.setObjectName("errorBox")
         box.open()
-        self._box = box
-
-    @property
-    def box(self) -> QMessageBox | None:
-        return self._box
+        self.box = box
 
     @contextmanager
     def reporting(self, title: str = "fapreview") -> Iterator[None]:

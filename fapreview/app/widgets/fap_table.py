@@ -1,18 +1,17 @@
 """The FAP table beside the render: each FAP's range, the sampled value, and the rule that made it.
 
-Experts judge a candidate better when they can see why a brow is up (METHOD.md 3.3); the tooltip of
-each row holds the whole trace (inputs, r, w, raw range, notes). Display only.
+Experts judge a candidate better when they can see why a brow is up; the tooltip of each row holds
+the whole trace (inputs, r, w, raw range, notes). Display only: the rows, and which FAPs the head
+cannot show, come from :mod:`fapreview.app.model.fap_rows`.
 """
 
 from __future__ import annotations
-
-from collections.abc import Mapping
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
-from .controller import FapRow
+from ..model.fap_rows import FapRow
 
 COLUMNS = ("FAP", "name", "range", "value", "rule")
 
@@ -31,14 +30,13 @@ class FapTable(QTableWidget):
         header = self.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         header.setStretchLastSection(True)
-        self._shown: tuple[tuple[int, int, int, str], ...] = ()
+        self._shown: tuple[tuple[int, int, int, str, str], ...] = ()
 
-    def set_rows(self, rows: list[FapRow], cannot_show: Mapping[int, str] | None = None) -> None:
+    def set_rows(self, rows: list[FapRow]) -> None:
         """Show ``rows``; FAPs the head cannot show are marked, never hidden. Moving between
         samples of one candidate changes only the values, so only that column is rewritten (the
         review's "next" stays fast)."""
-        cannot_show = cannot_show or {}
-        shape = tuple((r.fap, r.lo, r.hi, r.rule, cannot_show.get(r.fap, "")) for r in rows)
+        shape = tuple((r.fap, r.lo, r.hi, r.rule, r.not_shown) for r in rows)
         if shape == self._shown:
             for i, row in enumerate(rows):
                 self.item(i, 3).setText("" if row.value is None else str(row.value))
@@ -46,7 +44,7 @@ class FapTable(QTableWidget):
         self.setUpdatesEnabled(False)
         self.setRowCount(len(rows))
         for i, row in enumerate(rows):
-            why = cannot_show.get(row.fap)
+            why = row.not_shown
             rule = row.rule + (" — not shown by this head" if why else "")
             cells = (str(row.fap), row.name, f"[{row.lo}, {row.hi}]",
                      "" if row.value is None else str(row.value), rule)

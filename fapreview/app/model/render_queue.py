@@ -2,12 +2,13 @@
 
 The render service has one GL thread, so what is submitted first is drawn first. This queue keeps
 at most ``max_in_flight`` renders submitted and holds the rest itself, so that when the expert moves
-on, renders nobody wants any more are never started, and the face on screen jumps the queue.
-Every change of what is wanted bumps a generation number; an answer that arrives for a key no
-longer wanted is cached but not shown (the napari/ndv habit). ``synchronous=True`` renders inline,
-for tests of the logic.
+on, renders nobody wants any more are never started, and the face on screen jumps the queue. What
+is wanted is a set of render keys, replaced by every :meth:`RenderQueue.want`: an answer that
+arrives for a key no longer in it is cached but not handed to anyone, while an answer for a key
+that is still wanted (the same picture asked for again) is shown.
 
-Qt-free: ``post`` hands a callable to the GUI thread (a queued signal in the app).
+Qt-free: ``post`` hands a callable to the GUI thread (a queued signal in the app; a plain call in
+tests, which then see every answer at once).
 """
 
 from __future__ import annotations
@@ -16,27 +17,32 @@ from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future
 
-from .ports import RenderKey, Rendered, RenderPort, StorePort
+from .messages import message_for
+from .ports import PngCache, RenderKey, Rendered, RenderPort
 
 Ready = Callable[[RenderKey, Rendered], None]
 Failed = Callable[[RenderKey, BaseException], None]
 Progress = Callable[[int, int], None]
+Started = Callable[[BaseException | None], None]
 
 
 class RenderQueue:
-    """Foreground wants (replaced on every move) before a background batch (after a generation)."""
+    """Foreground wants (replaced on every move) before a background batch (after a generation).
+
+    ``cache`` keeps finished sample renders across sessions (the controller, which reads them from
+    whichever database is open). ``on_started`` hears, on the GUI thread, that the render service
+    is up (None) or could not start (the error): then the queue stops and says why in
+    :attr:`unavailable`."""
 
     def __init__(self, port: RenderPort | None, post: Callable[[Callable[[], None]], None],
-                 *, store: StorePort | None = None, cache_size: int = 400,
-                 max_in_flight: int = 1, synchronous: bool = False) -> None:
+                 *, cache: PngCache | None = None, on_started: Started | None = None,
+                 cache_size: int = 400, max_in_flight: int = 1) -> None:
         self.port = port
-        self.store = store
+        self.cache = cache
         self._post = post
         self._cache: OrderedDict[RenderKey, Rendered] = OrderedDict()
         self._cache_size = cache_size
         self._max_in_flight = max_in_flight
-        self._synchronous = synchronous
-        self.generation = 0
         self._wanted: list[RenderKey] = []
         self._current: set[RenderKey] = set()
         self._on_ready: Ready | None = None
@@ -47,21 +53,29 @@ class RenderQueue:
         self._on_progress: Progress | None = None
         self._in_flight: set[RenderKey] = set()
         self._failed: dict[RenderKey, BaseException] = {}
-        self.renders_started = 0
-        self.not_shown = 0
+        self._on_started = on_started
+        self._unavailable: str | None = "" if port is None else None
         self.closed = False
+        if port is not None:
+            port.when_started(lambda err: self._post(lambda: self._started(err)))
 
     # -- what the app calls ----------------------------------------------------------------------
 
+    @property
+    def unavailable(self) -> str | None:
+        """Why nothing can be rendered ("" when there is no renderer at all); None while the
+        render service works or is still starting."""
+        return self._unavailable
+
     def cached(self, key: RenderKey) -> Rendered | None:
-        """From memory, else the store's PNG cache (then kept in memory)."""
+        """From memory, else the PNG cache (then kept in memory)."""
         hit = self._cache.get(key)
         if hit is not None:
             self._cache.move_to_end(key)
             return hit
-        if self.store is not None and self.port is not None and key.sample_id is not None:
+        if self.cache is not None and self.port is not None and key.sample_id is not None:
             try:
-                png = self.store.cached_png(key, self.port.head)
+                png = self.cache.cached_png(key, self.port.head)
             except Exception:  # a cache read that fails is a miss, never an error
                 png = None
             if png is not None:
@@ -74,10 +88,9 @@ class RenderQueue:
         return None
 
     def want(self, keys: Sequence[RenderKey], on_ready: Ready,
-             on_error: Failed | None = None) -> int:
+             on_error: Failed | None = None) -> None:
         """Replace what the foreground wants, most urgent first. Cached keys are delivered now,
-        the rest as they finish unless a newer :meth:`want` dropped them. The new generation."""
-        self.generation += 1
+        the rest as they finish unless a newer :meth:`want` dropped them."""
         self._on_ready, self._on_error = on_ready, on_error
         wanted: list[RenderKey] = []
         for key in dict.fromkeys(keys):
@@ -92,7 +105,6 @@ class RenderQueue:
         self._current = set(keys)
         self._wanted = wanted
         self._pump()
-        return self.generation
 
     def background(self, keys: Sequence[RenderKey], on_progress: Progress | None = None) -> None:
         """Render these when the foreground is idle (after a generation: every new sample), with
@@ -108,13 +120,9 @@ class RenderQueue:
         self._report_progress()
         self._pump()
 
-    def clear_failures(self) -> None:
-        """Forget failed keys (after the render service was replaced), so they are tried again."""
-        self._failed.clear()
-
     def close(self) -> None:
         """Stop: nothing more is submitted, and answers still on their way are ignored (the window
-        that owned this queue is gone)."""
+        that owned this queue is gone, or the service never started)."""
         self.closed = True
         self._wanted.clear()
         self._background.clear()
@@ -123,14 +131,19 @@ class RenderQueue:
         self._on_progress = None
 
     @property
-    def busy(self) -> bool:
-        return bool(self._in_flight or self._wanted or self._background)
-
-    @property
     def progress(self) -> tuple[int, int]:
         return self._batch_total - len(self._batch), self._batch_total
 
     # -- internals -------------------------------------------------------------------------------
+
+    def _started(self, error: BaseException | None) -> None:
+        """On the GUI thread, once: a service that cannot start stops the queue, and renders that
+        were waiting for it are not reported one by one."""
+        if error is not None:
+            self._unavailable = message_for(error)
+            self.close()
+        if self._on_started is not None:
+            self._on_started(error)
 
     def _remember(self, key: RenderKey, rendered: Rendered) -> None:
         self._cache[key] = rendered
@@ -162,18 +175,13 @@ class RenderQueue:
             if self.port is None:
                 self._finish(key, None, RuntimeError("rendering is unavailable"))
                 continue
-            self.renders_started += 1
             try:
                 future = self.port.submit(key)
             except Exception as err:  # the service refused (closed, broken): one message
                 self._finish(key, None, err)
                 continue
-            if self._synchronous:
-                self._settle(key, future)
-            else:
-                future.add_done_callback(
-                    lambda f, k=key: None if self.closed else
-                    self._post(lambda: self._settle(k, f)))
+            future.add_done_callback(
+                lambda f, k=key: None if self.closed else self._post(lambda: self._settle(k, f)))
 
     def _settle(self, key: RenderKey, future: Future[Rendered]) -> None:
         try:
@@ -191,10 +199,10 @@ class RenderQueue:
             return
         if rendered is not None:
             self._remember(key, rendered)
-            if rendered.png is not None and self.store is not None and self.port is not None \
+            if rendered.png is not None and self.cache is not None and self.port is not None \
                     and key.sample_id is not None:
                 try:
-                    self.store.cache_png(key, self.port.head, rendered.png)
+                    self.cache.cache_png(key, self.port.head, rendered.png)
                 except Exception:  # the cache is an optimisation; a full disk must not stop review
                     pass
         elif error is not None:
@@ -205,8 +213,6 @@ class RenderQueue:
                 self._on_ready(key, rendered)
             elif error is not None and self._on_error is not None:
                 self._on_error(key, error)
-        elif rendered is not None:
-            self.not_shown += 1  # background, or no longer wanted
         self._pump()
 
     def _count(self, key: RenderKey) -> None:

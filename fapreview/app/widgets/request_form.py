@@ -1,24 +1,24 @@
 """The request panel: a word from the lexicon or a point on the wheel, the pair and the options.
 
 It only turns what the expert typed and clicked into a core :class:`Request`; the pair shown for a
-wheel point comes from the controller (which asks the core), so the form never guesses a rule.
+wheel point and the line that describes a choice come from the model
+(:mod:`fapreview.app.model.request_choices`, which asks the core), so the form never guesses a rule.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QFont
 from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout,
-                               QLabel, QLineEdit, QListWidget, QListWidgetItem, QProgressBar,
-                               QPushButton, QSpinBox, QVBoxLayout, QWidget)
+                               QLabel, QLayout, QLineEdit, QListWidget, QListWidgetItem,
+                               QProgressBar, QPushButton, QSpinBox, QVBoxLayout, QWidget)
 
-from ..core.errors import FapreviewError, RuleError
-from ..core.generate import ACTIVATIONS, WEIGHTS, Options, Request
-from ..core.lexicon import Lexicon
-from .controller import entry_label, wheel_points
-from .wheel_widget import WheelWidget
+from ...core.errors import FapreviewError, RuleError
+from ...core.generate import ACTIVATIONS, WEIGHTS, Options, Request
+from ...core.lexicon import Entry, Lexicon
+from ..model.request_choices import (Choice, PairFor, entry_label, point_choice, wheel_points,
+                                     word_choice)
+from .wheel import WheelWidget
 
 AUTO = "(automatic)"
 
@@ -26,15 +26,33 @@ AUTO = "(automatic)"
 class RequestForm(QWidget):
     generateRequested = Signal()  # the window reads request() under its error channel
 
-    def __init__(self, lexicon: Lexicon, emotions: list[str],
-                 pair_for: Callable[[float, float], tuple[str, str] | None],
+    def __init__(self, lexicon: Lexicon, emotions: list[str], pair_for: PairFor,
                  parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.lexicon = lexicon
         self._pair_for = pair_for
         self.term: str | None = None
         self.point: tuple[float, float] | None = None
+        self._build_word_picker()
+        self.wheel = WheelWidget(wheel_points(lexicon))
+        self.wheel.setObjectName("wheel")
+        self.wheel.pointPicked.connect(self.set_point)
+        self.chosen = QLabel("Nothing chosen yet")
+        self.chosen.setObjectName("chosen")
+        self.chosen.setWordWrap(True)
+        options = self._build_options(emotions)
+        generate_row = self._build_generate_row()
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        for widget, stretch in ((self.search, 0), (self.words, 0), (self.wheel, 1),
+                                (self.chosen, 0), (options, 0)):
+            layout.addWidget(widget, stretch)
+        layout.addLayout(generate_row)
 
+    # -- building ------------------------------------------------------------------------------
+
+    def _build_word_picker(self) -> None:
+        """The search field over the lexicon's words; provisional words in italics, with why."""
         self.search = QLineEdit()
         self.search.setPlaceholderText("Search the lexicon (Ctrl+F)")
         self.search.setClearButtonEnabled(True)
@@ -43,30 +61,27 @@ class RequestForm(QWidget):
         self.words.setObjectName("wordList")
         self.words.setMaximumHeight(150)
         self.words.setMinimumHeight(110)  # six or so words visible, not a sliver
-        for term in sorted(lexicon):
-            entry = lexicon[term]
-            item = QListWidgetItem(entry_label(entry))
-            item.setData(Qt.ItemDataRole.UserRole, term)
-            tip = f"source: {entry.source}"
-            if entry.provisional:
-                font = QFont(item.font())
-                font.setItalic(True)
-                item.setFont(font)
-                tip = f"PROVISIONAL: {entry.reason}\n{tip}"
-            item.setToolTip(tip)
-            self.words.addItem(item)
+        for term in sorted(self.lexicon):
+            self.words.addItem(self._word_item(self.lexicon[term]))
         self.search.textChanged.connect(self._filter)
         self.search.returnPressed.connect(self._pick_first_visible)
         self.words.currentItemChanged.connect(self._word_chosen)
 
-        self.wheel = WheelWidget(wheel_points(lexicon))
-        self.wheel.setObjectName("wheel")
-        self.wheel.pointPicked.connect(self.set_point)
+    @staticmethod
+    def _word_item(entry: Entry) -> QListWidgetItem:
+        item = QListWidgetItem(entry_label(entry))
+        item.setData(Qt.ItemDataRole.UserRole, entry.term)
+        tip = f"source: {entry.source}"
+        if entry.provisional:
+            font = QFont(item.font())
+            font.setItalic(True)
+            item.setFont(font)
+            tip = f"PROVISIONAL: {entry.reason}\n{tip}"
+        item.setToolTip(tip)
+        return item
 
-        self.chosen = QLabel("Nothing chosen yet")
-        self.chosen.setObjectName("chosen")
-        self.chosen.setWordWrap(True)
-
+    def _build_options(self, emotions: list[str]) -> QGroupBox:
+        """The pair override and the core's options, as a form."""
         self.pair1 = QComboBox()
         self.pair2 = QComboBox()
         for box in (self.pair1, self.pair2):
@@ -86,7 +101,22 @@ class RequestForm(QWidget):
         self.length_factor.setRange(0.01, 10.0)
         self.length_factor.setSingleStep(0.1)
         self.length_factor.setValue(1.0)
+        pair_row = QHBoxLayout()
+        pair_row.addWidget(self.pair1)
+        pair_row.addWidget(QLabel("+"))
+        pair_row.addWidget(self.pair2)
+        form = QFormLayout()
+        form.addRow("Pair", pair_row)
+        for label, widget in (("Weights", self.weights), ("Activation", self.activation),
+                              ("Length factor", self.length_factor), ("Samples", self.samples),
+                              ("Seed", self.seed)):
+            form.addRow(label, widget)
+        box = QGroupBox("Options")
+        box.setLayout(form)
+        return box
 
+    def _build_generate_row(self) -> QLayout:
+        """Generate, and the bar that shows how far the background renders have got."""
         self.generate_button = QPushButton("Generate")
         self.generate_button.setObjectName("generate")
         self.generate_button.setToolTip("Generate and store the candidates (Ctrl+Return)")
@@ -97,32 +127,10 @@ class RequestForm(QWidget):
         self.progress.setValue(0)
         self.progress.setFormat("no renders queued")
         self.progress.setTextVisible(True)
-
-        pair_row = QHBoxLayout()
-        pair_row.addWidget(self.pair1)
-        pair_row.addWidget(QLabel("+"))
-        pair_row.addWidget(self.pair2)
-        options = QFormLayout()
-        options.addRow("Pair", pair_row)
-        options.addRow("Weights", self.weights)
-        options.addRow("Activation", self.activation)
-        options.addRow("Length factor", self.length_factor)
-        options.addRow("Samples", self.samples)
-        options.addRow("Seed", self.seed)
-        box = QGroupBox("Options")
-        box.setLayout(options)
-
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.search)
-        layout.addWidget(self.words)
-        layout.addWidget(self.wheel, 1)
-        layout.addWidget(self.chosen)
-        layout.addWidget(box)
         row = QHBoxLayout()
         row.addWidget(self.generate_button)
         row.addWidget(self.progress, 1)
-        layout.addLayout(row)
+        return row
 
     # -- input ---------------------------------------------------------------------------------
 
@@ -149,18 +157,7 @@ class RequestForm(QWidget):
         """Choose a lexicon word (the wheel shows it and its pair)."""
         entry = self.lexicon.lookup(term)
         self.term, self.point = entry.term, None
-        pair = entry.pair or self._pair_for(entry.activation, entry.evaluation)
-        if entry.category and not entry.pair:
-            pair = None
-            how = f"same category as {entry.category}"
-        else:
-            how = f"pair {pair[0]} + {pair[1]}" if pair else "no pair"
-        mark = " — PROVISIONAL: " + (entry.reason or "") if entry.provisional else ""
-        self.chosen.setText(f"Word: {entry.term} (a={entry.activation:+.2f}, "
-                            f"e={entry.evaluation:+.2f}), {how}{mark}")
-        self.wheel.set_point((entry.activation, entry.evaluation),
-                             pair if pair else ((entry.category,) * 2 if entry.category else None),
-                             entry.term)
+        self._show(word_choice(entry, self._pair_for))
         for i in range(self.words.count()):
             if self.words.item(i).data(Qt.ItemDataRole.UserRole) == entry.term:
                 self.words.blockSignals(True)
@@ -174,10 +171,11 @@ class RequestForm(QWidget):
         self.words.clearSelection()
         self.words.setCurrentRow(-1)
         self.words.blockSignals(False)
-        pair = self._pair_for(activation, evaluation)
-        how = f"between {pair[0]} and {pair[1]}" if pair else "no arc holds it"
-        self.chosen.setText(f"Point: a={activation:+.2f}, e={evaluation:+.2f}, {how}")
-        self.wheel.set_point((activation, evaluation), pair)
+        self._show(point_choice(activation, evaluation, self._pair_for))
+
+    def _show(self, choice: Choice) -> None:
+        self.chosen.setText(choice.text)
+        self.wheel.set_point(choice.point, choice.pair, choice.term)
 
     def options(self) -> Options:
         return Options(weights=self.weights.currentText(),  # type: ignore[arg-type]

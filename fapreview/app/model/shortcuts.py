@@ -1,12 +1,9 @@
 """Every keyboard shortcut, in one table: the window makes its actions from it and Help lists it,
-so the help can never miss one."""
+so the help can never miss one. Plain data, so the table is checked without a window."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QHeaderView, QTableWidget,
-                               QTableWidgetItem, QVBoxLayout, QWidget)
 
 
 @dataclass(frozen=True)
@@ -51,27 +48,6 @@ HELD: tuple[tuple[str, str], ...] = (
 
 
 def help_rows() -> list[tuple[str, str]]:
+    """Help's (key, does) rows: the held Space key sits after the review's own keys."""
     rows = [(" or ".join(s.keys), s.text) for s in SHORTCUTS]
     return rows[:8] + list(HELD) + rows[8:]
-
-
-class HelpDialog(QDialog):
-    def __init__(self, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setWindowTitle("Keyboard shortcuts")
-        self.setObjectName("helpDialog")
-        rows = help_rows()
-        self.table = QTableWidget(len(rows), 2)
-        self.table.setHorizontalHeaderLabels(["Key", "Does"])
-        self.table.verticalHeader().setVisible(False)
-        for i, (key, text) in enumerate(rows):
-            self.table.setItem(i, 0, QTableWidgetItem(key))
-            self.table.setItem(i, 1, QTableWidgetItem(text))
-        self.table.horizontalHeader().setSectionResizeMode(1, QHeaderView.ResizeMode.Stretch)
-        self.table.resizeColumnToContents(0)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Close)
-        buttons.rejected.connect(self.reject)
-        layout = QVBoxLayout(self)
-        layout.addWidget(self.table)
-        layout.addWidget(buttons)
-        self.resize(560, 560)
