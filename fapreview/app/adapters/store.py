@@ -91,10 +91,10 @@ class StoreAdapter:
         try:
             report = build_export(self.store, parse_policy(policy), animated)
         except ExportError as err:
-            return ExportSummary(None, (), 0, 0, str(err))
+            return ExportSummary((), str(err))
         names = tuple(sorted(report.contents))
         profiles, faps = report.profiles, report.fap_files
-        return ExportSummary(None, names, profiles, len(faps),
+        return ExportSummary(names,
                              f"{profiles} approved profile(s) and {len(faps)} approved sample(s): "
                              f"{len(faps)} .fap file(s) "
                              f"({'animated' if animated else 'static'}), profiles.json "
@@ -102,7 +102,7 @@ class StoreAdapter:
 
     def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary:
         report = export(self.store, out_dir, policy, animated)
-        return ExportSummary(report.out_dir, report.files, report.profiles, len(report.fap_files),
+        return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")
 

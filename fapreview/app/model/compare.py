@@ -53,13 +53,15 @@ class ComparePages:
         self.page = 0
         self.follow()
 
-    def turn(self, delta: int) -> None:
-        """Previous / next page, stopping at the ends."""
+    def turn(self, delta: int) -> bool:
+        """Previous / next page, stopping at the ends; False when there is nothing to page
+        through (no candidate yet)."""
         cand = self.controller.current_candidate
         if cand is None:
-            return
+            return False
         pages = max(1, -(-max(len(cand.samples), 1) // self.cell_count))
         self.page = min(max(self.page + delta, 0), pages - 1)
+        return True
 
     def follow(self) -> None:
         """Turn to the page that holds the current sample."""

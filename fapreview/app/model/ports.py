@@ -63,12 +63,10 @@ class TargetStatus:
 
 @dataclass(frozen=True)
 class ExportSummary:
-    """What an export writes (or would write): shown in the export dialog before and after."""
+    """What an export writes (or would write), in words, and the names of its files: shown in
+    the export dialog before and after (no files: nothing to export, and ``text`` says why)."""
 
-    out_dir: Path | None
     files: tuple[str, ...]
-    profiles: int
-    samples: int
     text: str = ""
 
 

@@ -126,11 +126,9 @@ class CompareGrid(QWidget):
         self.keysChanged.emit()
 
     def _turn(self, delta: int) -> None:
-        if self.pages.controller.current_candidate is None:
-            return
-        self.pages.turn(delta)
-        self.refresh(follow=False)
-        self.keysChanged.emit()
+        if self.pages.turn(delta):
+            self.refresh(follow=False)
+            self.keysChanged.emit()
 
     def keys(self) -> list[RenderKey]:
         return self.pages.keys()

@@ -120,7 +120,7 @@ class RequestForm(QWidget):
         self.generate_button = QPushButton("Generate")
         self.generate_button.setObjectName("generate")
         self.generate_button.setToolTip("Generate and store the candidates (Ctrl+Return)")
-        self.generate_button.clicked.connect(self.request_generate)
+        self.generate_button.clicked.connect(self.generateRequested)
         self.progress = QProgressBar()
         self.progress.setObjectName("renderProgress")
         self.progress.setRange(0, 1)
@@ -199,9 +199,6 @@ class RequestForm(QWidget):
             return Request(self.term, None, None, self.pair(), self.options())
         assert self.point is not None
         return Request(None, self.point[0], self.point[1], self.pair(), self.options())
-
-    def request_generate(self) -> None:
-        self.generateRequested.emit()
 
     # -- display -------------------------------------------------------------------------------
 

@@ -166,14 +166,12 @@ class MainWindow(QMainWindow):
 
     def _build_review_buttons(self) -> QLayout:
         buttons = QHBoxLayout()
-        self.verdict_buttons: dict[str, QPushButton] = {}
         for name, text in REVIEW_BUTTONS:
             b = QPushButton(text)
             b.setObjectName(f"button_{name}")
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             b.clicked.connect(lambda _c=False, n=name: getattr(self, n)())
             buttons.addWidget(b)
-            self.verdict_buttons[name] = b
         return buttons
 
     def _build_compare_tab(self) -> QWidget:
@@ -188,8 +186,7 @@ class MainWindow(QMainWindow):
         menus: dict[str, Any] = {}
         for title in ("File", "Request", "Review", "View", "Help"):
             menus[title] = self.menuBar().addMenu(title)
-        self.actions_by_name: dict[str, QAction] = {}
-        for sc in SHORTCUTS:
+        for sc in SHORTCUTS:  # each action is the window's child "action_<name>"
             action = QAction(sc.text, self)
             action.setObjectName(f"action_{sc.name}")
             action.setShortcuts([QKeySequence(k) for k in sc.keys])
@@ -197,7 +194,6 @@ class MainWindow(QMainWindow):
             action.triggered.connect(self.errors.guard(getattr(self, sc.name)))
             menus[sc.menu].addAction(action)
             self.addAction(action)
-            self.actions_by_name[sc.name] = action
 
     # -- state to widgets ----------------------------------------------------------------------
 

@@ -51,5 +51,5 @@ def test_nothing_to_compare_yet(store, lexicon, library):
     pages = ComparePages(ReviewController(lexicon, library, store, "rev"))
     assert pages.targets() == [] and pages.cells() == [] and pages.keys() == []
     assert pages.title() == "Nothing to compare yet"
-    pages.turn(1)
+    assert not pages.turn(1)
     assert pages.page == 0

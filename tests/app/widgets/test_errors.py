@@ -6,6 +6,7 @@ from __future__ import annotations
 import sqlite3
 
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction
 
 from fapreview.app.adapters.render import RenderAdapter
 
@@ -128,7 +129,7 @@ def test_export_with_nothing_approved_says_so(qtbot, make_window, store, render)
 
 def test_actions_without_a_database_explain(qtbot, make_window, errors):
     window = make_window(None, None, reviewer="gus")
-    window.actions_by_name["approve"].trigger()
-    window.actions_by_name["export"].trigger()
+    window.findChild(QAction, "action_approve").trigger()
+    window.findChild(QAction, "action_export").trigger()
     qtbot.waitUntil(lambda: len(errors.messages) >= 2)
     assert all("Open database" in m for m in errors.messages)

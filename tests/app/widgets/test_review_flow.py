@@ -7,6 +7,7 @@ import re
 import sqlite3
 
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDialogButtonBox
 
 from fapreview.app.model.shortcuts import SHORTCUTS, help_rows
@@ -160,7 +161,7 @@ def test_every_shortcut_is_listed_under_help(qtbot, make_window, store):
     listed = "\n".join(k for k, _ in help_rows())
     for sc in SHORTCUTS:
         assert all(k in listed for k in sc.keys)
-        assert window.actions_by_name[sc.name].shortcut().toString() == sc.keys[0]
+        assert window.findChild(QAction, f"action_{sc.name}").shortcut().toString() == sc.keys[0]
     assert "Space" in listed
     key(qtbot, window, Qt.Key.Key_F1)
     assert isinstance(window.dialogs["help"], HelpDialog)
