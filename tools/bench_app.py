@@ -61,90 +61,143 @@ def _idle(window, controller) -> bool:
 # ----------------------------------------------------------------------------- 1. next key
 
 
-def bench_next(steps: int = 30) -> int:
-    from PySide6.QtCore import Qt
-    from PySide6.QtGui import QImage
-    from PySide6.QtTest import QTest
-    from PySide6.QtWidgets import QApplication, QMainWindow
+class _NextKey:
+    """Figure 1 in named steps: the review window over a fresh database with 4 candidates x 9
+    samples rendered, a bare window with the same face widget beside it, then the two loops."""
 
-    from fapreview.app.adapters.render import RenderAdapter
-    from fapreview.app.adapters.store import StoreAdapter
-    from fapreview.app.model.controller import ReviewController
-    from fapreview.app.model.ports import RenderKey
-    from fapreview.app.widgets.errors import ErrorChannel
-    from fapreview.app.widgets.face_view import FaceView
-    from fapreview.app.widgets.window import MainWindow
-    from fapreview.core.lexicon import load_lexicon
-    from fapreview.core.library import load_library
+    def __init__(self) -> None:
+        from PySide6.QtWidgets import QApplication
 
-    app = QApplication.instance() or QApplication([])
-    tmp = tempfile.TemporaryDirectory()
-    store = StoreAdapter.open(Path(tmp.name) / "bench.sqlite3")
-    render = RenderAdapter()
-    _wait_started(render)
-    controller = ReviewController(load_lexicon(), load_library(), store, "bench")
-    window = MainWindow(controller, render, ErrorChannel())
-    painted: dict[str, tuple[RenderKey, float]] = {}  # the latest picture each view painted, when
-    window.face.painted.connect(lambda key: painted.__setitem__("app", (key, time.perf_counter())))
-    window.show()
-    window.activateWindow()
-    _wait(app, window.isActiveWindow, 10)
-    window.form.set_term("depressed")
-    window.form.samples.setValue(9)
-    window.generate()  # 4 candidates x 9 samples, rendered in the background
-    _wait(app, lambda: _idle(window, controller), 120)
+        from fapreview.app.adapters.render import RenderAdapter
+        from fapreview.app.adapters.store import StoreAdapter
+        from fapreview.app.model.controller import ReviewController
+        from fapreview.app.widgets.errors import ErrorChannel
+        from fapreview.app.widgets.window import MainWindow
+        from fapreview.core.lexicon import load_lexicon
+        from fapreview.core.library import load_library
 
-    # The baseline window: the same widget, an image already in memory.
-    bare = QMainWindow()
-    bare.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating)  # the review keeps the keys
-    view = FaceView()
-    view.painted.connect(lambda key: painted.__setitem__("bare", (key, time.perf_counter())))
-    bare.setCentralWidget(view)
-    bare.resize(window.face.size())
-    bare.show()
-    image = window.queue.cached(controller.key_for(controller.targets[0])).image
-    other = QImage(image)
-    other.fill(0)
+        self.app = QApplication.instance() or QApplication([])
+        self.tmp = tempfile.TemporaryDirectory()
+        self.store = StoreAdapter.open(Path(self.tmp.name) / "bench.sqlite3")
+        self.render = RenderAdapter()
+        _wait_started(self.render)
+        self.controller = ReviewController(load_lexicon(), load_library(), self.store, "bench")
+        self.window = MainWindow(self.controller, self.render, ErrorChannel())
+        self.painted: dict[str, tuple[object, float]] = {}  # each view's latest picture, and when
+        self.window.face.painted.connect(lambda key: self._mark("app", key))
 
-    ahead: list[float] = []
-    baseline: list[float] = []
-    cold: list[float] = []
-    for i in range(steps):
-        # the app, rendered ahead
-        if not window.isActiveWindow():
-            window.activateWindow()
-            _wait(app, window.isActiveWindow, 10)
-        before = controller.position
-        want = controller.key_for(controller.targets[before + 1])
-        assert window.queue.cached(want) is not None
-        t0 = time.perf_counter()
-        QTest.keyClick(window.face, Qt.Key.Key_Right)
-        _wait(app, lambda: painted.get("app", (None,))[0] == want)
-        ahead.append(painted["app"][1] - t0)
-        # the baseline, interleaved
-        key = RenderKey(((i, 1),))
-        t0 = time.perf_counter()
-        view.want(key)
-        view.offer(key, other if i % 2 else image)
-        _wait(app, lambda: painted.get("bare", (None,))[0] == key)
-        baseline.append(painted["bare"][1] - t0)
-        app.processEvents()
-    # not rendered ahead: a fresh queue with nothing cached in memory or in the store
-    window.queue._cache.clear()
-    window.queue.cache = None
-    controller.ahead = 0
-    for _ in range(min(steps, 5)):
-        controller.go(-1 if controller.position else 1)  # settle on a sample
-        _wait(app, lambda: _idle(window, controller), 30)
-        want = controller.key_for(controller.targets[controller.position + 1])
-        window.queue._cache.pop(want, None)
-        window.face.setFocus()
-        t0 = time.perf_counter()
-        QTest.keyClick(window.face, Qt.Key.Key_Right)
-        _wait(app, lambda: painted.get("app", (None,))[0] == want, 30)
-        cold.append(painted["app"][1] - t0)
+    def _mark(self, view: str, key: object) -> None:
+        self.painted[view] = (key, time.perf_counter())
+
+    def _wait_painted(self, view: str, key: object, timeout: float = 30.0) -> float:
+        _wait(self.app, lambda: self.painted.get(view, (None,))[0] == key, timeout)
+        return self.painted[view][1]
+
+    def generate(self) -> None:
+        """Show the window and render every sample in the background, as after Generate."""
+        window = self.window
+        window.show()
+        window.activateWindow()
+        _wait(self.app, window.isActiveWindow, 10)
+        window.form.set_term("depressed")
+        window.form.samples.setValue(9)
+        window.generate()  # 4 candidates x 9 samples, rendered in the background
+        _wait(self.app, lambda: _idle(window, self.controller), 120)
+
+    def bare_window(self) -> None:
+        """The baseline window: the same widget, an image already in memory."""
+        from PySide6.QtCore import Qt
+        from PySide6.QtGui import QImage
+        from PySide6.QtWidgets import QMainWindow
+
+        from fapreview.app.widgets.face_view import FaceView
+
+        self.bare = QMainWindow()
+        self.bare.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating)  # keys stay with review
+        self.view = FaceView()
+        self.view.painted.connect(lambda key: self._mark("bare", key))
+        self.bare.setCentralWidget(self.view)
+        self.bare.resize(self.window.face.size())
+        self.bare.show()
+        c = self.controller
+        self.image = self.window.queue.cached(c.key_for(c.targets[0])).image
+        self.other = QImage(self.image)
+        self.other.fill(0)
+
+    def ahead_and_baseline(self, steps: int) -> tuple[list[float], list[float]]:
+        """The "next" key on samples rendered ahead, interleaved with bare repaints."""
+        from PySide6.QtCore import Qt
+        from PySide6.QtTest import QTest
+
+        from fapreview.app.model.ports import RenderKey
+
+        window, c = self.window, self.controller
+        ahead: list[float] = []
+        baseline: list[float] = []
+        for i in range(steps):
+            if not window.isActiveWindow():
+                window.activateWindow()
+                _wait(self.app, window.isActiveWindow, 10)
+            want = c.key_for(c.targets[c.position + 1])
+            assert window.queue.cached(want) is not None
+            t0 = time.perf_counter()
+            QTest.keyClick(window.face, Qt.Key.Key_Right)
+            ahead.append(self._wait_painted("app", want) - t0)
+            key = RenderKey(((i, 1),))
+            t0 = time.perf_counter()
+            self.view.want(key)
+            self.view.offer(key, self.other if i % 2 else self.image)
+            baseline.append(self._wait_painted("bare", key) - t0)
+            self.app.processEvents()
+        return ahead, baseline
+
+    def not_ahead(self, steps: int) -> list[float]:
+        """The "next" key with nothing rendered ahead: nothing cached in memory or in the store."""
+        from PySide6.QtCore import Qt
+        from PySide6.QtTest import QTest
+
+        window, c = self.window, self.controller
         window.queue._cache.clear()
+        window.queue.cache = None
+        c.ahead = 0
+        cold: list[float] = []
+        for _ in range(steps):
+            c.go(-1 if c.position else 1)  # settle on a sample
+            _wait(self.app, lambda: _idle(window, c), 30)
+            want = c.key_for(c.targets[c.position + 1])
+            window.queue._cache.pop(want, None)
+            window.face.setFocus()
+            t0 = time.perf_counter()
+            QTest.keyClick(window.face, Qt.Key.Key_Right)
+            cold.append(self._wait_painted("app", want) - t0)
+            window.queue._cache.clear()
+        return cold
 
+    def close(self) -> None:
+        """Tear the Qt objects down now, while the interpreter is whole (not at its exit)."""
+        import gc
+
+        self.window.close()
+        self.bare.close()
+        self.render.close()
+        self.store.close()
+        self.tmp.cleanup()
+        self.window.queue._cache.clear()
+        for w in (self.window, self.bare):
+            w.deleteLater()
+        self.app.processEvents()
+        del self.window, self.bare, self.view, self.image, self.other
+        gc.collect()
+
+
+def bench_next(steps: int = 30) -> int:
+    from PySide6.QtWidgets import QApplication
+
+    bench = _NextKey()
+    bench.generate()
+    bench.bare_window()
+    ahead, baseline = bench.ahead_and_baseline(steps)
+    cold = bench.not_ahead(min(steps, 5))
     print("1. 'next' key -> next sample painted in the review (512 px renders, Qt platform "
           f"{QApplication.platformName()})")
     print(f"   rendered ahead:           {_ms(ahead)}   target < 100 ms")
@@ -153,21 +206,8 @@ def bench_next(steps: int = 30) -> int:
     ratio = statistics.median(ahead) / statistics.median(baseline)
     saved = statistics.median(cold) / statistics.median(ahead)
     print(f"   ratio ahead / bare repaint = {ratio:.2f}; not-ahead / ahead = {saved:.1f}x")
-    ok = statistics.median(ahead) < 0.100
-    window.close()
-    bare.close()
-    render.close()
-    store.close()
-    tmp.cleanup()
-    # Tear the Qt objects down now, while the interpreter is whole (not at its exit).
-    window.queue._cache.clear()
-    for w in (window, bare):
-        w.deleteLater()
-    app.processEvents()
-    del window, bare, view, image, other
-    import gc
-    gc.collect()
-    return 0 if ok else 1
+    bench.close()
+    return 0 if statistics.median(ahead) < 0.100 else 1
 
 
 # ------------------------------------------------------------------------- 2. start-up
