@@ -325,10 +325,7 @@ class ReviewController:
     def main_keys(self) -> list[RenderKey]:
         """What to render for the review, most urgent first: the face on screen, the neutral face
         (Space), then the next samples (rendered ahead, so "next" shows at once)."""
-        keys: list[RenderKey] = []
-        shown = self.shown_key()
-        if shown is not None:
-            keys.append(shown)
+        keys = [self.shown_key()]
         target = self.current_target
         if target is not None:
             keys.append(self.key_for(target))
@@ -339,8 +336,6 @@ class ReviewController:
                 keys.append(self.key_for(self.targets[i]))
             if self.position > 0:
                 keys.append(self.key_for(self.targets[self.position - 1]))
-        else:
-            keys.append(self.neutral_key())
         return list(dict.fromkeys(keys))
 
     def batch_keys(self, candidate_ids: list[Any]) -> list[RenderKey]:

@@ -219,9 +219,7 @@ class MainWindow(QMainWindow):
 
     def _request_renders(self) -> None:
         c = self.controller
-        shown = c.shown_key()
-        self.face.want(shown, "Rendering..." if shown is not None else
-                       "No candidate yet: pick a word or a point on the wheel, then Generate")
+        self.face.want(c.shown_key())  # the neutral head until something is generated
         if self.queue.unavailable is not None:
             # no renderer: said once; the review goes on without pictures
             self.face.set_message("Rendering is unavailable: " + self.queue.unavailable
