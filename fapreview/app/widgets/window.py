@@ -84,6 +84,7 @@ class MainWindow(QMainWindow):
     # -- building ------------------------------------------------------------------------------
 
     def _build(self) -> None:
+        left = self._build_request_side()
         self.tabs = QTabWidget()
         self.tabs.setObjectName("tabs")
         self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
@@ -92,7 +93,7 @@ class MainWindow(QMainWindow):
         self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
         self.table = FapTable()
         splitter = QSplitter(Qt.Orientation.Horizontal)
-        splitter.addWidget(self._build_request_side())
+        splitter.addWidget(left)
         splitter.addWidget(self.tabs)
         splitter.addWidget(self.table)
         for i, stretch in enumerate((0, 1, 0)):
