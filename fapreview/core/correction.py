@@ -15,9 +15,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from .errors import FapreviewError, ProfileError
+from .errors import FapreviewError, ProfileError, brief
 from .faps import FAPS, HIGH_LEVEL, fap_number
 from .profile import Profile, Range, centre_value, check_range
+from .values import fap_value
 
 MAX_REASON = 2000
 
@@ -87,7 +88,10 @@ class Correction:
         ranges = {}
         for key, rng in self.ranges.items():
             num = _low_level(key, f"--set {key}")
-            _, ranges[num] = check_range("the correction", num, rng)
+            try:
+                _, ranges[num] = check_range("the correction", num, rng)
+            except ProfileError as err:
+                raise CorrectionError(f"--set {num}: {_without_prefix(err)}") from None
         drop = frozenset(_low_level(k, f"--drop {k}") for k in self.drop)
         both = sorted(drop & set(ranges))
         if both:
@@ -97,7 +101,7 @@ class Correction:
             num = _low_level(key, f"--value {key}")
             if num in drop:
                 raise CorrectionError(f"FAP {num} is dropped, so the sample cannot keep a value for it")
-            values[num] = _whole(value, f"--value {num}")
+            values[num] = fap_value(num, value, f"--value {num}", CorrectionError)
         object.__setattr__(self, "reason", reason)
         object.__setattr__(self, "ranges", MappingProxyType(dict(sorted(ranges.items()))))
         object.__setattr__(self, "drop", drop)
@@ -169,16 +173,25 @@ class Revised:
     sample: Mapping[int, int] | None
 
 
-def _whole(value: Any, what: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        if isinstance(value, float) and value.is_integer():
-            return int(value)
-        raise CorrectionError(f"{what}: {value!r} is not a whole number of FAP units")
-    return value
+_NUMBER = r"([+-]?[0-9]{1,4000})"  # more digits than Python converts is no FAP value either
+_RANGE = re.compile(rf"^\s*([A-Za-z_0-9]+)\s*=\s*{_NUMBER}\s*[:,]\s*{_NUMBER}\s*$", re.ASCII)
+_VALUE = re.compile(rf"^\s*([A-Za-z_0-9]+)\s*=\s*{_NUMBER}\s*$", re.ASCII)
 
 
-_RANGE = re.compile(r"^\s*([A-Za-z_0-9]+)\s*=\s*([+-]?\d+)\s*[:,]\s*([+-]?\d+)\s*$")
-_VALUE = re.compile(r"^\s*([A-Za-z_0-9]+)\s*=\s*([+-]?\d+)\s*$")
+def _words(texts: Iterable[str], pattern: re.Pattern[str], option: str, usage: str,
+           twice: str) -> dict[int, tuple[str, re.Match[str]]]:
+    """FAP -> (text, match) for each of an option's words, each FAP at most once (``twice``
+    says how a second one is called)."""
+    out: dict[int, tuple[str, re.Match[str]]] = {}
+    for text in texts:
+        m = pattern.match(text)
+        if not m:
+            raise CorrectionError(f"{option} {brief(text)}: write {usage}")
+        num = _low_level(m[1], f"{option} {text}")
+        if num in out:
+            raise CorrectionError(f"{option}: FAP {num} is {twice}")
+        out[num] = (text, m)
+    return out
 
 
 def parse_correction(reason: str, sets: Iterable[str] = (), values: Iterable[str] = (),
@@ -186,32 +199,18 @@ def parse_correction(reason: str, sets: Iterable[str] = (), values: Iterable[str
     """A correction from the command line's words: ``FAP=LO:HI``, ``FAP=V`` and ``FAP``, where FAP
     is a number or a name (``open_jaw=100:300``)."""
     ranges: dict[int, Range] = {}
-    for text in sets:
-        m = _RANGE.match(text)
-        if not m:
-            raise CorrectionError(f"--set {text!r}: write FAP=LO:HI, e.g. 3=100:300 or open_jaw=100:300")
-        num = _low_level(m[1], f"--set {text}")
-        if num in ranges:
-            raise CorrectionError(f"--set: FAP {num} is set twice")
-        lo, hi = int(m[2]), int(m[3])
+    for num, (text, m) in _words(sets, _RANGE, "--set", "FAP=LO:HI, e.g. 3=100:300 or "
+                                 "open_jaw=100:300", "set twice").items():
         try:
-            check_range("the correction", num, (lo, hi))
+            ranges[num] = check_range("the correction", num, (int(m[2]), int(m[3])))[1]
         except ProfileError as err:
             raise CorrectionError(f"--set {text}: {_without_prefix(err)}") from None
-        ranges[num] = (lo, hi)
-    edits: dict[int, int] = {}
-    for text in values:
-        m = _VALUE.match(text)
-        if not m:
-            raise CorrectionError(f"--value {text!r}: write FAP=V, e.g. 3=250")
-        num = _low_level(m[1], f"--value {text}")
-        if num in edits:
-            raise CorrectionError(f"--value: FAP {num} is given twice")
-        edits[num] = int(m[2])
+    edits = {num: int(m[2]) for num, (_, m) in
+             _words(values, _VALUE, "--value", "FAP=V, e.g. 3=250", "given twice").items()}
     dropped = [_low_level(t.strip(), f"--drop {t}") for t in drops]
     return Correction(reason, ranges, frozenset(dropped), edits)
 
 
 def _without_prefix(err: Exception) -> str:
     """A profile check's message without its "profile 'the correction', " opening."""
-    return re.sub(r"^profile 'the correction', ", "", str(err))
+    return re.sub(r"^profile 'the correction'[,:] ", "", str(err))

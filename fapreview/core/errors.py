@@ -51,3 +51,17 @@ class FapFileError(FapreviewError, ValueError):
         if line is not None:
             where = f"{where}:{line}"
         super().__init__(f"{where}: {message}")
+
+
+#: How many characters of a value a message quotes at most.
+BRIEF = 60
+
+
+def brief(value: object, limit: int = BRIEF) -> str:
+    """``repr(value)``, cut short, for quoting what a user gave in a one-line message (a hostile
+    file may hold a megabyte where a word was expected)."""
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):  # an integer too long to print, a list nested too deep
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -17,7 +17,7 @@ from typing import Literal
 
 import numpy as np
 
-from .errors import FapreviewError
+from .errors import FapreviewError, brief
 
 N_FAPS = 68
 HIGH_LEVEL = (1, 2)
@@ -87,16 +87,17 @@ LOW_LEVEL: tuple[int, ...] = tuple(range(3, N_FAPS + 1))
 
 def fap_number(key: int | str) -> int:
     """Accept a FAP as a number, a numeric string or a standard name."""
+    digits = key.strip().lstrip("Ff") if isinstance(key, str) else ""
     if isinstance(key, bool):
         raise FapreviewError(f"{key!r} is not a FAP")
     if isinstance(key, int):
         num = key
-    elif isinstance(key, str) and key.strip().lstrip("Ff").isdigit():
-        num = int(key.strip().lstrip("Ff"))
+    elif digits.isascii() and digits.isdigit() and len(digits) < 10:
+        num = int(digits)
     elif isinstance(key, str) and key in FAP_BY_NAME:
         num = FAP_BY_NAME[key]
     else:
-        raise FapreviewError(f"{key!r} is not a FAP number (1-68) or name")
+        raise FapreviewError(f"{brief(key)} is not a FAP number (1-68) or name")
     if num not in FAPS:
         raise FapreviewError(f"FAP {num} does not exist: FAPs are numbered 1-68")
     return num

@@ -13,8 +13,9 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from .errors import ProfileError
+from .errors import ProfileError, brief
 from .faps import FAPS, HIGH_LEVEL, UNIDIRECTIONAL
+from .values import BOUNDS, beyond_bound, whole
 
 Range = tuple[int, int]
 
@@ -43,46 +44,25 @@ def ranges_to_dict(faps: Mapping[int, Range]) -> dict[str, list[int]]:
     return {str(k): [lo, hi] for k, (lo, hi) in faps.items()}
 
 
-def _as_int(value: Any, what: str) -> int:
-    if isinstance(value, bool):
-        raise ProfileError(f"{what} is {value!r}, not an integer")
-    if isinstance(value, int):
-        return value
-    if isinstance(value, float):
-        if math.isnan(value) or math.isinf(value):
-            raise ProfileError(f"{what} is {value}, not a finite integer")
-        if value.is_integer():
-            return int(value)
-        raise ProfileError(f"{what} is {value}, not an integer (FAP values are whole FAP units)")
-    try:  # numpy integers and the like
-        import numbers
-
-        if isinstance(value, numbers.Integral):
-            return int(value)
-        if isinstance(value, numbers.Real):
-            return _as_int(float(value), what)
-    except ProfileError:
-        raise
-    raise ProfileError(f"{what} is {value!r}, not an integer")
-
-
-def _fap_key(key: Any, name: str) -> int:
-    if type(key) is str and key.isdigit():
+def fap_key(key: Any, name: str) -> int:
+    """A low-level FAP number (3-68) from a JSON key (\"3\"), a number or \"F3\"; ``name`` is the
+    profile (or other owner) the message names."""
+    if type(key) is str and key.isascii() and key.isdigit():
         key = int(key)  # a JSON key
     if type(key) is int and key in FAPS and key not in HIGH_LEVEL:
         return key  # the common case, without building a message
-    where = f"profile {name!r}"
+    where = f"profile {brief(name)}"
     if isinstance(key, bool):
         raise ProfileError(f"{where}: {key!r} is not a FAP number")
     if isinstance(key, str):
         text = key.strip()
         if text.upper().startswith("F"):
             text = text[1:]
-        if not text.isdigit():
-            raise ProfileError(f"{where}: {key!r} is not a FAP number")
+        if not (text.isascii() and text.isdigit()):
+            raise ProfileError(f"{where}: {brief(key)} is not a FAP number")
         key = int(text)
     if not isinstance(key, int):
-        raise ProfileError(f"{where}: {key!r} is not a FAP number")
+        raise ProfileError(f"{where}: {brief(key)} is not a FAP number")
     if key not in FAPS:
         raise ProfileError(f"{where}: FAP {key} does not exist (FAPs are 1-68)")
     if key in HIGH_LEVEL:
@@ -93,19 +73,26 @@ def _fap_key(key: Any, name: str) -> int:
 
 
 def check_range(name: str, fap: Any, rng: Any) -> tuple[int, Range]:
-    """Validate one (FAP, [lo, hi]) entry of profile ``name`` and return it normalised."""
-    num = _fap_key(fap, name)
+    """Validate one (FAP, [lo, hi]) entry of profile ``name`` and return it normalised: whole
+    numbers, lo <= hi, within the FAP's bound (:data:`~fapreview.core.values.BOUNDS`), and not
+    below 0 for a unidirectional FAP."""
+    num = fap_key(fap, name)
     if isinstance(rng, (list, tuple)) and len(rng) == 2 and type(rng[0]) is int and type(rng[1]) is int:
         lo, hi = rng  # the common case, without building a message
-        if lo <= hi and (lo >= 0 or num not in UNIDIRECTIONAL):
+        bound = BOUNDS[num]
+        if -bound <= lo <= hi <= bound and (lo >= 0 or num not in UNIDIRECTIONAL):
             return num, (lo, hi)
-    where = f"profile {name!r}, FAP {num} ({FAPS[num].name})"
-    if isinstance(rng, (str, bytes)) or not hasattr(rng, "__len__") or len(rng) != 2:
-        raise ProfileError(f"{where}: a range is two numbers [lo, hi], got {rng!r}")
-    lo = _as_int(rng[0], f"{where}: lower bound")
-    hi = _as_int(rng[1], f"{where}: upper bound")
+    where = f"profile {brief(name)}, FAP {num} ({FAPS[num].name})"
+    if isinstance(rng, (str, bytes, Mapping)) or not hasattr(rng, "__getitem__") \
+            or not hasattr(rng, "__len__") or len(rng) != 2:
+        raise ProfileError(f"{where}: a range is two numbers [lo, hi], got {brief(rng)}")
+    lo = whole(rng[0], f"{where}: lower bound", ProfileError)
+    hi = whole(rng[1], f"{where}: upper bound", ProfileError)
     if lo > hi:
         raise ProfileError(f"{where}: lower bound {lo} is above upper bound {hi}")
+    problem = beyond_bound(num, lo) or beyond_bound(num, hi)
+    if problem:
+        raise ProfileError(f"profile {brief(name)}: {problem}")
     if num in UNIDIRECTIONAL and lo < 0:
         raise ProfileError(
             f"{where}: this FAP is unidirectional and cannot go below 0, got [{lo}, {hi}]"
@@ -128,7 +115,13 @@ class Profile:
     provenance: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        checked = dict(check_range(self.name, k, v) for k, v in self.faps.items())
+        checked: dict[int, Range] = {}
+        for key, rng in self.faps.items():
+            num, checked_range = check_range(self.name, key, rng)
+            if num in checked:
+                raise ProfileError(f"profile {brief(self.name)}: FAP {num} ({FAPS[num].name}) is "
+                                   f"given twice (the later {brief(key)} would silently win)")
+            checked[num] = checked_range
         object.__setattr__(self, "faps", MappingProxyType(dict(sorted(checked.items()))))
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 

@@ -8,11 +8,14 @@ FAPs are clipped at 0.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from .errors import RuleError
 from .faps import FAPS, UNIDIRECTIONAL
 from .profile import Profile, Range, centre, length, round_half_away
+from .values import BOUNDS
 
 FloatRange = tuple[float, float]
 
@@ -98,18 +101,28 @@ def rule4(x: FloatRange, r: float) -> FloatRange:
 
 
 def finish(fap: int, raw: FloatRange | None) -> tuple[Range | None, tuple[str, ...]]:
-    """Round half away from zero, then clip unidirectional FAPs at 0."""
+    """Clip at the FAP's bound (:data:`~fapreview.core.values.BOUNDS`, which only an extreme
+    activation ratio can pass), round half away from zero, then clip unidirectional FAPs at 0;
+    every clip is noted."""
     if raw is None:
         return None, ("dropped: the intersection is empty",)
+    if math.isnan(raw[0]) or math.isnan(raw[1]):
+        raise RuleError(f"FAP {fap} ({FAPS[fap].name}): the rules make no number (NaN); an "
+                        "activation ratio is too large")
+    notes: tuple[str, ...] = ()
+    bound = BOUNDS[fap]
+    if raw[0] < -bound or raw[1] > bound:
+        notes = (f"clipped at fapreview's bound for {FAPS[fap].name}, +-{bound}: the rules make "
+                 f"[{raw[0]:.4g}, {raw[1]:.4g}]",)
+        raw = (min(max(raw[0], -bound), bound), min(max(raw[1], -bound), bound))
     lo, hi = round_half_away(raw[0]), round_half_away(raw[1])
     if lo > hi:  # rounding cannot do this, but an intersection of width < 1 can round oddly
         return None, ("dropped: the range vanished when rounded",)
-    notes: tuple[str, ...] = ()
     if fap in UNIDIRECTIONAL and lo < 0:
         lo, hi = max(lo, 0), max(hi, 0)
         if hi == 0:
-            return None, (f"dropped: unidirectional {FAPS[fap].name} clipped to [0, 0]",)
-        notes = (f"clipped at 0: {FAPS[fap].name} is unidirectional",)
+            return None, (*notes, f"dropped: unidirectional {FAPS[fap].name} clipped to [0, 0]")
+        notes += (f"clipped at 0: {FAPS[fap].name} is unidirectional",)
     return (lo, hi), notes
 
 

@@ -11,6 +11,7 @@ from fapreview.core.library import load_library
 from fapreview.core.profile import Profile
 from fapreview.core.rules import Factors
 from fapreview.core.sampling import sample_values
+from fapreview.core.values import BOUNDS
 
 LEXICON, LIBRARY = load_lexicon(), load_library()
 
@@ -19,7 +20,7 @@ LEXICON, LIBRARY = load_lexicon(), load_library()
 def ranges(draw, fap):
     lo_min = 0 if fap in UNIDIRECTIONAL else -2000
     lo = draw(st.integers(lo_min, 2000))
-    hi = draw(st.integers(lo, lo + 1500))
+    hi = draw(st.integers(lo, min(lo + 1500, BOUNDS[fap])))  # within the bound (issue #13)
     return lo, hi
 
 
