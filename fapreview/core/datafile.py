@@ -7,30 +7,128 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .errors import FapreviewError
+from .errors import FapreviewError, brief
 
 
-def read_text(path: str | Path, what: str, error: type[FapreviewError]) -> str:
+#: The most a JSON data file (lexicon, library, candidates file) may hold: far more than any
+#: fapreview writes, and a stop for an endless stream (``--library /dev/zero``).
+MAX_JSON_BYTES = 64 * 2**20
+#: How deeply a JSON file may nest arrays and objects (fapreview's own files nest 8 deep or less).
+MAX_DEPTH = 100
+
+Fail = Callable[[str], FapreviewError]
+
+
+def _size(n: int) -> str:
+    return f"{n / 2**20:g} MiB" if n >= 2**20 else f"{n} bytes"
+
+
+def read_bytes(path: str | Path, what: str, fail: Fail, limit: int | None = None) -> bytes:
+    """The bytes of ``path``, at most ``limit`` of them (:data:`MAX_JSON_BYTES` by default), so
+    that an endless or huge stream is refused instead of read for ever; ``fail(message)`` makes
+    the error (the message names no file, so that each kind of file can say where its way)."""
+    limit = MAX_JSON_BYTES if limit is None else limit
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as err:
+        raise fail(f"cannot read the {what} ({err.strerror or err})") from None
+    if len(data) > limit:
+        raise fail(f"the {what} is larger than {_size(limit)}, the most fapreview reads "
+                   "(is it an endless stream?)")
+    return data
+
+
+def read_text(path: str | Path, what: str, error: type[FapreviewError],
+              limit: int | None = None) -> str:
     """The UTF-8 text of ``path``; ``what`` names the kind of file in the message."""
     file = Path(path)
+    data = read_bytes(file, what, lambda message: error(f"{file}: {message}"), limit)
     try:
-        return file.read_text("utf-8")
-    except OSError as err:
-        raise error(f"{file}: cannot read the {what} ({err.strerror})") from None
-    except UnicodeDecodeError:
-        raise error(f"{file}: not a UTF-8 text file") from None
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        raise error(f"{file}:{line}: not a UTF-8 text file") from None
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _JsonProblem(f"the key {brief(key)} appears twice in one object (the later "
+                               "one would silently win)")
+        out[key] = value
+    return out
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise _JsonProblem(f"{brief(text)} is not a finite number")
+    return value
+
+
+def _no_constant(text: str) -> Any:
+    raise _JsonProblem(f"{text} is not a finite number (JSON has no {text})")
+
+
+class _JsonProblem(ValueError):
+    """What the JSON hooks find wrong (raised inside json.loads, turned into the caller's error)."""
+
+
+def _check_tree(data: Any) -> None:
+    """Refuse nesting deeper than :data:`MAX_DEPTH` and text that is not Unicode (a lone
+    surrogate such as ``"\\ud800"``, which no UTF-8 file can hold), without recursion."""
+    stack = [(data, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if isinstance(node, (dict, list)):
+            if depth > MAX_DEPTH:
+                raise _JsonProblem(f"arrays and objects nested more than {MAX_DEPTH} deep")
+            items = list(node.items()) if isinstance(node, dict) else [(None, v) for v in node]
+            for key, value in items:
+                if key is not None:
+                    _check_text(key)
+                stack.append((value, depth + 1))
+        elif isinstance(node, str):
+            _check_text(node)
+
+
+def _check_text(text: str) -> None:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise _JsonProblem(f"the text {brief(text)} is not valid Unicode (a lone surrogate)") from None
+
+
+def loads(text: str, origin: str, error: type[FapreviewError]) -> Any:
+    """The JSON value of ``text``, refusing what would be lost or silently changed on the way in:
+    duplicate keys, numbers that are not finite (NaN, 1e400), integers of thousands of digits,
+    nesting deeper than :data:`MAX_DEPTH`, text that is not Unicode."""
+    try:
+        data = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=_finite_float,
+                          parse_constant=_no_constant)
+        _check_tree(data)
+        return data
+    except json.JSONDecodeError as err:
+        raise error(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
+    except _JsonProblem as err:
+        raise error(f"{origin}: not usable JSON: {err}") from None
+    except RecursionError:
+        raise error(f"{origin}: not usable JSON: arrays and objects nested more than "
+                    f"{MAX_DEPTH} deep") from None
+    except ValueError as err:  # e.g. an integer of more digits than Python converts
+        raise error(f"{origin}: not usable JSON: {brief(str(err), 120)}") from None
 
 
 def parse_json(text: str, origin: str, fmt: str, what: str,
                error: type[FapreviewError]) -> dict[str, Any]:
     """A JSON object whose ``"format"`` is ``fmt``."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise error(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
+    data = loads(text, origin, error)
     if not isinstance(data, dict) or data.get("format") != fmt:
         raise error(f"{origin}: not a {what} (expected \"format\": \"{fmt}\")")
     return data

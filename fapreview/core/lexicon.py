@@ -17,10 +17,13 @@ from types import MappingProxyType
 from typing import Any
 
 from .datafile import canonical_sha256, parse_json, read_text
-from .errors import LexiconError, UnknownTermError
+from .errors import FapreviewError, LexiconError, UnknownTermError, brief
+from .wheel import scale_problem
 
 ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
 FORMAT = "fapreview-lexicon"
+#: The longest word a lexicon holds or a request names.
+MAX_TERM = 100
 
 
 @dataclass(frozen=True)
@@ -56,33 +59,50 @@ class Entry:
 
 
 def _number(raw: Any, what: str) -> float:
-    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
-        raise LexiconError(f"{what} is {raw!r}, not a number")
-    value = float(raw)
-    if not math.isfinite(value):
-        raise LexiconError(f"{what} is {raw}, not a finite number")
-    if not -3.5 <= value <= 3.5:
-        raise LexiconError(f"{what} is {raw}, outside Whissell's scale (about -3 to +3)")
-    return value
+    problem = scale_problem(raw, what)
+    if problem:
+        raise LexiconError(problem)
+    return float(raw)
+
+
+def _text(raw: Any, what: str) -> str | None:
+    if raw is not None and not isinstance(raw, str):
+        raise LexiconError(f"{what} must be text, got {brief(raw)}")
+    return raw
+
+
+def check_term(term: Any, error: type[FapreviewError] = LexiconError) -> str:
+    """A word as the lexicon keys it (stripped, lower case), or ``error`` saying why it is none."""
+    if not isinstance(term, str):
+        raise error(f"a word is text, got {brief(term)}")
+    key = term.strip().lower()
+    if not key:
+        raise error("the word is empty: give an emotion word (`fapreview lexicon` lists them)")
+    if len(key) > MAX_TERM:
+        raise error(f"the word {brief(key)} has {len(key)} characters; words have at most {MAX_TERM}")
+    return key
 
 
 def _archetype(raw: Any, what: str) -> str:
     if raw not in ARCHETYPES:
-        raise LexiconError(f"{what} is {raw!r}, not one of {', '.join(ARCHETYPES)}")
+        raise LexiconError(f"{what} is {brief(raw)}, not one of {', '.join(ARCHETYPES)}")
     return str(raw)
 
 
 def parse_entry(raw: Any, origin: str) -> Entry:
     """One entry from its JSON object; ``origin`` names the file for error messages."""
-    if not isinstance(raw, dict) or not isinstance(raw.get("term"), str) or not raw["term"].strip():
-        raise LexiconError(f"{origin}: every entry needs a 'term' (a word), got {raw!r}")
-    term = raw["term"].strip().lower()
+    if not isinstance(raw, dict) or "term" not in raw:
+        raise LexiconError(f"{origin}: every entry needs a 'term' (a word), got {brief(raw)}")
+    try:
+        term = check_term(raw["term"])
+    except LexiconError as err:
+        raise LexiconError(f"{origin}: {err}") from None
     where = f"{origin}: entry {term!r}"
     if raw.get("remove") is True:
         if set(raw) - {"term", "remove", "source", "reason"}:
             raise LexiconError(f"{where}: a removal holds only 'term' and 'remove' (and a reason)")
-        return Entry(term, math.nan, math.nan, "removed", origin=origin, reason=raw.get("reason"),
-                     removed=True)
+        return Entry(term, math.nan, math.nan, "removed", origin=origin,
+                     reason=_text(raw.get("reason"), f"{where}: 'reason'"), removed=True)
     known = {"term", "activation", "evaluation", "source", "anchor_of", "category", "pair",
              "provisional", "reason", "note"}
     unknown = sorted(set(raw) - known)
@@ -107,7 +127,7 @@ def parse_entry(raw: Any, origin: str) -> Entry:
     provisional = raw.get("provisional", False)
     if not isinstance(provisional, bool):
         raise LexiconError(f"{where}: 'provisional' must be true or false")
-    reason = raw.get("reason")
+    reason = _text(raw.get("reason"), f"{where}: 'reason'")
     if provisional and not (isinstance(reason, str) and reason.strip()):
         raise LexiconError(f"{where}: a provisional entry must give its 'reason'")
     return Entry(
@@ -120,17 +140,32 @@ def parse_entry(raw: Any, origin: str) -> Entry:
         pair=pair,
         provisional=provisional,
         reason=reason,
-        note=raw.get("note"),
+        note=_text(raw.get("note"), f"{where}: 'note'"),
         origin=origin,
     )
 
 
 def _read_entries(text: str, origin: str) -> list[Entry]:
+    """The entries of one file, each word at most once and each archetype anchored at most once
+    (in one file a second entry would silently win over the first)."""
     data = parse_json(text, origin, FORMAT, "lexicon file", LexiconError)
     entries = data.get("entries")
     if not isinstance(entries, list):
         raise LexiconError(f"{origin}: 'entries' must be a list")
-    return [parse_entry(raw, origin) for raw in entries]
+    out = [parse_entry(raw, origin) for raw in entries]
+    seen: dict[str, int] = {}
+    anchored: dict[str, str] = {}
+    for i, entry in enumerate(out):
+        if entry.term in seen:
+            raise LexiconError(f"{origin}: the file gives {entry.term!r} twice (entries "
+                               f"{seen[entry.term] + 1} and {i + 1}); keep one")
+        seen[entry.term] = i
+        if entry.anchor_of is not None:
+            if entry.anchor_of in anchored:
+                raise LexiconError(f"{origin}: {entry.anchor_of} is anchored twice, by "
+                                   f"{anchored[entry.anchor_of]!r} and {entry.term!r}; keep one")
+            anchored[entry.anchor_of] = entry.term
+    return out
 
 
 class Lexicon(Mapping[str, Entry]):
@@ -160,7 +195,7 @@ class Lexicon(Mapping[str, Entry]):
 
     def lookup(self, term: str) -> Entry:
         """The entry for ``term``, or an error that suggests the nearest words."""
-        key = term.strip().lower()
+        key = check_term(term)
         if key in self._entries:
             return self._entries[key]
         for entry in self._entries.values():  # an archetype's name means its anchor

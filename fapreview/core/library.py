@@ -15,7 +15,7 @@ from types import MappingProxyType
 from typing import Any
 
 from .datafile import canonical_sha256, parse_json, read_text
-from .errors import FapreviewError, LibraryError
+from .errors import FapreviewError, LibraryError, brief
 from .profile import Profile, ranges_to_dict
 
 FORMAT = "fapreview-library"
@@ -34,22 +34,24 @@ def profile_to_dict(profile: Profile) -> dict[str, Any]:
 
 def profile_from_dict(raw: Any, origin: str) -> Profile:
     if not isinstance(raw, dict):
-        raise LibraryError(f"{origin}: every profile is a JSON object, got {raw!r}")
+        raise LibraryError(f"{origin}: every profile is a JSON object, got {brief(raw)}")
     name = raw.get("id")
-    if not isinstance(name, str) or not name:
-        raise LibraryError(f"{origin}: a profile has no 'id'")
+    if not isinstance(name, str) or not name.strip():
+        raise LibraryError(f"{origin}: a profile has no 'id' (a name)")
     archetype = raw.get("archetype")
     if not isinstance(archetype, str) or not archetype:
-        raise LibraryError(f"{origin}: profile {name!r} names no 'archetype'")
+        raise LibraryError(f"{origin}: profile {brief(name)} names no 'archetype'")
     index = raw.get("index")
     if isinstance(index, bool) or not isinstance(index, int) or index < 0:
-        raise LibraryError(f"{origin}: profile {name!r} needs an 'index' (0, 1, ...)")
+        raise LibraryError(f"{origin}: profile {brief(name)} needs an 'index' (0, 1, ...)")
     faps = raw.get("faps")
     if not isinstance(faps, dict) or not faps:
-        raise LibraryError(f"{origin}: profile {name!r} has no 'faps'")
+        raise LibraryError(f"{origin}: profile {brief(name)} has no 'faps'")
     provenance = raw.get("provenance")
-    if not isinstance(provenance, dict) or not provenance.get("source"):
-        raise LibraryError(f"{origin}: profile {name!r} must record its provenance ('source')")
+    if not isinstance(provenance, dict) or not isinstance(provenance.get("source"), str) \
+            or not provenance["source"].strip():
+        raise LibraryError(f"{origin}: profile {brief(name)} must record its provenance ('source', "
+                           "a text that says where its numbers came from)")
     try:
         return Profile.create(name, faps, archetype, index, provenance)
     except FapreviewError as err:
@@ -64,7 +66,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
         names: set[str] = set()
         for profile in profiles:
             if profile.name in names:
-                raise LibraryError(f"{origin}: two profiles are called {profile.name!r}")
+                raise LibraryError(f"{origin}: two profiles are called {brief(profile.name)}")
             names.add(profile.name)
             grouped.setdefault(str(profile.archetype), []).append(profile)
         ordered: dict[str, tuple[Profile, ...]] = {}
@@ -73,7 +75,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
             indices = [p.index for p in group]
             if indices != list(range(len(group))):
                 raise LibraryError(
-                    f"{origin}: the profiles of {archetype!r} must be numbered 0, 1, ... "
+                    f"{origin}: the profiles of {brief(archetype)} must be numbered 0, 1, ... "
                     f"without gaps, got {indices}"
                 )
             ordered[archetype] = tuple(group)
@@ -94,7 +96,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
             return self._profiles[archetype]
         except KeyError:
             raise LibraryError(
-                f"the library ({self.origin}) has no profile of {archetype!r}; "
+                f"the library ({self.origin}) has no profile of {brief(archetype)}; "
                 f"it holds {', '.join(sorted(self._profiles)) or 'nothing'}"
             ) from None
 

@@ -13,9 +13,24 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
-from .errors import RuleError
+from .errors import RuleError, brief
 
 AngleForm = Literal["atan2", "atan"]
+#: Whissell's scale runs from about -3 to +3; a lexicon entry or a point may go to 3.5 either way.
+SCALE_LIMIT = 3.5
+
+
+def scale_problem(value: object, what: str) -> str | None:
+    """Why ``value`` cannot be an activation or an evaluation (``what`` names it), or None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f"{what} is {brief(value)}, not a number"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{what} is {value}, not a finite number"
+    if not -SCALE_LIMIT <= value <= SCALE_LIMIT:
+        shown = f"{value:g}" if isinstance(value, float) else brief(value)
+        return (f"{what} is {shown}, outside Whissell's scale (about -3 to +3; fapreview takes "
+                f"-{SCALE_LIMIT:g} to {SCALE_LIMIT:g})")
+    return None
 
 
 def angle(activation: float, evaluation: float, form: AngleForm = "atan2") -> float:
