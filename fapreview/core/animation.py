@@ -7,16 +7,26 @@ paper's supplement and the animated `.fap` file a player reads are the same fram
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from .errors import FapFileError
+from .errors import FapFileError, brief
 from .profile import round_half_away
 
 DEFAULT_FPS = 25
 MAX_FPS = 1000
 MAX_SECONDS = 60.0
+#: The most frames an animation has: three phases of MAX_SECONDS at MAX_FPS.
+MAX_FRAMES = 3 * int(MAX_SECONDS) * MAX_FPS
+
+
+def check_fps(fps: object) -> int:
+    """The one rule for a frame rate, in the writer, the reader and every animation: a whole
+    number of frames per second, 1-1000, since players read it as one."""
+    if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= MAX_FPS:
+        raise FapFileError(f"the frame rate (fps) must be a whole number 1-{MAX_FPS} (players read "
+                           f"it as one), got {fps if isinstance(fps, str) else brief(fps)}")
+    return fps
 
 
 @dataclass(frozen=True)
@@ -29,13 +39,11 @@ class Timing:
     offset: float = 0.5
 
     def __post_init__(self) -> None:
-        if isinstance(self.fps, bool) or not isinstance(self.fps, int) or not 1 <= self.fps <= MAX_FPS:
-            raise FapFileError(
-                f"fps must be a whole number 1-{MAX_FPS} (players read it as one), got {self.fps!r}")
+        check_fps(self.fps)
         for what, secs in (("onset", self.onset), ("apex", self.apex), ("offset", self.offset)):
             if isinstance(secs, bool) or not isinstance(secs, (int, float)) \
-                    or not (math.isfinite(secs) and 0 <= secs <= MAX_SECONDS):
-                raise FapFileError(f"{what} must be 0-{MAX_SECONDS:g} seconds, got {secs!r}")
+                    or not 0 <= secs <= MAX_SECONDS:  # NaN compares False
+                raise FapFileError(f"{what} must be 0-{MAX_SECONDS:g} seconds, got {brief(secs)}")
 
     @property
     def phase_frames(self) -> tuple[int, int, int]:

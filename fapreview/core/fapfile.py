@@ -9,24 +9,40 @@ sub-fields of FAP 1 (4 integers) and FAP 2 (6 integers).
 
 from __future__ import annotations
 
-import math
 import os
 import re
-import tempfile
+import secrets
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .animation import DEFAULT_FPS, Timing
-from .errors import FapFileError
+from .animation import DEFAULT_FPS, MAX_FRAMES, Timing, check_fps
+from .datafile import read_bytes
+from .errors import FapFileError, brief
 from .faps import FAPS, HIGH_LEVEL, N_FAPS, UNIDIRECTIONAL
 from .profile import round_half_away
+from .values import BOUNDS, beyond_bound, check_values, fap_value
 
 VERSION = "2.1"
+#: The sub-fields of the high-level FAPs in a value line, each with its legal range
+#: (reference mpeg4.md 1.1): FAP 1 viseme, FAP 2 expression.
+SUBFIELD_RANGES: Mapping[int, tuple[tuple[str, int, int], ...]] = {
+    1: (("viseme_select1", 0, 14), ("viseme_select2", 0, 14), ("viseme_blend", 0, 63),
+        ("viseme_def", 0, 1)),
+    2: (("expression_select1", 0, 6), ("expression_intensity1", 0, 63),
+        ("expression_select2", 0, 6), ("expression_intensity2", 0, 63), ("init_face", 0, 1),
+        ("expression_def", 0, 1)),
+}
 #: Sub-field counts of the high-level FAPs (viseme, expression) in a value line.
-SUBFIELDS = {1: 4, 2: 6}
+SUBFIELDS = {fap: len(fields) for fap, fields in SUBFIELD_RANGES.items()}
 MAX_HEADER = 79  # VREng crashes on a header of 80 characters or more
-_INT = re.compile(r"[+-]?\d+\Z")
+#: The largest `.fap` file read: more than the longest animation the writer makes (MAX_FRAMES
+#: frames of every FAP), and a stop for an endless stream.
+MAX_FAP_BYTES = 128 * 2**20
+_INT = re.compile(r"[+-]?[0-9]+\Z")
+#: Integers longer than this are refused as such (Python converts at most 4300 digits).
+MAX_DIGITS = 4000
+_VERSION = re.compile(r"[0-9]+\.[0-9]+\Z")
 
 
 @dataclass(frozen=True)
@@ -41,7 +57,7 @@ class Frame:
 class FapSequence:
     version: str
     name: str
-    fps: float
+    fps: int
     frames: tuple[Frame, ...]
 
 
@@ -62,11 +78,7 @@ def _check_values(values: Mapping[int, int]) -> dict[int, int]:
             raise FapFileError(f"FAP {fap!r} does not exist (FAPs are 1-68)")
         if fap in HIGH_LEVEL:
             raise FapFileError(f"FAP {fap} ({FAPS[fap].name}) is high level; write FAPs 3-68")
-        if isinstance(value, bool) or not isinstance(value, int):
-            if isinstance(value, float) and math.isfinite(value) and value.is_integer():
-                value = int(value)
-            else:
-                raise FapFileError(f"FAP {fap}: value {value!r} is not an integer")
+        value = fap_value(fap, value, f"FAP {fap}: the value", FapFileError)
         if fap in UNIDIRECTIONAL and value < 0:  # what the reader refuses is never written
             raise FapFileError(f"FAP {fap} ({FAPS[fap].name}) is unidirectional and cannot be "
                                f"{value}")
@@ -82,8 +94,7 @@ def _frame_lines(number: int, values: Mapping[int, int], mask: set[int]) -> list
 
 def format_frames(name: str, frames: list[Mapping[int, int]], fps: int = DEFAULT_FPS) -> str:
     """A `.fap` text of several frames; every frame masks the FAPs used by any frame."""
-    if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= 1000:
-        raise FapFileError(f"fps must be a whole number 1-1000 (players read it as one), got {fps!r}")
+    check_fps(fps)
     if not frames:
         raise FapFileError("a .fap file needs at least one frame")
     checked = [_check_values(f) for f in frames]
@@ -118,12 +129,15 @@ def format_expression(name: str, values: Mapping[int, int], animated: bool = Fal
     return format_static(name, values, fps)
 
 
-def write_text_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` next to ``path`` then rename, so a failure never leaves half a file."""
+def write_text_atomic(path: str | Path, text: str, encoding: str = "ascii") -> None:
+    """Write ``text`` next to ``path`` then rename, so a failure never leaves half a file. The
+    file gets the mode every new file gets (0666 less the umask: 0644 as a rule), as the export's
+    files do."""
     target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or ".")
+    tmp = (target.parent or Path(".")) / f".{target.name}.{secrets.token_hex(6)}.tmp"
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     try:
-        with os.fdopen(fd, "w", encoding="ascii", newline="\n") as fh:
+        with os.fdopen(fd, "w", encoding=encoding, newline="\n") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
@@ -140,7 +154,10 @@ def _ints(tokens: list[str], path: str | None, lineno: int, what: str) -> list[i
     out = []
     for tok in tokens:
         if not _INT.match(tok):
-            raise FapFileError(f"{what}: {tok!r} is not an integer", path, lineno)
+            raise FapFileError(f"{what}: {brief(tok)} is not an integer", path, lineno)
+        if len(tok) > MAX_DIGITS:
+            raise FapFileError(f"{what}: an integer of {len(tok)} digits is beyond every FAP's "
+                               "bound", path, lineno)
         out.append(int(tok))
     return out
 
@@ -159,6 +176,13 @@ def parse_fap(text: str, path: str | None = None) -> FapSequence:
     version, name, fps, count = _header(lines[i], path, i + 1)
     body = lines[i + 1:]
     first = i + 2  # line number of body[0]
+    end = len(body)
+    while end > 0 and not body[end - 1].strip():
+        end -= 1
+    if end < len(body):
+        raise FapFileError("blank line at the end of the file: a .fap file ends with its last "
+                           "value line (players such as VREng and Greta break on blank lines)",
+                           path, first + end)
     frames: list[Frame] = []
     for j in range(0, len(body), 2):
         mask = _mask(body[j], path, first + j)
@@ -172,25 +196,26 @@ def parse_fap(text: str, path: str | None = None) -> FapSequence:
     return FapSequence(version, name, fps, tuple(frames))
 
 
-def _header(line: str, path: str | None, lineno: int) -> tuple[str, str, float, int]:
-    """(version, name, frame rate, frame count) of the header line."""
+def _header(line: str, path: str | None, lineno: int) -> tuple[str, str, int, int]:
+    """(version, name, frame rate, frame count) of the header line, by the writer's rules."""
     header = line.split()
     if len(header) != 4:
-        raise FapFileError(
-            f"the header must be '<version> <name> <fps> <frames>', got {line!r}", path, lineno)
+        raise FapFileError(f"the header must be '<version> <name> <fps> <frames>', got "
+                           f"{brief(line)}", path, lineno)
     version, name, fps_text, count_text = header
+    if not _VERSION.match(version):
+        raise FapFileError(f"the version {brief(version)} is not a version number such as 2.1",
+                           path, lineno)
     try:
-        float(version)
-    except ValueError:
-        raise FapFileError(f"the version {version!r} is not a number (write 2.1)", path, lineno) from None
-    try:
-        fps = float(fps_text)
-    except ValueError:
-        raise FapFileError(f"the frame rate {fps_text!r} is not a number", path, lineno) from None
-    if not (math.isfinite(fps) and fps > 0):
-        raise FapFileError(f"the frame rate must be positive, got {fps_text}", path, lineno)
-    if not _INT.match(count_text) or int(count_text) < 1:
-        raise FapFileError(f"the frame count {count_text!r} is not a whole number >= 1", path, lineno)
+        fps = check_fps(int(fps_text) if _INT.match(fps_text) and len(fps_text) < 20 else fps_text)
+    except FapFileError as err:
+        raise FapFileError(str(err), path, lineno) from None
+    if not _INT.match(count_text) or count_text.startswith("-") or not count_text.strip("+0"):
+        raise FapFileError(f"the frame count {brief(count_text)} is not a whole number >= 1",
+                           path, lineno)
+    if len(count_text) > 20 or int(count_text) > MAX_FRAMES:
+        raise FapFileError(f"the header says {brief(count_text)} frames; fapreview reads at most "
+                           f"{MAX_FRAMES} (3 minutes at the highest frame rate)", path, lineno)
     return version, name, fps, int(count_text)
 
 
@@ -206,7 +231,7 @@ def _mask(line: str, path: str | None, lineno: int) -> tuple[bool, ...]:
         raise FapFileError(f"a mask line has 68 flags, this one has {len(flags)}", path, lineno)
     if any(f not in ("0", "1") for f in flags):
         bad = next(f for f in flags if f not in ("0", "1"))
-        raise FapFileError(f"mask flags are 0 or 1, got {bad!r}", path, lineno)
+        raise FapFileError(f"mask flags are 0 or 1, got {brief(bad)}", path, lineno)
     return tuple(f == "1" for f in flags)
 
 
@@ -218,7 +243,7 @@ def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, l
     tokens = _ints(line.split(), path, lineno, "value line")
     number, rest = tokens[0], tokens[1:]
     if number != expected:
-        raise FapFileError(f"frame number {number}, expected {expected} (frames are "
+        raise FapFileError(f"frame number {brief(number)}, expected {expected} (frames are "
                            "numbered 0, 1, ... in order)", path, lineno)
     values: dict[int, int] = {}
     high: dict[int, tuple[int, ...]] = {}
@@ -231,11 +256,12 @@ def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, l
                 f"FAP {fap}", path, lineno)
         if fap in SUBFIELDS:
             high[fap] = tuple(rest[pos:pos + width])
+            problem = _subfield_problem(fap, high[fap])
         else:
             values[fap] = rest[pos]
-            if fap in UNIDIRECTIONAL and rest[pos] < 0:
-                raise FapFileError(f"frame {number}: FAP {fap} ({FAPS[fap].name}) is "
-                                   f"unidirectional but is {rest[pos]}", path, lineno)
+            problem = _value_problem(fap, rest[pos])
+        if problem:
+            raise FapFileError(f"frame {number}: {problem}", path, lineno)
         pos += width
     if pos != len(rest):
         raise FapFileError(f"frame {number}: {len(rest) - pos} more values than the mask sets",
@@ -243,12 +269,53 @@ def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, l
     return Frame(number, mask, values, high)
 
 
+def _value_problem(fap: int, value: int) -> str | None:
+    if -BOUNDS[fap] <= value <= BOUNDS[fap] and (value >= 0 or fap not in UNIDIRECTIONAL):
+        return None  # the common case, without building a message
+    if fap in UNIDIRECTIONAL and value < 0:
+        return f"FAP {fap} ({FAPS[fap].name}) is unidirectional but is {brief(value)}"
+    return beyond_bound(fap, value)
+
+
+def _subfield_problem(fap: int, fields: tuple[int, ...]) -> str | None:
+    for (name, lo, hi), value in zip(SUBFIELD_RANGES[fap], fields):
+        if not lo <= value <= hi:
+            return (f"FAP {fap} ({FAPS[fap].name}): {name} is {brief(value)}, "
+                    f"outside {lo}-{hi}")
+    return None
+
+
+def high_level_notes(seq: FapSequence) -> dict[int, str]:
+    """FAP -> why, for the high-level FAPs (1 viseme, 2 expression) that ``seq`` masks: legal,
+    but players disagree on how many sub-fields they hold, and fapreview shows neither."""
+    used = sorted({f for frame in seq.frames for f in frame.high_level})
+    return {f: (f"a high-level FAP, which fapreview does not show and players read differently "
+                f"(Greta reads one integer, Xface and old Greta {SUBFIELDS[f]}); fapreview's writer "
+                "omits FAPs 1 and 2") for f in used}
+
+
+def fap_warnings(seq: FapSequence) -> list[str]:
+    """What is legal but odd in a file read: a version other than 2.1, the high-level FAPs, and
+    values far outside their practical range (each once)."""
+    out = []
+    if seq.version != VERSION:
+        out.append(f"version {seq.version}: players expect {VERSION} (VREng divides the values of "
+                   "a 2.0 file by 20, visage warns unless 2.2)")
+    out += [f"FAP {f} ({FAPS[f].name}) is masked: {why}" for f, why in high_level_notes(seq).items()]
+    peak: dict[int, int] = {}
+    for frame in seq.frames:
+        for fap, value in frame.values.items():
+            if abs(value) > abs(peak.get(fap, 0)):
+                peak[fap] = value
+    return out + check_values(peak)
+
+
 def read_fap(path: str | Path) -> FapSequence:
+    """A `.fap` file, read through :func:`~fapreview.core.datafile.read_bytes` (at most
+    :data:`MAX_FAP_BYTES`) and :func:`parse_fap`."""
     file = Path(path)
-    try:
-        raw = file.read_bytes()
-    except OSError as err:
-        raise FapFileError(f"cannot read the file ({err.strerror})", str(file)) from None
+    raw = read_bytes(file, ".fap file", lambda message: FapFileError(message, str(file)),
+                     MAX_FAP_BYTES)
     try:
         text = raw.decode("ascii")
     except UnicodeDecodeError as err:

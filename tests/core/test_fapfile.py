@@ -8,6 +8,7 @@ from fapreview.core.errors import FapFileError
 from fapreview.core.fapfile import (format_sequence, format_static, parse_fap, read_fap,
                                     write_text_atomic)
 from fapreview.core.faps import LOW_LEVEL, UNIDIRECTIONAL
+from fapreview.core.values import BOUNDS
 
 from pathlib import Path
 
@@ -52,6 +53,7 @@ def test_sequence_onset_apex_offset():
 @given(st.dictionaries(st.sampled_from(LOW_LEVEL), st.integers(-5000, 5000), min_size=1))
 def test_round_trip(values):
     values = {k: (abs(v) if k in UNIDIRECTIONAL else v) for k, v in values.items()}
+    values = {k: max(-BOUNDS[k], min(v, BOUNDS[k])) for k, v in values.items()}  # issue #13
     assert dict(parse_fap(format_static("x", values)).frames[0].values) == values
 
 
