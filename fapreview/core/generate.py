@@ -6,17 +6,16 @@ line, the store and the app all call :func:`generate`, so they cannot disagree a
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
 from types import MappingProxyType
 from typing import Any, Literal, NamedTuple
 
 from . import rules, wheel
-from .errors import RuleError
-from .lexicon import Entry, Lexicon
+from .errors import RuleError, brief
+from .lexicon import Entry, Lexicon, check_term
 from .library import Library
-from .profile import Profile
+from .profile import Profile, Range
 from .rules import Factors, TraceEntry
 from .sampling import DEFAULT_SIGMA_DIVISOR, sample_seed, sample_values
 
@@ -27,6 +26,23 @@ ACTIVATIONS: tuple[str, ...] = ("shifted", "signed", "magnitude")
 ANGLES: tuple[str, ...] = ("atan2", "atan")
 #: act(a) = a + SHIFT puts the paper's -3..+3 activation on a 1..7 scale (always positive).
 SHIFT = 4.0
+#: The rule 2 length factor goes up to this (the paper's reading is 1/3, fapreview's 1).
+MAX_LENGTH_FACTOR = 10.0
+#: sigma = length / divisor, the divisor from the whole length (1) to a hundredth of it.
+SIGMA_DIVISORS = (1.0, 100.0)
+#: The most candidates (pairs of profiles) and samples one request may make.
+MAX_CANDIDATES = 1000
+MAX_SAMPLES = 100_000
+
+
+def _real_in(value: Any, what: str, lo: float, hi: float, lo_open: bool = False) -> None:
+    """Refuse ``value`` unless it is a number in [lo, hi] (or (lo, hi] with ``lo_open``)."""
+    ok = not isinstance(value, bool) and isinstance(value, (int, float)) \
+        and (lo < value if lo_open else lo <= value) and value <= hi  # NaN compares False
+    if not ok:
+        shown = f"{value:g}" if isinstance(value, float) else brief(value)
+        span = f"more than {lo:g} and at most {hi:g}" if lo_open else f"from {lo:g} to {hi:g}"
+        raise RuleError(f"the {what} must be a number {span}, got {shown}")
 
 
 @dataclass(frozen=True)
@@ -45,20 +61,20 @@ class Options:
 
     def __post_init__(self) -> None:
         if self.weights not in WEIGHTS:
-            raise RuleError(f"weights must be one of {', '.join(WEIGHTS)}, got {self.weights!r}")
+            raise RuleError(f"weights must be one of {', '.join(WEIGHTS)}, got {brief(self.weights)}")
         if self.activation not in ACTIVATIONS:
             raise RuleError(
-                f"activation must be one of {', '.join(ACTIVATIONS)}, got {self.activation!r}")
+                f"activation must be one of {', '.join(ACTIVATIONS)}, got {brief(self.activation)}")
         if self.angle not in ANGLES:
-            raise RuleError(f"angle must be one of {', '.join(ANGLES)}, got {self.angle!r}")
-        if not (math.isfinite(self.length_factor) and self.length_factor > 0):
-            raise RuleError(f"the length factor must be positive, got {self.length_factor}")
+            raise RuleError(f"angle must be one of {', '.join(ANGLES)}, got {brief(self.angle)}")
+        _real_in(self.length_factor, "length factor", 0.0, MAX_LENGTH_FACTOR, lo_open=True)
+        if not isinstance(self.clamp, bool):
+            raise RuleError(f"clamp is true or false, got {brief(self.clamp)}")
         if isinstance(self.samples, bool) or not isinstance(self.samples, int) \
                 or not 0 <= self.samples <= 1000:
-            raise RuleError(f"samples per candidate must be 0-1000, got {self.samples!r}")
+            raise RuleError(f"samples per candidate must be 0-1000, got {brief(self.samples)}")
         sample_seed(self.seed, 0, 0)  # validates the seed
-        if not (math.isfinite(self.sigma_divisor) and self.sigma_divisor > 0):
-            raise RuleError(f"the sigma divisor must be positive, got {self.sigma_divisor}")
+        _real_in(self.sigma_divisor, "sigma divisor", *SIGMA_DIVISORS)
 
     @classmethod
     def literal(cls, **overrides: Any) -> Options:
@@ -101,14 +117,22 @@ class Request:
         has_point = self.activation is not None or self.evaluation is not None
         if (self.term is None) == (not has_point):
             raise RuleError("a request is either a word or a point (activation, evaluation)")
+        if self.term is not None:
+            check_term(self.term, RuleError)
         if has_point:
             if self.activation is None or self.evaluation is None:
                 raise RuleError("a point needs both activation and evaluation")
             for name, v in (("activation", self.activation), ("evaluation", self.evaluation)):
-                if not math.isfinite(v):
-                    raise RuleError(f"{name} is {v}, not a finite number")
-        if self.pair is not None and (len(self.pair) != 2 or self.pair[0] == self.pair[1]):
-            raise RuleError(f"a pair names two different emotions, got {self.pair!r}")
+                problem = wheel.scale_problem(v, name)
+                if problem:
+                    raise RuleError(problem)
+        if self.pair is not None:
+            if not isinstance(self.pair, (tuple, list)) or len(self.pair) != 2 \
+                    or not all(isinstance(a, str) and a for a in self.pair) or self.pair[0] == self.pair[1]:
+                raise RuleError(f"a pair names two different emotions, got {brief(self.pair)}")
+            object.__setattr__(self, "pair", tuple(self.pair))
+        if not isinstance(self.options, Options):
+            raise RuleError(f"a request's options are Options, not {type(self.options).__name__}")
 
     @property
     def label(self) -> RequestLabel:
@@ -165,13 +189,18 @@ def act(a: float, form: Activation) -> float:
 
 
 def ratio(a_i: float, a_arch: float, form: Activation, name: str) -> float:
-    """r = act(a_I) / act(a_A): how much stronger the intermediate is than the archetype."""
+    """r = act(a_I) / act(a_A): how much stronger the intermediate is than the archetype. A ratio
+    of 0 is refused: it scales every FAP to 0, and the neutral face must never pass as a word."""
     denominator = act(a_arch, form)
     if denominator == 0:
         raise RuleError(
             f"the activation ratio for {name} divides by zero under activation={form!r} "
             "(its activation is 0); use --activation shifted"
         )
+    if act(a_i, form) == 0:
+        raise RuleError(
+            f"the activation ratio for {name} is 0 under activation={form!r} (the point's "
+            "activation is 0): every FAP would be 0, the neutral face; use --activation shifted")
     return act(a_i, form) / denominator
 
 
@@ -220,16 +249,40 @@ def generate(request: Request, lexicon: Lexicon, library: Library) -> Result:
     context: dict[str, Any] = {"activation": a_i, "evaluation": e_i,
                                "strength": wheel.strength(a_i, e_i)}
     if request.pair is None and entry is not None and entry.category is not None:
-        return _same_category(request, lexicon, library, entry, context)
+        anchor = lexicon.anchor(entry.category)
+        r = ratio(a_i, anchor.activation, opts.activation, entry.category)
+        context.update({"mode": "same category", "category": entry.category,
+                        "anchor": anchor.term, "r": r})
+        made = _category_candidates(request, library, entry.category, r, entry.term, ())
+        return _result(request, made, context, lexicon, library)
 
     omega_i = wheel.angle(a_i, e_i, opts.angle)
     (a1, a2), why = choose_pair(request, lexicon, library, entry, omega_i)
-    p1s, p2s = library.profiles_of(a1), library.profiles_of(a2)
+    library.profiles_of(a1), library.profiles_of(a2)  # an emotion the library lacks, first
     e1, e2 = position(lexicon, a1), position(lexicon, a2)
     omega1 = wheel.angle(e1.activation, e1.evaluation, opts.angle)
     omega2 = wheel.angle(e2.activation, e2.evaluation, opts.angle)
-    arc = wheel.arc_between(omega1, omega2, opts.angle)
-    t = arc.position(omega_i, opts.angle)
+    context.update({"pair": [a1, a2], "pair_reason": why, "omega": omega_i})
+    for arch, anchor, omega in ((a1, e1, omega1), (a2, e2, omega2)):
+        if wheel.same_angle(omega_i, omega):
+            return _on_angle(request, lexicon, library, (arch, anchor), context)
+    t, notes = _arc_position(omega_i, (a1, omega1), (a2, omega2), opts)
+    w1, w2 = (1.0 - t, t) if opts.weights == "proximity" else (t, 1.0 - t)
+    r1 = ratio(a_i, e1.activation, opts.activation, a1)
+    r2 = ratio(a_i, e2.activation, opts.activation, a2)
+    factors = Factors(r1, r2, w1, w2, opts.length_factor, notes)
+    context.update({"mode": "pair", "omega1": omega1, "omega2": omega2, "t": t, "r1": r1,
+                    "r2": r2, "w1": w1, "w2": w2, "notes": list(notes)})
+    return _result(request, _pair_candidates(request, library, (a1, a2), factors), context,
+                   lexicon, library)
+
+
+def _arc_position(omega_i: float, start: tuple[str, float], end: tuple[str, float],
+                  opts: Options) -> tuple[float, tuple[str, ...]]:
+    """t along the arc from ``start`` to ``end`` (each an emotion and its angle), clamped to
+    [0, 1] with a note when asked; a point off the arc is an error otherwise."""
+    (a1, omega1), (a2, omega2) = start, end
+    t = wheel.arc_between(omega1, omega2, opts.angle).position(omega_i, opts.angle)
     notes: tuple[str, ...] = ()
     if not -1e-9 <= t <= 1 + 1e-9:
         where = (f"the point's angle {omega_i:.1f} deg is not on the arc from {a1} "
@@ -237,50 +290,86 @@ def generate(request: Request, lexicon: Lexicon, library: Library) -> Result:
         if not opts.clamp:
             raise RuleError(f"{where}; name another pair, or clamp with --clamp")
         notes = (f"t = {t:.3f} clamped to {min(max(t, 0.0), 1.0):.0f}: {where}",)
-        t = min(max(t, 0.0), 1.0)
-    t = min(max(t, 0.0), 1.0)
-    w1, w2 = (1.0 - t, t) if opts.weights == "proximity" else (t, 1.0 - t)
-    r1 = ratio(a_i, e1.activation, opts.activation, a1)
-    r2 = ratio(a_i, e2.activation, opts.activation, a2)
-    factors = Factors(r1, r2, w1, w2, opts.length_factor, notes)
-    context.update({"mode": "pair", "pair": [a1, a2], "pair_reason": why, "omega": omega_i,
-                    "omega1": omega1, "omega2": omega2, "t": t, "r1": r1, "r2": r2,
-                    "w1": w1, "w2": w2, "notes": list(notes)})
-    label = request.label.token
-    candidates = []
+    return min(max(t, 0.0), 1.0), notes
+
+
+def _on_angle(request: Request, lexicon: Lexicon, library: Library, on: tuple[str, Entry],
+              context: dict[str, Any]) -> Result:
+    """A point exactly on an archetype's angle is not between two archetypes (METHOD.md 3.1):
+    that archetype's own profiles, scaled by the activation ratio, and a note that says so."""
+    arch, anchor = on
+    opts = request.options
+    r = ratio(context["activation"], anchor.activation, opts.activation, arch)
+    note = (f"the point lies on {arch}'s angle ({context['omega']:.1f} deg): it is not between "
+            f"two archetypes, so {arch}'s own profiles are scaled by r = {r:.3f} (the "
+            "same-category rule, METHOD.md 3.1)")
+    context.update({"mode": "same category", "category": arch, "anchor": anchor.term, "r": r,
+                    "notes": [note]})
+    made = _category_candidates(request, library, arch, r, request.label.token, (note,))
+    return _result(request, made, context, lexicon, library)
+
+
+def _check_size(n_candidates: int, opts: Options) -> None:
+    if n_candidates > MAX_CANDIDATES or n_candidates * opts.samples > MAX_SAMPLES:
+        raise RuleError(f"the request would make {n_candidates} candidates of {opts.samples} "
+                        f"samples; fapreview makes at most {MAX_CANDIDATES} candidates and "
+                        f"{MAX_SAMPLES} samples at once (use fewer profiles or --samples)")
+
+
+def _made(label: str, m: int, merged: tuple[dict[int, Range], dict[int, TraceEntry]],
+          source: str, parents: tuple[Profile, ...], pair: tuple[str, ...], opts: Options
+          ) -> Candidate:
+    """Candidate ``m`` of a request, from the rules' ranges and trace: its profile (named
+    ``label``-m, with the profiles it came from), its id (``fear0+sadness1``) and its samples."""
+    faps, trace = merged
+    profile = Profile.create(f"{label}-m{m}", faps, label, m,
+                             {"kind": "generated", "source": source,
+                              "from": [p.name for p in parents]})
+    cid = "+".join(f"{a}{p.index}" for a, p in zip(pair, parents))
+    cand = Candidate(cid, pair, tuple(p.index or 0 for p in parents), profile,
+                     MappingProxyType(trace))
+    return _with_samples(cand, m, opts)
+
+
+def _pair_candidates(request: Request, library: Library, pair: tuple[str, str],
+                     factors: Factors) -> list[Candidate]:
+    (a1, a2), opts, label = pair, request.options, request.label.token
+    p1s, p2s = library.profiles_of(a1), library.profiles_of(a2)
+    _check_size(len(p1s) * len(p2s), opts)
+    candidates: list[Candidate] = []
     for p1 in p1s:
         for p2 in p2s:
-            faps, trace = rules.merge(p1, p2, factors)
-            m = len(candidates)
-            profile = Profile.create(
-                f"{label}-m{m}", faps, label, m,
-                {"kind": "generated", "source": "fapreview rules (METHOD.md 3)",
-                 "from": [p1.name, p2.name]})
-            cid = f"{a1}{p1.index}+{a2}{p2.index}"
-            cand = Candidate(cid, (a1, a2), (p1.index or 0, p2.index or 0), profile,
-                             MappingProxyType(trace))
-            candidates.append(_with_samples(cand, m, opts))
-    return Result(request, tuple(candidates), MappingProxyType(context), lexicon.digest,
-                  library.digest)
+            candidates.append(_made(label, len(candidates), rules.merge(p1, p2, factors),
+                                    "fapreview rules (METHOD.md 3)", (p1, p2), pair, opts))
+    return candidates
 
 
-def _same_category(request: Request, lexicon: Lexicon, library: Library, entry: Entry,
-                   context: dict[str, Any]) -> Result:
-    assert entry.category is not None
-    arch = entry.category
-    anchor = lexicon.anchor(arch)
-    r = ratio(entry.activation, anchor.activation, request.options.activation, arch)
-    context.update({"mode": "same category", "category": arch, "anchor": anchor.term, "r": r})
-    candidates = []
-    for p in library.profiles_of(arch):
-        faps, trace = rules.same_category(p, r)
-        m = len(candidates)
-        profile = Profile.create(
-            f"{entry.term}-m{m}", faps, entry.term, m,
-            {"kind": "generated", "source": "fapreview same-category rule (METHOD.md 3.3)",
-             "from": [p.name]})
-        cand = Candidate(f"{arch}{p.index}", (arch,), (p.index or 0,), profile,
-                         MappingProxyType(trace))
-        candidates.append(_with_samples(cand, m, request.options))
+def _category_candidates(request: Request, library: Library, arch: str, r: float, label: str,
+                         notes: tuple[str, ...]) -> list[Candidate]:
+    """X_I = r * X_A for every profile of ``arch`` (a word of its category, or a point on its
+    angle); ``label`` names the profiles."""
+    profiles = library.profiles_of(arch)
+    _check_size(len(profiles), request.options)
+    return [_made(label, m, rules.same_category(p, r, notes),
+                  "fapreview same-category rule (METHOD.md 3.3)", (p,), (arch,), request.options)
+            for m, p in enumerate(profiles)]
+
+
+def _result(request: Request, candidates: list[Candidate], context: dict[str, Any],
+            lexicon: Lexicon, library: Library) -> Result:
+    """The result, with every candidate that came out as the neutral face (each FAP 0 or
+    dropped) noted in the context and its trace; when all of them did, an error: the neutral
+    face must never pass as the word."""
+    neutral = [i for i, c in enumerate(candidates) if not any(lo or hi for lo, hi in c.faps.values())]
+    if candidates and len(neutral) == len(candidates):
+        raise RuleError(f"every candidate for {request.label.text} comes out as the neutral face "
+                        "(each FAP 0 or dropped): the activation ratios are too small to move the "
+                        "face; use --activation shifted or another point")
+    for i in neutral:
+        c = candidates[i]
+        note = f"candidate {c.id} is the neutral face: every FAP is 0 or dropped"
+        context["notes"] = [*context.get("notes", []), note]
+        trace = {f: replace(e, notes=(*e.notes, note)) for f, e in c.trace.items()}
+        candidates[i] = replace(c, trace=MappingProxyType(trace))
     return Result(request, tuple(candidates), MappingProxyType(context), lexicon.digest,
                   library.digest)

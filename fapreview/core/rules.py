@@ -150,15 +150,17 @@ def merge(p1: Profile, p2: Profile, f: Factors) -> tuple[dict[int, Range], dict[
     return faps, trace
 
 
-def same_category(p: Profile, r: float) -> tuple[dict[int, Range], dict[int, TraceEntry]]:
-    """A word of an archetype's own category (terrified from fear): X_I = r * X_A for every FAP."""
+def same_category(p: Profile, r: float, notes: tuple[str, ...] = ()
+                  ) -> tuple[dict[int, Range], dict[int, TraceEntry]]:
+    """A word of an archetype's own category (terrified from fear), or a point on its angle:
+    X_I = r * X_A for every FAP; ``notes`` go into every FAP's trace."""
     faps: dict[int, Range] = {}
     trace: dict[int, TraceEntry] = {}
     for fap, x in p.faps.items():
         raw = scale(r, x)
-        result, notes = finish(fap, raw)
+        result, own = finish(fap, raw)
         trace[fap] = TraceEntry(fap, SAME_CATEGORY, (x, None), (r, None), (None, None), raw,
-                                result, notes)
+                                result, notes + own)
         if result is not None:
             faps[fap] = result
     return faps, trace

@@ -12,17 +12,19 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import RuleError
+from .errors import RuleError, brief
 from .profile import Profile, round_half_away
 
 DEFAULT_SIGMA_DIVISOR = 6.0
 MAX_DRAWS = 10_000
+#: The largest seed: one that a 64-bit integer column of any database holds.
+MAX_SEED = 2**63 - 1
 
 
 def sample_seed(seed: int, candidate: int, sample: int) -> int:
     """The seed of sample ``sample`` of candidate ``candidate`` under request seed ``seed``."""
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise RuleError(f"the seed must be a whole number >= 0, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise RuleError(f"the seed must be a whole number from 0 to 2^63 - 1, got {brief(seed)}")
     return int(np.random.SeedSequence([seed, candidate, sample]).generate_state(1)[0])
 
 

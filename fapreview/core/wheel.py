@@ -18,6 +18,8 @@ from .errors import RuleError, brief
 AngleForm = Literal["atan2", "atan"]
 #: Whissell's scale runs from about -3 to +3; a lexicon entry or a point may go to 3.5 either way.
 SCALE_LIMIT = 3.5
+#: Two angles this close (degrees) are one: a point on an archetype's own angle.
+SAME_ANGLE = 1e-9
 
 
 def scale_problem(value: object, what: str) -> str | None:
@@ -31,6 +33,11 @@ def scale_problem(value: object, what: str) -> str | None:
         return (f"{what} is {shown}, outside Whissell's scale (about -3 to +3; fapreview takes "
                 f"-{SCALE_LIMIT:g} to {SCALE_LIMIT:g})")
     return None
+
+
+def same_angle(omega1: float, omega2: float) -> bool:
+    """Whether two wheel angles (degrees) are one, across 0/360 too."""
+    return abs((omega1 - omega2 + 180.0) % 360.0 - 180.0) < SAME_ANGLE
 
 
 def angle(activation: float, evaluation: float, form: AngleForm = "atan2") -> float:
