@@ -3,17 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import os
+import secrets
+import shutil
+import sys
 from pathlib import Path
 
 from ..core import jsonio
+from ..core.animation import Timing
 from ..core.datafile import dumps
 from ..core.errors import FapreviewError
-from ..core.fapfile import file_token, format_expression, read_fap, write_text_atomic
+from ..core.fapfile import fap_warnings, file_token, format_expression, read_fap, write_text_atomic
 from ..core.faps import FAPS
 from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
 from ..core.reproduce import table2_report
+from ..core.values import range_warnings
 from .common import (add_animation_options, add_request_options, add_source_options,
                      result_from_args, sources_from_args)
 
@@ -77,27 +83,57 @@ def context_line(result: Result) -> str:
             f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
 
 
-def write_outputs(result: Result, out: Path, args: argparse.Namespace) -> list[Path]:
-    """One JSON file for the whole result and one .fap per sample (static, or animated)."""
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise FapreviewError(f"{out}: cannot create the output folder ({err.strerror})") from None
+def output_files(result: Result, args: argparse.Namespace) -> dict[str, str]:
+    """Name -> text of every file ``generate -o`` writes: one JSON file for the whole result and
+    one .fap per sample (static, or animated). All are made, and so checked, before any is
+    written; the timing is checked even for static files, which use its frame rate only."""
+    Timing(args.fps, args.onset, args.apex, args.offset)
     label = file_token(result.request.label.token)
-    written = [out / f"{label}.json"]
-    write_text_atomic(written[0], dumps(jsonio.result_to_dict(result)))
+    files = {f"{label}.json": dumps(jsonio.result_to_dict(result))}
     for c in result.candidates:
         for k, s in enumerate(c.samples):
-            path = out / f"{label}_{file_token(c.id)}_s{k}.fap"
-            name = f"{label}_{c.id}_s{k}"
-            write_text_atomic(path, format_expression(name, s.values, args.animated, args.fps,
-                                                      args.onset, args.apex, args.offset))
-            written.append(path)
-    return written
+            files[f"{label}_{file_token(c.id)}_s{k}.fap"] = format_expression(
+                f"{label}_{c.id}_s{k}", s.values, args.animated, args.fps, args.onset, args.apex,
+                args.offset)
+    return files
+
+
+def _write_into(folder: Path, files: dict[str, str]) -> None:
+    for name, text in files.items():
+        write_text_atomic(folder / name, text, "utf-8" if name.endswith(".json") else "ascii")
+
+
+def write_outputs(files: dict[str, str], out: Path) -> None:
+    """Into an existing folder, file by file (each atomically); a new folder (and any missing
+    parent) is made whole in a hidden sibling and renamed into place, or not at all."""
+    if out.is_dir():
+        _write_into(out, files)
+        return
+    if out.exists() or out.is_symlink():
+        raise FapreviewError(f"{out}: exists and is not a folder")
+    target = Path(os.path.abspath(out))
+    top = target  # the outermost folder that does not exist yet
+    while not top.parent.exists():
+        top = top.parent
+    tmp = top.parent / f".{top.name}.new-{secrets.token_hex(4)}"
+    try:
+        inner = tmp / target.relative_to(top)
+        inner.mkdir(parents=True)
+        _write_into(inner, files)
+        os.rename(tmp, top)
+    except OSError as err:
+        raise FapreviewError(f"{out}: cannot write the files ({err.strerror or err}); nothing "
+                             "was written") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
     result = result_from_args(args)
+    files = output_files(result, args) if args.out else {}
+    for c in result.candidates:
+        for warning in range_warnings(c.faps):
+            print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)
     if args.json:
         print(dumps(jsonio.result_to_dict(result)), end="")
     else:
@@ -108,8 +144,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
             print()
             print(candidate_table(c))
     if args.out:
-        written = write_outputs(result, Path(args.out), args)
-        print(f"wrote {len(written)} files to {args.out}", flush=True)
+        write_outputs(files, Path(args.out))
+        print(f"wrote {len(files)} files to {args.out}", flush=True)
     return 0
 
 
@@ -134,16 +170,25 @@ def cmd_archetypes(args: argparse.Namespace) -> int:
             prov = p.provenance
             kind = prov.get("kind", "?")
             how = prov.get("combination") or prov.get("source")
-            aus = prov.get("action_units")
-            au_text = " + ".join(f"{au}({v:g})" for au, v in aus.items()) if aus else ""
-            print(f"{p.name:<12} {kind:<10} {len(p):>3} FAPs  {how}" + (f"  [{au_text}]" if au_text else ""))
+            au_text = _action_units(prov.get("action_units"))
+            print(f"{p.name:<12} {kind!s:<10} {len(p):>3} FAPs  {how}" + (f"  [{au_text}]" if au_text else ""))
             faps = ", ".join(f"{k}:[{lo},{hi}]" for k, (lo, hi) in p.faps.items())
             print(f"{'':<12} {faps}")
     return 0
 
 
+def _action_units(aus: object) -> str:
+    """``AU1(1) + AU4(0.8)`` from a provenance's action units, when they are AU -> intensity."""
+    if not isinstance(aus, dict):
+        return ""
+    return " + ".join(f"{au}({v:g})" if isinstance(v, (int, float)) else f"{au}({v})"
+                      for au, v in aus.items())
+
+
 def cmd_fap_validate(args: argparse.Namespace) -> int:
     seq = read_fap(args.file)
+    for warning in fap_warnings(seq):
+        print(f"fapreview: warning: {warning}", file=sys.stderr)
     used = sorted({n for fr in seq.frames for n, on in enumerate(fr.mask, start=1) if on})
     print(f"{args.file}: valid .fap (version {seq.version}, name {seq.name}, {seq.fps:g} fps, "
           f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''})")

@@ -7,13 +7,15 @@ render never hides what it left out.
 from __future__ import annotations
 
 import argparse
+import math
+import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
 
 from ..core import jsonio
-from ..core.errors import FapreviewError
-from ..core.fapfile import read_fap
+from ..core.errors import FapreviewError, brief
+from ..core.fapfile import high_level_notes, read_fap
 from ..core.faps import FAPS, fap_number
 from ..core.generate import Candidate, Result
 from ..core.profile import centre_value
@@ -93,19 +95,27 @@ def cmd_mesh_info(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------- values
+_INT = re.compile(r"[+-]?[0-9]{1,4000}\Z")
+#: The top of a heat map's scale may be set up to a metre (the head is about 25 cm).
+MAX_HEAT_MM = 1000.0
+
+
 def parse_values(text: str) -> dict[int, int]:
-    """``3:400,open_jaw:200`` -> {3: 400, 3...}; FAPs by number or name."""
+    """``3:400,open_jaw:200`` -> {3: 400, 3...}; FAPs by number or name, values as plain
+    integers (ASCII digits, no ``_``), each FAP once."""
     out: dict[int, int] = {}
     for part in filter(None, (s.strip() for s in text.split(","))):
         key, sep, value = part.partition(":")
         if not sep:
             key, sep, value = part.partition("=")
         if not sep:
-            raise FapreviewError(f"--values takes FAP:VALUE pairs, got {part!r}")
-        try:
-            out[fap_number(key.strip())] = int(value)
-        except ValueError:
-            raise FapreviewError(f"--values: {value!r} is not an integer") from None
+            raise FapreviewError(f"--values takes FAP:VALUE pairs, got {brief(part)}")
+        fap = fap_number(key.strip())
+        if not _INT.match(value.strip()):
+            raise FapreviewError(f"--values: {brief(value)} is not an integer")
+        if fap in out:
+            raise FapreviewError(f"--values: FAP {fap} is given twice")
+        out[fap] = int(value)
     return out
 
 
@@ -115,11 +125,11 @@ def candidate_of(result: Result, which: str) -> Candidate:
     for c in result.candidates:
         if c.id == which:
             return c
-    try:
+    if which.isascii() and which.isdigit() and int(which) < len(result.candidates):
         return result.candidates[int(which)]
-    except (ValueError, IndexError):
-        ids = ", ".join(c.id for c in result.candidates)
-        raise FapreviewError(f"no candidate {which!r}: use 0-{len(result.candidates) - 1} or one of {ids}") from None
+    ids = ", ".join(c.id for c in result.candidates)
+    raise FapreviewError(f"no candidate {brief(which)}: use 0-{len(result.candidates) - 1} or one "
+                         f"of {ids}")
 
 
 def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
@@ -132,24 +142,42 @@ def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
     return dict(candidate.samples[sample - 1].values)
 
 
-def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str]:
-    sources = [bool(args.term), bool(getattr(args, "ae", None)), bool(args.fap), bool(args.json),
-               bool(args.values)]
+def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str, dict[int, str]]:
+    """The values to render, what they are, and FAP -> why for what the source holds that no
+    render shows (the high-level FAPs of a .fap file)."""
+    sources = [args.term is not None, bool(getattr(args, "ae", None)), bool(args.fap),
+               bool(args.json), bool(args.values)]
     if sum(sources) != 1:
         raise FapreviewError("give exactly one of TERM, --ae A,E, --fap FILE, --json FILE, --values F:V,...")
     if args.values:
-        return parse_values(args.values), "values"
+        return parse_values(args.values), "values", {}
     if args.fap:
         seq = read_fap(args.fap)
         if not 0 <= args.frame < len(seq.frames):
             raise FapreviewError(f"{args.fap} has frames 0-{len(seq.frames) - 1}, not {args.frame}")
-        return dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}"
+        return (dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}",
+                high_level_notes(seq))
     if args.json:
         result = jsonio.read_result(args.json)
     else:
         result = result_from_args(args)
     c = candidate_of(result, args.candidate)
-    return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}"
+    return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}", {}
+
+
+def check_image_args(args: argparse.Namespace) -> None:
+    """The image options of ``render`` and ``sheet``, checked before anything is generated."""
+    from ..face.render import MAX_SIZE
+
+    if not 16 <= args.size <= MAX_SIZE:
+        raise FapreviewError(f"--size {args.size}: an image is 16-{MAX_SIZE} pixels wide")
+    heat = getattr(args, "heat_max", None)
+    if heat is not None:
+        if not (math.isfinite(heat) and 0 < heat <= MAX_HEAT_MM):
+            raise FapreviewError(f"--heat-max takes millimetres, more than 0 and at most "
+                                 f"{MAX_HEAT_MM:g}, got {heat:g}")
+        if args.mode != "heatmap":
+            print("fapreview: warning: --heat-max is used only with --mode heatmap", file=sys.stderr)
 
 
 def report(unsupported: Mapping[int, str], problems, stream=None) -> None:
@@ -162,14 +190,17 @@ def report(unsupported: Mapping[int, str], problems, stream=None) -> None:
 
 # ------------------------------------------------------------------------------ render / sheet
 def cmd_render(args: argparse.Namespace) -> int:
+    from ..core.values import check_values
     from ..face.render import RenderRequest, RenderService
 
-    values, what = values_from_args(args)
+    check_image_args(args)
+    values, what, hidden = values_from_args(args)
+    check_values(values)  # a value beyond its bound fails before the renderer starts
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
                            heat_max_mm=args.heat_max)
     with RenderService(args.mesh) as svc:
         result = svc.render(req)
-    report(result.unsupported, result.warnings)
+    report({**hidden, **result.unsupported}, result.warnings)
     result.save(args.out)
     print(f"wrote {args.out} ({what}, {len(req.values)} FAPs, {args.mode}, {args.view}, {args.size} px)")
     return 0
@@ -184,8 +215,7 @@ def cmd_sheet(args: argparse.Namespace) -> int:
     from ..face.rig import unsupported_faps
     from ..face.sheet import AheadWorker, SheetRow, contact_sheet
 
-    if not args.term and not getattr(args, "ae", None):
-        raise FapreviewError("give a word (TERM) or a point (--ae A,E)")
+    check_image_args(args)
     result = result_from_args(args)
     rows = [SheetRow(c.id, tuple(dict(s.values) for s in c.samples)) for c in result.candidates]
     if not any(r.samples for r in rows):

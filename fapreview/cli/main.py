@@ -27,7 +27,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-VALUE_OPTIONS = ("--ae",)
+#: Options whose value may start with "-" (a point, a negative number, "-inf"): argparse would
+#: read such a value as an option and answer with its usage instead of the command's own check.
+VALUE_OPTIONS = ("--ae", "--length-factor", "--sigma-divisor", "--seed", "--samples", "--fps",
+                 "--onset", "--apex", "--offset", "--heat-max", "--size", "--frame", "--sample",
+                 "--candidate", "--values")
 
 
 def join_negative_values(argv: Sequence[str]) -> list[str]:
