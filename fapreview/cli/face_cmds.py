@@ -19,7 +19,7 @@ from ..core.fapfile import high_level_notes, read_fap
 from ..core.faps import FAPS, fap_number
 from ..core.generate import Candidate, Result
 from ..core.profile import centre_value
-from .common import add_request_options, result_from_args
+from .common import add_animation_options, add_request_options, result_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -48,6 +48,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--heatmap", dest="mode", action="store_const", const="heatmap",
                    help="same as --mode heatmap")
     p.add_argument("--heat-max", type=float, metavar="MM", help="top of the heat map's scale in mm")
+    add_animation_options(p)
+    p.add_argument("--animate", dest="animated", action="store_true",
+                   help="the onset-apex-offset clip the animated .fap files hold: -o clip.mp4, "
+                        "clip.gif or a new folder of PNG frames")
     p.add_argument("-o", "--out", required=True, metavar="OUT.png")
     p.set_defaults(func=cmd_render)
 
@@ -198,11 +202,32 @@ def cmd_render(args: argparse.Namespace) -> int:
     check_values(values)  # a value beyond its bound fails before the renderer starts
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
                            heat_max_mm=args.heat_max)
+    if args.animated:
+        return _render_clip(args, req, what, hidden)
     with RenderService(args.mesh) as svc:
         result = svc.render(req)
     report({**hidden, **result.unsupported}, result.warnings)
     result.save(args.out)
     print(f"wrote {args.out} ({what}, {len(req.values)} FAPs, {args.mode}, {args.view}, {args.size} px)")
+    return 0
+
+
+def _render_clip(args: argparse.Namespace, req, what: str, hidden: Mapping[int, str]) -> int:
+    """``render --animate``: every frame of the expression's animation, as a clip."""
+    from ..core.animation import Timing
+    from ..face.clip import clip_kind, render_clip, write_clip
+    from ..face.render import RenderService
+
+    timing = Timing(args.fps, args.onset, args.apex, args.offset)
+    kind = clip_kind(args.out)  # a wrong suffix fails before anything is rendered
+    with RenderService(args.mesh) as svc:
+        report(hidden, ())
+        clip = render_clip(svc, req, timing)
+        apex = svc.render(req)
+    report(apex.unsupported, apex.warnings)
+    out = write_clip(clip, args.out)
+    print(f"wrote {out} ({what}: {kind}, {len(clip.frames)} frames at {timing.fps} fps, apex at "
+          f"frame {timing.apex_frame + 1}, {args.mode}, {args.view}, {args.size} px)")
     return 0
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from .errors import FapFileError, brief
+from .errors import FapreviewError, brief
 from .profile import round_half_away
 
 DEFAULT_FPS = 25
@@ -20,11 +20,15 @@ MAX_SECONDS = 60.0
 MAX_FRAMES = 3 * int(MAX_SECONDS) * MAX_FPS
 
 
+class TimingError(FapreviewError, ValueError):
+    """A frame rate or a phase duration no player can use; the message names which."""
+
+
 def check_fps(fps: object) -> int:
     """The one rule for a frame rate, in the writer, the reader and every animation: a whole
     number of frames per second, 1-1000, since players read it as one."""
     if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= MAX_FPS:
-        raise FapFileError(f"the frame rate (fps) must be a whole number 1-{MAX_FPS} (players read "
+        raise TimingError(f"the frame rate (fps) must be a whole number 1-{MAX_FPS} (players read "
                            f"it as one), got {fps if isinstance(fps, str) else brief(fps)}")
     return fps
 
@@ -43,7 +47,7 @@ class Timing:
         for what, secs in (("onset", self.onset), ("apex", self.apex), ("offset", self.offset)):
             if isinstance(secs, bool) or not isinstance(secs, (int, float)) \
                     or not 0 <= secs <= MAX_SECONDS:  # NaN compares False
-                raise FapFileError(f"{what} must be 0-{MAX_SECONDS:g} seconds, got {brief(secs)}")
+                raise TimingError(f"{what} must be 0-{MAX_SECONDS:g} seconds, got {brief(secs)}")
 
     @property
     def phase_frames(self) -> tuple[int, int, int]:

@@ -16,7 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .animation import DEFAULT_FPS, MAX_FRAMES, Timing, check_fps
+from .animation import DEFAULT_FPS, MAX_FRAMES, Timing, TimingError, check_fps
 from .datafile import read_bytes
 from .errors import FapFileError, brief
 from .faps import FAPS, HIGH_LEVEL, N_FAPS, UNIDIRECTIONAL
@@ -94,7 +94,10 @@ def _frame_lines(number: int, values: Mapping[int, int], mask: set[int]) -> list
 
 def format_frames(name: str, frames: list[Mapping[int, int]], fps: int = DEFAULT_FPS) -> str:
     """A `.fap` text of several frames; every frame masks the FAPs used by any frame."""
-    check_fps(fps)
+    try:
+        check_fps(fps)
+    except TimingError as err:
+        raise FapFileError(str(err)) from None
     if not frames:
         raise FapFileError("a .fap file needs at least one frame")
     checked = [_check_values(f) for f in frames]
@@ -208,7 +211,7 @@ def _header(line: str, path: str | None, lineno: int) -> tuple[str, str, int, in
                            path, lineno)
     try:
         fps = check_fps(int(fps_text) if _INT.match(fps_text) and len(fps_text) < 20 else fps_text)
-    except FapFileError as err:
+    except TimingError as err:
         raise FapFileError(str(err), path, lineno) from None
     if not _INT.match(count_text) or count_text.startswith("-") or not count_text.strip("+0"):
         raise FapFileError(f"the frame count {brief(count_text)} is not a whole number >= 1",

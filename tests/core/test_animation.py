@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fapreview.core.animation import Timing
+from fapreview.core.animation import Timing, TimingError
 from fapreview.core.errors import FapFileError
 from fapreview.core.fapfile import format_sequence, parse_fap
 from fapreview.core.faps import UNIDIRECTIONAL
@@ -28,7 +28,7 @@ def test_the_apex_is_always_shown():
 @pytest.mark.parametrize("kw", [{"fps": 0}, {"fps": 29.97}, {"fps": True}, {"fps": 1001},
                                 {"onset": -1}, {"apex": float("nan")}, {"offset": 61}])
 def test_impossible_timings_are_refused(kw):
-    with pytest.raises(FapFileError):
+    with pytest.raises(TimingError, match="^(the frame rate|onset|apex|offset)"):
         Timing(**kw)
 
 

@@ -45,3 +45,31 @@ def test_sheet(tmp_path):
     out = tmp_path / "s.png"
     assert main(["sheet", "joy", "--samples", "2", "--size", "48", "-o", str(out)]) == 0
     assert out.stat().st_size > 1000
+
+
+@pytest.mark.render
+def test_render_animate_writes_the_clip_of_the_animated_fap(tmp_path, capsys):
+    from fapreview.core.animation import Timing
+    from fapreview.face.clip import read_frames
+
+    timing = Timing(10, 0.2, 0.1, 0.2)
+    for name in ("clip.gif", "clip.mp4", "frames"):
+        out = tmp_path / name
+        assert main(["render", "depressed", "--animate", "--fps", "10", "--onset", "0.2", "--apex",
+                     "0.1", "--offset", "0.2", "--size", "48", "-o", str(out)]) == 0
+        assert f"{timing.n_frames} frames at 10 fps" in capsys.readouterr().out
+        frames = read_frames(out, fps=10)
+        assert len(frames) == timing.n_frames and frames[0].shape == (48, 48, 3)
+        assert not (frames[timing.apex_frame] == frames[0]).all()  # the apex is not neutral
+
+
+@pytest.mark.parametrize("args, message", [
+    (["-o", "clip.avi"], "a clip is .mp4, .gif or a folder"),
+    (["--fps", "0", "-o", "clip.gif"], "frame rate"),
+    (["--onset", "-1", "-o", "clip.gif"], "onset must be 0-60 seconds"),
+])
+def test_render_animate_refuses_bad_clips_before_rendering(tmp_path, capsys, args, message):
+    args = [a if not a.startswith("clip") else str(tmp_path / a) for a in args]
+    assert main(["render", "depressed", "--animate", *args]) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
