@@ -47,6 +47,8 @@ _VERSION = re.compile(r"[0-9]+\.[0-9]+\Z")
 
 @dataclass(frozen=True)
 class Frame:
+    """One frame as a player reads it: its mask and the values of the FAPs it masks."""
+
     number: int
     mask: tuple[bool, ...]  # 68 flags, index 0 = FAP 1
     values: Mapping[int, int]  # low-level FAP -> value, for masked FAPs 3-68
@@ -55,6 +57,8 @@ class Frame:
 
 @dataclass(frozen=True)
 class FapSequence:
+    """A whole file: its header's fields and its frames, in order."""
+
     version: str
     name: str
     fps: int
