@@ -191,7 +191,7 @@ def cmd_fap_validate(args: argparse.Namespace) -> int:
         print(f"fapreview: warning: {warning}", file=sys.stderr)
     used = sorted({n for fr in seq.frames for n, on in enumerate(fr.mask, start=1) if on})
     print(f"{args.file}: valid .fap (version {seq.version}, name {seq.name}, {seq.fps:g} fps, "
-          f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''})")
+          f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''}, {seq.seconds:g} s)")
     print(f"FAPs used: {', '.join(f'{n} {FAPS[n].name}' for n in used) or 'none'}")
     if len(seq.frames) == 1:
         values = seq.frames[0].values

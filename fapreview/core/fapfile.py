@@ -64,6 +64,11 @@ class FapSequence:
     fps: int
     frames: tuple[Frame, ...]
 
+    @property
+    def seconds(self) -> float:
+        """How long a player plays it."""
+        return len(self.frames) / self.fps
+
 
 def file_token(text: str) -> str:
     """``text`` with every run of characters unsafe in a file name or a header token made ``_``."""
