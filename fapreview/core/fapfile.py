@@ -57,7 +57,8 @@ class Frame:
 
 @dataclass(frozen=True)
 class FapSequence:
-    """A whole file: its header's fields and its frames, in order."""
+    """A whole file: its header's fields and its frames, in order. ``name`` is the header's
+    one token; ``fps`` a whole number, as every player reads it."""
 
     version: str
     name: str
