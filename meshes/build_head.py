@@ -40,7 +40,8 @@ sys.path.insert(0, str(HERE.parent))
 from fapreview.core.faps import Fapu0, fapu0_from_points  # noqa: E402
 from fapreview.face.falloff import smoothstep  # noqa: E402
 from fapreview.face.mesh import vertex_normals  # noqa: E402
-from fapreview.face.teeth import make_teeth  # noqa: E402
+from fapreview.face.teeth import make_teeth, LOWER_EDGE  # noqa: E402
+from fapreview.face.tongue import make_tongue, tongue_points  # noqa: E402
 
 ZAE = Path("/usr/share/assimp/models/Collada/human.zae")
 ZAE_MD5 = "875165d86d45420d2bf5cbf995678171"
@@ -196,6 +197,7 @@ def choose_points(body: dict, eyes: dict, units: dict) -> tuple[dict, dict]:
     pick.pupils()
     pick.spine_top(lips["8.3"])
     extras = {"jaw_rotation_fit": fit_jaw(pick.pos, units), "lip_inner_loop": lips["inner"],
+              "lip_outer_loop": lips["outer"],
               "lid_loop_left": lid, "lid_loop_right": pick.topo.ring(mirror_vertex(pick.pos, v31))}
     return pick.pts, extras
 
@@ -255,7 +257,7 @@ class PointPicker:
         put("8.2", lower_outer[0], "midline vertex of the lower lip on the edge loop through 8.1 (the "
             "loop closes round the mouth there: the lower lip's vermilion border)", uncertain=True)
         self._lip_midpoints(inner, outer, v22, v81, corner_in, corner_out)
-        return {"2.3": v23, "8.1": v81, "8.3": corner_out, "inner": inner}
+        return {"2.3": v23, "8.1": v81, "8.3": corner_out, "inner": inner, "outer": outer}
 
     def _halfway(self, loop: list[int], a: int, b: int, upper_side: bool) -> int:
         pos = self.pos
@@ -489,8 +491,15 @@ def build(out_dir: Path, cache: Path) -> None:
         teeth = make_teeth(cut.verts, cut.faces, {fp: fp_pos[fp] for fp in ("2.2", "2.3")}, fapu0.MW0)
     except ValueError as err:
         raise BuildError(f"teeth: {err}") from None
+    # the tongue (fapreview/face/tongue.py, generated too) lies inside the lower arch
+    y_edge = (fp_pos["2.2"][1] + fp_pos["2.3"][1]) / 2 + LOWER_EDGE[0] * 1e-3
+    tongue = make_tongue(teeth["lower_vertices"], y_edge, fapu0.MW0)
+    for fp, point in tongue_points(tongue["vertices"], tongue["s"]).items():
+        points[fp] = {"point": point, "mesh": "tongue", "uncertain": False,
+                      "how": TONGUE_POINT_HOW[fp]}
+    maps["brow"] = brow_tint(points, cut.verts)
     out_dir.mkdir(parents=True, exist_ok=True)
-    write_arrays(out_dir / "head.npz", cut, rgba, maps, eyes, teeth)
+    write_arrays(out_dir / "head.npz", cut, rgba, maps, eyes, teeth, tongue)
     from PIL import Image
 
     tex = Image.open(io.BytesIO(geoms["_texture"]["png"].tobytes())).convert("RGB").resize((512, 512))
@@ -500,6 +509,14 @@ def build(out_dir: Path, cache: Path) -> None:
     print(f"wrote {out_dir} ({len(cut.keep)} vertices, {len(cut.faces)} triangles)")
     for k, v in fapu0.as_dict().items():
         print(f"  {k} = {v * 1000:.2f} mm")
+
+
+TONGUE_POINT_HOW = {
+    "6.1": "front-most vertex of the generated tongue (its tip)",
+    "6.2": "highest vertex of the generated tongue's section half-way along it (the body's top)",
+    "6.3": "most lateral (+x) vertex of the generated tongue's section a third of the way back",
+    "6.4": "most lateral (-x) vertex of the generated tongue's section a third of the way back",
+}
 
 
 def cut_head(body: dict) -> Cut:
@@ -566,18 +583,23 @@ def contact_maps(extras: dict, cut: Cut, pos: np.ndarray) -> dict[str, np.ndarra
         if k in (c_l, c_r):
             continue
         contact[local[k]] = 1.0 if (i < i_l or i > i_r) else -1.0
-    out = {"lip_contact": contact}
+    out = {"lip_contact": contact, "lip_outer": loop_arcs(extras["lip_outer_loop"], cut, pos)}
     for side in ("left", "right"):
-        loop = extras[f"lid_loop_{side}"]
-        ends = (max(loop, key=lambda k: pos[k, 0]), min(loop, key=lambda k: pos[k, 0]))
-        a, b = pos[ends[0]], pos[ends[1]]
-        m = np.zeros(n)
-        for k in loop:
-            if k not in ends:
-                chord = a[1] + (pos[k, 0] - a[0]) / (b[0] - a[0]) * (b[1] - a[1])
-                m[local[k]] = 1.0 if pos[k, 1] > chord else -1.0
-        out[f"lid_margin_{side}"] = m
+        out[f"lid_margin_{side}"] = loop_arcs(extras[f"lid_loop_{side}"], cut, pos)
     return out
+
+
+def loop_arcs(loop: list[int], cut: Cut, pos: np.ndarray) -> np.ndarray:
+    """+1 on a closed loop's upper arc, -1 on its lower arc (split by the chord between its two
+    most lateral vertices, which get 0), 0 off the loop."""
+    ends = (max(loop, key=lambda k: pos[k, 0]), min(loop, key=lambda k: pos[k, 0]))
+    a, b = pos[ends[0]], pos[ends[1]]
+    m = np.zeros(len(cut.keep))
+    for k in loop:
+        if k not in ends:
+            chord = a[1] + (pos[k, 0] - a[0]) / (b[0] - a[0]) * (b[1] - a[1])
+            m[cut.local[k]] = 1.0 if pos[k, 1] > chord else -1.0
+    return m
 
 
 def mouth_interior(cut: Cut, points: dict, pos: np.ndarray) -> tuple[set[int], np.ndarray]:
@@ -641,8 +663,14 @@ def brow_tint(points: dict, verts: np.ndarray) -> np.ndarray:
 
 
 def write_arrays(path: Path, cut: Cut, rgba: np.ndarray, maps: dict[str, np.ndarray], eyes: dict,
-                 teeth: dict[str, np.ndarray]) -> None:
+                 teeth: dict[str, np.ndarray], tongue: dict[str, np.ndarray]) -> None:
     f32 = np.float32
+
+    def part(prefix: str, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return {f"{prefix}_{k}": (a if a.dtype.kind in "iu" else a.astype(f32)) for k, a in arrays.items()}
+
+    gums = {k.replace("_gum_", "_"): a for k, a in teeth.items() if "_gum_" in k}
+    crowns = {k: a for k, a in teeth.items() if "_gum_" not in k}
     np.savez_compressed(
         path,
         vertices=cut.verts.astype(f32), faces=cut.faces.astype(np.int32),
@@ -653,9 +681,10 @@ def write_arrays(path: Path, cut: Cut, rgba: np.ndarray, maps: dict[str, np.ndar
         map_corner_puller=maps["corner_puller"].astype(f32), map_lip_contact=maps["lip_contact"].astype(f32),
         map_lid_margin_left=maps["lid_margin_left"].astype(f32),
         map_lid_margin_right=maps["lid_margin_right"].astype(f32),
+        map_lip_outer=maps["lip_outer"].astype(f32), map_brow=maps["brow"].astype(f32),
         **{f"eye_{s}_{k}": (eyes[s][k].astype(np.int32) if k == "faces" else eyes[s][k].astype(f32))
            for s in ("left", "right") for k in ("vertices", "uv", "faces", "centre")},
-        **{f"teeth_{k}": (a if a.dtype.kind in "iu" else a.astype(f32)) for k, a in teeth.items()},
+        **part("teeth", crowns), **part("gums", gums), **part("tongue", tongue),
     )
 
 
@@ -681,13 +710,23 @@ def asset_document(cut: Cut, wheel_name: str, fapu0: Fapu0, extras: dict, eyes: 
                                    "lip loop (drawn dark)",
                  "corner_puller": "|mouth-corner-puller| / its value at 8.3, clipped to 1 (both sides)",
                  "lip_contact": "innermost lip loop: +1 upper arc, -1 lower arc, 0 corners and elsewhere",
+                 "lip_outer": "the edge loop through 8.1 (the lips' outer contour): +1 upper arc, -1 lower "
+                              "arc (split by the chord between its corners), 0 corners and elsewhere",
+                 "brow": "the painted brow band's weight (0-1): 3 mm below to 4 mm above the polyline "
+                         "4.1-4.3-4.5 (4.2-4.4-4.6), narrowing outwards; fapreview's choice, drawn by eye",
                  "lid_margin_left/right": "lid-margin loop: +1 upper lid, -1 lower lid (split by the "
                                           "chord between the eye's corners), 0 corners and elsewhere"},
         "teeth": "teeth_upper_* (fixed to the skull) and teeth_lower_* (move with the jaw): generated "
-                 "by fapreview/face/teeth.py, not from MakeHuman: 7 rounded boxes a side per arch on a "
-                 "U-shaped curve sized from MW0, behind the inner lip contour (2.2, 2.3), each tooth at "
-                 "least 1.2 mm inside the mouth cavity",
-        "unsupported": {"6.1-6.4": "no tongue in this mesh", "9.8-9.11": "the teeth are two generated rigid arches "
+                 "by fapreview/face/teeth.py, not from MakeHuman: 7 crowns a side per arch (rounded boxes "
+                 "shaped by eye into incisors, canine, premolars, molars) on a U-shaped curve sized from "
+                 "MW0, behind the inner lip contour (2.2, 2.3), each tooth at least 1.2 mm inside the mouth "
+                 "cavity; sizes are the textbook-like table in teeth.py, shapes and colours chosen by eye",
+        "gums": "gums_upper_* / gums_lower_*: a scalloped collar round each tooth's neck "
+                "(fapreview/face/gums.py), moving with its arch; shape and colour chosen by eye",
+        "tongue": "tongue_*: generated by fapreview/face/tongue.py inside the lower arch (its width the "
+                  "space between the lower teeth, its top 2.5 mm below the lower incisors' edges); moves "
+                  "with the jaw and with FAPs 43-47; shape and colour chosen by eye, not measured",
+        "unsupported": {"9.8-9.11": "the teeth are two generated rigid arches "
                         "without feature points",
                         "10.x": "ears not rigged", "pupils": "iris and pupil are a texture"},
         "feature_points": dict(sorted(points.items(), key=lambda kv: [int(x) for x in kv[0].split(".")])),

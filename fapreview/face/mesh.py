@@ -76,6 +76,18 @@ class Teeth:
 
 
 @dataclass(frozen=True, eq=False)
+class Tongue:
+    """The generated tongue (``tongue.py``): a mesh that FAPs 43-47 bend and the jaw turns;
+    ``s`` is each vertex's place along it (0 at the tip, 1 at the root)."""
+
+    vertices: np.ndarray  # (k, 3) float
+    faces: np.ndarray  # (m, 3) int
+    normals: np.ndarray  # (k, 3) float
+    colors: np.ndarray  # (k, 4) uint8
+    s: np.ndarray  # (k,) float
+
+
+@dataclass(frozen=True, eq=False)
 class Head:
     """A loaded, checked head. Arrays are read-only so that nobody edits the neutral face;
     compared and hashed by identity (one object per loaded directory)."""
@@ -92,6 +104,9 @@ class Head:
     fapu0: Fapu0
     document: Mapping = field(repr=False)
     teeth: Mapping[str, Teeth] = field(default_factory=lambda: MappingProxyType({}))
+    #: the gums round each arch (same names as ``teeth``, moving with them); optional
+    gums: Mapping[str, Teeth] = field(default_factory=lambda: MappingProxyType({}))
+    tongue: Tongue | None = None
 
     @property
     def n_vertices(self) -> int:
@@ -139,7 +154,7 @@ def _load(path: Path) -> Head:
     npz = path / "head.npz"
     arrays = _read_arrays(path, npz)
     v, f, colors = _skin(arrays, npz)
-    maps, eyes, teeth = _maps(arrays, npz, len(v)), _eyes(arrays, npz), _teeth(arrays, npz)
+    maps, eyes, teeth = _maps(arrays, npz, len(v)), _eyes(arrays, npz), _teeth(arrays, npz, "teeth")
     doc = read_document(path / "feature_points.json")
     where = str(path / "feature_points.json")
     points = parse_feature_points(doc, len(v), v, where)
@@ -152,7 +167,8 @@ def _load(path: Path) -> Head:
                 eye_texture=texture if texture.is_file() else None,
                 maps=MappingProxyType(maps), points=points,
                 pivots=MappingProxyType(_pivots(doc, eyes, points)), fapu0=fapu0,
-                document=MappingProxyType(doc), teeth=MappingProxyType(teeth))
+                document=MappingProxyType(doc), teeth=MappingProxyType(teeth),
+                gums=MappingProxyType(_teeth(arrays, npz, "gums")), tongue=_tongue(arrays, npz))
 
 
 def _read_arrays(path: Path, npz: Path) -> dict[str, np.ndarray]:
@@ -202,12 +218,12 @@ def _maps(arrays: Mapping[str, np.ndarray], npz: Path, n: int) -> dict[str, np.n
     return maps
 
 
-def _parts(arrays: Mapping[str, np.ndarray], kind: str, names: tuple[str, str], npz: Path, what: str
+def _parts(arrays: Mapping[str, np.ndarray], kind: str, names: tuple[str, ...], npz: Path, what: str
            ) -> Iterator[tuple[str, str, np.ndarray, np.ndarray]]:
     """(name, key prefix, vertices, triangles) of each rigid part ``<kind>_<name>_*`` the head
     has: eyeballs and dental arches are optional, but one that is there must be whole."""
     for name in names:
-        prefix = f"{kind}_{name}"
+        prefix = f"{kind}_{name}" if name else kind
         if f"{prefix}_vertices" not in arrays:
             continue
         pv = _array(arrays, f"{prefix}_vertices", npz, (None, 3), "f")
@@ -227,14 +243,31 @@ def _eyes(arrays: Mapping[str, np.ndarray], npz: Path) -> dict[str, Eyeball]:
     return eyes
 
 
-def _teeth(arrays: Mapping[str, np.ndarray], npz: Path) -> dict[str, Teeth]:
+def _teeth(arrays: Mapping[str, np.ndarray], npz: Path, kind: str) -> dict[str, Teeth]:
+    """The dental arches (``teeth_*``) or the gums round them (``gums_*``)."""
     teeth = {}
-    for name, prefix, tv, tf in _parts(arrays, "teeth", ("upper", "lower"), npz, "the arch"):
-        tn = (_array(arrays, f"{prefix}_normals", npz, (len(tv), 3), "f") if f"{prefix}_normals" in arrays
-              else _readonly(vertex_normals(tv, tf)))
-        tc = _colors(arrays, f"{prefix}_colors", npz, len(tv), (219, 214, 196, 255))
+    default = (219, 214, 196, 255) if kind == "teeth" else (184, 97, 97, 255)
+    for name, prefix, tv, tf in _parts(arrays, kind, ("upper", "lower"), npz, "the arch"):
+        tn = _part_normals(arrays, prefix, npz, tv, tf)
+        tc = _colors(arrays, f"{prefix}_colors", npz, len(tv), default)
         teeth[name] = Teeth(name, tv, tf, tn, tc)
     return teeth
+
+
+def _part_normals(arrays: Mapping[str, np.ndarray], prefix: str, npz: Path, v: np.ndarray, f: np.ndarray
+                  ) -> np.ndarray:
+    if f"{prefix}_normals" in arrays:
+        return _array(arrays, f"{prefix}_normals", npz, (len(v), 3), "f")
+    return _readonly(vertex_normals(v, f))
+
+
+def _tongue(arrays: Mapping[str, np.ndarray], npz: Path) -> Tongue | None:
+    """The tongue, if the head has one (``tongue_*``)."""
+    for _, prefix, tv, tf in _parts(arrays, "tongue", ("",), npz, "the tongue"):
+        s = _array(arrays, f"{prefix}_s", npz, (len(tv),), "f")
+        return Tongue(tv, tf, _part_normals(arrays, prefix, npz, tv, tf),
+                      _colors(arrays, f"{prefix}_colors", npz, len(tv), (168, 82, 84, 255)), s)
+    return None
 
 
 def _pivots(doc: Mapping, eyes: Mapping[str, Eyeball], points: Mapping[str, FeaturePoint]
@@ -275,6 +308,8 @@ def head_info(head: Head) -> dict:
         "triangles": int(len(head.faces)),
         "eyeballs": sorted(head.eyes),
         "teeth": sorted(head.teeth),
+        "gums": sorted(head.gums),
+        "tongue": head.tongue is not None,
         "fapu0": head.fapu0.as_dict(),
         "feature_points": len(head.points),
         "uncertain_points": [k for k, p in head.points.items() if p.uncertain],

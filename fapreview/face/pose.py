@@ -22,6 +22,7 @@ from .errors import FaceWarning
 from .guards import keep_outside_eyes
 from .mesh import Head
 from .rig import Rig
+from .tongue import pose_tongue
 from .zones import HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS
 
 
@@ -41,6 +42,10 @@ class Pose:
     #: in height between paired upper and lower contact-arc vertices, before the head rotation); 0 if
     #: the head has no contact arcs
     mouth_open: float = 0.0
+    #: the tongue's vertices (bent by FAPs 43-47, turned with the jaw); None without a tongue
+    tongue: np.ndarray | None = None
+    #: rigid 4x4 transform of each eyeball (its turn, its thrust, then the head's rotation)
+    eye_transforms: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
 
 
 def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
@@ -62,15 +67,21 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
     keep_outside_eyes(skin, head, rig.eye_guard)
     local = np.linalg.norm(skin - head.vertices, axis=1)
     mouth_open = _mouth_open(rig, skin)
-    eyes = _turn_eyes(head, vals)
+    eye_tfs = _eye_transforms(head, vals)
+    eyes = {side: eye.vertices @ eye_tfs[side][:3, :3].T + eye_tfs[side][:3, 3] for side, eye in head.eyes.items()}
     skin, eyes, head_tf = _turn_head(rig, vals, skin, eyes)
     teeth = {}
     if "upper" in head.teeth:
         teeth["upper"] = head_tf
     if "lower" in head.teeth:
         teeth["lower"] = head_tf @ jaw_tf
+    tongue = None
+    if rig.tongue is not None and head.tongue is not None and "lower" in teeth:
+        bent = pose_tongue(head.tongue.vertices, rig.tongue, vals, {f: head.fapu0.unit(f) for f in (43, 44, 45, 46)})
+        tongue = bent @ teeth["lower"][:3, :3].T + teeth["lower"][:3, 3]
     return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
-                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open)
+                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
+                tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}))
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
@@ -128,16 +139,17 @@ def _mouth_open(rig: Rig, skin: np.ndarray) -> float:
     return mouth_open
 
 
-def _turn_eyes(head: Head, vals: dict[int, int]) -> dict[str, np.ndarray]:
-    """Each eyeball's vertices turned about its centre (yaw, pitch) and thrust forward."""
-    eyes: dict[str, np.ndarray] = {}
+def _eye_transforms(head: Head, vals: dict[int, int]) -> dict[str, np.ndarray]:
+    """Each eyeball's 4x4 transform: turned about its centre (yaw, pitch), then thrust forward."""
+    out: dict[str, np.ndarray] = {}
     for side, eye in head.eyes.items():
         yaw = vals.get(23 if side == "left" else 24, 0) * ANGLE_UNIT
         pitch = vals.get(25 if side == "left" else 26, 0) * ANGLE_UNIT
         thrust = vals.get(27 if side == "left" else 28, 0) * head.fapu0.unit(27)
-        r = rot_y(yaw) @ rot_x(pitch)
-        eyes[side] = (eye.vertices - eye.centre) @ r.T + eye.centre + np.array([0.0, 0.0, thrust])
-    return eyes
+        tf = about(rot_y(yaw) @ rot_x(pitch), eye.centre)
+        tf[2, 3] += thrust
+        out[side] = tf
+    return out
 
 
 def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str, np.ndarray]
@@ -217,10 +229,14 @@ def teeth_vertices(rig: Rig, pose: Pose, name: str) -> np.ndarray:
 
 
 def feature_point_position(rig: Rig, pose: Pose, name: str) -> np.ndarray:
-    """Where a skin feature point is in a pose (pupils: where the eyeball took it)."""
+    """Where a skin feature point is in a pose (pupils: where the eyeball took it; 6.x: where
+    the tongue took it)."""
     fp = rig.head.points[name]
     if fp.vertex is not None:
         return pose.skin[fp.vertex]
+    if fp.mesh == "tongue" and pose.tongue is not None and rig.head.tongue is not None:
+        j = int(np.argmin(np.linalg.norm(rig.head.tongue.vertices - np.asarray(fp.position), axis=1)))
+        return pose.tongue[j]
     if fp.mesh and fp.mesh.startswith("eye_"):
         side = fp.mesh[4:]
         eye = rig.head.eyes[side]

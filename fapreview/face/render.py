@@ -183,13 +183,22 @@ class _Scene:
         # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
         self.teeth_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
+        self.gum_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
+        self.tongue_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.55)
+        # teeth and gums: one node per arch (both parts move with it)
         self.teeth_nodes = {}
         for name, arch in head.teeth.items():
-            prim = pyrender.Primitive(positions=arch.vertices.astype(np.float32),
-                                      normals=arch.normals.astype(np.float32), color_0=arch.colors,
-                                      indices=arch.faces, material=self.teeth_material)
-            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh([prim]))
+            prims = [self._rigid(arch, self.teeth_material)]
+            if name in head.gums:
+                prims.append(self._rigid(head.gums[name], self.gum_material))
+            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh(prims))
         self.neutral = deform(self.rig, {}, warn=False)
+
+    def _rigid(self, part, material):
+        return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
+                                 color_0=part.colors, indices=part.faces, material=material)
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None) -> None:
         pr = self.pr
@@ -215,9 +224,21 @@ class _Scene:
         for name, node in self.teeth_nodes.items():
             node.mesh.is_visible = show and name in pose.teeth
             self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
+        tongue = head.tongue
+        if show and tongue is not None and pose.tongue is not None:
+            normals = _normals(pose.tongue, tongue.faces)
+            prim = pr.Primitive(positions=pose.tongue.astype(np.float32), normals=normals.astype(np.float32),
+                                color_0=tongue.colors, indices=tongue.faces, material=self.tongue_material)
+            self.nodes.append(self.scene.add(pr.Mesh([prim])))
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
+
+
+def _normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    from .mesh import vertex_normals
+
+    return vertex_normals(v, f)
 
 
 def _eye_centre(verts: np.ndarray) -> np.ndarray:

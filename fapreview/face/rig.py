@@ -21,10 +21,11 @@ from .falloff import smoothstep
 from .guards import EyeGuard, OrderGuard, eye_guards, order_guards
 from .mesh import Head
 from .regions import jaw_map, masks
+from .tongue import TongueRig, tongue_weights
 from .weights import (blend_family, brow_weights, cheek_weights, eye_slide_directions, lid_directions,
                       lid_raise_weights, zone_weights)
 from .zones import (CANNOT_SHOW, EYE_ROTATIONS, EYE_THRUST, HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS,
-                    ZONES)
+                    TONGUE, ZONES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +46,7 @@ class Rig:
     edge_matrices: tuple[sp.csr_matrix, sp.csr_matrix]  # (m, n): edges v1 - v0 and v2 - v0 per face
     eye_guard: Mapping[str, EyeGuard]
     order_guards: tuple[OrderGuard, ...] = ()
+    tongue: TongueRig | None = None
 
 
 @functools.lru_cache(maxsize=4)
@@ -65,7 +67,8 @@ def build_rig(head: Head) -> Rig:
                jaw=jaw, head_weight=_head_weight(head),
                supported=frozenset(f for f in LOW_LEVEL if f not in unsupported),
                unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix, edge_matrices=edges,
-               eye_guard=MappingProxyType(eye_guards(head)), order_guards=order_guards(head, mk))
+               eye_guard=MappingProxyType(eye_guards(head)), order_guards=order_guards(head, mk),
+               tongue=tongue_weights(head.tongue.vertices, head.tongue.s) if head.tongue is not None else None)
 
 
 def unsupported_faps(values: FapValues, head: Head | None = None) -> dict[int, str]:
@@ -183,6 +186,9 @@ def _rigid_parts_missing(head: Head, unsupported: dict[int, str]) -> None:
     if "7.1" not in head.pivots:
         for fap in HEAD_ROTATIONS:
             unsupported[fap] = "the head has no feature point 7.1"
+    if head.tongue is None or "lower" not in head.teeth:
+        for fap in TONGUE:
+            unsupported[fap] = "tongue: the head has no tongue"
 
 
 def _head_weight(head: Head) -> np.ndarray:

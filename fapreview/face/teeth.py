@@ -36,9 +36,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .gums import gum_arch
 from .mesh import vertex_normals
 
 TEETH_RGB = (0.86, 0.84, 0.77)
+#: Enamel colours from the neck to the biting edge: yellower at the gum, greyer and bluer at the
+#: thin edge (chosen by eye to read as enamel under the renderer's lights, not measured).
+NECK_RGB = (0.80, 0.74, 0.60)
+EDGE_RGB = (0.78, 0.80, 0.82)
 #: Least distance (metres) from any tooth vertex to the skin, on the mouth's air side.
 CLEARANCE = 0.0012
 #: (width, thickness, height) in mm of the upper and lower teeth from the midline backwards.
@@ -48,11 +53,13 @@ LOWER = ((5.0, 4.0, 9.0), (5.5, 4.0, 9.0), (6.5, 5.5, 10.0), (7.0, 7.0, 8.0), (7
          (11.0, 9.5, 7.0), (10.5, 9.0, 6.5))
 #: Edge heights (mm, relative to the lips' contact line): upper teeth's lowest point, lower
 #: teeth's highest point.
-UPPER_EDGE = (-2.5, -2.2, -2.3, -0.6, -0.6, -0.6, -0.6)
+UPPER_EDGE = (-2.5, -2.2, -2.5, -1.7, -1.5, -1.1, -0.9)
 LOWER_EDGE = (-0.5, -0.5, -0.8, -1.4, -1.4, -1.4, -1.4)
 #: How far (mm) the lower arch's labial curve lies inside the upper one, per upper tooth.
 LOWER_INSET = (4.5, 4.5, 6.0, 4.0, 3.0, 3.0, 3.0)
-ARCH_POWER = 2.6
+ARCH_POWER = 2.2
+#: Superellipsoid exponent of a crown's cross-section (0.3 was a box; 1 is an ellipsoid).
+TOOTH_EXPONENT = 0.55
 #: The teeth of one side of an arch: (centre, tangent, outward normal, half-extents) each.
 Placed = list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 
@@ -207,11 +214,36 @@ def _place(pts: np.ndarray, normal: np.ndarray, table: tuple[tuple[float, float,
     return out
 
 
-def _tooth_mesh(centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, half: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
-    v, f = rounded_box(half)
+def _tooth_mesh(centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, half: np.ndarray, kind: int = 3,
+                upper: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    v, f = rounded_box(half, rings=10, segments=14, exponent=TOOTH_EXPONENT)
+    v = shape_crown(v, half, kind, upper)
     basis = np.stack([tan, [0.0, 1.0, 0.0], nrm])  # rows: u, v, w
     return v @ basis + centre, f
+
+
+def edge_share(v: np.ndarray, half: np.ndarray, upper: bool) -> np.ndarray:
+    """0 at a tooth's neck (the gum side), 1 at its biting edge, per vertex of its local mesh."""
+    t = (v[:, 1] / half[1] + 1.0) / 2.0
+    return 1.0 - t if upper else t
+
+
+def shape_crown(v: np.ndarray, half: np.ndarray, kind: int, upper: bool) -> np.ndarray:
+    """A rounded box shaped into a crown (local axes u along the arch, v up, w outward): incisors
+    thin to a blade at the edge with the labial face kept flat, the canine narrows to a point,
+    premolars and molars bulge in their middle. fapreview's own design by eye (not measured)."""
+    e = edge_share(v, half, upper)
+    out = v.copy()
+    if kind <= 1:  # incisors
+        su, sw = 0.84 + 0.16 * np.sqrt(e), 1.0 - 0.62 * e ** 1.4
+    elif kind == 2:  # canine
+        su, sw = 0.9 - 0.5 * e ** 2.2, 1.0 - 0.45 * e ** 1.6
+    else:  # premolars and molars
+        bulge = np.sin(np.pi * np.clip(e, 0.0, 1.0))
+        su, sw = 0.86 + 0.14 * bulge, 0.86 + 0.14 * bulge
+    out[:, 0] *= su
+    out[:, 2] = v[:, 2] * sw + (1.0 - sw) * half[2] * 0.8  # the labial face stays on the arch
+    return out
 
 
 @dataclass(frozen=True)
@@ -230,7 +262,8 @@ class _Mouth:
 
 def make_teeth(vertices: np.ndarray, faces: np.ndarray, points: dict[str, np.ndarray],
                mw0: float) -> dict[str, np.ndarray]:
-    """The two arches for a head: ``{upper,lower}_{vertices,faces,normals,colors}``.
+    """The two arches for a head: ``{upper,lower}_{vertices,faces,normals,colors}``, and the gums
+    round each (``{upper,lower}_gum_*``, see ``gums.py``).
 
     ``points`` needs 2.2 and 2.3 (the inner lip contour's midline points, whose mean height is
     the contact line); ``mw0`` is the head's mouth width FAPU. Raises ValueError when a tooth
@@ -243,11 +276,12 @@ def make_teeth(vertices: np.ndarray, faces: np.ndarray, points: dict[str, np.nda
     upper, lower = _arches(z0, mw0, mouth.y_contact)
     out: dict[str, np.ndarray] = {}
     for name, teeth in (("upper", upper), ("lower", lower)):
-        v, f, colors = _arch_mesh(name, teeth, mouth, z0, mw0)
+        v, f, colors, placed = _arch_mesh(name, teeth, mouth, z0, mw0)
         out[f"{name}_vertices"] = v
         out[f"{name}_faces"] = f
         out[f"{name}_normals"] = vertex_normals(v, f)
         out[f"{name}_colors"] = colors
+        out.update({f"{name}_gum_{k}": a for k, a in gum_arch(placed, name == "upper").items()})
     return out
 
 
@@ -282,38 +316,51 @@ def _arches(z0: float, mw0: float, y_contact: float) -> tuple[Placed, Placed]:
 
 
 def _arch_mesh(name: str, teeth: Placed, mouth: _Mouth, z0: float, mw0: float
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, Placed]:
     """One arch's vertices, triangles and colours: the left teeth and their mirror images, each
-    fitted inside the mouth."""
+    fitted inside the mouth; and where each tooth ended (for the gums)."""
     vs, fs, cs = [], [], []
+    placed: Placed = []
     offset = 0
     for side in (1.0, -1.0):
         flip = np.array([side, 1.0, 1.0])
-        for centre, tan, nrm, half in teeth:
-            v, f = _fit_tooth(name, centre * flip, tan * flip, nrm * flip, half, mouth)
+        for kind, (centre, tan, nrm, half) in enumerate(teeth):
+            v, f, e, fitted = _fit_tooth(name, centre * flip, tan * flip, nrm * flip, half, mouth, kind)
+            placed.append((fitted, tan * flip, nrm * flip, half))
             if side < 0:
                 f = f[:, ::-1]  # mirroring flips the winding
             vs.append(v)
             fs.append(f + offset)
             offset += len(v)
-            cs.append(_tooth_colors(v, z0, mw0))
-    return np.vstack(vs), np.vstack(fs).astype(np.int32), np.vstack(cs).astype(np.uint8)
+            cs.append(_tooth_colors(v, z0, mw0, e))
+    return np.vstack(vs), np.vstack(fs).astype(np.int32), np.vstack(cs).astype(np.uint8), placed
 
 
 def _fit_tooth(name: str, centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, half: np.ndarray,
-               mouth: _Mouth) -> tuple[np.ndarray, np.ndarray]:
+               mouth: _Mouth, kind: int = 3) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A tooth's mesh, moved inward along the arch's normal in 0.25 mm steps until every vertex
-    keeps CLEARANCE from the skin."""
+    keeps CLEARANCE from the skin; with each vertex's (share of the way to the biting edge, share
+    of the way to its side) and the centre it ended at."""
+    upper = name == "upper"
+    local, _ = rounded_box(half, rings=10, segments=14, exponent=TOOTH_EXPONENT)
+    where = np.c_[edge_share(local, half, upper), np.abs(local[:, 0]) / half[0]]
     for _ in range(60):
-        v, f = _tooth_mesh(centre, tan, nrm, half)
+        v, f = _tooth_mesh(centre, tan, nrm, half, kind, upper)
         if mouth.clearance(v).min() >= CLEARANCE:
-            return v, f
+            return v, f, where, centre
         centre = centre - nrm * 0.00025
     raise ValueError(f"a {name} tooth at x = {centre[0] * 1000:.1f} mm does not fit inside the mouth")
 
 
-def _tooth_colors(v: np.ndarray, z0: float, mw0: float) -> np.ndarray:
-    """Off-white, darker towards the back of the mouth (no shadows in the renderer)."""
+def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray) -> np.ndarray:
+    """Enamel from NECK_RGB to EDGE_RGB, darker towards the back of the mouth (no shadows in the
+    renderer) and at each tooth's sides (so that neighbours read as separate teeth)."""
     depth_in = np.clip((z0 - v[:, 2]) / (0.6 * mw0), 0.0, 1.0)
     shade = 1.0 - 0.8 * depth_in ** 0.7
-    return np.c_[np.round(np.outer(shade, TEETH_RGB) * 255), np.full(len(v), 255)]
+    mid = np.asarray(TEETH_RGB)
+    t = np.clip(where[:, :1], 0.0, 1.0)
+    rgb = np.where(t < 0.5, np.asarray(NECK_RGB) + (mid - NECK_RGB) * (2 * t),
+                   mid + (np.asarray(EDGE_RGB) - mid) * (2 * t - 1))
+    side = where[:, 1]
+    rgb = rgb * (shade * (1.0 - 0.12 * side ** 4))[:, None]
+    return np.c_[np.round(rgb * 255), np.full(len(v), 255)]

@@ -20,9 +20,6 @@ CANNOT_SHOW: Mapping[int, str] = MappingProxyType({
     2: "high-level expression: not rendered (give low-level FAPs)",
     29: "pupil dilation: the iris and pupil are a texture",
     30: "pupil dilation: the iris and pupil are a texture",
-    43: "tongue: the head has no tongue", 44: "tongue: the head has no tongue",
-    45: "tongue: the head has no tongue", 46: "tongue: the head has no tongue",
-    47: "tongue: the head has no tongue",
     65: "ears: not rigged on this head", 66: "ears: not rigged on this head",
     67: "ears: not rigged on this head", 68: "ears: not rigged on this head",
 })
@@ -33,6 +30,8 @@ JAW_TRANSLATIONS = (14, 15)
 EYE_ROTATIONS = {23: ("left", "yaw"), 24: ("right", "yaw"), 25: ("left", "pitch"), 26: ("right", "pitch")}
 EYE_THRUST = {27: "left", 28: "right"}
 HEAD_ROTATIONS = {48: "pitch", 49: "yaw", 50: "roll"}
+#: The tongue's FAPs (tip 43-45, body 46, roll 47): shown by a head with a tongue (``tongue.py``).
+TONGUE = (43, 44, 45, 46, 47)
 
 #: Reach of a brow raise's zone (x ES0): up the forehead, ~80 mm on the default head.
 BROW_REACH = 1.45

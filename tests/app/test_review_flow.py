@@ -229,19 +229,19 @@ def test_faps_the_head_cannot_show_are_listed_not_dropped(qtbot, make_window, st
 
     from fapreview.core.library import load_library
 
-    lib = tmp_path / "tongue.json"
+    lib = tmp_path / "ear.json"  # (a tongue FAP until the head had a tongue)
     lib.write_text(json.dumps({"format": "fapreview-library", "version": 1, "profiles": [
-        {"id": "sad-tongue", "archetype": "sadness", "index": 0,
-         "faps": {"3": [0, 200], "31": [-80, -20], "43": [10, 60]},
-         "provenance": {"source": "a test profile with a tongue FAP"}}]}))
+        {"id": "sad-ear", "archetype": "sadness", "index": 0,
+         "faps": {"3": [0, 200], "31": [-80, -20], "65": [10, 60]},
+         "provenance": {"source": "a test profile with an ear FAP"}}]}))
     window = make_window(store, render, reviewer="tia", library_=load_library(lib))
     qtbot.waitUntil(lambda: bool(window.cannot_show), timeout=20000)
     window.form.set_term("sad")
     window.form.samples.setValue(1)
     window.generate()
-    assert "cannot show FAP 43" in window.header.text()
+    assert "cannot show FAP 65" in window.header.text()
     rows = {window.table.item(i, 0).text(): window.table.item(i, 4).text()
             for i in range(window.table.rowCount())}
-    assert "not shown by this head" in rows["43"]
+    assert "not shown by this head" in rows["65"]
     assert "not shown" not in rows["3"]
     wait_render(qtbot, window)

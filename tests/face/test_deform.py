@@ -194,16 +194,17 @@ def test_closing_lids_do_not_cut_into_the_eyeball(rig, head):
 
 
 def test_unsupported_faps_are_named(head):
-    got = unsupported_faps({44: 100, 29: 50, 3: 200, 65: 0}, head)
-    assert set(got) == {44, 29}
-    assert "tongue" in got[44] and "pupil" in got[29]
+    # (FAP 44 was named here until the head had a tongue: tests/face/test_tongue.py)
+    got = unsupported_faps({44: 100, 29: 50, 3: 200, 65: 0, 66: 40}, head)
+    assert set(got) == {66, 29}
+    assert "ear" in got[66] and "pupil" in got[29]
     rig_missing = unsupported_faps({67: 10}, head)
     assert "ear" in rig_missing[67]
 
 
 def test_deform_warns_about_what_it_cannot_show(rig):
-    with pytest.warns(FaceWarning, match="FAP 44"):
-        deform(rig, {44: 300, 3: 100})
+    with pytest.warns(FaceWarning, match="FAP 65"):
+        deform(rig, {65: 300, 3: 100})
 
 
 def test_implausible_values_warn_and_absurd_ones_fail(rig):

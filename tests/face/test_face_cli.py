@@ -10,7 +10,8 @@ from fapreview.cli.main import main
 def test_mesh_info(capsys):
     assert main(["mesh", "info", "--points"]) == 0
     out = capsys.readouterr().out
-    assert "MNS0" in out and "not shown: FAP 44" in out and "2.1" in out
+    assert "MNS0" in out and "not shown: FAP 65" in out and "2.1" in out
+    assert "not shown: FAP 44" not in out  # the head has a tongue
 
 
 def test_mesh_info_bad_dir(capsys):
@@ -21,9 +22,9 @@ def test_mesh_info_bad_dir(capsys):
 @pytest.mark.render
 def test_render_values_reports_unsupported(tmp_path, capsys):
     out = tmp_path / "x.png"
-    assert main(["render", "--values", "3:300,raise_tongue_tip:200", "--size", "64", "-o", str(out)]) == 0
+    assert main(["render", "--values", "3:300,raise_l_ear:200", "--size", "64", "-o", str(out)]) == 0
     err = capsys.readouterr().err
-    assert "not shown: FAP 44" in err and out.stat().st_size > 1000
+    assert "not shown: FAP 65" in err and out.stat().st_size > 1000
 
 
 @pytest.mark.render

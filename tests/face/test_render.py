@@ -95,8 +95,8 @@ def test_submit_from_many_threads(service):
 
 
 def test_result_reports_what_was_not_shown(service):
-    res = service.render(RenderRequest.of({44: 300, 31: 2000}, size=64))
-    assert 44 in res.unsupported
+    res = service.render(RenderRequest.of({65: 300, 31: 2000}, size=64))
+    assert 65 in res.unsupported
     assert any("far outside" in w for w in res.warnings)
     assert res.png()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -113,7 +113,8 @@ def test_requests_are_frozen_and_normalised():
 
 def test_service_names_what_the_head_cannot_show(service):
     cannot = service.unsupported()
-    assert {43, 44, 45, 46, 47, 29, 30} <= set(cannot)  # tongue and pupils
+    assert {29, 30, 65, 66, 67, 68} <= set(cannot)  # pupils and ears
+    assert not {43, 44, 45, 46, 47} & set(cannot)  # the tongue shows (test_tongue.py)
     assert 3 not in cannot and 31 not in cannot
     assert all(isinstance(why, str) and why for why in cannot.values())
 

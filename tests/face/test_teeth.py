@@ -126,3 +126,34 @@ def test_teeth_are_invisible_at_neutral_and_optional(service, head, toothless):
         b = service.render(RenderRequest.of(values, size=SIZE, mesh_dir=str(toothless))).image
         assert np.abs(a.astype(int) - b.astype(int)).max() <= 2, values
     # and with the jaw open the toothless head renders its dark cavity
+
+
+def test_gums_hold_every_tooth_at_its_neck(head):
+    """Each generated tooth sits in a gum collar: the gum reaches over its neck (so no tooth
+    floats in the dark cavity when the lower lip drops) but leaves most of its crown bare."""
+    for name in ("upper", "lower"):
+        teeth = head.teeth[name].vertices.reshape(14, -1, 3)
+        gums = head.gums[name].vertices.reshape(14, -1, 3)
+        for tooth, gum in zip(teeth, gums):
+            height = np.ptp(tooth[:, 1])
+            if name == "upper":
+                covered = tooth[:, 1].max() - gum[:, 1].min()
+                reach = gum[:, 1].max() - tooth[:, 1].max()
+            else:
+                covered = gum[:, 1].max() - tooth[:, 1].min()
+                reach = tooth[:, 1].min() - gum[:, 1].min()
+            assert 0.05 * height < covered < 0.45 * height, name
+            assert reach > 0.5 * height, name
+
+
+@pytest.mark.render
+def test_a_dropped_lower_lip_shows_gums_under_the_lower_teeth(service, head, rig):
+    values = {3: 700, 5: -500, 10: -500, 11: -500, 52: -500, 57: -500, 58: -500}
+    pose = deform(rig, values, warn=False)
+    lower = teeth_vertices(rig, pose, "lower")
+    front = lower[np.abs(lower[:, 0]) < 0.004]
+    below = front[np.argmin(front[:, 1])] + [0, -0.0015, 0.001]
+    img = service.render(RenderRequest.of(values, size=512)).image.astype(int)
+    c, r = project(head, below, size=512)
+    rgb = img[r - 2:r + 3, c - 2:c + 3].reshape(-1, 3).mean(0)
+    assert rgb[0] > 150 and rgb[0] > rgb[1] + 45, rgb  # pink gum, not the dark cavity
