@@ -77,8 +77,15 @@ class EyeGuard(NamedTuple):
 
 
 def order_guards(head: Head, mk: Mapping[str, np.ndarray]) -> tuple[OrderGuard, ...]:
-    """The lips' guard and each eye's lid guard, for the arcs this head has."""
-    order = [order_guard(head, "lips", "lip_contact", mk["lip_upper"], mk["lip_lower"], 0.0, 0.006)]
+    """The lips' guard, each lip's vermilion guard (its outer contour stays outside its inner
+    one) and each eye's lid guard, for the arcs this head has."""
+    up_lip, lo_lip = mk["lip_upper"], mk["lip_lower"]
+    inner_up, inner_lo = contact_arc(head, "lip_contact", +1.0), contact_arc(head, "lip_contact", -1.0)
+    outer_up, outer_lo = (_within(head, contact_arc(head, "lip_outer", s), inner) for s, inner in
+                          ((+1.0, inner_up), (-1.0, inner_lo)))
+    order = [arc_guard(head, "vermilion_upper", outer_up, inner_up, up_lip, up_lip, VERMILION_GAP, 0.004),
+             arc_guard(head, "vermilion_lower", inner_lo, outer_lo, lo_lip, lo_lip, VERMILION_GAP, 0.004),
+             order_guard(head, "lips", "lip_contact", up_lip, lo_lip, 0.0, 0.006)]
     for side in ("left", "right"):
         upper = upper_lid_mask(head, side)
         order.append(order_guard(head, f"lids_{side}", f"lid_margin_{side}", upper, 1.0 - upper,
@@ -86,10 +93,31 @@ def order_guards(head: Head, mk: Mapping[str, np.ndarray]) -> tuple[OrderGuard, 
     return tuple(g for g in order if g is not None)
 
 
+def _within(head: Head, arc: np.ndarray | None, inner: np.ndarray | None) -> np.ndarray | None:
+    """The vertices of an outer lip arc that lie over the inner arc (between its corners): beyond
+    them the outer contour has no inner partner to keep apart from."""
+    if arc is None or inner is None:
+        return None
+    reach = np.abs(head.vertices[inner, 0]).max()
+    return arc[np.abs(head.vertices[arc, 0]) < reach]
+
+
+#: The least height (metres) each lip's red keeps between its outer and inner contour: a profile
+#: pushing the outer contour past the inner one (anger's AU23) thins the lip to this instead of
+#: turning it inside out.
+VERMILION_GAP = 0.0012
+
+
 def order_guard(head: Head, name: str, key: str, region_upper: np.ndarray, region_lower: np.ndarray,
                 gap: float, radius: float) -> OrderGuard | None:
-    """Pairs of an arc's upper and lower vertices (nearest x, both ways) and their spreads."""
-    up, lo = contact_arc(head, key, +1.0), contact_arc(head, key, -1.0)
+    """The guard of one contact arc (``map_<key>``: +1 its upper vertices, -1 its lower ones)."""
+    return arc_guard(head, name, contact_arc(head, key, +1.0), contact_arc(head, key, -1.0),
+                     region_upper, region_lower, gap, radius)
+
+
+def arc_guard(head: Head, name: str, up: np.ndarray | None, lo: np.ndarray | None, region_upper: np.ndarray,
+              region_lower: np.ndarray, gap: float, radius: float) -> OrderGuard | None:
+    """Pairs of an upper and a lower arc's vertices (nearest x, both ways) and their spreads."""
     if up is None or lo is None:
         return None
     v = head.vertices

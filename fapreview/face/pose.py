@@ -20,6 +20,7 @@ from ..core.faps import ANGLE_UNIT, FAPS
 from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning
 from .guards import keep_outside_eyes
+from .limits import Clamp, effective_values
 from .mesh import Head
 from .rig import Rig
 from .tongue import pose_tongue
@@ -46,24 +47,31 @@ class Pose:
     tongue: np.ndarray | None = None
     #: rigid 4x4 transform of each eyeball (its turn, its thrust, then the head's rotation)
     eye_transforms: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
+    #: the FAPs drawn at other values than asked because the head cannot show them (``limits.py``)
+    clamps: tuple[Clamp, ...] = ()
 
 
-def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
+def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool = True) -> Pose:
     """Apply FAP values to the head: skin FAPs (one sparse product), then jaw, eyes, head.
 
     FAPs the head cannot show are skipped with a :class:`FaceWarning` naming them (``warn``);
-    absurd values raise :class:`~fapreview.core.errors.FapValueError`.
+    absurd values raise :class:`~fapreview.core.errors.FapValueError`. Values past what the
+    head can show are drawn at what it can (``limit``; :func:`~fapreview.face.limits.effective_values`)
+    and named in ``Pose.clamps`` (and in a warning).
     """
     head = rig.head
-    vals = as_dict(values)
-    problems = check_values(vals)
+    asked = as_dict(values)
+    problems = check_values(asked)
+    vals, clamps = effective_values(rig, asked) if limit else (asked, ())
     if warn:
-        _warn(rig, vals, problems)
+        _warn(rig, asked, problems + [c.describe() for c in clamps])
     skin = head.vertices + (rig.weights @ (_column_values(rig, vals) * rig.units)).reshape(-1, 3)
     skin, jaw_tf = _open_jaw(rig, vals, skin)
-    # the upper lip stays over the lower one, each upper lid over its lower lid
-    for og in rig.order_guards:
-        og.apply(skin, head.vertices)
+    # the upper lip stays over the lower one, each lip's outer contour outside its inner one, each
+    # upper lid over its lower lid (twice: one guard's correction can undo another's)
+    for _ in range(2):
+        for og in rig.order_guards:
+            og.apply(skin, head.vertices)
     keep_outside_eyes(skin, head, rig.eye_guard)
     local = np.linalg.norm(skin - head.vertices, axis=1)
     mouth_open = _mouth_open(rig, skin)
@@ -81,7 +89,8 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
         tongue = bent @ teeth["lower"][:3, :3].T + teeth["lower"][:3, 3]
     return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
                 local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
-                tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}))
+                tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
+                clamps=clamps)
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:

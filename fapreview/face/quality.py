@@ -1,0 +1,254 @@
+"""The mesh check: what in a pose would make an expert reject a face for the wrong reason.
+
+Why a check of its own: every artefact a reviewer has reported (lips crossing into a V, a lower lip
+torn to the chin, an eyeball out of its socket, a tooth through the cheek, a spike at the nose) is
+visible in the deformed vertices before anything is drawn, so a pose can be judged in a
+millisecond without OpenGL; the renderer runs :func:`check_pose` on every render and says what it
+found, and ``fapreview mesh check`` (``checkrun.py``) runs it over every archetype, every lexicon
+word and every FAP alone. Each kind of fault has one bound, named here, so the numbers a reviewer
+reads in a report are the ones the tests use.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .mesh import Head
+from .pose import Pose, deform
+from .rig import Rig
+
+#: A visible triangle whose normal turned by more than 90 degrees from its neutral direction is
+#: flipped (folded skin, or a tear once the renderer culls its back face).
+FLIP_DOT = 0.0
+#: An edge longer than this many times its neutral length is torn skin (a ribbon, a spike); edges
+#: shorter than STRETCH_FLOOR count as that long (the hairline edges at the lip and lid corners,
+#: a fraction of a millimetre, lengthen many times whenever the mouth or an eye opens, and should).
+STRETCH_BOUND = 3.0
+STRETCH_FLOOR = 0.004
+#: Arcs (lips, lids) may overlap by this much (metres) before they count as crossing.
+CROSS_TOLERANCE = 2e-5
+#: How far (metres) a lid margin may stand off its eyeball before the eye reads as out of its
+#: socket, and how far skin may sink into the ball.
+EYE_GAP = 0.003
+EYE_DEPTH = 0.0005
+#: A tooth vertex this far (metres) outside the skin, with the skin nearest to it not the mouth's
+#: own, is outside the face.
+TOOTH_OUTSIDE = 0.0005
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One kind of fault in a pose: ``kind``, how many places show it, how bad the worst is
+    (``worst``, in the kind's own measure) and the feature point nearest to the worst place."""
+
+    kind: str
+    count: int
+    worst: float
+    near: str
+
+    def describe(self) -> str:
+        unit = KIND_UNITS.get(self.kind, "")
+        return f"{self.kind} ({self.count} at most {self.worst:.3g}{unit}, near {self.near})"
+
+
+#: How each kind's ``worst`` is measured.
+KIND_UNITS = {"flipped triangles": " (normal dot)", "stretched edges": "x neutral length",
+              "lips crossing": " mm", "lip rolled inside out": " mm", "lids crossing": " mm",
+              "eyeball out of its socket": " mm", "iris outside the eye opening": " mm",
+              "teeth outside the face": " mm", "background through the face": " px"}
+
+
+@dataclass(frozen=True, eq=False)
+class Checker:
+    """What :func:`check_pose` needs of a head, computed once: the visible triangles and their
+    neutral normals, the edges and their neutral lengths, the arcs, the eye and mouth regions."""
+
+    rig: Rig
+    visible: np.ndarray  # (m,) bool
+    normals0: np.ndarray  # (m, 3)
+    edges: np.ndarray  # (e, 2)
+    length0: np.ndarray  # (e,)
+    lip_rows: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]  # name -> (a, b, floor)
+    eye_rims: Mapping[str, np.ndarray]  # side -> lid-margin vertices
+    mouth: np.ndarray  # (n,) bool: skin a tooth may be next to
+    point_names: tuple[str, ...]
+    point_vertices: np.ndarray
+
+
+def face_normals(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """(m, 3) unit normals of the triangles ``faces`` over vertices ``v``."""
+    n = np.cross(v[faces[:, 1]] - v[faces[:, 0]], v[faces[:, 2]] - v[faces[:, 0]])
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-15)
+
+
+@functools.lru_cache(maxsize=4)
+def checker(rig: Rig) -> Checker:
+    head = rig.head
+    f = head.faces
+    hidden = np.asarray(head.maps.get("mouth_interior", np.zeros(head.n_vertices)))[f].max(1) > 0
+    centre = head.vertices[f].mean(1)
+    for side, eye in head.eyes.items():
+        hidden |= np.linalg.norm(centre - eye.centre, axis=1) < rig.eye_guard[side].radius + 0.0005
+    edges = np.unique(np.sort(np.r_[f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], axis=1), axis=0)
+    length0 = np.linalg.norm(head.vertices[edges[:, 1]] - head.vertices[edges[:, 0]], axis=1)
+    named = [(k, p.vertex) for k, p in head.points.items() if p.vertex is not None]
+    mouth = _mouth_region(head)
+    return Checker(rig, ~hidden, face_normals(f, head.vertices), edges, length0,
+                   MappingProxyType(_lip_rows(rig)), MappingProxyType(_eye_rims(head)), mouth,
+                   tuple(k for k, _ in named), np.array([v for _, v in named]))
+
+
+def _lip_rows(rig: Rig) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Pairs of arcs that must keep their order: the guards' arcs (upper lip over lower lip, each
+    lip's outer contour outside its inner one, upper lid over lower lid), each with the gap its
+    guard keeps (negative where the neutral face already overlaps)."""
+    rows = {}
+    for g in rig.order_guards:
+        rows[g.name] = (g.upper, g.lower, g.gap)
+    return rows
+
+
+def _eye_rims(head: Head) -> dict[str, np.ndarray]:
+    out = {}
+    for side in head.eyes:
+        key = f"lid_margin_{side}"
+        if key in head.maps:
+            out[side] = np.nonzero(np.abs(np.asarray(head.maps[key])) > 0.5)[0]
+    return out
+
+
+def _mouth_region(head: Head) -> np.ndarray:
+    """Skin a tooth may lie next to: the mouth's interior and the lips' inner faces."""
+    interior = np.asarray(head.maps.get("mouth_interior", np.zeros(head.n_vertices))) > 0
+    if "lip_contact" in head.maps:
+        interior |= np.abs(np.asarray(head.maps["lip_contact"])) > 0.5
+    return interior
+
+
+def check_pose(rig: Rig, pose: Pose) -> tuple[Fault, ...]:
+    """Every fault of a pose (empty: nothing an expert would take for an artefact)."""
+    ck = checker(rig)
+    out = [_flips(ck, pose), _stretch(ck, pose), *_crossings(ck, pose), *_eyes(ck, pose), _teeth(ck, pose)]
+    return tuple(f for f in out if f is not None)
+
+
+def check_values(rig: Rig, values: Mapping[int, int]) -> tuple[Fault, ...]:
+    return check_pose(rig, deform(rig, values, warn=False))
+
+
+def _near(ck: Checker, where: np.ndarray) -> str:
+    """The feature point nearest a place on the neutral face."""
+    d = np.linalg.norm(ck.rig.head.vertices[ck.point_vertices] - where, axis=1)
+    return ck.point_names[int(np.argmin(d))]
+
+
+def _flips(ck: Checker, pose: Pose) -> Fault | None:
+    f = ck.rig.head.faces
+    dots = (face_normals(f, pose.skin) * ck.normals0).sum(1)
+    bad = np.nonzero((dots < FLIP_DOT) & ck.visible)[0]
+    if not len(bad):
+        return None
+    k = bad[np.argmin(dots[bad])]
+    return Fault("flipped triangles", len(bad), float(dots[k]), _near(ck, ck.rig.head.vertices[f[k]].mean(0)))
+
+
+def _stretch(ck: Checker, pose: Pose) -> Fault | None:
+    e = ck.edges
+    ratio = np.linalg.norm(pose.skin[e[:, 1]] - pose.skin[e[:, 0]], axis=1) / np.maximum(ck.length0, STRETCH_FLOOR)
+    bad = np.nonzero(ratio > STRETCH_BOUND)[0]
+    if not len(bad):
+        return None
+    k = bad[np.argmax(ratio[bad])]
+    return Fault("stretched edges", len(bad), float(ratio[k]), _near(ck, ck.rig.head.vertices[e[k, 0]]))
+
+
+def _crossings(ck: Checker, pose: Pose) -> list[Fault]:
+    out = []
+    for name, (a, b, floor) in ck.lip_rows.items():
+        over = pose.skin[b, 1] - pose.skin[a, 1] + floor
+        bad = np.nonzero(over > CROSS_TOLERANCE)[0]
+        if len(bad):
+            k = bad[np.argmax(over[bad])]
+            kind = ("lips crossing" if name == "lips" else
+                    "lip rolled inside out" if name.startswith("vermilion") else "lids crossing")
+            out.append(Fault(kind, len(bad), float(over[k] * 1000), _near(ck, ck.rig.head.vertices[a[k]])))
+    return out
+
+
+def _eyes(ck: Checker, pose: Pose) -> list[Fault]:
+    """Each eyeball must stay in its socket (its lid margins neither inside the ball nor standing
+    off it) and its iris inside the lids' opening as seen from the front."""
+    out = []
+    head = ck.rig.head
+    for side, rim in ck.eye_rims.items():
+        eye = head.eyes[side]
+        ball = pose.eyes[side]
+        centre = (ball.max(0) + ball.min(0)) / 2 + (eye.centre - (eye.vertices.max(0) + eye.vertices.min(0)) / 2)
+        r0 = np.linalg.norm(head.vertices[rim] - eye.centre, axis=1)
+        r = np.linalg.norm(pose.skin[rim] - centre, axis=1)
+        off = np.maximum(r - np.maximum(r0, eye.radius) - EYE_GAP, np.minimum(r0, eye.radius) - EYE_DEPTH - r)
+        bad = np.nonzero(off > 0)[0]
+        if len(bad):
+            k = bad[np.argmax(off[bad])]
+            out.append(Fault("eyeball out of its socket", len(bad), float(off[k] * 1000), "3.5" if side == "left" else "3.6"))
+        fault = _iris(ck, pose, side, rim)
+        if fault is not None:
+            out.append(fault)
+    return out
+
+
+def _iris(ck: Checker, pose: Pose, side: str, rim: np.ndarray) -> Fault | None:
+    """The pupil point outside the lid opening's outline (x-y, front view)."""
+    fp = "3.5" if side == "left" else "3.6"
+    head = ck.rig.head
+    if fp not in head.points:
+        return None
+    eye = head.eyes[side]
+    j = int(np.argmin(np.linalg.norm(eye.vertices - head.point(fp), axis=1)))
+    p = pose.eyes[side][j]
+    x, y = head.vertices[rim, 0], head.vertices[rim, 1]  # the neutral opening: lids may close
+    margin = np.asarray(head.maps[f"lid_margin_{side}"])[rim]
+    lo_x, hi_x = x.min(), x.max()
+    outside = max(lo_x - p[0], p[0] - hi_x, 0.0)
+    if outside <= 0:
+        up = margin > 0
+        y_top = np.interp(p[0], *_sorted(x[up], y[up]))
+        y_bot = np.interp(p[0], *_sorted(x[~up], y[~up]))
+        outside = max(p[1] - y_top, y_bot - p[1], 0.0)
+    if p[2] < eye.centre[2]:
+        outside = max(outside, 0.01)  # the pupil turned to the back of the ball
+    if outside <= 0:
+        return None
+    return Fault("iris outside the eye opening", 1, float(outside * 1000), fp)
+
+
+def _sorted(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    o = np.argsort(x)
+    return x[o], y[o]
+
+
+def _teeth(ck: Checker, pose: Pose) -> Fault | None:
+    """Tooth vertices whose nearest skin is the outside of the face, on the air side of it."""
+    rig = ck.rig
+    head = rig.head
+    if not pose.teeth:
+        return None
+    tree = cKDTree(pose.skin)
+    worst, count, where = 0.0, 0, ""
+    for name, tf in pose.teeth.items():
+        tv = head.teeth[name].vertices[::3] @ tf[:3, :3].T + tf[:3, 3]
+        _, idx = tree.query(tv)
+        d = ((tv - pose.skin[idx]) * pose.normals[idx]).sum(1)
+        bad = (~ck.mouth[idx]) & (d > TOOTH_OUTSIDE)
+        if bad.any():
+            count += int(bad.sum())
+            k = int(np.argmax(np.where(bad, d, -1)))
+            if d[k] * 1000 > worst:
+                worst, where = float(d[k] * 1000), _near(ck, head.vertices[idx[k]])
+    return Fault("teeth outside the face", count, worst, where) if count else None
