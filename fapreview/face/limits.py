@@ -43,6 +43,8 @@ LIP_FAPS = (4, 5, 8, 9, 10, 11, 12, 13, 18, 51, 52, 55, 56, 57, 58, 59, 60)
 VERMILION_GAP = 0.0012
 #: The share of its neutral distance to the chin boss that the lower lip's outer contour keeps.
 CHIN_KEEP = 0.45
+#: The share of its neutral height that each row of skin between two such arcs keeps.
+ROW_KEEP = 0.2
 CHIN_FAP = 18
 LIMITS_FILE = "limits.json"
 
@@ -62,7 +64,7 @@ class Clamp:
 
 
 @functools.lru_cache(maxsize=8)
-def head_limits(head: Head) -> Mapping[int, tuple[int, int]]:
+def measured_limits(head: Head) -> Mapping[int, tuple[int, int]]:
     """FAP -> (lowest, highest) value this head shows alone without a fault, from the head's
     ``limits.json``; empty for a head without one."""
     path = head.path / LIMITS_FILE
@@ -100,9 +102,11 @@ def gap_rows(rig: Rig) -> GapRows | None:
     for g in rig.order_guards:
         if g.name.startswith("vermilion"):
             groups.append((g.upper, g.lower, None, "its lip's outer contour would pass the inner one"))
+            groups.append((*_columns(head, g.upper, g.lower), ROW_KEEP, "its lip's red would fold"))
     chin = _chin_pairs(rig)
     if chin is not None:
         groups.append((*chin, CHIN_KEEP, "the lower lip would fold into the chin"))
+        groups.append((*_columns(head, *chin), ROW_KEEP, "the skin under the lower lip would fold"))
     if not groups:
         return None
     v = head.vertices
@@ -116,6 +120,24 @@ def gap_rows(rig: Rig) -> GapRows | None:
     scale = rig.units[None, :]
     return GapRows(above, below, keep, gap0, np.asarray(wy[above].todense()) * scale,
                    np.asarray(wy[below].todense()) * scale, why)
+
+
+def _columns(head: Head, top: np.ndarray, bottom: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Consecutive pairs (upper, lower) of the skin vertices between paired arc vertices, column
+    by column (within 0.8 mm in x, on the front of the face): the rows of skin between two arcs
+    must keep their order too, not only the arcs."""
+    v = head.vertices
+    above, below = [], []
+    for a, b in zip(top, bottom):
+        lo_y, hi_y = sorted((v[a, 1], v[b, 1]))
+        z_min = min(v[a, 2], v[b, 2]) - 0.003
+        col = np.nonzero((np.abs(v[:, 0] - v[a, 0]) < 0.0008) & (v[:, 1] > lo_y) & (v[:, 1] < hi_y)
+                         & (v[:, 2] > z_min))[0]
+        chain = [int(a), *col[np.argsort(-v[col, 1])].tolist(), int(b)]
+        above += chain[:-1]
+        below += chain[1:]
+    pairs = np.unique(np.array([above, below]).T, axis=0) if above else np.zeros((0, 2), int)
+    return pairs[:, 0], pairs[:, 1]
 
 
 def _chin_pairs(rig: Rig) -> tuple[np.ndarray, np.ndarray] | None:
@@ -135,6 +157,22 @@ def _chin_pairs(rig: Rig) -> tuple[np.ndarray, np.ndarray] | None:
     return np.asarray(lower), below
 
 
+@functools.lru_cache(maxsize=4)
+def lip_room(head: Head) -> Mapping[int, int]:
+    """How far back (in FAP values of push_b_lip 16, push_t_lip 17) each lip's midline point can
+    go before its inner wall meets the teeth behind it (0.5 mm short of them)."""
+    out = {}
+    for fap, fp, arch in ((17, "2.2", "upper"), (16, "2.3", "lower")):
+        if fp not in head.points or arch not in head.teeth:
+            continue
+        p = head.point(fp)
+        t = head.teeth[arch].vertices
+        near = t[np.abs(t[:, 0]) < 0.004]
+        room = max(0.0, p[2] - float(near[:, 2].max()) - 0.0005)
+        out[fap] = int(room / head.fapu0.unit(fap))
+    return MappingProxyType(out)
+
+
 def _carry(rig: Rig, idx: np.ndarray, open_jaw: int) -> np.ndarray:
     """How far (metres, up positive) open_jaw takes each of the vertices ``idx``."""
     head = rig.head
@@ -149,12 +187,13 @@ def _carry(rig: Rig, idx: np.ndarray, open_jaw: int) -> np.ndarray:
     return rig.jaw[idx] * (moved - p)[:, 1]
 
 
-def effective_values(rig: Rig, values: Mapping[int, int]) -> tuple[dict[int, int], tuple[Clamp, ...]]:
+def effective_values(rig: Rig, values: Mapping[int, int], *, head_limits: bool = True
+                     ) -> tuple[dict[int, int], tuple[Clamp, ...]]:
     """The values to draw and the clamps that made them (none: the values as asked)."""
     head = rig.head
     vals = dict(values)
     why: dict[int, str] = {}
-    limits = head_limits(head)
+    limits = measured_limits(head) if head_limits else {}
     for fap, value in list(vals.items()):
         if fap in limits and value:
             lo, hi = limits[fap]
@@ -165,6 +204,10 @@ def effective_values(rig: Rig, values: Mapping[int, int]) -> tuple[dict[int, int
     rows = gap_rows(rig)
     if rows is not None and any(vals.get(f) for f in LIP_FAPS):
         _keep_gaps(rig, rows, vals, why)
+    for fap, room in lip_room(head).items():
+        if vals.get(fap, 0) < -room:
+            vals[fap] = -room
+            why.setdefault(fap, "the lip would be pushed back through the teeth")
     clamps = tuple(Clamp(f, values[f], vals[f], why[f]) for f in sorted(why) if vals[f] != values[f])
     return vals, clamps
 

@@ -49,20 +49,23 @@ class Pose:
     eye_transforms: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
     #: the FAPs drawn at other values than asked because the head cannot show them (``limits.py``)
     clamps: tuple[Clamp, ...] = ()
+    #: the head's rotation about 7.1 (48-50) as a 4x4 transform
+    head_transform: np.ndarray = field(default_factory=lambda: np.eye(4))
 
 
-def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool = True) -> Pose:
+def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str = True) -> Pose:
     """Apply FAP values to the head: skin FAPs (one sparse product), then jaw, eyes, head.
 
     FAPs the head cannot show are skipped with a :class:`FaceWarning` naming them (``warn``);
     absurd values raise :class:`~fapreview.core.errors.FapValueError`. Values past what the
     head can show are drawn at what it can (``limit``; :func:`~fapreview.face.limits.effective_values`)
-    and named in ``Pose.clamps`` (and in a warning).
+    and named in ``Pose.clamps`` (and in a warning); ``limit="gaps"`` keeps the lips' gaps but
+    not the head's measured limits (what ``quality.measure_limits`` measures them with).
     """
     head = rig.head
     asked = as_dict(values)
     problems = check_values(asked)
-    vals, clamps = effective_values(rig, asked) if limit else (asked, ())
+    vals, clamps = effective_values(rig, asked, head_limits=limit != "gaps") if limit else (asked, ())
     if warn:
         _warn(rig, asked, problems + [c.describe() for c in clamps])
     skin = head.vertices + (rig.weights @ (_column_values(rig, vals) * rig.units)).reshape(-1, 3)
@@ -90,7 +93,7 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool = True
     return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
                 local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
                 tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
-                clamps=clamps)
+                clamps=clamps, head_transform=head_tf)
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
@@ -105,14 +108,20 @@ def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
 
 
 def _column_values(rig: Rig, vals: dict[int, int]) -> np.ndarray:
-    """The FAP values laid out as the rig's columns (a negative value in its own zone's column)."""
+    """The FAP values laid out as the rig's columns (a negative value in its own zone's column,
+    the part of a value beyond its knee in its excess zone's column)."""
     s = np.zeros(len(rig.columns))
     for fap, value in vals.items():
         j = rig.column_of.get(fap)
-        if j is not None:
-            if value < 0 and fap in rig.negative_column_of:
-                j = rig.negative_column_of[fap]
-            s[j] = value
+        if j is None:
+            continue
+        if value < 0 and fap in rig.negative_column_of:
+            j = rig.negative_column_of[fap]
+        elif fap in rig.excess_column_of and value > rig.excess_column_of[fap][1]:
+            jx, knee = rig.excess_column_of[fap]
+            s[jx] = value - knee
+            value = knee
+        s[j] = value
     return s
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import numpy as np
@@ -31,6 +31,8 @@ FLIP_DOT = 0.0
 #: a fraction of a millimetre, lengthen many times whenever the mouth or an eye opens, and should).
 STRETCH_BOUND = 3.0
 STRETCH_FLOOR = 0.004
+#: Edges with both ends this near an inner lip corner (metres) are not counted: see _corner_web.
+CORNER_WEB = 0.003
 #: Arcs (lips, lids) may overlap by this much (metres) before they count as crossing.
 CROSS_TOLERANCE = 2e-5
 #: How far (metres) a lid margin may stand off its eyeball before the eye reads as out of its
@@ -96,12 +98,25 @@ def checker(rig: Rig) -> Checker:
     for side, eye in head.eyes.items():
         hidden |= np.linalg.norm(centre - eye.centre, axis=1) < rig.eye_guard[side].radius + 0.0005
     edges = np.unique(np.sort(np.r_[f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], axis=1), axis=0)
+    interior = np.asarray(head.maps.get("mouth_interior", np.zeros(head.n_vertices))) > 0
+    edges = edges[~_corner_web(head, edges) & ~interior[edges].any(1)]  # as the triangles: not the mouth's inside
     length0 = np.linalg.norm(head.vertices[edges[:, 1]] - head.vertices[edges[:, 0]], axis=1)
     named = [(k, p.vertex) for k, p in head.points.items() if p.vertex is not None]
     mouth = _mouth_region(head)
     return Checker(rig, ~hidden, face_normals(f, head.vertices), edges, length0,
                    MappingProxyType(_lip_rows(rig)), MappingProxyType(_eye_rims(head)), mouth,
                    tuple(k for k, _ in named), np.array([v for _, v in named]))
+
+
+def _corner_web(head: Head, edges: np.ndarray) -> np.ndarray:
+    """Edges of the web at the inner lip corners (both ends within CORNER_WEB of 2.4 or 2.5):
+    they span the opening between the lips and lengthen as far as the mouth opens."""
+    web = np.zeros(len(edges), bool)
+    for fp in ("2.4", "2.5"):
+        if fp in head.points:
+            near = np.linalg.norm(head.vertices - head.point(fp), axis=1) < CORNER_WEB
+            web |= near[edges].all(1)
+    return web
 
 
 def _lip_rows(rig: Rig) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -132,14 +147,33 @@ def _mouth_region(head: Head) -> np.ndarray:
 
 
 def check_pose(rig: Rig, pose: Pose) -> tuple[Fault, ...]:
-    """Every fault of a pose (empty: nothing an expert would take for an artefact)."""
+    """Every fault of a pose (empty: nothing an expert would take for an artefact), judged in the
+    head's own frame (a turned head is not a fault)."""
     ck = checker(rig)
+    pose = _in_head_frame(pose)
     out = [_flips(ck, pose), _stretch(ck, pose), *_crossings(ck, pose), *_eyes(ck, pose), _teeth(ck, pose)]
     return tuple(f for f in out if f is not None)
 
 
-def check_values(rig: Rig, values: Mapping[int, int]) -> tuple[Fault, ...]:
-    return check_pose(rig, deform(rig, values, warn=False))
+def _in_head_frame(pose: Pose) -> Pose:
+    h = pose.head_transform
+    if np.allclose(h, np.eye(4)):
+        return pose
+    inv = np.linalg.inv(h)
+
+    def back(p: np.ndarray) -> np.ndarray:
+        return p @ inv[:3, :3].T + inv[:3, 3]
+
+    return replace(pose, skin=back(pose.skin), normals=pose.normals @ inv[:3, :3].T,
+                   eyes={k: back(e) for k, e in pose.eyes.items()},
+                   teeth={k: inv @ t for k, t in pose.teeth.items()},
+                   tongue=None if pose.tongue is None else back(pose.tongue), head_transform=np.eye(4),
+                   eye_transforms={k: inv @ t for k, t in pose.eye_transforms.items()})
+
+
+def check_values(rig: Rig, values: Mapping[int, int], limit: bool | str = True) -> tuple[Fault, ...]:
+    """The faults of the pose of ``values`` (``limit`` as :func:`~fapreview.face.pose.deform`)."""
+    return check_pose(rig, deform(rig, values, warn=False, limit=limit))
 
 
 def _near(ck: Checker, where: np.ndarray) -> str:
@@ -188,8 +222,8 @@ def _eyes(ck: Checker, pose: Pose) -> list[Fault]:
     head = ck.rig.head
     for side, rim in ck.eye_rims.items():
         eye = head.eyes[side]
-        ball = pose.eyes[side]
-        centre = (ball.max(0) + ball.min(0)) / 2 + (eye.centre - (eye.vertices.max(0) + eye.vertices.min(0)) / 2)
+        tf = pose.eye_transforms.get(side, np.eye(4))
+        centre = tf[:3, :3] @ eye.centre + tf[:3, 3]
         r0 = np.linalg.norm(head.vertices[rim] - eye.centre, axis=1)
         r = np.linalg.norm(pose.skin[rim] - centre, axis=1)
         off = np.maximum(r - np.maximum(r0, eye.radius) - EYE_GAP, np.minimum(r0, eye.radius) - EYE_DEPTH - r)

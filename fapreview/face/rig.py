@@ -23,9 +23,9 @@ from .mesh import Head
 from .regions import jaw_map, masks
 from .tongue import TongueRig, tongue_weights
 from .weights import (blend_family, brow_weights, cheek_weights, eye_slide_directions, lid_directions,
-                      lid_raise_weights, zone_weights)
+                      lid_raise_weights, squeeze_weights, zone_weights)
 from .zones import (CANNOT_SHOW, EYE_ROTATIONS, EYE_THRUST, HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS,
-                    TONGUE, ZONES)
+                    CHEEK_EXCESS, CHEEK_KNEE, LID_FOLLOWS_EXCESS, TONGUE, ZONES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,6 +37,7 @@ class Rig:
     columns: tuple[int, ...]
     column_of: Mapping[int, int]
     negative_column_of: Mapping[int, int]  # FAP -> column used for its negative values
+    excess_column_of: Mapping[int, tuple[int, int]]  # FAP -> (column, knee): the part beyond the knee
     units: np.ndarray  # (k,) model units per FAP value of each column
     jaw: np.ndarray | None  # (n,) jaw weight
     head_weight: np.ndarray  # (n,) how much of the head rotation each skin vertex takes
@@ -55,14 +56,19 @@ def build_rig(head: Head) -> Rig:
     mk = masks(head)
     unsupported: dict[int, str] = dict(CANNOT_SHOW)
     per_fap, negative = _skin_weights(head, mk, unsupported)
+    ens = head.fapu0.ENS0 / 1024
+    excess = {fap: cheek_weights(head, ZONES[fap], LID_FOLLOWS_EXCESS, CHEEK_EXCESS * ens)
+              for fap in (41, 42) if fap in per_fap}
     directions = _directions(head, per_fap)
     jaw = _jaw(head, per_fap, directions, unsupported)
-    weights, cols, neg_cols = _weight_matrix(head.n_vertices, per_fap, negative, directions)
+    weights, cols, neg_cols, ex_cols = _weight_matrix(head.n_vertices, per_fap, negative, excess, directions)
     _rigid_parts_missing(head, unsupported)
     normal_matrix, edges = _normal_operators(head)
     return Rig(head=head, weights=weights, columns=tuple(cols),
-               column_of=MappingProxyType({c: i for i, c in enumerate(cols) if i not in neg_cols.values()}),
+               column_of=MappingProxyType({c: i for i, c in enumerate(cols)
+                                           if i not in neg_cols.values() and i not in ex_cols.values()}),
                negative_column_of=MappingProxyType(neg_cols),
+               excess_column_of=MappingProxyType({f: (j, CHEEK_KNEE) for f, j in ex_cols.items()}),
                units=np.array([head.fapu0.unit(c) for c in cols]),
                jaw=jaw, head_weight=_head_weight(head),
                supported=frozenset(f for f in LOW_LEVEL if f not in unsupported),
@@ -93,7 +99,9 @@ def _skin_weights(head: Head, mk: dict[str, np.ndarray], unsupported: dict[int, 
         if zone.kind == "brow" and brows[zone.mask[5:]] is not None:
             per_fap[fap] = brows[zone.mask[5:]][zone.fp]
         elif zone.kind == "cheek":
-            per_fap[fap] = cheek_weights(head, zone)
+            per_fap[fap] = cheek_weights(head, zone, lift=CHEEK_KNEE * head.fapu0.ENS0 / 1024)
+        elif zone.kind == "squeeze":
+            per_fap[fap] = squeeze_weights(head, zone, mk)
         else:
             raw[fap] = zone_weights(head, zone, mk)
     families: dict[str, list[int]] = {}
@@ -154,16 +162,19 @@ def _jaw(head: Head, per_fap: dict[int, np.ndarray], directions: dict[int, np.nd
 
 
 def _weight_matrix(n: int, per_fap: dict[int, np.ndarray], negative: dict[int, np.ndarray],
-                   directions: dict[int, np.ndarray]) -> tuple[sp.csr_matrix, list[int], dict[int, int]]:
-    """The (3n, k) sparse matrix, one column per FAP (sorted) then one per negative zone; its
-    column FAPs; and FAP -> column of its negative zone."""
+                   excess: dict[int, np.ndarray], directions: dict[int, np.ndarray]
+                   ) -> tuple[sp.csr_matrix, list[int], dict[int, int], dict[int, int]]:
+    """The (3n, k) sparse matrix, one column per FAP (sorted), then one per negative zone, then
+    one per zone of a FAP's part beyond its knee; its column FAPs; FAP -> column of its negative
+    zone; FAP -> column of its excess zone."""
     cols: list[int] = []
     rows, colidx, data = [], [], []
-    neg_cols: dict[int, int] = {}
-    for fap, w in [(f, per_fap[f]) for f in sorted(per_fap)] + [(-f, negative[f]) for f in sorted(negative)]:
-        if fap < 0:
-            neg_cols[-fap] = len(cols)
-            fap = -fap
+    special: dict[str, dict[int, int]] = {"negative": {}, "excess": {}}
+    items = ([(f, per_fap[f], None) for f in sorted(per_fap)] + [(f, negative[f], "negative") for f in sorted(negative)]
+             + [(f, excess[f], "excess") for f in sorted(excess)])
+    for fap, w, kind in items:
+        if kind is not None:
+            special[kind][fap] = len(cols)
         nz = np.nonzero(w > 1e-6)[0]
         j = len(cols)
         cols.append(fap)
@@ -175,7 +186,7 @@ def _weight_matrix(n: int, per_fap: dict[int, np.ndarray], negative: dict[int, n
             data.append(vals[keep])
     weights = sp.csr_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(colidx))),
                             shape=(3 * n, len(cols)))
-    return weights, cols, neg_cols
+    return weights, cols, special["negative"], special["excess"]
 
 
 def _rigid_parts_missing(head: Head, unsupported: dict[int, str]) -> None:

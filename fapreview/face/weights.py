@@ -17,6 +17,9 @@ from .mesh import Head
 from .regions import arc_height, contact_arc, side_ramp, side_ramp_width
 from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
 
+#: The most a cheek lift may compress the skin between the cheek and the lower lid (a share of
+#: its neutral height; past ~1 it folds, and well before that it creases).
+MAX_SQUASH = 0.6
 #: The brow's (inner, middle, outer) feature points on each side.
 BROW_POINTS = {"left": ("4.1", "4.3", "4.5"), "right": ("4.2", "4.4", "4.6")}
 
@@ -107,7 +110,8 @@ def _brow_vertical(head: Head, side: str, ax: np.ndarray, y_brow: np.ndarray) ->
     return np.where(u >= 0, up, down)
 
 
-def cheek_weights(head: Head, zone: Zone) -> np.ndarray:
+def cheek_weights(head: Head, zone: Zone, follows: float = LID_FOLLOWS_CHEEK, lift: float | None = None
+                  ) -> np.ndarray:
     """Weight of a cheek lift (41/42): the cheek mass round 5.3/5.4 rises; the skin between it
     and the lower lid takes up the difference evenly (a linear profile, so it bunches but never
     folds while the lift stays below distance / (1 - LID_FOLLOWS_CHEEK)); the lower lid's margin
@@ -125,18 +129,48 @@ def cheek_weights(head: Head, zone: Zone) -> np.ndarray:
         y_lid = np.full(len(v), head.point(low)[1] if low in head.points else p[1] + 0.012)
     y_lid = np.maximum(y_lid, p[1] + 0.004)
     t = (v[:, 1] - p[1]) / (y_lid - p[1])
-    f = LID_FOLLOWS_CHEEK
+    f = np.full(len(v), follows)
+    if lift:
+        # where the lid is nearer the cheek point (towards the eye's corners) it takes a larger share,
+        # so that a lift of ``lift`` metres compresses the skin between them to no less than 40 %
+        f = np.maximum(f, 1.0 - MAX_SQUASH * (y_lid - p[1]) / (1.25 * lift))
     below = raised_cosine((p[1] - v[:, 1]) / (0.55 * es))
-    between = 1.0 - (1.0 - f) * np.clip(t, 0.0, 1.0)
+    # half linear, half smoothstep: the bunched skin eases into the cheek and into the lid instead
+    # of creasing where the profile's slope would jump (the dark line under the lids)
+    tc = np.clip(t, 0.0, 1.0)
+    between = 1.0 - (1.0 - f) * (0.5 * tc + 0.5 * tc * tc * (3.0 - 2.0 * tc))
     # above the lower lid's margin the share f fades out within 8 mm: the upper lid's margin (a
     # lid gap, 8.5 mm, above) stays, the canthi and the skin beside the eye rise a little with
     # the lower lid instead of tearing from it
-    above = f * (1.0 - smoothstep(v[:, 1] - y_lid, 0.0, 0.008))
+    fade = np.full(len(v), 0.008)
+    if lift and arc is not None:
+        # beside the eye (past its corners) there is no upper lid to keep still: there the share
+        # fades over a height that keeps the skin above the corner from folding
+        ends = np.sort(v[arc, 0])[[0, -1]]
+        out_of_eye = smoothstep(np.maximum(ends[0] - v[:, 0], v[:, 0] - ends[1]), -0.004, 0.006)
+        fade = fade + out_of_eye * np.maximum(0.0, 2.5 * f * lift - 0.008)
+    above = f * (1.0 - smoothstep(v[:, 1] - y_lid, 0.0, fade))
     vertical = np.where(t <= 0, below, np.where(t <= 1.0, between, above))
     lateral = raised_cosine(np.abs(v[:, 0] - p[0]) / (0.45 * es))
     front = smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
     reach = 1.0 - smoothstep(np.linalg.norm(v - p, axis=1), 0.85 * zone.radius * es, zone.radius * es)
     return vertical * lateral * front * reach * side_ramp(head, zone)
+
+
+def squeeze_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> np.ndarray:
+    """Weight of a brow squeeze (37/38): between the midline and the inner brow point it grows
+    linearly from 0 (the skin between the brows is compressed evenly, never pushed across the
+    midline, so squeezing both brows folds nothing), beyond the point a raised cosine; within the
+    brow's mask, over a raised cosine in height."""
+    v = head.vertices
+    p = head.point(zone.fp)
+    radius = zone.radius * getattr(head.fapu0, zone.scale)
+    ax = np.sign(p[0]) * v[:, 0]
+    px = abs(p[0])
+    lateral = np.where(ax < px, np.clip(ax / px, 0.0, 1.0), raised_cosine((ax - px) / radius))
+    height = raised_cosine(np.abs(v[:, 1] - p[1]) / radius)
+    front = smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
+    return lateral * height * front * mk[zone.mask]
 
 
 def lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarray) -> np.ndarray | None:
@@ -179,7 +213,9 @@ def lid_directions(head: Head, side: str, sign: float) -> np.ndarray:
 
 def eye_slide_directions(head: Head, side: str, sign: float) -> np.ndarray:
     """Vertical motion that turns into sliding over the eyeball (tangent) near it: tangent within
-    3 mm of the ball, the plain axis from 10 mm on."""
+    3 mm of the ball, the plain axis from 10 mm on; only the lid and the skin just below it slide
+    (the cheek further down, beside or below the ball, rises straight: sliding it over the ball's
+    lower side turned a lift into a sideways shove that folded the skin under the eye corner)."""
     d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1))
     key = f"eye_{side}"
     if key not in head.pivots or side not in head.eyes:
@@ -187,4 +223,8 @@ def eye_slide_directions(head: Head, side: str, sign: float) -> np.ndarray:
     radius = head.eyes[side].radius
     r = np.linalg.norm(head.vertices - head.pivots[key], axis=1)
     b = 1.0 - smoothstep(r, radius + 0.003, radius + 0.010)
+    low = "3.3" if side == "left" else "3.4"
+    if low in head.points:
+        y_lid = head.point(low)[1]
+        b = b * smoothstep(head.vertices[:, 1], y_lid - 0.006, y_lid - 0.002)
     return d + b[:, None] * (lid_directions(head, side, sign) - d)

@@ -43,6 +43,13 @@ CHEEK_REACH = 0.75
 #: between the cheek bone and the lid bunching up; it must stay well above 1 - distance/lift
 #: for the skin not to fold: on the default head 5.3 is 20 mm below the lid, a 400-ENS lift 18 mm).
 LID_FOLLOWS_CHEEK = 0.22
+#: Beyond this lift (ENS units) the bunched skin under the eye cannot take more: the excess lifts
+#: the skin between cheek and lid nearly whole, the lower lid taking LID_FOLLOWS_EXCESS of it
+#: (the eye narrows, as in a strong smile) instead of the skin folding under the eye corner.
+CHEEK_KNEE = 250
+LID_FOLLOWS_EXCESS = 0.5
+#: The excess the zone beyond the knee is shaped for (ENS units): up to 550 in all.
+CHEEK_EXCESS = 300
 
 
 @dataclass(frozen=True)
@@ -58,7 +65,8 @@ class Zone:
     family: str | None = None
     direction: str = "axis"
     squash_x: float = 1.0
-    kind: str = "raised"  # "raised" (raised cosine), "brow" (brow line + forehead), "cheek", "corner"
+    kind: str = "raised"  # "raised" (raised cosine), "brow" (brow line + forehead), "cheek", "corner",
+    #                       "squeeze" (brow squeeze: compresses the skin between the brows evenly)
 
 
 def _mouth(z: dict[int, Zone]) -> None:
@@ -95,8 +103,8 @@ def _eyes_and_brows(z: dict[int, Zone]) -> None:
     for fap, fp, side in ((31, "4.1", "left"), (33, "4.3", "left"), (35, "4.5", "left"),
                           (32, "4.2", "right"), (34, "4.4", "right"), (36, "4.6", "right")):
         z[fap] = Zone(fp, BROW_REACH, "ES0", f"brow_{side}", f"brow_{side}_y", kind="brow")
-    z[37] = Zone("4.1", 0.4, "ES0", "brow_left")
-    z[38] = Zone("4.2", 0.4, "ES0", "brow_right")
+    z[37] = Zone("4.1", 0.4, "ES0", "brow_left", kind="squeeze")
+    z[38] = Zone("4.2", 0.4, "ES0", "brow_right", kind="squeeze")
 
 
 def _cheeks_and_nose(z: dict[int, Zone]) -> None:
