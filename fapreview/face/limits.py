@@ -37,14 +37,18 @@ from .mesh import Head
 from .rig import Rig
 from .zones import JAW_ROTATION
 
-#: The FAPs that move the lips' contours and the chin up or down (those the gap rows may reduce).
-LIP_FAPS = (4, 5, 8, 9, 10, 11, 12, 13, 18, 51, 52, 55, 56, 57, 58, 59, 60)
+#: The FAPs that move the lips' contours, the chin, the upper lids and the brows (those the gap
+#: rows may reduce).
+GAP_FAPS = (4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 18, 19, 20, 31, 32, 33, 34, 35, 36, 51, 52, 53, 54, 55, 56,
+            57, 58, 59, 60)
 #: The least height (metres) a lip's red keeps between its outer and inner contour.
 VERMILION_GAP = 0.0012
 #: The share of its neutral distance to the chin boss that the lower lip's outer contour keeps.
 CHIN_KEEP = 0.45
+#: The share of its neutral distance to the upper lid's margin that the brow line keeps.
+BROW_KEEP = 0.35
 #: The share of its neutral height that each row of skin between two such arcs keeps.
-ROW_KEEP = 0.2
+ROW_KEEP = 0.05
 CHIN_FAP = 18
 LIMITS_FILE = "limits.json"
 
@@ -80,9 +84,9 @@ def measured_limits(head: Head) -> Mapping[int, tuple[int, int]]:
 
 @dataclass(frozen=True, eq=False)
 class GapRows:
-    """Pairs of skin vertices whose height difference must stay at least ``keep`` (metres):
-    ``above`` over ``below``; ``wa``/``wb`` are their rows of the rig's vertical weights
-    (metres per FAP value, one column per rig column)."""
+    """Pairs of skin vertices whose difference along ``axis`` (1: height, 0: x) must stay at
+    least ``keep`` (metres): ``above`` beyond ``below``; ``wa``/``wb`` are their rows of the rig's
+    weights along that axis (metres per FAP value, one column per rig column)."""
 
     above: np.ndarray
     below: np.ndarray
@@ -91,12 +95,20 @@ class GapRows:
     wa: np.ndarray  # (p, k)
     wb: np.ndarray
     why: tuple[str, ...]
+    axis: int = 1
 
 
 @functools.lru_cache(maxsize=4)
-def gap_rows(rig: Rig) -> GapRows | None:
-    """The vermilion pairs (each lip's outer contour outside its inner one, over the whole
-    contour) and the chin pairs (the lower lip's outer contour above the chin boss)."""
+def gap_rows(rig: Rig) -> tuple[GapRows, ...]:
+    """The vertical pairs (each lip's outer contour outside its inner one, the lower lip above the
+    chin boss, the rows of skin between) and the horizontal ones (each inner lip corner inside
+    its outer corner)."""
+    vertical = _vertical_groups(rig)
+    horizontal = _corner_groups(rig.head)
+    return tuple(r for r in (_rows(rig, vertical, 1), _rows(rig, horizontal, 0)) if r is not None)
+
+
+def _vertical_groups(rig: Rig) -> list:
     head = rig.head
     groups = []
     for g in rig.order_guards:
@@ -107,36 +119,89 @@ def gap_rows(rig: Rig) -> GapRows | None:
     if chin is not None:
         groups.append((*chin, CHIN_KEEP, "the lower lip would fold into the chin"))
         groups.append((*_columns(head, *chin), ROW_KEEP, "the skin under the lower lip would fold"))
-    if not groups:
+    for side in ("left", "right"):
+        brow = _brow_pairs(head, side)
+        if brow is not None:
+            groups.append((*brow, BROW_KEEP, "the brow would fold into the upper lid"))
+            groups.append((*_columns(head, *brow), ROW_KEEP, "the skin between brow and lid would fold"))
+    return groups
+
+
+def _brow_pairs(head: Head, side: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The upper lid's margin under the brow line (4.1-4.3-4.5): for each margin vertex the skin
+    vertex nearest the brow line straight above it."""
+    from .regions import contact_arc
+
+    names = ("4.1", "4.3", "4.5") if side == "left" else ("4.2", "4.4", "4.6")
+    margin = contact_arc(head, f"lid_margin_{side}", +1.0)
+    if margin is None or not all(n in head.points for n in names):
         return None
     v = head.vertices
+    pts = np.array([head.point(n) for n in names])
+    order = np.argsort(pts[:, 0])
+    front = np.nonzero(v[:, 2] > pts[:, 2].min() - 0.012)[0]
+    above = []
+    for k in margin:
+        y = np.interp(v[k, 0], pts[order, 0], pts[order, 1])
+        d = np.abs(v[front, 0] - v[k, 0]) + np.abs(v[front, 1] - y)
+        above.append(int(front[np.argmin(d)]))
+    return np.array(above), np.asarray(margin)
+
+
+def _corner_groups(head: Head) -> list:
+    """Each inner lip corner (2.4, 2.5) stays inside its outer one (8.3, 8.4), and so does the
+    skin between them."""
+    groups = []
+    for inner, outer, sign in (("2.4", "8.3", 1), ("2.5", "8.4", -1)):
+        if inner in head.points and outer in head.points:
+            a, b = head.points[outer].vertex, head.points[inner].vertex
+            if sign < 0:
+                a, b = b, a
+            groups.append((np.array([a]), np.array([b]), 0.4, "its inner lip corner would pass the outer one"))
+            groups.append((*_columns(head, np.array([a]), np.array([b]), axis=0), ROW_KEEP,
+                           "the skin at the lip corner would fold"))
+    return groups
+
+
+def _rows(rig: Rig, groups: list, axis: int) -> GapRows | None:
+    if not groups:
+        return None
+    v = rig.head.vertices
     above = np.concatenate([a for a, _, _, _ in groups])
     below = np.concatenate([b for _, b, _, _ in groups])
-    gap0 = v[above, 1] - v[below, 1]
-    keep = np.concatenate([np.minimum(VERMILION_GAP, 0.5 * np.maximum(v[a, 1] - v[b, 1], 0.0)) if share is None
-                           else share * (v[a, 1] - v[b, 1]) for a, b, share, _ in groups])
+    gap0 = v[above, axis] - v[below, axis]
+    keep = np.concatenate([np.minimum(VERMILION_GAP, 0.5 * np.maximum(v[a, axis] - v[b, axis], 0.0))
+                           if share is None else share * (v[a, axis] - v[b, axis]) for a, b, share, _ in groups])
     why = tuple(w for a, _, _, w in groups for _ in a)
-    wy = rig.weights[1::3]  # (n, k) vertical weights
+    w = rig.weights[axis::3]  # (n, k) weights along the axis
     scale = rig.units[None, :]
-    return GapRows(above, below, keep, gap0, np.asarray(wy[above].todense()) * scale,
-                   np.asarray(wy[below].todense()) * scale, why)
+    return GapRows(above, below, keep, gap0, np.asarray(w[above].todense()) * scale,
+                   np.asarray(w[below].todense()) * scale, why, axis)
 
 
-def _columns(head: Head, top: np.ndarray, bottom: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _columns(head: Head, top: np.ndarray, bottom: np.ndarray, axis: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Consecutive pairs (upper, lower) of the skin vertices between paired arc vertices, column
-    by column (within 0.8 mm in x, on the front of the face): the rows of skin between two arcs
-    must keep their order too, not only the arcs."""
+    by column (within 0.8 mm across ``axis``, on the front of the face): the rows of skin between
+    two arcs must keep their order too, not only the arcs."""
     v = head.vertices
+    across = 1 - axis
     above, below = [], []
     for a, b in zip(top, bottom):
-        lo_y, hi_y = sorted((v[a, 1], v[b, 1]))
+        lo_y, hi_y = sorted((v[a, axis], v[b, axis]))
         z_min = min(v[a, 2], v[b, 2]) - 0.003
-        col = np.nonzero((np.abs(v[:, 0] - v[a, 0]) < 0.0008) & (v[:, 1] > lo_y) & (v[:, 1] < hi_y)
-                         & (v[:, 2] > z_min))[0]
-        chain = [int(a), *col[np.argsort(-v[col, 1])].tolist(), int(b)]
+        col = np.nonzero((np.abs(v[:, across] - v[a, across]) < 0.0008) & (v[:, axis] > lo_y)
+                         & (v[:, axis] < hi_y) & (v[:, 2] > z_min))[0]
+        col = col[np.argsort(v[col, axis])[::-1]] if v[a, axis] > v[b, axis] else col[np.argsort(v[col, axis])]
+        chain = [int(a), *col.tolist(), int(b)]
         above += chain[:-1]
         below += chain[1:]
     pairs = np.unique(np.array([above, below]).T, axis=0) if above else np.zeros((0, 2), int)
+    # rows thinner than half a millimetre (where two arcs meet, at the corners) are left out:
+    # their order is the arcs' own, which the arc pairs keep
+    pairs = pairs[np.abs(v[pairs[:, 0], axis] - v[pairs[:, 1], axis]) > 0.0005]
+    # ... and so are pairs that are not neighbours on the surface (one on the lip's front, the
+    # other on its inner wall)
+    pairs = pairs[np.abs(v[pairs[:, 0], 2] - v[pairs[:, 1], 2]) < 0.003]
     return pairs[:, 0], pairs[:, 1]
 
 
@@ -173,6 +238,13 @@ def lip_room(head: Head) -> Mapping[int, int]:
     return MappingProxyType(out)
 
 
+def _row_carry(rig: Rig, rows: GapRows, open_jaw: int) -> np.ndarray | float:
+    """How much open_jaw changes each row's gap (only heights change)."""
+    if rows.axis != 1 or not open_jaw:
+        return 0.0
+    return _carry(rig, rows.above, open_jaw) - _carry(rig, rows.below, open_jaw)
+
+
 def _carry(rig: Rig, idx: np.ndarray, open_jaw: int) -> np.ndarray:
     """How far (metres, up positive) open_jaw takes each of the vertices ``idx``."""
     head = rig.head
@@ -201,9 +273,12 @@ def effective_values(rig: Rig, values: Mapping[int, int], *, head_limits: bool =
             if shown != value:
                 vals[fap] = shown
                 why[fap] = f"alone it shows {lo}..{hi} without a fault"
-    rows = gap_rows(rig)
-    if rows is not None and any(vals.get(f) for f in LIP_FAPS):
-        _keep_gaps(rig, rows, vals, why)
+    if any(vals.get(f) for f in GAP_FAPS):
+        all_rows = gap_rows(rig)
+        carries = [_row_carry(rig, rows, vals.get(JAW_ROTATION, 0)) for rows in all_rows]
+        for _ in range(2):
+            for rows, carry in zip(all_rows, carries):
+                _keep_gaps(rig, rows, vals, why, carry)
     for fap, room in lip_room(head).items():
         if vals.get(fap, 0) < -room:
             vals[fap] = -room
@@ -212,33 +287,34 @@ def effective_values(rig: Rig, values: Mapping[int, int], *, head_limits: bool =
     return vals, clamps
 
 
-def _keep_gaps(rig: Rig, rows: GapRows, vals: dict[int, int], why: dict[int, str]) -> None:
+def _keep_gaps(rig: Rig, rows: GapRows, vals: dict[int, int], why: dict[int, str], carry: np.ndarray) -> None:
     """Scale down the FAPs that close a gap below its least (in proportion to how much each
     closes it), over a few passes, since reducing one FAP changes the other gaps."""
-    cols = np.array([rig.column_of.get(f, -1) for f in LIP_FAPS])
-    present = cols >= 0
-    faps = np.array(LIP_FAPS)[present]
-    cols = cols[present]
-    carry = _carry(rig, rows.above, vals.get(JAW_ROTATION, 0)) - _carry(rig, rows.below, vals.get(JAW_ROTATION, 0))
+    faps = [f for f in GAP_FAPS if vals.get(f) and f in rig.column_of]
+    if not faps:
+        return
+    cols = [rig.negative_column_of.get(f, rig.column_of[f]) if vals[f] < 0 else rig.column_of[f] for f in faps]
+    diff = rows.wa[:, cols] - rows.wb[:, cols]  # (p, f): the gap's change per unit of each FAP
+    base = np.array([vals[f] for f in faps], float)
     factor = np.ones(len(faps))
-    base = np.array([vals.get(int(f), 0) for f in faps], float)
     for _ in range(4):
-        delta = (rows.wa[:, cols] - rows.wb[:, cols]) * (base * factor)[None, :]  # (p, f)
-        gap = rows.gap0 + carry + delta.sum(1)
-        short = rows.keep - gap
-        closing = np.minimum(delta, 0.0)
-        total = -closing.sum(1)
-        bad = np.nonzero((short > 1e-6) & (total > 1e-9))[0]
+        delta = diff * (base * factor)[None, :]
+        short = rows.keep - (rows.gap0 + carry + delta.sum(1))
+        bad = np.nonzero(short > 1e-6)[0]
         if not len(bad):
             break
-        keep = np.clip(1.0 - short[bad] / total[bad], 0.0, 1.0)
-        for j in range(len(faps)):
-            hit = closing[bad, j] < 0
-            if hit.any():
-                k = int(np.argmin(np.where(hit, keep, 2.0)))
-                if keep[k] < 1.0:
-                    factor[j] *= keep[k]
-                    why.setdefault(int(faps[j]), rows.why[bad[k]])
+        closing = np.minimum(delta[bad], 0.0)
+        total = -closing.sum(1)
+        keep = np.where(total > 1e-9, np.clip(1.0 - short[bad] / np.maximum(total, 1e-9), 0.0, 1.0), 1.0)
+        per_fap = np.where(closing < 0, keep[:, None], 2.0)  # (bad, f)
+        k = np.argmin(per_fap, axis=0)
+        least = per_fap[k, np.arange(len(faps))]
+        hit = least < 1.0
+        if not hit.any():
+            break
+        factor[hit] *= least[hit]
+        for j in np.nonzero(hit)[0]:
+            why.setdefault(faps[j], rows.why[bad[k[j]]])
     for f, b, fac in zip(faps, base, factor):
         if fac < 1.0:
-            vals[int(f)] = int(math.trunc(b * fac))
+            vals[f] = int(math.trunc(b * fac))

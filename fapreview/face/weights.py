@@ -147,7 +147,7 @@ def cheek_weights(head: Head, zone: Zone, follows: float = LID_FOLLOWS_CHEEK, li
         # beside the eye (past its corners) there is no upper lid to keep still: there the share
         # fades over a height that keeps the skin above the corner from folding
         ends = np.sort(v[arc, 0])[[0, -1]]
-        out_of_eye = smoothstep(np.maximum(ends[0] - v[:, 0], v[:, 0] - ends[1]), -0.004, 0.006)
+        out_of_eye = smoothstep(np.maximum(ends[0] - v[:, 0], v[:, 0] - ends[1]), -0.008, 0.006)
         fade = fade + out_of_eye * np.maximum(0.0, 2.5 * f * lift - 0.008)
     above = f * (1.0 - smoothstep(v[:, 1] - y_lid, 0.0, fade))
     vertical = np.where(t <= 0, below, np.where(t <= 1.0, between, above))
