@@ -32,6 +32,9 @@ from .rig import Rig
 MEASURE_FACTOR = 1.5
 #: Bisection steps of :func:`measure_limits` (the limit is found to 1/2^STEPS of the range).
 STEPS = 7
+#: The share of the largest clean value that becomes the limit: the FAP's neighbours in a profile
+#: (a lid beside a cheek) need some room too.
+MARGIN = 0.9
 
 
 @dataclass(frozen=True)
@@ -116,7 +119,8 @@ def measure_limits(rig: Rig) -> dict[int, tuple[int, int]]:
         tops = [int(round((abs(pr[0]) or span) * MEASURE_FACTOR)), int(round((abs(pr[1]) or span) * MEASURE_FACTOR))]
         found = [_largest_clean(rig, fap, -1, tops[0]), _largest_clean(rig, fap, 1, tops[1])]
         if found != tops:
-            out[fap] = (-found[0], found[1])
+            kept = [t if f == t else int(MARGIN * f) for f, t in zip(found, tops)]
+            out[fap] = (-kept[0], kept[1])
     return out
 
 
@@ -144,7 +148,9 @@ def write_limits(rig: Rig, path: Path | None = None) -> Path:
            "how": ("measured by `fapreview mesh check --write-limits`: for each FAP alone, the largest "
                    f"value (each sign, bisection in {STEPS} steps up to {MEASURE_FACTOR:g} times the FAP "
                    "table's practical range) whose pose has no fault of the mesh check "
-                   "(fapreview/face/quality.py); FAPs without a fault there have no entry"),
-           "limits": {str(f): list(v) for f, v in sorted(limits.items())}}
-    path.write_text(json.dumps(doc, indent=1) + "\n", "utf-8")
+                   f"(fapreview/face/quality.py), times {MARGIN:g}; FAPs without a fault there have no entry"),
+           }
+    lines = [f' "{f}": [{lo}, {hi}]' for f, (lo, hi) in sorted(limits.items())]
+    text = json.dumps({k: v for k, v in doc.items() if k != "limits"}, indent=1)[:-2]
+    path.write_text(text + ',\n "limits": {\n' + ",\n".join(" " + ln for ln in lines) + "\n }\n}\n", "utf-8")
     return path

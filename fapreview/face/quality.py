@@ -24,8 +24,12 @@ from .pose import Pose, deform
 from .rig import Rig
 
 #: A visible triangle whose normal turned by more than 90 degrees from its neutral direction is
-#: flipped (folded skin, or a tear once the renderer culls its back face).
+#: flipped (folded skin, or a tear once the renderer culls its back face) ...
 FLIP_DOT = 0.0
+#: ... and flipped triangles are a fault once their neutral area adds up to this (m^2): 1.5 mm^2 is
+#: under 8 pixels of a 512 px render (0.44 mm a pixel); the hair-thin triangles at the canthi fold
+#: that much when a lid closes fully.
+FLIP_AREA = 1.5e-6
 #: An edge longer than this many times its neutral length is torn skin (a ribbon, a spike); edges
 #: shorter than STRETCH_FLOOR count as that long (the hairline edges at the lip and lid corners,
 #: a fraction of a millimetre, lengthen many times whenever the mouth or an eye opens, and should).
@@ -74,6 +78,7 @@ class Checker:
     rig: Rig
     visible: np.ndarray  # (m,) bool
     normals0: np.ndarray  # (m, 3)
+    area0: np.ndarray  # (m,) neutral areas
     edges: np.ndarray  # (e, 2)
     length0: np.ndarray  # (e,)
     lip_rows: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]  # name -> (a, b, floor)
@@ -103,7 +108,9 @@ def checker(rig: Rig) -> Checker:
     length0 = np.linalg.norm(head.vertices[edges[:, 1]] - head.vertices[edges[:, 0]], axis=1)
     named = [(k, p.vertex) for k, p in head.points.items() if p.vertex is not None]
     mouth = _mouth_region(head)
-    return Checker(rig, ~hidden, face_normals(f, head.vertices), edges, length0,
+    v = head.vertices
+    area = 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
+    return Checker(rig, ~hidden, face_normals(f, head.vertices), area, edges, length0,
                    MappingProxyType(_lip_rows(rig)), MappingProxyType(_eye_rims(head)), mouth,
                    tuple(k for k, _ in named), np.array([v for _, v in named]))
 
@@ -186,7 +193,7 @@ def _flips(ck: Checker, pose: Pose) -> Fault | None:
     f = ck.rig.head.faces
     dots = (face_normals(f, pose.skin) * ck.normals0).sum(1)
     bad = np.nonzero((dots < FLIP_DOT) & ck.visible)[0]
-    if not len(bad):
+    if not len(bad) or ck.area0[bad].sum() < FLIP_AREA:
         return None
     k = bad[np.argmin(dots[bad])]
     return Fault("flipped triangles", len(bad), float(dots[k]), _near(ck, ck.rig.head.vertices[f[k]].mean(0)))

@@ -123,11 +123,40 @@ def _upper_lids(head: Head, mk: dict[str, np.ndarray], per_fap: dict[int, np.nda
     for fap, side in ((19, "left"), (20, "right")):
         key = f"lid_upper_{side}"
         if fap in per_fap and key in head.maps:
-            per_fap[fap] = np.asarray(head.maps[key]) * mk[key]
+            raw = np.asarray(head.maps[key]) * mk[key] * _still_canthi(head, side)
+            w = _smoothed(head, raw) * (raw > 0)  # no wider than MakeHuman's unit
+            fp = head.points[ZONES[fap].fp].vertex
+            per_fap[fap] = w / w[fp] if fp is not None and w[fp] > 0 else w
             raise_map = lid_raise_weights(head, side, np.asarray(head.maps[key]), mk[key])
             if raise_map is not None:
                 negative[fap] = raise_map
     return negative
+
+
+def _smoothed(head: Head, w: np.ndarray, rounds: int = 3) -> np.ndarray:
+    """A per-vertex map averaged with its neighbours' a few times: MakeHuman's closure unit moves
+    some vertices of the lid's inner side far less than their neighbours on its front, which
+    folds the skin at the inner canthus when the lid closes."""
+    f = head.faces
+    n = head.n_vertices
+    adj = sp.csr_matrix((np.ones(6 * len(f)), (np.r_[f[:, 0], f[:, 1], f[:, 2], f[:, 1], f[:, 2], f[:, 0]],
+                                               np.r_[f[:, 1], f[:, 2], f[:, 0], f[:, 0], f[:, 1], f[:, 2]])),
+                        shape=(n, n))
+    adj.data[:] = 1.0
+    deg = np.asarray(adj.sum(1)).ravel()
+    for _ in range(rounds):
+        w = 0.5 * w + 0.5 * (adj @ w) / np.maximum(deg, 1)
+    return w
+
+
+def _still_canthi(head: Head, side: str) -> np.ndarray:
+    """0 at an eye's corners, 1 from 6 mm off them: a closing lid leaves its canthi in place
+    (MakeHuman's closure unit moves them a little, which folds their hair-thin triangles)."""
+    out = np.ones(head.n_vertices)
+    for fp in (("3.11", "3.7") if side == "left" else ("3.8", "3.12")):
+        if fp in head.points:
+            out *= smoothstep(np.linalg.norm(head.vertices - head.point(fp), axis=1), 0.001, 0.006)
+    return out
 
 
 def _directions(head: Head, per_fap: dict[int, np.ndarray]) -> dict[int, np.ndarray]:

@@ -170,7 +170,8 @@ def squeeze_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> np.nda
     lateral = np.where(ax < px, np.clip(ax / px, 0.0, 1.0), raised_cosine((ax - px) / radius))
     height = raised_cosine(np.abs(v[:, 1] - p[1]) / radius)
     front = smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
-    return lateral * height * front * mk[zone.mask]
+    reach = 1.0 - smoothstep(np.linalg.norm(v - p, axis=1), 0.85 * radius, radius)
+    return lateral * height * front * reach * mk[zone.mask]
 
 
 def lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarray) -> np.ndarray | None:

@@ -31,6 +31,25 @@ def moved(rig, values, fp):
     return feature_point_position(rig, deform(rig, values, warn=False), fp) - rig.head.point(fp)
 
 
+#: A lip corner's inner and outer point lie 2.8 mm apart on this head: either alone cannot move
+#: far sideways without passing the other (limits.py keeps them apart), so each is tested with
+#: its partner moving alike.
+PARTNER = {6: 53, 53: 6, 7: 54, 54: 7}
+
+
+def with_partner(fap, value):
+    return {fap: value, PARTNER[fap]: value} if fap in PARTNER else {fap: value}
+
+
+def drawn(rig, values):
+    """The values a pose is drawn with: as asked, except where the head shows less (limits.py,
+    reported in Pose.clamps; a FAP alone past its measured range, a lip corner past the other)."""
+    pose = deform(rig, values, warn=False)
+    out = dict(values)
+    out.update({c.fap: c.shown for c in pose.clamps})
+    return out
+
+
 @pytest.fixture(scope="module")
 def zones_only(rig):
     """The rig without its ordering guards: the influence zones alone (the guards, which move a
@@ -41,9 +60,11 @@ def zones_only(rig):
 @pytest.mark.parametrize("fap", LINEAR)
 def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
     zone = ZONES[fap]
-    d = moved(rig, {fap: VALUE}, zone.fp)
+    d = moved(rig, with_partner(fap, VALUE), zone.fp)
     axis = np.asarray(FAPS[fap].axis)
-    expected = VALUE * head.fapu0.unit(fap)
+    value = drawn(rig, with_partner(fap, VALUE))[fap]  # VALUE, or what the head shows and says it does
+    assert value >= 0.4 * VALUE, fap
+    expected = value * head.fapu0.unit(fap)
     along = float(d @ axis)
     assert along == pytest.approx(expected, rel=0.01, abs=1e-6), (fap, d)
     off = d - along * axis
@@ -55,8 +76,10 @@ def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
 @pytest.mark.parametrize("fap", [4, 31, 19, 61, 12, 53, 39, 41, 5, 20])
 def test_negative_values_move_the_other_way(zones_only, head, fap):
     fp = ZONES[fap].fp
-    d_pos = moved(zones_only, {fap: 200}, fp)
-    d_neg = moved(zones_only, {fap: -200}, fp)
+    value = min(200, drawn(zones_only, with_partner(fap, 200))[fap], -drawn(zones_only, with_partner(fap, -200))[fap])
+    assert value >= 100, fap
+    d_pos = moved(zones_only, with_partner(fap, value), fp)
+    d_neg = moved(zones_only, with_partner(fap, -value), fp)
     np.testing.assert_allclose(d_neg, -d_pos, atol=1e-7)
 
 
@@ -93,7 +116,7 @@ def test_left_and_right_are_not_swapped(zones_only, head, left, right):
         shift = np.linalg.norm(pose.skin - head.vertices, axis=1)
         other = sign * x < -side_ramp_width(fp[0]) - 1e-6
         assert shift[other].max() < 1e-9, fap
-        assert shift[sign * x > 0].max() > 0.5 * VALUE * head.fapu0.unit(fap)
+        assert shift[sign * x > 0].max() > 0.5 * drawn(rig, {fap: VALUE})[fap] * head.fapu0.unit(fap)
 
 
 def test_the_lips_do_not_follow_each_other(rig, head):
@@ -122,7 +145,9 @@ def test_a_lip_pressed_against_the_other_pushes_it_and_keeps_its_own_place(rig, 
         gap = pose.skin[up, 1] - pose.skin[lo, 1]
         assert (gap - floor).min() > -1e-5, (fap, (gap - floor).min())
         d = moved(rig, {fap: value}, ZONES[fap].fp)
-        assert d @ np.asarray(FAPS[fap].axis) == pytest.approx(value * head.fapu0.unit(fap), rel=0.01), fap
+        shown = drawn(rig, {fap: value})[fap]  # past its measured range the head draws less, and says so
+        assert shown >= 0.5 * value
+        assert d @ np.asarray(FAPS[fap].axis) == pytest.approx(shown * head.fapu0.unit(fap), rel=0.01), fap
 
 
 def test_the_lids_do_not_follow_each_other(rig, head):

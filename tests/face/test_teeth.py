@@ -82,10 +82,11 @@ def test_lower_teeth_turn_with_the_jaw_upper_teeth_stay(head, rig):
 
 
 def test_thrust_and_shift_move_the_lower_teeth_like_the_jaw(head, rig):
-    pose = deform(rig, {14: 200, 15: -150})
+    pose = deform(rig, {14: 200, 15: -150}, warn=False)
+    shown = {14: 200, 15: -150, **{c.fap: c.shown for c in pose.clamps}}  # (shift_jaw: the head shows less)
     shift = teeth_vertices(rig, pose, "lower") - head.teeth["lower"].vertices
-    expected = (-150 * head.fapu0.unit(15) * np.asarray(FAPS[15].axis, float)
-                + 200 * head.fapu0.unit(14) * np.asarray(FAPS[14].axis, float))
+    expected = (shown[15] * head.fapu0.unit(15) * np.asarray(FAPS[15].axis, float)
+                + shown[14] * head.fapu0.unit(14) * np.asarray(FAPS[14].axis, float))
     np.testing.assert_allclose(shift, np.tile(expected, (len(shift), 1)), atol=1e-9)
     assert expected[2] > 0 and expected[0] != 0  # forward and sideways
 
