@@ -17,7 +17,7 @@ from ..core.fapfile import read_fap
 from ..core.faps import FAPS, fap_number
 from ..core.generate import Candidate, Result
 from ..core.profile import centre, round_half_away
-from .common import add_request_options, result_from_args
+from .common import add_request_options, add_source_options, result_from_args, sources_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,6 +28,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     info.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
     info.add_argument("--points", action="store_true", help="list every feature point and how it was chosen")
     info.set_defaults(func=cmd_mesh_info)
+    check = msub.add_parser("check", help="the mesh check: faults of the face over every archetype, "
+                                          "lexicon word and FAP alone (exit 1 on a fault in an archetype's ranges)")
+    check.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
+    check.add_argument("--no-render", action="store_true",
+                       help="skip the low-resolution renders that look for background through the face")
+    check.add_argument("--write-limits", action="store_true",
+                       help="measure the range each FAP shows alone without a fault and store it beside the "
+                            "head (limits.json), then check")
+    check.add_argument("--all", action="store_true", help="list every case with a fault, not only the worst")
+    add_source_options(check)
+    check.set_defaults(func=cmd_mesh_check)
 
     p = sub.add_parser("render", help="render a word, a point, a .fap or a JSON result on the head")
     add_request_options(p)
@@ -90,6 +101,57 @@ def cmd_mesh_info(args: argparse.Namespace) -> int:
             flag = " [uncertain]" if fp.uncertain else ""
             print(f"  {name:<5} {where:<18} {fp.how}{flag}")
     return 0
+
+
+# ----------------------------------------------------------------------------------- mesh check
+def cmd_mesh_check(args: argparse.Namespace) -> int:
+    from ..face.checkrun import run_check, write_limits
+    from ..face.limits import measured_limits
+    from ..face.mesh import load_head
+    from ..face.render import RenderService
+    from ..face.rig import build_rig
+
+    head = load_head(args.mesh)
+    rig = build_rig(head)
+    if args.write_limits:
+        print(f"wrote {write_limits(rig)}")
+        measured_limits.cache_clear()
+    lexicon, library = sources_from_args(args)
+    if args.no_render:
+        report = run_check(rig, library, lexicon)
+    else:
+        with RenderService(args.mesh) as svc:
+            report = run_check(rig, library, lexicon, svc)
+    print(f"mesh check of {head.path}: {report.cases} cases, {report.renders} mask renders")
+    _print_per_fap(rig, report)
+    listed = report.faults if args.all else {k: v for k, v in report.faults.items() if k in report.failed}
+    for label, faults in listed.items():
+        mark = "FAIL" if label in report.failed else "    "
+        print(f"{mark} {label}: " + "; ".join(f.describe() for f in faults))
+    others = len(report.faults) - len(report.failed)
+    if report.ok:
+        print(f"archetypes: no fault within their ranges ({others} other cases with a fault"
+              f"{'' if args.all else '; --all lists them'})")
+        return 0
+    print(f"archetypes: {len(report.failed)} cases with a fault within their ranges")
+    return 1
+
+
+def _print_per_fap(rig, report) -> None:
+    from ..face.limits import measured_limits
+
+    limits = measured_limits(rig.head)
+    print("FAP alone (practical range = the FAP table's; shown = the head's measured range, values past it "
+          "are drawn at it and warned):")
+    for fap in sorted(rig.supported):
+        info = FAPS[fap]
+        pr = f"{info.practical_range[0]}..{info.practical_range[1]}" if info.practical_range else "-"
+        shown = f"{limits[fap][0]}..{limits[fap][1]}" if fap in limits else "all of it"
+        worst = report.worst.get(fap)
+        clamp = report.clamped.get(fap)
+        what = (f"worst: {worst[0]}: {worst[1].describe()}" if worst else
+                f"largest drawn as: {clamp[0]} -> {clamp[1]}" if clamp else "no fault")
+        print(f"  FAP {fap:>2} {info.name:<22} practical {pr:<15} shows {shown:<15} {what}")
 
 
 # --------------------------------------------------------------------------------------- values
@@ -180,8 +242,9 @@ def cmd_sheet(args: argparse.Namespace) -> int:
 
     from ..core.values import check_values
     from ..face.mesh import load_head
+    from ..face.quality import value_warnings
     from ..face.render import RenderService
-    from ..face.rig import unsupported_faps
+    from ..face.rig import build_rig, unsupported_faps
     from ..face.sheet import AheadWorker, SheetRow, contact_sheet
 
     if not args.term and not getattr(args, "ae", None):
@@ -193,10 +256,12 @@ def cmd_sheet(args: argparse.Namespace) -> int:
     head = load_head(args.mesh)
     missing: dict[int, str] = {}
     problems: list[str] = []
+    rig = build_rig(head)
     for r in rows:
         for s in r.samples:
             missing.update(unsupported_faps(s, head))
-            problems.extend(p for p in check_values(s) if p not in problems)
+            found = check_values(s) + value_warnings(rig, s)
+            problems.extend(f"{r.label}: {p}" for p in found if f"{r.label}: {p}" not in problems)
     report(missing, problems)
     title = f"{args.term or args.ae}: {len(rows)} candidates x {max(len(r.samples) for r in rows)} samples"
     with RenderService(args.mesh) as svc:

@@ -19,13 +19,16 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from ..core.faps import FAPS
 from ..core.generate import Options, Request, generate
 from ..core.lexicon import Lexicon
 from ..core.library import Library
 from ..core.profile import centre, round_half_away
 from .limits import LIMITS_FILE
-from .quality import Fault, check_values
+from .pose import deform
+from .quality import Fault, check_pose, check_values
 from .rig import Rig
 
 #: How far past its practical range a FAP alone is measured (the core warns from 1.5 times on).
@@ -56,6 +59,9 @@ class CheckReport:
     failed: list[str] = field(default_factory=list)
     worst: dict[int, tuple[str, Fault]] = field(default_factory=dict)
     cases: int = 0
+    renders: int = 0
+    #: per FAP alone: the largest clamp the head made (asked, shown), beyond its measured range
+    clamped: dict[int, tuple[int, int]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -88,11 +94,21 @@ def cases(rig: Rig, library: Library, lexicon: Lexicon) -> Iterator[Case]:
                 yield Case(f"FAP {fap} alone = {value}", {fap: value}, False, fap)
 
 
-def run_check(rig: Rig, library: Library, lexicon: Lexicon) -> CheckReport:
+def run_check(rig: Rig, library: Library, lexicon: Lexicon, service=None) -> CheckReport:
+    """The geometry checks over every case, and with a render ``service`` the background masks
+    of the archetype cases."""
     report = CheckReport()
+    archetypes = []
     for case in cases(rig, library, lexicon):
         report.cases += 1
-        found = check_values(rig, case.values)
+        if case.archetype:
+            archetypes.append(case)
+        pose = deform(rig, case.values, warn=False)
+        if case.alone is not None:
+            for c in pose.clamps:
+                if c.fap == case.alone and abs(c.asked) > abs(report.clamped.get(c.fap, (0, 0))[0]):
+                    report.clamped[c.fap] = (c.asked, c.shown)
+        found = check_pose(rig, pose)
         if not found:
             continue
         report.faults[case.label] = found
@@ -103,7 +119,56 @@ def run_check(rig: Rig, library: Library, lexicon: Lexicon) -> CheckReport:
             old = report.worst.get(case.alone)
             if old is None or worst.count > old[1].count:
                 report.worst[case.alone] = (case.label, worst)
+    if service is not None:
+        report.renders = check_backgrounds(service, report, archetypes, str(rig.head.path))
     return report
+
+
+#: Size (pixels) and views of the masks the background check renders, and how many more pixels
+#: of background than the neutral face shows count as a hole: a torn triangle of the size the
+#: artefacts had shows as tens of pixels at 128 px; single pixels come from the hairline gaps
+#: between a lid and its eyeball, or between two teeth, through which the inside of the head
+#: (whose back faces the renderer culls) is seen.
+MASK_SIZE = 128
+MASK_VIEWS = ("front", "three-quarter")
+MASK_TOLERANCE = 2
+
+
+def background_holes(image: np.ndarray) -> int:
+    """Pixels of the background colour that the head's silhouette encloses (not connected to
+    the image's border): background seen through the face, where a torn or culled triangle is."""
+    from scipy import ndimage
+
+    from .render import BACKGROUND
+
+    bg = np.abs(image.astype(int) - np.round(np.asarray(BACKGROUND) * 255)).max(2) <= 3
+    labels, _ = ndimage.label(bg)
+    border = np.unique(np.r_[labels[0], labels[-1], labels[:, 0], labels[:, -1]])
+    return int((bg & ~np.isin(labels, border)).sum())
+
+
+def check_backgrounds(service, report: CheckReport, archetype_cases: list[Case], mesh_dir: str | None = None
+                      ) -> int:
+    """Render each archetype case's mask in both views; a case whose face lets more background
+    through than the neutral face's does is a fault. Returns the number of renders."""
+    from .render import RenderRequest
+
+    base = {view: background_holes(service.render(RenderRequest(size=MASK_SIZE, view=view,
+                                                                mesh_dir=mesh_dir, wrinkles=False)).image)
+            for view in MASK_VIEWS}
+    n = len(MASK_VIEWS)
+    for case in archetype_cases:
+        for view in MASK_VIEWS:
+            img = service.render(RenderRequest.of(case.values, size=MASK_SIZE, view=view, mesh_dir=mesh_dir,
+                                                  wrinkles=False)).image
+            n += 1
+            extra = background_holes(img) - base[view]
+            if extra > MASK_TOLERANCE:
+                fault = Fault("background through the face", extra, float(extra), view)
+                report.faults[case.label] = report.faults.get(case.label, ()) + (fault,)
+                if case.label not in report.failed:
+                    report.failed.append(case.label)
+    return n
 
 
 def measure_limits(rig: Rig) -> dict[int, tuple[int, int]]:

@@ -46,6 +46,8 @@ EYE_DEPTH = 0.0005
 #: A tooth vertex this far (metres) outside the skin, with the skin nearest to it not the mouth's
 #: own, is outside the face.
 TOOTH_OUTSIDE = 0.0005
+#: The lips' opening (metres) from which the renderer draws the teeth (render.TEETH_SHOW_GAP).
+TEETH_SHOWN = 0.0005
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,7 @@ class Checker:
     mouth: np.ndarray  # (n,) bool: skin a tooth may be next to
     point_names: tuple[str, ...]
     point_vertices: np.ndarray
+    mouth_skin: np.ndarray  # skin vertices near the mouth (the teeth's check)
 
 
 def face_normals(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -112,7 +115,7 @@ def checker(rig: Rig) -> Checker:
     area = 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
     return Checker(rig, ~hidden, face_normals(f, head.vertices), area, edges, length0,
                    MappingProxyType(_lip_rows(rig)), MappingProxyType(_eye_rims(head)), mouth,
-                   tuple(k for k, _ in named), np.array([v for _, v in named]))
+                   tuple(k for k, _ in named), np.array([v for _, v in named]), _mouth_skin(head))
 
 
 def _corner_web(head: Head, edges: np.ndarray) -> np.ndarray:
@@ -160,6 +163,22 @@ def check_pose(rig: Rig, pose: Pose) -> tuple[Fault, ...]:
     pose = _in_head_frame(pose)
     out = [_flips(ck, pose), _stretch(ck, pose), *_crossings(ck, pose), *_eyes(ck, pose), _teeth(ck, pose)]
     return tuple(f for f in out if f is not None)
+
+
+def pose_warnings(rig: Rig, pose: Pose) -> list[str]:
+    """What a reviewer must be told about a pose: each FAP drawn at another value than asked
+    (named, with why) and any fault the mesh check still finds (a combination of FAPs each
+    within what the head shows alone can still fold the skin)."""
+    out = [c.describe() for c in pose.clamps]
+    faults = check_pose(rig, pose)
+    if faults:
+        out.append("the face shows an artefact here: " + "; ".join(f.describe() for f in faults))
+    return out
+
+
+def value_warnings(rig: Rig, values: Mapping[int, int]) -> list[str]:
+    """:func:`pose_warnings` of the pose of ``values``."""
+    return pose_warnings(rig, deform(rig, values, warn=False))
 
 
 def _in_head_frame(pose: Pose) -> Pose:
@@ -275,16 +294,19 @@ def _sorted(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _teeth(ck: Checker, pose: Pose) -> Fault | None:
-    """Tooth vertices whose nearest skin is the outside of the face, on the air side of it."""
+    """Tooth vertices whose nearest skin is the outside of the face, on the air side of it
+    (only while the renderer shows the teeth: the lips parted)."""
     rig = ck.rig
     head = rig.head
-    if not pose.teeth:
+    if not pose.teeth or pose.mouth_open <= TEETH_SHOWN:
         return None
-    tree = cKDTree(pose.skin)
     worst, count, where = 0.0, 0, ""
+    region = ck.mouth_skin
+    tree = cKDTree(pose.skin[region])
     for name, tf in pose.teeth.items():
-        tv = head.teeth[name].vertices[::3] @ tf[:3, :3].T + tf[:3, 3]
-        _, idx = tree.query(tv)
+        tv = head.teeth[name].vertices[::5] @ tf[:3, :3].T + tf[:3, 3]
+        _, j = tree.query(tv)
+        idx = region[j]
         d = ((tv - pose.skin[idx]) * pose.normals[idx]).sum(1)
         bad = (~ck.mouth[idx]) & (d > TOOTH_OUTSIDE)
         if bad.any():
@@ -293,3 +315,10 @@ def _teeth(ck: Checker, pose: Pose) -> Fault | None:
             if d[k] * 1000 > worst:
                 worst, where = float(d[k] * 1000), _near(ck, head.vertices[idx[k]])
     return Fault("teeth outside the face", count, worst, where) if count else None
+
+
+def _mouth_skin(head: Head) -> np.ndarray:
+    """The skin within 5 cm of the mouth: all that a tooth can come near."""
+    if "2.2" not in head.points:
+        return np.arange(head.n_vertices)
+    return np.nonzero(np.linalg.norm(head.vertices - head.point("2.2"), axis=1) < 0.05)[0]

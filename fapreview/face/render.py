@@ -34,6 +34,7 @@ from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import heat_colors
 from .mesh import Head, load_head
 from .pose import Pose, deform
+from .quality import pose_warnings
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
@@ -64,6 +65,9 @@ class RenderRequest:
     mesh_dir: str | None = None
     heat_max_mm: float | None = None
     label: str = ""
+    #: shade the folds the FAPs cause (forehead lines, the brows' furrow, nasolabial folds, the
+    #: nose's wrinkle: ``wrinkles.py``); off shows the bare deformed skin
+    wrinkles: bool = True
 
     def __post_init__(self) -> None:
         vals = as_dict(self.values)
@@ -362,11 +366,11 @@ class RenderService:
         t0 = time.perf_counter()
         sc = self._scene(pr, scenes, req.mesh_dir)
         values = dict(req.values)
-        problems = tuple(check_values(values))
         unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FaceWarning)
             pose = deform(sc.rig, values, warn=False)
+        problems = tuple(check_values(values)) + tuple(pose_warnings(sc.rig, pose))
         size = int(req.size)
         if renderer.viewport_width != size or renderer.viewport_height != size:
             renderer.viewport_width = renderer.viewport_height = size

@@ -22,7 +22,8 @@ from .guards import EyeGuard, OrderGuard, eye_guards, order_guards
 from .mesh import Head
 from .regions import jaw_map, masks
 from .tongue import TongueRig, tongue_weights
-from .weights import (blend_family, brow_weights, cheek_weights, eye_slide_directions, lid_directions,
+from .mesh import vertex_normals
+from .weights import (blend_family, brow_weights, cheek_bulge, cheek_weights, eye_slide_directions, lid_directions,
                       lid_raise_weights, squeeze_weights, zone_weights)
 from .zones import (CANNOT_SHOW, EYE_ROTATIONS, EYE_THRUST, HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS,
                     CHEEK_EXCESS, CHEEK_KNEE, LID_FOLLOWS_EXCESS, TONGUE, ZONES)
@@ -169,7 +170,10 @@ def _directions(head: Head, per_fap: dict[int, np.ndarray]) -> dict[int, np.ndar
         if zone.direction == "lid":
             out[fap] = lid_directions(head, side, axis[1])
         elif zone.kind == "cheek":
-            out[fap] = eye_slide_directions(head, side, axis[1])
+            # up (sliding over the ball near it), and forward where the lift bunches the skin
+            w = np.maximum(per_fap[fap], 0.2)
+            n0 = vertex_normals(head.vertices, head.faces)
+            out[fap] = eye_slide_directions(head, side, axis[1]) + (cheek_bulge(head, zone) / w)[:, None] * n0
         else:
             out[fap] = np.tile(axis, (head.n_vertices, 1))
     return out

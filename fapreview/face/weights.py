@@ -17,6 +17,8 @@ from .mesh import Head
 from .regions import arc_height, contact_arc, side_ramp, side_ramp_width
 from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
 
+#: How far forward (per unit of lift) the bunched skin under the eye bulges at its middle.
+CHEEK_BULGE = 0.18
 #: The most a cheek lift may compress the skin between the cheek and the lower lid (a share of
 #: its neutral height; past ~1 it folds, and well before that it creases).
 MAX_SQUASH = 0.6
@@ -157,6 +159,24 @@ def cheek_weights(head: Head, zone: Zone, follows: float = LID_FOLLOWS_CHEEK, li
     return vertical * lateral * front * reach * side_ramp(head, zone)
 
 
+def cheek_bulge(head: Head, zone: Zone) -> np.ndarray:
+    """Forward motion (per unit of lift) of the skin a cheek lift bunches between the cheek point
+    and the lower lid: sin^2 over the way up, times CHEEK_BULGE, so the bunched skin rounds into
+    a soft bulge under the eye instead of folding into a crease. 0 at the cheek point (which
+    moves exactly as its FAP says) and at the lid's margin."""
+    v = head.vertices
+    p = head.point(zone.fp)
+    side = "left" if p[0] > 0 else "right"
+    arc = contact_arc(head, f"lid_margin_{side}", -1.0)
+    if arc is None:
+        return np.zeros(len(v))
+    y_lid = np.maximum(arc_height(head, arc, v[:, 0]), p[1] + 0.004)
+    t = np.clip((v[:, 1] - p[1]) / (y_lid - p[1]), 0.0, 1.0)
+    lateral = raised_cosine(np.abs(v[:, 0] - p[0]) / (0.45 * head.fapu0.ES0))
+    front = smoothstep(v[:, 2], p[2] - 0.02, p[2] - 0.01)
+    return CHEEK_BULGE * np.sin(np.pi * t) ** 2 * lateral * front
+
+
 def squeeze_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> np.ndarray:
     """Weight of a brow squeeze (37/38): between the midline and the inner brow point it grows
     linearly from 0 (the skin between the brows is compressed evenly, never pushed across the
@@ -191,6 +211,10 @@ def lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarr
     y_brow = np.interp(x, bp[order, 0], bp[order, 1]) - 0.002
     t = (v[:, 1] - y_margin) / np.maximum(y_brow - y_margin, 0.004)
     lateral = np.interp(x, v[arc, 0], closure[arc])
+    # beyond the eye's corners the zone fades within 4 mm: np.interp holds the corner's value
+    # out to any x, which carried the raise across the bridge of the nose as a seam
+    lo, hi = v[arc, 0].min(), v[arc, 0].max()
+    lateral = lateral * (1.0 - smoothstep(np.maximum(lo - x, x - hi), 0.0, 0.004))
     return np.clip(1.0 - t, 0.0, 1.0) * np.clip(lateral, 0.0, 1.0) * mask
 
 
