@@ -57,6 +57,10 @@ SKIN_RGB = (0.5903, 0.4400, 0.3380)
 LIP_RGB = (0.62, 0.33, 0.30)
 BROW_RGB = (0.22, 0.15, 0.10)
 CAVITY_RGB = (0.08, 0.02, 0.02)
+#: The mouth's lining just behind the lips (cheeks' inside, gums' surroundings): a shadowed pink,
+#: darkening to CAVITY_RGB 30 mm in. Chosen by eye: the renderer casts no shadows, and an
+#: all-dark cavity read as a black gap beside the near-side teeth in a three-quarter view.
+MUCOSA_RGB = (0.50, 0.22, 0.22)
 
 
 class BuildError(SystemExit):
@@ -636,9 +640,10 @@ def skin_colors(cut: Cut, points: dict, pos: np.ndarray, cavity: set[int], cav: 
     brow = brow_tint(points, verts)
     colors = colors * (1 - brow[:, None]) + np.array(BROW_RGB) * brow[:, None]
     v22 = points["2.2"]["source_vertex"]
-    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.0, 0.006)  # darker deeper in
-    dark = cav * (0.6 + 0.4 * depth)
-    colors = colors * (1 - dark[:, None]) + np.array(CAVITY_RGB) * dark[:, None]
+    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.004, 0.030)[:, None]  # darker deeper in
+    lining = np.array(MUCOSA_RGB) * (1 - depth) + np.array(CAVITY_RGB) * depth
+    inside = cav.astype(float)[:, None]
+    colors = colors * (1 - inside) + lining * inside
     return np.c_[np.round(colors * 255), np.full(n, 255)].astype(np.uint8)
 
 

@@ -177,8 +177,42 @@ def pose_warnings(rig: Rig, pose: Pose) -> list[str]:
 
 
 def value_warnings(rig: Rig, values: Mapping[int, int]) -> list[str]:
-    """:func:`pose_warnings` of the pose of ``values``."""
-    return pose_warnings(rig, deform(rig, values, warn=False))
+    """The warnings of the pose :func:`safe_pose` draws for ``values``."""
+    return safe_pose(rig, values)[1]
+
+
+#: Bisection steps of :func:`safe_pose` when it must scale a whole pose down.
+BACKOFF_STEPS = 6
+
+
+def safe_pose(rig: Rig, values: Mapping[int, int]) -> tuple[Pose, list[str]]:
+    """The pose to draw for ``values`` and what a reviewer must be told about it.
+
+    Each FAP is first drawn within what the head shows (``limits.py``); if the FAPs together
+    still fold the skin (every FAP of a .fap file at its practical extreme, say), all of them
+    are scaled down together, as little as keeps the mesh check clean (bisection), and the
+    warning says by how much. In the usual case this costs one mesh check."""
+    pose = deform(rig, values, warn=False)
+    faults = check_pose(rig, pose)
+    if not faults:
+        return pose, [c.describe() for c in pose.clamps]
+    drawn = {f: v for f, v in values.items()}
+    drawn.update({c.fap: c.shown for c in pose.clamps})
+    lo, hi, best = 0.0, 1.0, None
+    for _ in range(BACKOFF_STEPS):
+        mid = (lo + hi) / 2
+        trial = deform(rig, {f: int(v * mid) for f, v in drawn.items()}, warn=False)
+        if check_pose(rig, trial):
+            hi = mid
+        else:
+            lo, best = mid, trial
+    notes = [c.describe() for c in pose.clamps]
+    if best is None:
+        notes.append("the face shows an artefact here: " + "; ".join(f.describe() for f in faults))
+        return pose, notes
+    notes.append(f"these FAPs together are past what this head can show ({faults[0].describe()}): "
+                 f"all drawn at {lo:.0%} of their values")
+    return best, notes
 
 
 def _in_head_frame(pose: Pose) -> Pose:

@@ -34,7 +34,7 @@ from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import heat_colors
 from .mesh import Head, load_head
 from .pose import Pose, deform
-from .quality import pose_warnings
+from .quality import safe_pose
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
@@ -369,8 +369,8 @@ class RenderService:
         unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FaceWarning)
-            pose = deform(sc.rig, values, warn=False)
-        problems = tuple(check_values(values)) + tuple(pose_warnings(sc.rig, pose))
+            pose, notes = safe_pose(sc.rig, values)
+        problems = tuple(check_values(values)) + tuple(notes)
         size = int(req.size)
         if renderer.viewport_width != size or renderer.viewport_height != size:
             renderer.viewport_width = renderer.viewport_height = size
