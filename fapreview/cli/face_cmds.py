@@ -71,6 +71,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _add_image_options(p: argparse.ArgumentParser, default_size: int = 512) -> None:
     p.add_argument("--view", choices=("front", "three-quarter"), default="front")
+    p.add_argument("--no-wrinkles", dest="wrinkles", action="store_false",
+                   help="draw the bare deformed skin, without the folds the FAPs cause (forehead lines, "
+                        "the brows' furrow, nasolabial folds, the nose's wrinkle)")
     p.add_argument("--size", type=int, default=default_size, help=f"image side in pixels ({default_size})")
     p.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
 
@@ -228,7 +231,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     values, what = values_from_args(args)
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
-                           heat_max_mm=args.heat_max)
+                           heat_max_mm=args.heat_max, wrinkles=args.wrinkles)
     with RenderService(args.mesh) as svc:
         result = svc.render(req)
     report(result.unsupported, result.warnings)
@@ -268,9 +271,10 @@ def cmd_sheet(args: argparse.Namespace) -> int:
         if args.workers == 2:
             with AheadWorker(args.mesh) as ahead:
                 image = contact_sheet(svc, rows, title=title, size=args.size, view=args.view,
-                                      mesh_dir=args.mesh, ahead=ahead)
+                                      mesh_dir=args.mesh, ahead=ahead, wrinkles=args.wrinkles)
         else:
-            image = contact_sheet(svc, rows, title=title, size=args.size, view=args.view, mesh_dir=args.mesh)
+            image = contact_sheet(svc, rows, title=title, size=args.size, view=args.view, mesh_dir=args.mesh,
+                                  wrinkles=args.wrinkles)
     Image.fromarray(image).save(args.out)
     print(f"wrote {args.out} ({title})")
     return 0

@@ -35,6 +35,7 @@ from .heatmap import heat_colors
 from .mesh import Head, load_head
 from .pose import Pose, deform
 from .quality import safe_pose
+from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
@@ -204,15 +205,22 @@ class _Scene:
         return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
                                  color_0=part.colors, indices=part.faces, material=material)
 
-    def set_pose(self, pose: Pose, colors: np.ndarray | None = None) -> None:
+    def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
+        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``)."""
         pr = self.pr
         for node in self.nodes:
             self.scene.remove_node(node)
         self.nodes = []
         head = self.head
+        material, uv = self.skin_material, None
+        if shading is not None:
+            material = pr.MetallicRoughnessMaterial(
+                baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62,
+                baseColorTexture=pr.Texture(source=shading, source_channels="RGB"))
+            uv = wrinkle_maps(head).uv
         skin = pr.Primitive(positions=pose.skin.astype(np.float32), normals=pose.normals.astype(np.float32),
-                            color_0=(head.colors if colors is None else colors),
-                            indices=head.faces, material=self.skin_material)
+                            color_0=(head.colors if colors is None else colors), texcoord_0=uv,
+                            indices=head.faces, material=material)
         self.nodes.append(self.scene.add(pr.Mesh([skin])))
         for side, eye in head.eyes.items():
             verts = pose.eyes[side]
@@ -237,6 +245,13 @@ class _Scene:
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
+
+
+def _drawn(values: Mapping[int, int], pose: Pose) -> dict[int, int]:
+    """The values a pose was drawn with (its clamps applied): the wrinkles follow those."""
+    out = dict(values)
+    out.update({c.fap: c.shown for c in pose.clamps})
+    return out
 
 
 def _normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
@@ -376,15 +391,16 @@ class RenderService:
             renderer.viewport_width = renderer.viewport_height = size
         sc.set_view(req.view)
 
-        def draw(p: Pose, colors=None) -> np.ndarray:
-            sc.set_pose(p, colors)
+        def draw(p: Pose, colors=None, shading=None) -> np.ndarray:
+            sc.set_pose(p, colors, shading)
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
+        shading = shade(wrinkle_maps(sc.head), _drawn(values, pose)) if req.wrinkles else None
         if req.mode == "expression":
-            image = draw(pose)
+            image = draw(pose, shading=shading)
         elif req.mode == "pair":
-            image = np.concatenate([draw(sc.neutral), draw(pose)], axis=1)
+            image = np.concatenate([draw(sc.neutral), draw(pose, shading=shading)], axis=1)
         else:
             colors, vmax = heat_colors(pose.local_displacement, req.heat_max_mm)
             image = draw(pose, colors)

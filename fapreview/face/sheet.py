@@ -29,12 +29,13 @@ class SheetRow:
     samples: tuple[Mapping[int, int], ...]
 
 
-def _requests(rows: Sequence[SheetRow], size: int, view: str, mesh_dir: str | None) -> list[RenderRequest]:
+def _requests(rows: Sequence[SheetRow], size: int, view: str, mesh_dir: str | None,
+              wrinkles: bool = True) -> list[RenderRequest]:
     reqs = [RenderRequest.of({}, size=size, view=view, mesh_dir=mesh_dir, label="neutral")]
     for row in rows:
         for k, values in enumerate(row.samples):
             reqs.append(RenderRequest.of(values, size=size, view=view, mesh_dir=mesh_dir,
-                                         label=f"{row.label} s{k + 1}"))
+                                         label=f"{row.label} s{k + 1}", wrinkles=wrinkles))
     return reqs
 
 
@@ -101,12 +102,12 @@ def render_all(service: RenderService, requests: Sequence[RenderRequest],
 
 def contact_sheet(service: RenderService, rows: Sequence[SheetRow], *, title: str = "",
                   size: int = 256, view: str = "front", mesh_dir: str | None = None,
-                  ahead: AheadWorker | None = None) -> np.ndarray:
+                  ahead: AheadWorker | None = None, wrinkles: bool = True) -> np.ndarray:
     """The sheet as an RGB array: the neutral face in the first column of the first row, then
     each candidate's samples in its row, each image labelled."""
     from PIL import Image, ImageDraw
 
-    reqs = _requests(rows, size, view, mesh_dir)
+    reqs = _requests(rows, size, view, mesh_dir, wrinkles)
     images = render_all(service, reqs, ahead)
     n_cols = 1 + max((len(r.samples) for r in rows), default=0)
     n_rows = max(1, len(rows))
