@@ -225,16 +225,16 @@ def _chin_pairs(rig: Rig) -> tuple[np.ndarray, np.ndarray] | None:
 @functools.lru_cache(maxsize=4)
 def lip_room(head: Head) -> Mapping[int, int]:
     """How far back (in FAP values of push_b_lip 16, push_t_lip 17) each lip's midline point can
-    go before its inner wall meets the teeth behind it (0.5 mm short of them)."""
+    go before it meets the front-most teeth behind it (0.5 mm short of them)."""
     out = {}
-    for fap, fp, arch in ((17, "2.2", "upper"), (16, "2.3", "lower")):
-        if fp not in head.points or arch not in head.teeth:
-            continue
-        p = head.point(fp)
-        t = head.teeth[arch].vertices
-        near = t[np.abs(t[:, 0]) < 0.004]
-        room = max(0.0, p[2] - float(near[:, 2].max()) - 0.0005)
-        out[fap] = int(room / head.fapu0.unit(fap))
+    if not head.teeth:
+        return MappingProxyType(out)
+    front = max(float(t.vertices[np.abs(t.vertices[:, 0]) < 0.004][:, 2].max()) for t in head.teeth.values())
+    for fap, fp in ((17, "2.2"), (16, "2.3")):
+        # either lip may cover either arch's edges (a raised lower lip covers the upper incisors)
+        if fp in head.points:
+            room = max(0.0, head.point(fp)[2] - front - 0.0005)
+            out[fap] = int(room / head.fapu0.unit(fap))
     return MappingProxyType(out)
 
 

@@ -49,6 +49,8 @@ class Pose:
     eye_transforms: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
     #: the FAPs drawn at other values than asked because the head cannot show them (``limits.py``)
     clamps: tuple[Clamp, ...] = ()
+    #: (m, 3) the triangles' normals, unnormalised (their length is twice their area)
+    face_normals: np.ndarray | None = None
     #: the head's rotation about 7.1 (48-50) as a 4x4 transform
     head_transform: np.ndarray = field(default_factory=lambda: np.eye(4))
 
@@ -90,7 +92,8 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str 
     if rig.tongue is not None and head.tongue is not None and "lower" in teeth:
         bent = pose_tongue(head.tongue.vertices, rig.tongue, vals, {f: head.fapu0.unit(f) for f in (43, 44, 45, 46)})
         tongue = bent @ teeth["lower"][:3, :3].T + teeth["lower"][:3, 3]
-    return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
+    normals, face_normals = _normals_and_faces(rig, skin)
+    return Pose(skin=skin, normals=normals, face_normals=face_normals, eyes=MappingProxyType(eyes),
                 local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
                 tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
                 clamps=clamps, head_transform=head_tf)
@@ -188,6 +191,11 @@ def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str,
 def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals of a deformed skin through the rig's precomputed sparse
     operators (per frame; ``mesh.vertex_normals`` is the from-scratch version for any mesh)."""
+    return _normals_and_faces(rig, skin)[0]
+
+
+def _normals_and_faces(rig: Rig, skin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vertex normals and the faces' (unnormalised, area-weighted) normals."""
     a = rig.edge_matrices[0] @ skin
     b = rig.edge_matrices[1] @ skin
     fn = np.empty_like(a)
@@ -195,7 +203,7 @@ def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
     fn[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
     fn[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     n = rig.normal_matrix @ fn
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12), fn
 
 
 # ---------------------------------------------------------------------------------- rotations

@@ -89,6 +89,7 @@ class Checker:
     point_names: tuple[str, ...]
     point_vertices: np.ndarray
     mouth_skin: np.ndarray  # skin vertices near the mouth (the teeth's check)
+    teeth_trees: Mapping[str, tuple[cKDTree, np.ndarray]]
 
 
 def face_normals(faces: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -115,7 +116,7 @@ def checker(rig: Rig) -> Checker:
     area = 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1)
     return Checker(rig, ~hidden, face_normals(f, head.vertices), area, edges, length0,
                    MappingProxyType(_lip_rows(rig)), MappingProxyType(_eye_rims(head)), mouth,
-                   tuple(k for k, _ in named), np.array([v for _, v in named]), _mouth_skin(head))
+                   tuple(k for k, _ in named), np.array([v for _, v in named]), _mouth_skin(head), MappingProxyType(_teeth_trees(head)))
 
 
 def _corner_web(head: Head, edges: np.ndarray) -> np.ndarray:
@@ -149,10 +150,13 @@ def _eye_rims(head: Head) -> dict[str, np.ndarray]:
 
 
 def _mouth_region(head: Head) -> np.ndarray:
-    """Skin a tooth may lie next to: the mouth's interior and the lips' inner faces."""
+    """Skin a tooth may lie next to: the mouth's interior and the lips' rims (within 3.5 mm of
+    the inner contour, whose normals turn inwards round the rim)."""
     interior = np.asarray(head.maps.get("mouth_interior", np.zeros(head.n_vertices))) > 0
     if "lip_contact" in head.maps:
-        interior |= np.abs(np.asarray(head.maps["lip_contact"])) > 0.5
+        rim = np.nonzero(np.abs(np.asarray(head.maps["lip_contact"])) > 0.5)[0]
+        d = np.linalg.norm(head.vertices[:, None, :] - head.vertices[rim][None, :, :], axis=2).min(1)
+        interior |= d < 0.0035
     return interior
 
 
@@ -224,7 +228,8 @@ def _in_head_frame(pose: Pose) -> Pose:
     def back(p: np.ndarray) -> np.ndarray:
         return p @ inv[:3, :3].T + inv[:3, 3]
 
-    return replace(pose, skin=back(pose.skin), normals=pose.normals @ inv[:3, :3].T,
+    fn = None if pose.face_normals is None else pose.face_normals @ inv[:3, :3].T
+    return replace(pose, skin=back(pose.skin), normals=pose.normals @ inv[:3, :3].T, face_normals=fn,
                    eyes={k: back(e) for k, e in pose.eyes.items()},
                    teeth={k: inv @ t for k, t in pose.teeth.items()},
                    tongue=None if pose.tongue is None else back(pose.tongue), head_transform=np.eye(4),
@@ -244,10 +249,12 @@ def _near(ck: Checker, where: np.ndarray) -> str:
 
 def _flips(ck: Checker, pose: Pose) -> Fault | None:
     f = ck.rig.head.faces
-    dots = (face_normals(f, pose.skin) * ck.normals0).sum(1)
+    fn = pose.face_normals if pose.face_normals is not None else face_normals(f, pose.skin)
+    dots = np.einsum("ij,ij->i", fn, ck.normals0)  # the sign is all a flip needs
     bad = np.nonzero((dots < FLIP_DOT) & ck.visible)[0]
     if not len(bad) or ck.area0[bad].sum() < FLIP_AREA:
         return None
+    dots = dots / np.maximum(np.linalg.norm(fn, axis=1), 1e-30)
     k = bad[np.argmin(dots[bad])]
     return Fault("flipped triangles", len(bad), float(dots[k]), _near(ck, ck.rig.head.vertices[f[k]].mean(0)))
 
@@ -328,27 +335,34 @@ def _sorted(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _teeth(ck: Checker, pose: Pose) -> Fault | None:
-    """Tooth vertices whose nearest skin is the outside of the face, on the air side of it
-    (only while the renderer shows the teeth: the lips parted)."""
-    rig = ck.rig
-    head = rig.head
+    """Teeth outside the face: a tooth vertex on the air side of the outer skin near the mouth
+    (only while the renderer shows the teeth: the lips parted). Searched from the skin's side,
+    in each arch's own frame, where the arch's search tree never changes."""
+    head = ck.rig.head
     if not pose.teeth or pose.mouth_open <= TEETH_SHOWN:
         return None
+    outer = ck.mouth_skin[~ck.mouth[ck.mouth_skin]]
     worst, count, where = 0.0, 0, ""
-    region = ck.mouth_skin
-    tree = cKDTree(pose.skin[region])
     for name, tf in pose.teeth.items():
-        tv = head.teeth[name].vertices[::5] @ tf[:3, :3].T + tf[:3, 3]
-        _, j = tree.query(tv)
-        idx = region[j]
-        d = ((tv - pose.skin[idx]) * pose.normals[idx]).sum(1)
-        bad = (~ck.mouth[idx]) & (d > TOOTH_OUTSIDE)
+        tree, points = ck.teeth_trees[name]
+        local = (pose.skin[outer] - tf[:3, 3]) @ tf[:3, :3]
+        dist, j = tree.query(local, distance_upper_bound=0.005)
+        hit = np.isfinite(dist)
+        if not hit.any():
+            continue
+        tooth = points[j[hit]] @ tf[:3, :3].T + tf[:3, 3]
+        d = ((tooth - pose.skin[outer[hit]]) * pose.normals[outer[hit]]).sum(1)
+        bad = d > TOOTH_OUTSIDE
         if bad.any():
             count += int(bad.sum())
-            k = int(np.argmax(np.where(bad, d, -1)))
+            k = int(np.argmax(d))
             if d[k] * 1000 > worst:
-                worst, where = float(d[k] * 1000), _near(ck, head.vertices[idx[k]])
+                worst, where = float(d[k] * 1000), _near(ck, head.vertices[outer[hit][k]])
     return Fault("teeth outside the face", count, worst, where) if count else None
+
+
+def _teeth_trees(head: Head) -> dict[str, tuple[cKDTree, np.ndarray]]:
+    return {name: (cKDTree(arch.vertices), arch.vertices) for name, arch in head.teeth.items()}
 
 
 def _mouth_skin(head: Head) -> np.ndarray:
