@@ -31,6 +31,7 @@ import numpy as np
 from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
+from .brows import brow_strips, strip_vertices
 from .heatmap import heat_colors
 from .mesh import Head, load_head
 from .pose import Pose, deform
@@ -46,6 +47,8 @@ FOV_DEGREES = 16.5
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
 BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
+#: OpenGL's GL_LINEAR (texture filter), named here so that no other module needs OpenGL's constants.
+GL_LINEAR = 0x2601
 #: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face.
 TEETH_SHOW_GAP = 0.0005
 
@@ -188,6 +191,8 @@ class _Scene:
         # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
         self.teeth_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
+        self.brow_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.85)
         self.gum_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
         self.tongue_material = pyrender.MetallicRoughnessMaterial(
@@ -216,7 +221,8 @@ class _Scene:
         if shading is not None:
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62,
-                baseColorTexture=pr.Texture(source=shading, source_channels="RGB"))
+                baseColorTexture=pr.Texture(source=shading, source_channels="RGB", sampler=pr.Sampler(
+                    magFilter=GL_LINEAR, minFilter=GL_LINEAR)))  # no mipmaps: cheaper on llvmpipe
             uv = wrinkle_maps(head).uv
         skin = pr.Primitive(positions=pose.skin.astype(np.float32), normals=pose.normals.astype(np.float32),
                             color_0=(head.colors if colors is None else colors), texcoord_0=uv,
@@ -236,12 +242,23 @@ class _Scene:
         for name, node in self.teeth_nodes.items():
             node.mesh.is_visible = show and name in pose.teeth
             self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
+        self._brows(pose)
         tongue = head.tongue
         if show and tongue is not None and pose.tongue is not None:
             normals = _normals(pose.tongue, tongue.faces)
             prim = pr.Primitive(positions=pose.tongue.astype(np.float32), normals=normals.astype(np.float32),
                                 color_0=tongue.colors, indices=tongue.faces, material=self.tongue_material)
             self.nodes.append(self.scene.add(pr.Mesh([prim])))
+
+    def _brows(self, pose: Pose) -> None:
+        """The raised brow strips (``brows.py``), riding on the posed skin."""
+        strips = brow_strips(self.head)
+        if strips is None:
+            return
+        v = strip_vertices(strips, self.head.faces, pose.skin, pose.normals)
+        prim = self.pr.Primitive(positions=v.astype(np.float32), normals=_normals(v, strips.faces).astype(np.float32),
+                                 color_0=strips.colors, indices=strips.faces, material=self.brow_material)
+        self.nodes.append(self.scene.add(self.pr.Mesh([prim])))
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
