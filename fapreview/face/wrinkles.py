@@ -89,8 +89,10 @@ def wrinkle_maps(head: Head) -> WrinkleMaps:
     ref = head.point("9.15")
     v = head.vertices
     uv = np.c_[(v[:, 0] + HALF_WIDTH) / (2 * HALF_WIDTH), (v[:, 1] - (ref[1] - BELOW)) / (BELOW + ABOVE)]
-    back = v[:, 2] < ref[2] - 0.09  # the back of the head: a corner of the texture that stays white
-    uv[back] = 0.0
+    # the back of the head projects onto the face: it takes the texture's left or right border
+    # instead (white), so the sides of the head blend from the face's patterns to nothing
+    back = v[:, 2] < ref[2] - 0.09
+    uv[back, 0] = (v[back, 0] > 0).astype(float)
     uv = np.clip(uv, 0.0, 1.0)
     xs = (np.arange(SIZE) + 0.5) / SIZE * 2 * HALF_WIDTH - HALF_WIDTH
     ys = (np.arange(SIZE) + 0.5) / SIZE * (BELOW + ABOVE) + ref[1] - BELOW

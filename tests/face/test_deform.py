@@ -248,3 +248,23 @@ def test_all_faps_at_once_is_finite_and_fast_enough_to_call(rig):
         warnings.simplefilter("ignore", FaceWarning)
         pose = deform(rig, {f: 150 for f in range(3, 69)})
     assert np.isfinite(pose.skin).all() and np.isfinite(pose.normals).all()
+
+
+def test_the_lid_faps_signs_on_this_head(rig, head):
+    """MPEG-4 (mpeg4.md): close_t_*_eyelid (19/20) positive moves the upper lid down, and
+    close_b_*_eyelid (21/22) positive moves the lower lid up: positive closes the eye, negative
+    opens it. The paper's sadness-0 (Table 2) and the depressed it makes have 19-22 negative,
+    so on this head their eyes open wider (README, "The face")."""
+    for fap, fp, closes in ((19, "3.1", -1), (20, "3.2", -1), (21, "3.3", 1), (22, "3.4", 1)):
+        for sign in (1, -1):
+            dy = moved(rig, {fap: sign * 200}, fp)[1]
+            assert np.sign(dy) == sign * closes, (fap, sign)
+    from fapreview.core.library import load_library
+
+    sad = next(p for p in load_library().all_profiles() if p.name == "sadness-0")
+    assert all(hi < 0 for f, (lo, hi) in sad.faps.items() if f in (19, 20, 21, 22))
+    values = {f: int(round((lo + hi) / 2)) for f, (lo, hi) in sad.faps.items()}
+    pose = deform(rig, values, warn=False)
+    gap0 = head.point("3.1")[1] - head.point("3.3")[1]
+    gap = pose.skin[head.points["3.1"].vertex, 1] - pose.skin[head.points["3.3"].vertex, 1]
+    assert gap > gap0 + 0.001  # the eye opens by more than a millimetre

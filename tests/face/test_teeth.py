@@ -158,3 +158,31 @@ def test_a_dropped_lower_lip_shows_gums_under_the_lower_teeth(service, head, rig
     c, r = project(head, below, size=512)
     rgb = img[r - 2:r + 3, c - 2:c + 3].reshape(-1, 3).mean(0)
     assert rgb[0] > 150 and rgb[0] > rgb[1] + 45, rgb  # pink gum, not the dark cavity
+
+
+def test_the_crowns_have_the_shapes_of_their_kinds(head):
+    """No more boxes: an incisor thins to a blade at its biting edge, a canine narrows to a
+    point, and the enamel is yellower at the neck than at the edge."""
+    teeth = head.teeth["upper"].vertices.reshape(14, -1, 3)
+    colors = head.teeth["upper"].colors.reshape(14, -1, 4).astype(int)
+
+    def spread(tooth, share, axis):
+        y = tooth[:, 1]
+        lo, hi = y.min(), y.max()
+        band = tooth[np.abs(y - (hi - share * (hi - lo))) < 0.12 * (hi - lo)]  # share 0: neck, 1: edge
+        centred = band - band.mean(0)
+        return np.ptp(centred @ axis)
+
+    def axes(tooth):
+        # along the arch (u) and outward (w) for this tooth, from its flattest directions
+        xz = tooth[:, [0, 2]] - tooth[:, [0, 2]].mean(0)
+        _, _, vt = np.linalg.svd(xz, full_matrices=False)
+        return np.array([vt[0, 0], 0.0, vt[0, 1]]), np.array([vt[1, 0], 0.0, vt[1, 1]])
+
+    u, w = axes(teeth[0])
+    assert spread(teeth[0], 0.95, w) < 0.6 * spread(teeth[0], 0.1, w)  # incisor: a blade at the edge
+    u, w = axes(teeth[2])
+    assert spread(teeth[2], 0.95, u) < 0.7 * spread(teeth[2], 0.3, u)  # canine: pointed
+    yellow = colors[0][:, 0] - colors[0][:, 2]
+    y = teeth[0][:, 1]
+    assert yellow[y > np.percentile(y, 80)].mean() > yellow[y < np.percentile(y, 20)].mean() + 10
