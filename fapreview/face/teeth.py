@@ -9,21 +9,23 @@ in the tests. Heads without teeth arrays simply have none.
 How the arches are made (all sizes from the head's own points, so another head with the same
 feature points gets arches of its own size):
 
-* a U-shaped curve in the occlusal plane, ``z = z0 - D (|x| / W)^2.6``: ``z0`` just behind the
+* a U-shaped curve in the occlusal plane, ``z = z0 - D (|x| / W)^2.2``: ``z0`` just behind the
   upper lip's inner wall on the midline (the cavity's front-most wall over the incisors' height,
   minus a clearance), half-width ``W = 0.55 MW0``, depth ``D = 0.85 MW0``;
 * seven teeth a side per arch (central and lateral incisor, canine, two premolars, two molars),
   with textbook proportions of width, labial-lingual thickness and crown height, scaled so that
-  they fill the curve; each tooth is a superellipsoid (a box with rounded edges) whose labial face
-  is tangent to the curve;
+  they fill the curve; each tooth is a superellipsoid (a rounded box) whose labial face is
+  tangent to the curve, shaped into its kind's crown (:func:`shape_crown`: incisors thin to a
+  blade, the canine to a point, premolars and molars bulge), by eye;
 * the upper incisors' edges 2.5 mm below the lips' contact line (so they show under the upper lip
   when the jaw drops), the lower incisors' edges 2 mm higher, behind the upper ones (overbite and
   overjet), the lower arch being the upper curve moved inward by the upper teeth's thickness;
 * then every tooth is checked against the skin: each of its vertices must lie at least
   ``CLEARANCE`` inside the mouth (on the air side of the nearest skin triangle); a tooth that does
   not is moved inward along the arch's normal in 0.25 mm steps until it does;
-* the colour is an off-white that darkens towards the back of the mouth (pyrender casts no
-  shadows, so molars lit like incisors would glow).
+* the colour is enamel, yellower at the neck and greyer at the edge, that darkens towards the
+  back of the mouth and at each tooth's sides (pyrender casts no shadows, so molars lit like
+  incisors would glow, and neighbours would merge); the gums round them are ``gums.py``'s.
 
 The renderer draws the teeth only while the lips are parted (``Pose.mouth_open`` above 0.5 mm):
 the closed lips of the mesh leave a hairline slit through which the teeth would otherwise show
