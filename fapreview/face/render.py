@@ -33,7 +33,8 @@ from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
 from .heatmap import heat_colors
-from .mesh import Head, load_head
+from .limits import drawn_values
+from .mesh import Head, load_head, vertex_normals
 from .pose import Pose, deform
 from .quality import safe_pose
 from .wrinkles import shade, wrinkle_maps
@@ -245,7 +246,7 @@ class _Scene:
         self._brows(pose)
         tongue = head.tongue
         if show and tongue is not None and pose.tongue is not None:
-            normals = _normals(pose.tongue, tongue.faces)
+            normals = vertex_normals(pose.tongue, tongue.faces)
             prim = pr.Primitive(positions=pose.tongue.astype(np.float32), normals=normals.astype(np.float32),
                                 color_0=tongue.colors, indices=tongue.faces, material=self.tongue_material)
             self.nodes.append(self.scene.add(pr.Mesh([prim])))
@@ -256,25 +257,12 @@ class _Scene:
         if strips is None:
             return
         v = strip_vertices(strips, self.head.faces, pose.skin, pose.normals)
-        prim = self.pr.Primitive(positions=v.astype(np.float32), normals=_normals(v, strips.faces).astype(np.float32),
+        prim = self.pr.Primitive(positions=v.astype(np.float32), normals=vertex_normals(v, strips.faces).astype(np.float32),
                                  color_0=strips.colors, indices=strips.faces, material=self.brow_material)
         self.nodes.append(self.scene.add(self.pr.Mesh([prim])))
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
-
-
-def _drawn(values: Mapping[int, int], pose: Pose) -> dict[int, int]:
-    """The values a pose was drawn with (its clamps applied): the wrinkles follow those."""
-    out = dict(values)
-    out.update({c.fap: c.shown for c in pose.clamps})
-    return out
-
-
-def _normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    from .mesh import vertex_normals
-
-    return vertex_normals(v, f)
 
 
 def _eye_centre(verts: np.ndarray) -> np.ndarray:
@@ -413,7 +401,7 @@ class RenderService:
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
-        shading = shade(wrinkle_maps(sc.head), _drawn(values, pose)) if req.wrinkles else None
+        shading = shade(wrinkle_maps(sc.head), drawn_values(values, pose.clamps)) if req.wrinkles else None
         if req.mode == "expression":
             image = draw(pose, shading=shading)
         elif req.mode == "pair":
