@@ -192,12 +192,8 @@ class _Scene:
         # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
         self.teeth_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
-        self.brow_material = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.85)
         self.gum_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
-        self.tongue_material = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.55)
         # teeth and gums: one node per arch (both parts move with it)
         self.teeth_nodes = {}
         for name, arch in head.teeth.items():
@@ -212,57 +208,75 @@ class _Scene:
                                  color_0=part.colors, indices=part.faces, material=material)
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
-        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``)."""
+        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
+        skin, the brow strips and (with the lips parted) the tongue are one primitive, and the
+        two eyeballs another: every primitive made per frame costs a buffer upload."""
         pr = self.pr
         for node in self.nodes:
             self.scene.remove_node(node)
         self.nodes = []
         head = self.head
-        material, uv = self.skin_material, None
+        material = self.skin_material
         if shading is not None:
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62,
                 baseColorTexture=pr.Texture(source=shading, source_channels="RGB", sampler=pr.Sampler(
                     magFilter=GL_LINEAR, minFilter=GL_LINEAR)))  # no mipmaps: cheaper on llvmpipe
-            uv = wrinkle_maps(head).uv
-        skin = pr.Primitive(positions=pose.skin.astype(np.float32), normals=pose.normals.astype(np.float32),
-                            color_0=(head.colors if colors is None else colors), texcoord_0=uv,
-                            indices=head.faces, material=material)
-        self.nodes.append(self.scene.add(pr.Mesh([skin])))
-        for side, eye in head.eyes.items():
-            verts = pose.eyes[side]
-            normals = verts - (eye.centre if side not in pose.eyes else _eye_centre(verts))
-            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
-            prim = pr.Primitive(positions=verts.astype(np.float32), normals=normals.astype(np.float32),
-                                texcoord_0=eye.uv if eye.uv is not None else None,
-                                indices=eye.faces, material=self.eye_material)
-            self.nodes.append(self.scene.add(pr.Mesh([prim])))
         # Through the hairline slit that the closed lips of a mesh leave, teeth would show as a
         # white line where the dark cavity shows; so the teeth are drawn only once the lips part
         show = pose.mouth_open > TEETH_SHOW_GAP
+        v, n, c, f, uv = self._soft_parts(pose, head.colors if colors is None else colors, show)
+        skin = pr.Primitive(positions=v, normals=n, color_0=c, texcoord_0=uv if shading is not None else None,
+                            indices=f, material=material)
+        self.nodes.append(self.scene.add(pr.Mesh([skin])))
+        if head.eyes:
+            self.nodes.append(self.scene.add(pr.Mesh([self._eyes(pose)])))
         for name, node in self.teeth_nodes.items():
             node.mesh.is_visible = show and name in pose.teeth
             self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
-        self._brows(pose)
-        tongue = head.tongue
-        if show and tongue is not None and pose.tongue is not None:
-            normals = vertex_normals(pose.tongue, tongue.faces)
-            prim = pr.Primitive(positions=pose.tongue.astype(np.float32), normals=normals.astype(np.float32),
-                                color_0=tongue.colors, indices=tongue.faces, material=self.tongue_material)
-            self.nodes.append(self.scene.add(pr.Mesh([prim])))
 
-    def _brows(self, pose: Pose) -> None:
-        """The raised brow strips (``brows.py``), riding on the posed skin."""
-        strips = brow_strips(self.head)
-        if strips is None:
-            return
-        v = strip_vertices(strips, self.head.faces, pose.skin, pose.normals)
-        prim = self.pr.Primitive(positions=v.astype(np.float32), normals=vertex_normals(v, strips.faces).astype(np.float32),
-                                 color_0=strips.colors, indices=strips.faces, material=self.brow_material)
-        self.nodes.append(self.scene.add(self.pr.Mesh([prim])))
+    def _soft_parts(self, pose: Pose, colors: np.ndarray, tongue_shown: bool) -> tuple[np.ndarray, ...]:
+        """Positions, normals, colours, triangles and texture coordinates of the skin with the
+        brow strips (``brows.py``, riding on the posed skin) and the tongue appended."""
+        head = self.head
+        uv_skin = wrinkle_maps(head).uv
+        parts = [(pose.skin, pose.normals, colors, head.faces, uv_skin)]
+        strips = brow_strips(head)
+        if strips is not None:
+            sv = strip_vertices(strips, head.faces, pose.skin, pose.normals)
+            parts.append((sv, vertex_normals(sv, strips.faces), strips.colors, strips.faces,
+                          uv_skin[head.faces[strips.tri, 0]]))
+        if tongue_shown and head.tongue is not None and pose.tongue is not None:
+            t = head.tongue
+            parts.append((pose.tongue, vertex_normals(pose.tongue, t.faces), t.colors, t.faces,
+                          np.zeros((len(t.vertices), 2), np.float32)))  # a white corner of the wrinkles
+        return _concatenate(parts)
+
+    def _eyes(self, pose: Pose):
+        """Both eyeballs as one primitive."""
+        parts = []
+        for side, eye in self.head.eyes.items():
+            verts = pose.eyes[side]
+            normals = verts - _eye_centre(verts)
+            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+            uv = eye.uv if eye.uv is not None else np.zeros((len(verts), 2))
+            parts.append((verts, normals, None, eye.faces, uv))
+        v, n, _, f, uv = _concatenate(parts)
+        return self.pr.Primitive(positions=v, normals=n, texcoord_0=uv, indices=f, material=self.eye_material)
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
+
+
+def _concatenate(parts) -> tuple[np.ndarray, ...]:
+    """(positions, normals, colours or None, triangles, uv) of several meshes as one."""
+    offsets = np.cumsum([0] + [len(p[0]) for p in parts[:-1]])
+    v = np.vstack([p[0] for p in parts]).astype(np.float32)
+    n = np.vstack([p[1] for p in parts]).astype(np.float32)
+    c = None if parts[0][2] is None else np.vstack([p[2] for p in parts])
+    f = np.vstack([p[3] + o for p, o in zip(parts, offsets)]).astype(np.int32)
+    uv = np.vstack([p[4] for p in parts]).astype(np.float32)
+    return v, n, c, f, uv
 
 
 def _eye_centre(verts: np.ndarray) -> np.ndarray:
