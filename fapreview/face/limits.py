@@ -67,13 +67,6 @@ class Clamp:
                 f"show ({self.why}): drawn as {self.shown}")
 
 
-def drawn_values(values: Mapping[int, int], clamps: tuple[Clamp, ...]) -> dict[int, int]:
-    """The values a pose was drawn with: as asked, each clamped FAP at what it was drawn as."""
-    out = dict(values)
-    out.update({c.fap: c.shown for c in clamps})
-    return out
-
-
 @functools.lru_cache(maxsize=8)
 def measured_limits(head: Head) -> Mapping[int, tuple[int, int]]:
     """FAP -> (lowest, highest) value this head shows alone without a fault, from the head's

@@ -51,6 +51,8 @@ class Pose:
     clamps: tuple[Clamp, ...] = ()
     #: (m, 3) the triangles' normals, unnormalised (their length is twice their area)
     face_normals: np.ndarray | None = None
+    #: the values the pose was drawn with (as asked, except where ``clamps`` says otherwise)
+    drawn: Mapping[int, int] = field(default_factory=lambda: MappingProxyType({}))
     #: the head's rotation about 7.1 (48-50) as a 4x4 transform
     head_transform: np.ndarray = field(default_factory=lambda: np.eye(4))
 
@@ -96,7 +98,7 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str 
     return Pose(skin=skin, normals=normals, face_normals=face_normals, eyes=MappingProxyType(eyes),
                 local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
                 tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
-                clamps=clamps, head_transform=head_tf)
+                clamps=clamps, drawn=MappingProxyType(dict(vals)), head_transform=head_tf)
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:

@@ -33,7 +33,6 @@ from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
 from .heatmap import heat_colors
-from .limits import drawn_values
 from .mesh import Head, load_head, vertex_normals
 from .pose import Pose, deform
 from .quality import safe_pose
@@ -99,6 +98,9 @@ class RenderResult:
     unsupported: Mapping[int, str]
     warnings: tuple[str, ...]
     seconds: float
+    #: the FAP values the face was drawn with: as asked, except those the head cannot show as
+    #: asked (each named in ``warnings``), for a table that marks them
+    drawn: Mapping[int, int] = field(default_factory=dict)
 
     def png(self, compress_level: int = 1) -> bytes:
         return to_png(self.image, compress_level)
@@ -415,7 +417,7 @@ class RenderService:
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
-        shading = shade(wrinkle_maps(sc.head), drawn_values(values, pose.clamps)) if req.wrinkles else None
+        shading = shade(wrinkle_maps(sc.head), pose.drawn) if req.wrinkles else None
         if req.mode == "expression":
             image = draw(pose, shading=shading)
         elif req.mode == "pair":
@@ -427,7 +429,7 @@ class RenderService:
 
             image = add_scale_bar(image, vmax)
         return RenderResult(request=req, image=image, unsupported=unsupported, warnings=problems,
-                            seconds=time.perf_counter() - t0)
+                            seconds=time.perf_counter() - t0, drawn=dict(pose.drawn))
 
     def bare_render(self, size: int = 512, repeat: int = 1) -> list[float]:
         """Seconds per plain render of the undeformed head's already-built scene, on the render

@@ -105,3 +105,4 @@ def test_renders_say_what_the_head_drew_otherwise(service):
     for fap in (41, 42, 27):
         assert f"FAP {fap} (" in text and "drawn as" in text, fap
     assert "FAP 3 (" not in text  # open_jaw 500 is within what the head shows
+    assert res.drawn[3] == 500 and res.drawn[41] < 600 and res.drawn[27] < 300
