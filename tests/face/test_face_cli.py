@@ -46,3 +46,25 @@ def test_sheet(tmp_path):
     out = tmp_path / "s.png"
     assert main(["sheet", "joy", "--samples", "2", "--size", "48", "-o", str(out)]) == 0
     assert out.stat().st_size > 1000
+
+
+@pytest.mark.render
+def test_render_a_fap_file_past_what_the_head_shows_warns_naming_each_fap(tmp_path, capsys):
+    from fapreview.core.fapfile import format_static
+    from fapreview.core.faps import FAPS
+
+    values = {f: i.practical_range[1] for f, i in FAPS.items() if i.practical_range and i.practical_range[1] > 0}
+    fap = tmp_path / "all_max.fap"
+    fap.write_text(format_static("all_max", values))
+    assert main(["render", "--fap", str(fap), "--size", "64", "-o", str(tmp_path / "x.png")]) == 0
+    err = capsys.readouterr().err
+    for f in (3, 27, 41, 61):
+        assert f"warning: FAP {f} ({FAPS[f].name}) = {values[f]} is past what this head can show" in err, f
+    assert "together are past what this head can show" in err
+
+
+@pytest.mark.render
+def test_sheet_warns_about_what_the_head_draws_otherwise(tmp_path, capsys):
+    out = tmp_path / "s.png"
+    assert main(["sheet", "joy", "--samples", "1", "--size", "48", "--no-wrinkles", "-o", str(out)]) == 0
+    assert "lift_l_cheek" in capsys.readouterr().err  # joy lifts the cheeks past what the head shows
