@@ -20,8 +20,10 @@ from ..core.faps import ANGLE_UNIT, FAPS
 from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning
 from .guards import keep_outside_eyes
+from .limits import Clamp, effective_values
 from .mesh import Head
 from .rig import Rig
+from .tongue import pose_tongue
 from .zones import HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS
 
 
@@ -41,36 +43,62 @@ class Pose:
     #: in height between paired upper and lower contact-arc vertices, before the head rotation); 0 if
     #: the head has no contact arcs
     mouth_open: float = 0.0
+    #: the tongue's vertices (bent by FAPs 43-47, turned with the jaw); None without a tongue
+    tongue: np.ndarray | None = None
+    #: rigid 4x4 transform of each eyeball (its turn, its thrust, then the head's rotation)
+    eye_transforms: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
+    #: the FAPs drawn at other values than asked because the head cannot show them (``limits.py``)
+    clamps: tuple[Clamp, ...] = ()
+    #: (m, 3) the triangles' normals, unnormalised (their length is twice their area)
+    face_normals: np.ndarray | None = None
+    #: the values the pose was drawn with (as asked, except where ``clamps`` says otherwise)
+    drawn: Mapping[int, int] = field(default_factory=lambda: MappingProxyType({}))
+    #: the head's rotation about 7.1 (48-50) as a 4x4 transform
+    head_transform: np.ndarray = field(default_factory=lambda: np.eye(4))
 
 
-def deform(rig: Rig, values: FapValues, *, warn: bool = True) -> Pose:
+def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str = True) -> Pose:
     """Apply FAP values to the head: skin FAPs (one sparse product), then jaw, eyes, head.
 
     FAPs the head cannot show are skipped with a :class:`FaceWarning` naming them (``warn``);
-    absurd values raise :class:`~fapreview.core.errors.FapValueError`.
+    absurd values raise :class:`~fapreview.core.errors.FapValueError`. Values past what the
+    head can show are drawn at what it can (``limit``; :func:`~fapreview.face.limits.effective_values`)
+    and named in ``Pose.clamps`` (and in a warning); ``limit="gaps"`` keeps the lips' gaps but
+    not the head's measured limits (what ``quality.measure_limits`` measures them with).
     """
     head = rig.head
-    vals = as_dict(values)
-    problems = check_values(vals)
+    asked = as_dict(values)
+    problems = check_values(asked)
+    vals, clamps = effective_values(rig, asked, head_limits=limit != "gaps") if limit else (asked, ())
     if warn:
-        _warn(rig, vals, problems)
+        _warn(rig, asked, problems + [c.describe() for c in clamps])
     skin = head.vertices + (rig.weights @ (_column_values(rig, vals) * rig.units)).reshape(-1, 3)
     skin, jaw_tf = _open_jaw(rig, vals, skin)
-    # the upper lip stays over the lower one, each upper lid over its lower lid
-    for og in rig.order_guards:
-        og.apply(skin, head.vertices)
+    # the upper lip stays over the lower one, each lip's outer contour outside its inner one, each
+    # upper lid over its lower lid (twice: one guard's correction can undo another's)
+    for _ in range(2):
+        for og in rig.order_guards:
+            og.apply(skin, head.vertices)
     keep_outside_eyes(skin, head, rig.eye_guard)
     local = np.linalg.norm(skin - head.vertices, axis=1)
     mouth_open = _mouth_open(rig, skin)
-    eyes = _turn_eyes(head, vals)
+    eye_tfs = _eye_transforms(head, vals)
+    eyes = {side: eye.vertices @ eye_tfs[side][:3, :3].T + eye_tfs[side][:3, 3] for side, eye in head.eyes.items()}
     skin, eyes, head_tf = _turn_head(rig, vals, skin, eyes)
     teeth = {}
     if "upper" in head.teeth:
         teeth["upper"] = head_tf
     if "lower" in head.teeth:
         teeth["lower"] = head_tf @ jaw_tf
-    return Pose(skin=skin, normals=skin_normals(rig, skin), eyes=MappingProxyType(eyes),
-                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open)
+    tongue = None
+    if rig.tongue is not None and head.tongue is not None and "lower" in teeth:
+        bent = pose_tongue(head.tongue.vertices, rig.tongue, vals, {f: head.fapu0.unit(f) for f in (43, 44, 45, 46)})
+        tongue = bent @ teeth["lower"][:3, :3].T + teeth["lower"][:3, 3]
+    normals, face_normals = _normals_and_faces(rig, skin)
+    return Pose(skin=skin, normals=normals, face_normals=face_normals, eyes=MappingProxyType(eyes),
+                local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
+                tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
+                clamps=clamps, drawn=MappingProxyType(dict(vals)), head_transform=head_tf)
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
@@ -85,14 +113,20 @@ def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
 
 
 def _column_values(rig: Rig, vals: dict[int, int]) -> np.ndarray:
-    """The FAP values laid out as the rig's columns (a negative value in its own zone's column)."""
+    """The FAP values laid out as the rig's columns (a negative value in its own zone's column,
+    the part of a value beyond its knee in its excess zone's column)."""
     s = np.zeros(len(rig.columns))
     for fap, value in vals.items():
         j = rig.column_of.get(fap)
-        if j is not None:
-            if value < 0 and fap in rig.negative_column_of:
-                j = rig.negative_column_of[fap]
-            s[j] = value
+        if j is None:
+            continue
+        if value < 0 and fap in rig.negative_column_of:
+            j = rig.negative_column_of[fap]
+        elif fap in rig.excess_column_of and value > rig.excess_column_of[fap][1]:
+            jx, knee = rig.excess_column_of[fap]
+            s[jx] = value - knee
+            value = knee
+        s[j] = value
     return s
 
 
@@ -128,16 +162,17 @@ def _mouth_open(rig: Rig, skin: np.ndarray) -> float:
     return mouth_open
 
 
-def _turn_eyes(head: Head, vals: dict[int, int]) -> dict[str, np.ndarray]:
-    """Each eyeball's vertices turned about its centre (yaw, pitch) and thrust forward."""
-    eyes: dict[str, np.ndarray] = {}
+def _eye_transforms(head: Head, vals: dict[int, int]) -> dict[str, np.ndarray]:
+    """Each eyeball's 4x4 transform: turned about its centre (yaw, pitch), then thrust forward."""
+    out: dict[str, np.ndarray] = {}
     for side, eye in head.eyes.items():
         yaw = vals.get(23 if side == "left" else 24, 0) * ANGLE_UNIT
         pitch = vals.get(25 if side == "left" else 26, 0) * ANGLE_UNIT
         thrust = vals.get(27 if side == "left" else 28, 0) * head.fapu0.unit(27)
-        r = rot_y(yaw) @ rot_x(pitch)
-        eyes[side] = (eye.vertices - eye.centre) @ r.T + eye.centre + np.array([0.0, 0.0, thrust])
-    return eyes
+        tf = about(rot_y(yaw) @ rot_x(pitch), eye.centre)
+        tf[2, 3] += thrust
+        out[side] = tf
+    return out
 
 
 def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str, np.ndarray]
@@ -158,6 +193,11 @@ def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str,
 def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals of a deformed skin through the rig's precomputed sparse
     operators (per frame; ``mesh.vertex_normals`` is the from-scratch version for any mesh)."""
+    return _normals_and_faces(rig, skin)[0]
+
+
+def _normals_and_faces(rig: Rig, skin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vertex normals and the faces' (unnormalised, area-weighted) normals."""
     a = rig.edge_matrices[0] @ skin
     b = rig.edge_matrices[1] @ skin
     fn = np.empty_like(a)
@@ -165,7 +205,7 @@ def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
     fn[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
     fn[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     n = rig.normal_matrix @ fn
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12), fn
 
 
 # ---------------------------------------------------------------------------------- rotations
@@ -217,10 +257,14 @@ def teeth_vertices(rig: Rig, pose: Pose, name: str) -> np.ndarray:
 
 
 def feature_point_position(rig: Rig, pose: Pose, name: str) -> np.ndarray:
-    """Where a skin feature point is in a pose (pupils: where the eyeball took it)."""
+    """Where a skin feature point is in a pose (pupils: where the eyeball took it; 6.x: where
+    the tongue took it)."""
     fp = rig.head.points[name]
     if fp.vertex is not None:
         return pose.skin[fp.vertex]
+    if fp.mesh == "tongue" and pose.tongue is not None and rig.head.tongue is not None:
+        j = int(np.argmin(np.linalg.norm(rig.head.tongue.vertices - np.asarray(fp.position), axis=1)))
+        return pose.tongue[j]
     if fp.mesh and fp.mesh.startswith("eye_"):
         side = fp.mesh[4:]
         eye = rig.head.eyes[side]

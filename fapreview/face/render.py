@@ -31,9 +31,12 @@ import numpy as np
 from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
+from .brows import brow_strips, strip_vertices
 from .heatmap import heat_colors
-from .mesh import Head, load_head
+from .mesh import Head, load_head, vertex_normals
 from .pose import Pose, deform
+from .quality import safe_pose
+from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
@@ -44,6 +47,8 @@ FOV_DEGREES = 16.5
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
 BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
+#: OpenGL's GL_LINEAR (texture filter), named here so that no other module needs OpenGL's constants.
+GL_LINEAR = 0x2601
 #: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face.
 TEETH_SHOW_GAP = 0.0005
 
@@ -64,6 +69,9 @@ class RenderRequest:
     mesh_dir: str | None = None
     heat_max_mm: float | None = None
     label: str = ""
+    #: shade the folds the FAPs cause (forehead lines, the brows' furrow, nasolabial folds, the
+    #: nose's wrinkle: ``wrinkles.py``); off shows the bare deformed skin
+    wrinkles: bool = True
 
     def __post_init__(self) -> None:
         vals = as_dict(self.values)
@@ -90,6 +98,9 @@ class RenderResult:
     unsupported: Mapping[int, str]
     warnings: tuple[str, ...]
     seconds: float
+    #: the FAP values the face was drawn with: as asked, except those the head cannot show as
+    #: asked (each named in ``warnings``), for a table that marks them
+    drawn: Mapping[int, int] = field(default_factory=dict)
 
     def png(self, compress_level: int = 1) -> bytes:
         return to_png(self.image, compress_level)
@@ -183,41 +194,91 @@ class _Scene:
         # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
         self.teeth_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
+        self.gum_material = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
+        # teeth and gums: one node per arch (both parts move with it)
         self.teeth_nodes = {}
         for name, arch in head.teeth.items():
-            prim = pyrender.Primitive(positions=arch.vertices.astype(np.float32),
-                                      normals=arch.normals.astype(np.float32), color_0=arch.colors,
-                                      indices=arch.faces, material=self.teeth_material)
-            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh([prim]))
+            prims = [self._rigid(arch, self.teeth_material)]
+            if name in head.gums:
+                prims.append(self._rigid(head.gums[name], self.gum_material))
+            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh(prims))
         self.neutral = deform(self.rig, {}, warn=False)
 
-    def set_pose(self, pose: Pose, colors: np.ndarray | None = None) -> None:
+    def _rigid(self, part, material):
+        return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
+                                 color_0=part.colors, indices=part.faces, material=material)
+
+    def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
+        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
+        skin, the brow strips and (with the lips parted) the tongue are one primitive, and the
+        two eyeballs another: every primitive made per frame costs a buffer upload."""
         pr = self.pr
         for node in self.nodes:
             self.scene.remove_node(node)
         self.nodes = []
         head = self.head
-        skin = pr.Primitive(positions=pose.skin.astype(np.float32), normals=pose.normals.astype(np.float32),
-                            color_0=(head.colors if colors is None else colors),
-                            indices=head.faces, material=self.skin_material)
-        self.nodes.append(self.scene.add(pr.Mesh([skin])))
-        for side, eye in head.eyes.items():
-            verts = pose.eyes[side]
-            normals = verts - (eye.centre if side not in pose.eyes else _eye_centre(verts))
-            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
-            prim = pr.Primitive(positions=verts.astype(np.float32), normals=normals.astype(np.float32),
-                                texcoord_0=eye.uv if eye.uv is not None else None,
-                                indices=eye.faces, material=self.eye_material)
-            self.nodes.append(self.scene.add(pr.Mesh([prim])))
+        material = self.skin_material
+        if shading is not None:
+            material = pr.MetallicRoughnessMaterial(
+                baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62,
+                baseColorTexture=pr.Texture(source=shading, source_channels="RGB", sampler=pr.Sampler(
+                    magFilter=GL_LINEAR, minFilter=GL_LINEAR)))  # no mipmaps: cheaper on llvmpipe
         # Through the hairline slit that the closed lips of a mesh leave, teeth would show as a
         # white line where the dark cavity shows; so the teeth are drawn only once the lips part
         show = pose.mouth_open > TEETH_SHOW_GAP
+        v, n, c, f, uv = self._soft_parts(pose, head.colors if colors is None else colors, show)
+        skin = pr.Primitive(positions=v, normals=n, color_0=c, texcoord_0=uv if shading is not None else None,
+                            indices=f, material=material)
+        self.nodes.append(self.scene.add(pr.Mesh([skin])))
+        if head.eyes:
+            self.nodes.append(self.scene.add(pr.Mesh([self._eyes(pose)])))
         for name, node in self.teeth_nodes.items():
             node.mesh.is_visible = show and name in pose.teeth
             self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
 
+    def _soft_parts(self, pose: Pose, colors: np.ndarray, tongue_shown: bool) -> tuple[np.ndarray, ...]:
+        """Positions, normals, colours, triangles and texture coordinates of the skin with the
+        brow strips (``brows.py``, riding on the posed skin) and the tongue appended."""
+        head = self.head
+        uv_skin = wrinkle_maps(head).uv
+        parts = [(pose.skin, pose.normals, colors, head.faces, uv_skin)]
+        strips = brow_strips(head)
+        if strips is not None:
+            sv = strip_vertices(strips, head.faces, pose.skin, pose.normals)
+            parts.append((sv, vertex_normals(sv, strips.faces), strips.colors, strips.faces,
+                          uv_skin[head.faces[strips.tri, 0]]))
+        if tongue_shown and head.tongue is not None and pose.tongue is not None:
+            t = head.tongue
+            parts.append((pose.tongue, vertex_normals(pose.tongue, t.faces), t.colors, t.faces,
+                          np.zeros((len(t.vertices), 2), np.float32)))  # a white corner of the wrinkles
+        return _concatenate(parts)
+
+    def _eyes(self, pose: Pose):
+        """Both eyeballs as one primitive."""
+        parts = []
+        for side, eye in self.head.eyes.items():
+            verts = pose.eyes[side]
+            normals = verts - _eye_centre(verts)
+            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+            uv = eye.uv if eye.uv is not None else np.zeros((len(verts), 2))
+            parts.append((verts, normals, None, eye.faces, uv))
+        v, n, _, f, uv = _concatenate(parts)
+        return self.pr.Primitive(positions=v, normals=n, texcoord_0=uv, indices=f, material=self.eye_material)
+
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
+
+
+def _concatenate(parts) -> tuple[np.ndarray, ...]:
+    """(positions, normals, colours or None, triangles, uv) of several meshes as one."""
+    offsets = np.cumsum([0] + [len(p[0]) for p in parts[:-1]])
+    v = np.vstack([p[0] for p in parts]).astype(np.float32)
+    n = np.vstack([p[1] for p in parts]).astype(np.float32)
+    c = None if parts[0][2] is None else np.vstack([p[2] for p in parts])
+    f = np.vstack([p[3] + o for p, o in zip(parts, offsets)]).astype(np.int32)
+    uv = np.vstack([p[4] for p in parts]).astype(np.float32)
+    return v, n, c, f, uv
 
 
 def _eye_centre(verts: np.ndarray) -> np.ndarray:
@@ -341,25 +402,26 @@ class RenderService:
         t0 = time.perf_counter()
         sc = self._scene(pr, scenes, req.mesh_dir)
         values = dict(req.values)
-        problems = tuple(check_values(values))
         unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FaceWarning)
-            pose = deform(sc.rig, values, warn=False)
+            pose, notes = safe_pose(sc.rig, values)
+        problems = tuple(check_values(values)) + tuple(notes)
         size = int(req.size)
         if renderer.viewport_width != size or renderer.viewport_height != size:
             renderer.viewport_width = renderer.viewport_height = size
         sc.set_view(req.view)
 
-        def draw(p: Pose, colors=None) -> np.ndarray:
-            sc.set_pose(p, colors)
+        def draw(p: Pose, colors=None, shading=None) -> np.ndarray:
+            sc.set_pose(p, colors, shading)
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
+        shading = shade(wrinkle_maps(sc.head), pose.drawn) if req.wrinkles else None
         if req.mode == "expression":
-            image = draw(pose)
+            image = draw(pose, shading=shading)
         elif req.mode == "pair":
-            image = np.concatenate([draw(sc.neutral), draw(pose)], axis=1)
+            image = np.concatenate([draw(sc.neutral), draw(pose, shading=shading)], axis=1)
         else:
             colors, vmax = heat_colors(pose.local_displacement, req.heat_max_mm)
             image = draw(pose, colors)
@@ -367,7 +429,7 @@ class RenderService:
 
             image = add_scale_bar(image, vmax)
         return RenderResult(request=req, image=image, unsupported=unsupported, warnings=problems,
-                            seconds=time.perf_counter() - t0)
+                            seconds=time.perf_counter() - t0, drawn=dict(pose.drawn))
 
     def bare_render(self, size: int = 512, repeat: int = 1) -> list[float]:
         """Seconds per plain render of the undeformed head's already-built scene, on the render

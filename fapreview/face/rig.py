@@ -21,10 +21,12 @@ from .falloff import smoothstep
 from .guards import EyeGuard, OrderGuard, eye_guards, order_guards
 from .mesh import Head
 from .regions import jaw_map, masks
-from .weights import (blend_family, brow_weights, cheek_weights, eye_slide_directions, lid_directions,
-                      lid_raise_weights, zone_weights)
+from .tongue import TongueRig, tongue_weights
+from .mesh import vertex_normals
+from .weights import (blend_family, brow_weights, cheek_bulge, cheek_weights, eye_slide_directions, lid_directions,
+                      lid_raise_weights, squeeze_weights, zone_weights)
 from .zones import (CANNOT_SHOW, EYE_ROTATIONS, EYE_THRUST, HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS,
-                    ZONES)
+                    CHEEK_EXCESS, CHEEK_KNEE, LID_FOLLOWS_EXCESS, TONGUE, ZONES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,6 +38,7 @@ class Rig:
     columns: tuple[int, ...]
     column_of: Mapping[int, int]
     negative_column_of: Mapping[int, int]  # FAP -> column used for its negative values
+    excess_column_of: Mapping[int, tuple[int, int]]  # FAP -> (column, knee): the part beyond the knee
     units: np.ndarray  # (k,) model units per FAP value of each column
     jaw: np.ndarray | None  # (n,) jaw weight
     head_weight: np.ndarray  # (n,) how much of the head rotation each skin vertex takes
@@ -45,6 +48,7 @@ class Rig:
     edge_matrices: tuple[sp.csr_matrix, sp.csr_matrix]  # (m, n): edges v1 - v0 and v2 - v0 per face
     eye_guard: Mapping[str, EyeGuard]
     order_guards: tuple[OrderGuard, ...] = ()
+    tongue: TongueRig | None = None
 
 
 @functools.lru_cache(maxsize=4)
@@ -53,19 +57,25 @@ def build_rig(head: Head) -> Rig:
     mk = masks(head)
     unsupported: dict[int, str] = dict(CANNOT_SHOW)
     per_fap, negative = _skin_weights(head, mk, unsupported)
+    ens = head.fapu0.ENS0 / 1024
+    excess = {fap: cheek_weights(head, ZONES[fap], LID_FOLLOWS_EXCESS, CHEEK_EXCESS * ens)
+              for fap in (41, 42) if fap in per_fap}
     directions = _directions(head, per_fap)
     jaw = _jaw(head, per_fap, directions, unsupported)
-    weights, cols, neg_cols = _weight_matrix(head.n_vertices, per_fap, negative, directions)
+    weights, cols, neg_cols, ex_cols = _weight_matrix(head.n_vertices, per_fap, negative, excess, directions)
     _rigid_parts_missing(head, unsupported)
     normal_matrix, edges = _normal_operators(head)
     return Rig(head=head, weights=weights, columns=tuple(cols),
-               column_of=MappingProxyType({c: i for i, c in enumerate(cols) if i not in neg_cols.values()}),
+               column_of=MappingProxyType({c: i for i, c in enumerate(cols)
+                                           if i not in neg_cols.values() and i not in ex_cols.values()}),
                negative_column_of=MappingProxyType(neg_cols),
+               excess_column_of=MappingProxyType({f: (j, CHEEK_KNEE) for f, j in ex_cols.items()}),
                units=np.array([head.fapu0.unit(c) for c in cols]),
                jaw=jaw, head_weight=_head_weight(head),
                supported=frozenset(f for f in LOW_LEVEL if f not in unsupported),
                unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix, edge_matrices=edges,
-               eye_guard=MappingProxyType(eye_guards(head)), order_guards=order_guards(head, mk))
+               eye_guard=MappingProxyType(eye_guards(head)), order_guards=order_guards(head, mk),
+               tongue=tongue_weights(head.tongue.vertices, head.tongue.s) if head.tongue is not None else None)
 
 
 def unsupported_faps(values: FapValues, head: Head | None = None) -> dict[int, str]:
@@ -90,7 +100,9 @@ def _skin_weights(head: Head, mk: dict[str, np.ndarray], unsupported: dict[int, 
         if zone.kind == "brow" and brows[zone.mask[5:]] is not None:
             per_fap[fap] = brows[zone.mask[5:]][zone.fp]
         elif zone.kind == "cheek":
-            per_fap[fap] = cheek_weights(head, zone)
+            per_fap[fap] = cheek_weights(head, zone, lift=CHEEK_KNEE * head.fapu0.ENS0 / 1024)
+        elif zone.kind == "squeeze":
+            per_fap[fap] = squeeze_weights(head, zone, mk)
         else:
             raw[fap] = zone_weights(head, zone, mk)
     families: dict[str, list[int]] = {}
@@ -112,11 +124,40 @@ def _upper_lids(head: Head, mk: dict[str, np.ndarray], per_fap: dict[int, np.nda
     for fap, side in ((19, "left"), (20, "right")):
         key = f"lid_upper_{side}"
         if fap in per_fap and key in head.maps:
-            per_fap[fap] = np.asarray(head.maps[key]) * mk[key]
+            raw = np.asarray(head.maps[key]) * mk[key] * _still_canthi(head, side)
+            w = _smoothed(head, raw) * (raw > 0)  # no wider than MakeHuman's unit
+            fp = head.points[ZONES[fap].fp].vertex
+            per_fap[fap] = w / w[fp] if fp is not None and w[fp] > 0 else w
             raise_map = lid_raise_weights(head, side, np.asarray(head.maps[key]), mk[key])
             if raise_map is not None:
                 negative[fap] = raise_map
     return negative
+
+
+def _smoothed(head: Head, w: np.ndarray, rounds: int = 3) -> np.ndarray:
+    """A per-vertex map averaged with its neighbours' a few times: MakeHuman's closure unit moves
+    some vertices of the lid's inner side far less than their neighbours on its front, which
+    folds the skin at the inner canthus when the lid closes."""
+    f = head.faces
+    n = head.n_vertices
+    adj = sp.csr_matrix((np.ones(6 * len(f)), (np.r_[f[:, 0], f[:, 1], f[:, 2], f[:, 1], f[:, 2], f[:, 0]],
+                                               np.r_[f[:, 1], f[:, 2], f[:, 0], f[:, 0], f[:, 1], f[:, 2]])),
+                        shape=(n, n))
+    adj.data[:] = 1.0
+    deg = np.asarray(adj.sum(1)).ravel()
+    for _ in range(rounds):
+        w = 0.5 * w + 0.5 * (adj @ w) / np.maximum(deg, 1)
+    return w
+
+
+def _still_canthi(head: Head, side: str) -> np.ndarray:
+    """0 at an eye's corners, 1 from 6 mm off them: a closing lid leaves its canthi in place
+    (MakeHuman's closure unit moves them a little, which folds their hair-thin triangles)."""
+    out = np.ones(head.n_vertices)
+    for fp in (("3.11", "3.7") if side == "left" else ("3.8", "3.12")):
+        if fp in head.points:
+            out *= smoothstep(np.linalg.norm(head.vertices - head.point(fp), axis=1), 0.001, 0.006)
+    return out
 
 
 def _directions(head: Head, per_fap: dict[int, np.ndarray]) -> dict[int, np.ndarray]:
@@ -129,7 +170,10 @@ def _directions(head: Head, per_fap: dict[int, np.ndarray]) -> dict[int, np.ndar
         if zone.direction == "lid":
             out[fap] = lid_directions(head, side, axis[1])
         elif zone.kind == "cheek":
-            out[fap] = eye_slide_directions(head, side, axis[1])
+            # up (sliding over the ball near it), and forward where the lift bunches the skin
+            w = np.maximum(per_fap[fap], 0.2)
+            n0 = vertex_normals(head.vertices, head.faces)
+            out[fap] = eye_slide_directions(head, side, axis[1]) + (cheek_bulge(head, zone) / w)[:, None] * n0
         else:
             out[fap] = np.tile(axis, (head.n_vertices, 1))
     return out
@@ -151,16 +195,19 @@ def _jaw(head: Head, per_fap: dict[int, np.ndarray], directions: dict[int, np.nd
 
 
 def _weight_matrix(n: int, per_fap: dict[int, np.ndarray], negative: dict[int, np.ndarray],
-                   directions: dict[int, np.ndarray]) -> tuple[sp.csr_matrix, list[int], dict[int, int]]:
-    """The (3n, k) sparse matrix, one column per FAP (sorted) then one per negative zone; its
-    column FAPs; and FAP -> column of its negative zone."""
+                   excess: dict[int, np.ndarray], directions: dict[int, np.ndarray]
+                   ) -> tuple[sp.csr_matrix, list[int], dict[int, int], dict[int, int]]:
+    """The (3n, k) sparse matrix, one column per FAP (sorted), then one per negative zone, then
+    one per zone of a FAP's part beyond its knee; its column FAPs; FAP -> column of its negative
+    zone; FAP -> column of its excess zone."""
     cols: list[int] = []
     rows, colidx, data = [], [], []
-    neg_cols: dict[int, int] = {}
-    for fap, w in [(f, per_fap[f]) for f in sorted(per_fap)] + [(-f, negative[f]) for f in sorted(negative)]:
-        if fap < 0:
-            neg_cols[-fap] = len(cols)
-            fap = -fap
+    special: dict[str, dict[int, int]] = {"negative": {}, "excess": {}}
+    items = ([(f, per_fap[f], None) for f in sorted(per_fap)] + [(f, negative[f], "negative") for f in sorted(negative)]
+             + [(f, excess[f], "excess") for f in sorted(excess)])
+    for fap, w, kind in items:
+        if kind is not None:
+            special[kind][fap] = len(cols)
         nz = np.nonzero(w > 1e-6)[0]
         j = len(cols)
         cols.append(fap)
@@ -172,7 +219,7 @@ def _weight_matrix(n: int, per_fap: dict[int, np.ndarray], negative: dict[int, n
             data.append(vals[keep])
     weights = sp.csr_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(colidx))),
                             shape=(3 * n, len(cols)))
-    return weights, cols, neg_cols
+    return weights, cols, special["negative"], special["excess"]
 
 
 def _rigid_parts_missing(head: Head, unsupported: dict[int, str]) -> None:
@@ -183,6 +230,9 @@ def _rigid_parts_missing(head: Head, unsupported: dict[int, str]) -> None:
     if "7.1" not in head.pivots:
         for fap in HEAD_ROTATIONS:
             unsupported[fap] = "the head has no feature point 7.1"
+    if head.tongue is None or "lower" not in head.teeth:
+        for fap in TONGUE:
+            unsupported[fap] = "tongue: the head has no tongue"
 
 
 def _head_weight(head: Head) -> np.ndarray:

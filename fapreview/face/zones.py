@@ -20,9 +20,6 @@ CANNOT_SHOW: Mapping[int, str] = MappingProxyType({
     2: "high-level expression: not rendered (give low-level FAPs)",
     29: "pupil dilation: the iris and pupil are a texture",
     30: "pupil dilation: the iris and pupil are a texture",
-    43: "tongue: the head has no tongue", 44: "tongue: the head has no tongue",
-    45: "tongue: the head has no tongue", 46: "tongue: the head has no tongue",
-    47: "tongue: the head has no tongue",
     65: "ears: not rigged on this head", 66: "ears: not rigged on this head",
     67: "ears: not rigged on this head", 68: "ears: not rigged on this head",
 })
@@ -33,6 +30,8 @@ JAW_TRANSLATIONS = (14, 15)
 EYE_ROTATIONS = {23: ("left", "yaw"), 24: ("right", "yaw"), 25: ("left", "pitch"), 26: ("right", "pitch")}
 EYE_THRUST = {27: "left", 28: "right"}
 HEAD_ROTATIONS = {48: "pitch", 49: "yaw", 50: "roll"}
+#: The tongue's FAPs (tip 43-45, body 46, roll 47): shown by a head with a tongue (``tongue.py``).
+TONGUE = (43, 44, 45, 46, 47)
 
 #: Reach of a brow raise's zone (x ES0): up the forehead, ~80 mm on the default head.
 BROW_REACH = 1.45
@@ -44,6 +43,13 @@ CHEEK_REACH = 0.75
 #: between the cheek bone and the lid bunching up; it must stay well above 1 - distance/lift
 #: for the skin not to fold: on the default head 5.3 is 20 mm below the lid, a 400-ENS lift 18 mm).
 LID_FOLLOWS_CHEEK = 0.22
+#: Beyond this lift (ENS units) the bunched skin under the eye cannot take more: the excess lifts
+#: the skin between cheek and lid nearly whole, the lower lid taking LID_FOLLOWS_EXCESS of it
+#: (the eye narrows, as in a strong smile) instead of the skin folding under the eye corner.
+CHEEK_KNEE = 250
+LID_FOLLOWS_EXCESS = 0.5
+#: The excess the zone beyond the knee is shaped for (ENS units): up to 550 in all.
+CHEEK_EXCESS = 300
 
 
 @dataclass(frozen=True)
@@ -59,7 +65,8 @@ class Zone:
     family: str | None = None
     direction: str = "axis"
     squash_x: float = 1.0
-    kind: str = "raised"  # "raised" (raised cosine), "brow" (brow line + forehead), "cheek", "corner"
+    kind: str = "raised"  # "raised" (raised cosine), "brow" (brow line + forehead), "cheek", "corner",
+    #                       "squeeze" (brow squeeze: compresses the skin between the brows evenly)
 
 
 def _mouth(z: dict[int, Zone]) -> None:
@@ -96,8 +103,8 @@ def _eyes_and_brows(z: dict[int, Zone]) -> None:
     for fap, fp, side in ((31, "4.1", "left"), (33, "4.3", "left"), (35, "4.5", "left"),
                           (32, "4.2", "right"), (34, "4.4", "right"), (36, "4.6", "right")):
         z[fap] = Zone(fp, BROW_REACH, "ES0", f"brow_{side}", f"brow_{side}_y", kind="brow")
-    z[37] = Zone("4.1", 0.4, "ES0", "brow_left")
-    z[38] = Zone("4.2", 0.4, "ES0", "brow_right")
+    z[37] = Zone("4.1", 0.4, "ES0", "brow_left", kind="squeeze")
+    z[38] = Zone("4.2", 0.4, "ES0", "brow_right", kind="squeeze")
 
 
 def _cheeks_and_nose(z: dict[int, Zone]) -> None:

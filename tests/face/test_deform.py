@@ -31,6 +31,25 @@ def moved(rig, values, fp):
     return feature_point_position(rig, deform(rig, values, warn=False), fp) - rig.head.point(fp)
 
 
+#: A lip corner's inner and outer point lie 2.8 mm apart on this head: either alone cannot move
+#: far sideways without passing the other (limits.py keeps them apart), so each is tested with
+#: its partner moving alike.
+PARTNER = {6: 53, 53: 6, 7: 54, 54: 7}
+
+
+def with_partner(fap, value):
+    return {fap: value, PARTNER[fap]: value} if fap in PARTNER else {fap: value}
+
+
+def drawn(rig, values):
+    """The values a pose is drawn with: as asked, except where the head shows less (limits.py,
+    reported in Pose.clamps; a FAP alone past its measured range, a lip corner past the other)."""
+    pose = deform(rig, values, warn=False)
+    out = dict(values)
+    out.update({c.fap: c.shown for c in pose.clamps})
+    return out
+
+
 @pytest.fixture(scope="module")
 def zones_only(rig):
     """The rig without its ordering guards: the influence zones alone (the guards, which move a
@@ -41,9 +60,11 @@ def zones_only(rig):
 @pytest.mark.parametrize("fap", LINEAR)
 def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
     zone = ZONES[fap]
-    d = moved(rig, {fap: VALUE}, zone.fp)
+    d = moved(rig, with_partner(fap, VALUE), zone.fp)
     axis = np.asarray(FAPS[fap].axis)
-    expected = VALUE * head.fapu0.unit(fap)
+    value = drawn(rig, with_partner(fap, VALUE))[fap]  # VALUE, or what the head shows and says it does
+    assert value >= 0.4 * VALUE, fap
+    expected = value * head.fapu0.unit(fap)
     along = float(d @ axis)
     assert along == pytest.approx(expected, rel=0.01, abs=1e-6), (fap, d)
     off = d - along * axis
@@ -55,8 +76,10 @@ def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
 @pytest.mark.parametrize("fap", [4, 31, 19, 61, 12, 53, 39, 41, 5, 20])
 def test_negative_values_move_the_other_way(zones_only, head, fap):
     fp = ZONES[fap].fp
-    d_pos = moved(zones_only, {fap: 200}, fp)
-    d_neg = moved(zones_only, {fap: -200}, fp)
+    value = min(200, drawn(zones_only, with_partner(fap, 200))[fap], -drawn(zones_only, with_partner(fap, -200))[fap])
+    assert value >= 100, fap
+    d_pos = moved(zones_only, with_partner(fap, value), fp)
+    d_neg = moved(zones_only, with_partner(fap, -value), fp)
     np.testing.assert_allclose(d_neg, -d_pos, atol=1e-7)
 
 
@@ -93,7 +116,7 @@ def test_left_and_right_are_not_swapped(zones_only, head, left, right):
         shift = np.linalg.norm(pose.skin - head.vertices, axis=1)
         other = sign * x < -side_ramp_width(fp[0]) - 1e-6
         assert shift[other].max() < 1e-9, fap
-        assert shift[sign * x > 0].max() > 0.5 * VALUE * head.fapu0.unit(fap)
+        assert shift[sign * x > 0].max() > 0.5 * drawn(rig, {fap: VALUE})[fap] * head.fapu0.unit(fap)
 
 
 def test_the_lips_do_not_follow_each_other(rig, head):
@@ -122,7 +145,9 @@ def test_a_lip_pressed_against_the_other_pushes_it_and_keeps_its_own_place(rig, 
         gap = pose.skin[up, 1] - pose.skin[lo, 1]
         assert (gap - floor).min() > -1e-5, (fap, (gap - floor).min())
         d = moved(rig, {fap: value}, ZONES[fap].fp)
-        assert d @ np.asarray(FAPS[fap].axis) == pytest.approx(value * head.fapu0.unit(fap), rel=0.01), fap
+        shown = drawn(rig, {fap: value})[fap]  # past its measured range the head draws less, and says so
+        assert shown >= 0.5 * value
+        assert d @ np.asarray(FAPS[fap].axis) == pytest.approx(shown * head.fapu0.unit(fap), rel=0.01), fap
 
 
 def test_the_lids_do_not_follow_each_other(rig, head):
@@ -194,16 +219,17 @@ def test_closing_lids_do_not_cut_into_the_eyeball(rig, head):
 
 
 def test_unsupported_faps_are_named(head):
-    got = unsupported_faps({44: 100, 29: 50, 3: 200, 65: 0}, head)
-    assert set(got) == {44, 29}
-    assert "tongue" in got[44] and "pupil" in got[29]
+    # (FAP 44 was named here until the head had a tongue: tests/face/test_tongue.py)
+    got = unsupported_faps({44: 100, 29: 50, 3: 200, 65: 0, 66: 40}, head)
+    assert set(got) == {66, 29}
+    assert "ear" in got[66] and "pupil" in got[29]
     rig_missing = unsupported_faps({67: 10}, head)
     assert "ear" in rig_missing[67]
 
 
 def test_deform_warns_about_what_it_cannot_show(rig):
-    with pytest.warns(FaceWarning, match="FAP 44"):
-        deform(rig, {44: 300, 3: 100})
+    with pytest.warns(FaceWarning, match="FAP 65"):
+        deform(rig, {65: 300, 3: 100})
 
 
 def test_implausible_values_warn_and_absurd_ones_fail(rig):
@@ -213,8 +239,11 @@ def test_implausible_values_warn_and_absurd_ones_fail(rig):
         check_values({3: 100000})
     with pytest.raises(FapValueError, match="degrees"):
         deform(rig, {49: 400000})
-    with pytest.warns(FaceWarning, match="far outside"):
+    with pytest.warns(FaceWarning) as caught:
         deform(rig, {5: 4000})
+    said = [str(w.message) for w in caught]
+    assert any("far outside" in m for m in said)
+    assert any("past what this head can show" in m for m in said)
 
 
 def test_all_faps_at_once_is_finite_and_fast_enough_to_call(rig):
@@ -222,3 +251,23 @@ def test_all_faps_at_once_is_finite_and_fast_enough_to_call(rig):
         warnings.simplefilter("ignore", FaceWarning)
         pose = deform(rig, {f: 150 for f in range(3, 69)})
     assert np.isfinite(pose.skin).all() and np.isfinite(pose.normals).all()
+
+
+def test_the_lid_faps_signs_on_this_head(rig, head):
+    """MPEG-4 (mpeg4.md): close_t_*_eyelid (19/20) positive moves the upper lid down, and
+    close_b_*_eyelid (21/22) positive moves the lower lid up: positive closes the eye, negative
+    opens it. The paper's sadness-0 (Table 2) and the depressed it makes have 19-22 negative,
+    so on this head their eyes open wider (README, "The face")."""
+    for fap, fp, closes in ((19, "3.1", -1), (20, "3.2", -1), (21, "3.3", 1), (22, "3.4", 1)):
+        for sign in (1, -1):
+            dy = moved(rig, {fap: sign * 200}, fp)[1]
+            assert np.sign(dy) == sign * closes, (fap, sign)
+    from fapreview.core.library import load_library
+
+    sad = next(p for p in load_library().all_profiles() if p.name == "sadness-0")
+    assert all(hi < 0 for f, (lo, hi) in sad.faps.items() if f in (19, 20, 21, 22))
+    values = {f: int(round((lo + hi) / 2)) for f, (lo, hi) in sad.faps.items()}
+    pose = deform(rig, values, warn=False)
+    gap0 = head.point("3.1")[1] - head.point("3.3")[1]
+    gap = pose.skin[head.points["3.1"].vertex, 1] - pose.skin[head.points["3.3"].vertex, 1]
+    assert gap > gap0 + 0.001  # the eye opens by more than a millimetre

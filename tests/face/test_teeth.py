@@ -82,10 +82,11 @@ def test_lower_teeth_turn_with_the_jaw_upper_teeth_stay(head, rig):
 
 
 def test_thrust_and_shift_move_the_lower_teeth_like_the_jaw(head, rig):
-    pose = deform(rig, {14: 200, 15: -150})
+    pose = deform(rig, {14: 200, 15: -150}, warn=False)
+    shown = {14: 200, 15: -150, **{c.fap: c.shown for c in pose.clamps}}  # (shift_jaw: the head shows less)
     shift = teeth_vertices(rig, pose, "lower") - head.teeth["lower"].vertices
-    expected = (-150 * head.fapu0.unit(15) * np.asarray(FAPS[15].axis, float)
-                + 200 * head.fapu0.unit(14) * np.asarray(FAPS[14].axis, float))
+    expected = (shown[15] * head.fapu0.unit(15) * np.asarray(FAPS[15].axis, float)
+                + shown[14] * head.fapu0.unit(14) * np.asarray(FAPS[14].axis, float))
     np.testing.assert_allclose(shift, np.tile(expected, (len(shift), 1)), atol=1e-9)
     assert expected[2] > 0 and expected[0] != 0  # forward and sideways
 
@@ -126,3 +127,62 @@ def test_teeth_are_invisible_at_neutral_and_optional(service, head, toothless):
         b = service.render(RenderRequest.of(values, size=SIZE, mesh_dir=str(toothless))).image
         assert np.abs(a.astype(int) - b.astype(int)).max() <= 2, values
     # and with the jaw open the toothless head renders its dark cavity
+
+
+def test_gums_hold_every_tooth_at_its_neck(head):
+    """Each generated tooth sits in a gum collar: the gum reaches over its neck (so no tooth
+    floats in the dark cavity when the lower lip drops) but leaves most of its crown bare."""
+    for name in ("upper", "lower"):
+        teeth = head.teeth[name].vertices.reshape(14, -1, 3)
+        gums = head.gums[name].vertices.reshape(14, -1, 3)
+        for tooth, gum in zip(teeth, gums):
+            height = np.ptp(tooth[:, 1])
+            if name == "upper":
+                covered = tooth[:, 1].max() - gum[:, 1].min()
+                reach = gum[:, 1].max() - tooth[:, 1].max()
+            else:
+                covered = gum[:, 1].max() - tooth[:, 1].min()
+                reach = tooth[:, 1].min() - gum[:, 1].min()
+            assert 0.05 * height < covered < 0.45 * height, name
+            assert reach > 0.5 * height, name
+
+
+@pytest.mark.render
+def test_a_dropped_lower_lip_shows_gums_under_the_lower_teeth(service, head, rig):
+    values = {3: 700, 5: -500, 10: -500, 11: -500, 52: -500, 57: -500, 58: -500}
+    pose = deform(rig, values, warn=False)
+    lower = teeth_vertices(rig, pose, "lower")
+    front = lower[np.abs(lower[:, 0]) < 0.004]
+    below = front[np.argmin(front[:, 1])] + [0, -0.0015, 0.001]
+    img = service.render(RenderRequest.of(values, size=512)).image.astype(int)
+    c, r = project(head, below, size=512)
+    rgb = img[r - 2:r + 3, c - 2:c + 3].reshape(-1, 3).mean(0)
+    assert rgb[0] > 150 and rgb[0] > rgb[1] + 45, rgb  # pink gum, not the dark cavity
+
+
+def test_the_crowns_have_the_shapes_of_their_kinds(head):
+    """No more boxes: an incisor thins to a blade at its biting edge, a canine narrows to a
+    point, and the enamel is yellower at the neck than at the edge."""
+    teeth = head.teeth["upper"].vertices.reshape(14, -1, 3)
+    colors = head.teeth["upper"].colors.reshape(14, -1, 4).astype(int)
+
+    def spread(tooth, share, axis):
+        y = tooth[:, 1]
+        lo, hi = y.min(), y.max()
+        band = tooth[np.abs(y - (hi - share * (hi - lo))) < 0.12 * (hi - lo)]  # share 0: neck, 1: edge
+        centred = band - band.mean(0)
+        return np.ptp(centred @ axis)
+
+    def axes(tooth):
+        # along the arch (u) and outward (w) for this tooth, from its flattest directions
+        xz = tooth[:, [0, 2]] - tooth[:, [0, 2]].mean(0)
+        _, _, vt = np.linalg.svd(xz, full_matrices=False)
+        return np.array([vt[0, 0], 0.0, vt[0, 1]]), np.array([vt[1, 0], 0.0, vt[1, 1]])
+
+    u, w = axes(teeth[0])
+    assert spread(teeth[0], 0.95, w) < 0.6 * spread(teeth[0], 0.1, w)  # incisor: a blade at the edge
+    u, w = axes(teeth[2])
+    assert spread(teeth[2], 0.95, u) < 0.7 * spread(teeth[2], 0.3, u)  # canine: pointed
+    yellow = colors[0][:, 0] - colors[0][:, 2]
+    y = teeth[0][:, 1]
+    assert yellow[y > np.percentile(y, 80)].mean() > yellow[y < np.percentile(y, 20)].mean() + 10
