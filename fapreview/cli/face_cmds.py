@@ -34,13 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     check = msub.add_parser("check", help="the mesh check: faults of the face over every archetype, "
                                           "lexicon word and FAP alone (exit 1 on a fault in an archetype's ranges)")
     check.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
+    add_source_options(check)
     check.add_argument("--no-render", action="store_true",
                        help="skip the low-resolution renders that look for background through the face")
     check.add_argument("--write-limits", action="store_true",
                        help="measure the range each FAP shows alone without a fault and store it beside the "
                             "head (limits.json), then check")
     check.add_argument("--all", action="store_true", help="list every case with a fault, not only the worst")
-    add_source_options(check)
     check.set_defaults(func=cmd_mesh_check)
 
     p = sub.add_parser("render", help="render a word, a point, a .fap or a JSON result on the head")
