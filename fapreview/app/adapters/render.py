@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from PySide6.QtGui import QImage
 
+from ...core.animation import Timing
 from ..model.ports import RenderKey, Rendered
 
 
@@ -64,6 +65,7 @@ class RenderAdapter:
         self._head: str | None = None
         self._ready: Future[Any] = Future()  # the RenderService, once it is up
         self._convert = ThreadPoolExecutor(1, thread_name_prefix="fapreview-encode")
+        self._clips = ThreadPoolExecutor(1, thread_name_prefix="fapreview-clip")
         self._closed = False
         threading.Thread(target=self._start, name="fapreview-render-start", daemon=True).start()
 
@@ -97,29 +99,33 @@ class RenderAdapter:
         self._ready.add_done_callback(lambda f: self._submit_now(f, key, out))
         return out
 
+    def _request(self, key: RenderKey) -> Any:
+        from ...face.render import RenderRequest
+        return RenderRequest(values=key.values, view=key.view, size=key.size,
+                             mode=self.MODES[key.mode])
+
     def _submit_now(self, ready: Future[Any], key: RenderKey, out: Future[Rendered]) -> None:
         try:
-            from ...face.render import RenderRequest
             service = ready.result()
-            request = RenderRequest(values=key.values, view=key.view, size=key.size,
-                                    mode=self.MODES[key.mode])
-            future = service.submit(request)
+            future = service.submit(self._request(key))
         except BaseException as err:  # noqa: BLE001 - handed to the queue
             out.set_exception(err)
             return
-        future.add_done_callback(lambda f: self._hand_over(f, out))
+        # only a sample's render goes to the store's PNG cache: the rest (player frames, the
+        # editor's live previews, context faces) are never encoded
+        future.add_done_callback(lambda f: self._hand_over(f, out, key.sample_id is not None))
 
-    def _hand_over(self, done: Future[Any], out: Future[Rendered]) -> None:
+    def _hand_over(self, done: Future[Any], out: Future[Rendered], png: bool) -> None:
         try:
-            self._convert.submit(self._finish, done, out)
+            self._convert.submit(self._finish, done, out, png)
         except RuntimeError as err:  # the pool is shut down: the app is closing
             out.set_exception(err)
 
-    def _finish(self, done: Future[Any], out: Future[Rendered]) -> None:
+    def _finish(self, done: Future[Any], out: Future[Rendered], encode: bool) -> None:
         try:
             result = done.result()
             image = qimage_of(result.image)
-            png = result.png()
+            png = result.png() if encode else None
         except BaseException as err:  # noqa: BLE001
             out.set_exception(err)
         else:
@@ -131,6 +137,21 @@ class RenderAdapter:
         service = self._service()
         return {} if service is None else dict(service.unsupported(self.mesh_dir))
 
+    def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
+        """Every frame of ``key``'s expression with ``timing`` (``face.clip.render_clip``: the
+        animated `.fap` export's frames), written by ``face.clip.write_clip`` to ``out`` (MP4,
+        GIF, or a folder of PNG frames) on a helper thread; the path written."""
+        if self._closed:
+            raise RuntimeError("the render service is closed")
+        return self._clips.submit(self._write_clip, key, timing, out)
+
+    def _write_clip(self, key: RenderKey, timing: Timing, out: str) -> str:
+        from ...face.clip import clip_kind, render_clip, write_clip
+
+        clip_kind(out)  # a wrong suffix is refused before anything is rendered
+        clip = render_clip(self._ready.result(), self._request(key), timing)
+        return str(write_clip(clip, out))
+
     def from_png(self, png: bytes) -> Rendered:
         image = QImage()
         image.loadFromData(png, "PNG")
@@ -140,6 +161,7 @@ class RenderAdapter:
     def close(self) -> None:
         self._closed = True
         self._convert.shutdown(wait=False, cancel_futures=True)
+        self._clips.shutdown(wait=False, cancel_futures=True)
         service = self._service()
         if service is not None:
             service.close()

@@ -9,11 +9,16 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ...core.correction import Correction
+from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
-from ..model.ports import (CandidateItem, ExportSummary, RenderKey, SampleItem, Target,
-                           TargetStatus, Verdict)
+from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
+                           Target, TargetStatus, Verdict)
+
+#: Said when the store of this build has no revisions yet (they come with the store's next step).
+NO_REVISIONS = "saving revisions needs the store's revisions (not in this build)"
 
 
 def _store_target(target: Target) -> StoreTarget:
@@ -56,8 +61,10 @@ class StoreAdapter:
         for d in self.store.candidate_details(policy=None):
             samples = tuple(SampleItem(s.index, s.index, s.sample.seed, s.sample.values)
                             for s in d.samples)
+            parents = d.candidate.profile.provenance.get("from") or ()
             items.append(CandidateItem(d.row.id, d.row.label, d.row.key, d.candidate.faps,
-                                       d.candidate.trace, samples))
+                                       d.candidate.trace, samples, tuple(d.candidate.pair),
+                                       tuple(str(p) for p in parents)))
         return items
 
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:
@@ -86,6 +93,32 @@ class StoreAdapter:
             return
         self.store.cache_render(_store_target(key.sample_id), key.view, (key.size, key.size),
                                 head, png)
+
+    def _revisions(self, name: str) -> Any:
+        """The store's method ``name`` for revisions; a clear refusal while it has none."""
+        method = getattr(self.store, name, None)
+        if method is None:
+            raise FapreviewError(NO_REVISIONS)
+        return method
+
+    def revise(self, reviewer: str, target: Target, correction: Correction, *,
+               samples: int, seed: int | None, sigma_divisor: float) -> Any:
+        add = self._revisions("add_revision")
+        new = add(reviewer, _store_target(target), correction, samples=samples, seed=seed,
+                  sigma_divisor=sigma_divisor)
+        return getattr(new, "id", new)
+
+    def lineage(self, candidate_id: Any) -> list[LineageStep]:
+        steps = self._revisions("lineage")(int(candidate_id))
+        return [LineageStep(s.candidate_id, getattr(s, "parent_id", None),
+                            getattr(s, "reviewer", None),
+                            None if getattr(s, "time", None) is None else str(s.time),
+                            getattr(s, "reason", None), tuple(getattr(s, "changes", ())))
+                for s in steps]
+
+    def correct_archetype(self, reviewer: str, profile_name: str,
+                          correction: Correction) -> str:
+        return str(self._revisions("correct_archetype")(reviewer, profile_name, correction))
 
     def export_preview(self, policy: str, animated: bool) -> ExportSummary:
         try:

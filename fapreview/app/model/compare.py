@@ -72,6 +72,23 @@ class ComparePages:
         if current[1] in ids:
             self.page = ids.index(current[1]) // self.cell_count
 
+    def neighbour(self, d_row: int, d_col: int) -> Target | None:
+        """The sample the arrow keys select from the current one: one cell left or right, one
+        row of the grid up or down, within the candidate (None past its first or last sample)."""
+        cand, current = self.controller.current_candidate, self.controller.current_target
+        if cand is None or current is None or not cand.samples:
+            return None
+        ids = [s.id for s in cand.samples]
+        if current[1] not in ids:
+            return None
+        i = ids.index(current[1]) + d_row * self.cols + d_col
+        return (cand.id, ids[i]) if 0 <= i < len(ids) else None
+
+    def difference_from_centres_key(self, target: Target) -> RenderKey | None:
+        """A cell's heat map of its sample's difference from the range centres: needs a face
+        render mode (the difference of two poses) that does not exist yet, so None (no fake)."""
+        return None
+
     def targets(self) -> list[Target]:
         """The targets of the page on screen."""
         cand = self.controller.current_candidate

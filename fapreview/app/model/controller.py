@@ -53,13 +53,14 @@ class ReviewController:
     controller (:meth:`cached_png`), so that one call switches everything.
 
     Listeners get a set of what changed: ``items``, ``statuses``, ``position``, ``display``
-    (view, heat map, neutral), ``head`` (what the head cannot show)."""
+    (view, heat map, neutral), ``head`` (what the head cannot show), ``library``."""
 
     def __init__(self, lexicon: Lexicon, library: Library, store: StorePort | None = None,
                  reviewer: str | None = None, *, clock: Callable[[], float] = time.monotonic,
-                 ahead: int = 2) -> None:
+                 ahead: int = 2, load_library: Callable[[], Library] | None = None) -> None:
         self.lexicon = lexicon
         self.library = library
+        self.load_library = load_library
         self.store = store
         self.reviewer = reviewer
         self.clock = clock
@@ -153,6 +154,16 @@ class ReviewController:
             return False
         self.reload()
         return True
+
+    def reload_library(self) -> None:
+        """Read the archetype library again (after a profile of it was corrected, the corrected
+        one is there too), when the controller was given a way to load it."""
+        if self.load_library is not None:
+            self.library = self.load_library()
+        self._changed("library")
+
+    def candidate(self, candidate_id: Any) -> CandidateItem | None:
+        return self._by_id.get(candidate_id)
 
     def _refresh_statuses_quiet(self) -> None:
         if self.store is None or self.reviewer is None:

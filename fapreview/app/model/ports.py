@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Protocol
 
+from ...core.animation import Timing
+from ...core.correction import Correction, FapChange
 from ...core.generate import Result
 from ...core.rules import TraceEntry
 
@@ -43,6 +45,10 @@ class CandidateItem:
     faps: Mapping[int, tuple[int, int]]
     trace: Mapping[int, TraceEntry]
     samples: tuple[SampleItem, ...] = ()
+    #: The archetypes it was merged from, and the library profiles (by name) that made it: the
+    #: context shown beside it (the paper's Fig. 3: fear | depressed | sadness).
+    pair: tuple[str, ...] = ()
+    parents: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
@@ -103,6 +109,19 @@ class PngCache(Protocol):
     def cache_png(self, key: RenderKey, head: str, png: bytes) -> None: ...
 
 
+@dataclass(frozen=True)
+class LineageStep:
+    """One step of a candidate's lineage: the rules' candidate (``parent_id`` None, no reviewer)
+    or a revision of its parent by a reviewer, when, why, and what it changed."""
+
+    candidate_id: Any
+    parent_id: Any = None
+    reviewer: str | None = None
+    time: str | None = None
+    reason: str | None = None
+    changes: tuple[FapChange, ...] = ()
+
+
 class StorePort(PngCache, Protocol):
     """The review store as the app uses it; every call is quick and synchronous (SQLite)."""
 
@@ -129,6 +148,21 @@ class StorePort(PngCache, Protocol):
 
     def undo(self, reviewer: str) -> Target | None:
         """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
+
+    def revise(self, reviewer: str, target: Target, correction: Correction, *,
+               samples: int, seed: int | None, sigma_divisor: float) -> Any:
+        """Store a revision of the target's candidate (a new candidate linked to its parent, with
+        fresh Gaussian samples of the corrected ranges; the edited on-screen sample kept as its
+        first sample when values were edited); return the new candidate's id."""
+
+    def lineage(self, candidate_id: Any) -> list[LineageStep]:
+        """The chain from the rules' candidate to this one: per step the candidate id, parent id,
+        reviewer, time, reason and the FAP changes (core.correction.FapChange)."""
+
+    def correct_archetype(self, reviewer: str, profile_name: str,
+                          correction: Correction) -> str:
+        """Store a corrected profile of the archetype library (provenance "corrected by NAME
+        from sadness-0: reason"); the new profile's name. The controller's library reloads."""
 
     def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
 
@@ -165,6 +199,11 @@ class RenderPort(Protocol):
 
     def cannot_show(self) -> dict[int, str]:
         """FAP -> why the head cannot show it (empty until the service is up)."""
+
+    def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
+        """Render every frame of ``key``'s expression animated with ``timing`` (the animated
+        `.fap` export's frames) and write an MP4, a GIF or a folder of PNG frames (by ``out``'s
+        suffix), in the background; the future gives the path written."""
 
     def close(self) -> None: ...
 
