@@ -29,6 +29,13 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("toggle_heatmap", ("H",), "Displacement heat map on / off", "View"),
     Shortcut("toggle_compare", ("G",), "Compare all samples of the candidate in a grid / back",
              "View"),
+    Shortcut("play", ("P",), "Play / pause the sample as its onset-apex-offset animation (the "
+             "animated .fap's frames)", "View"),
+    Shortcut("toggle_context", ("K",), "Neutral face and the two parent profiles beside the "
+             "candidate (the paper's Fig. 3) on / off", "View"),
+    Shortcut("correct", ("E",), "Correct the candidate on screen (the Correct tab)", "Review"),
+    Shortcut("toggle_flicker", ("T",), "In the Correct tab: flick between the generated and the "
+             "corrected face", "View"),
     Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",
              "Request"),
     Shortcut("find_word", ("Ctrl+F",), "Search the lexicon", "Request"),
@@ -46,8 +53,15 @@ HELD: tuple[tuple[str, str], ...] = (
     ("Space (hold)", "Show the neutral face instead of the sample, while held"),
 )
 
+#: What the same keys do in the compare grid, listed in Help.
+IN_GRID: tuple[tuple[str, str], ...] = (
+    ("Arrows (compare grid)", "Move the selection: Left / Right one face, Up / Down one row"),
+    ("A / R / S (compare grid)", "Approve / reject / skip the selected face"),
+    ("Return (compare grid)", "Enlarge the selected face in the review"),
+)
+
 
 def help_rows() -> list[tuple[str, str]]:
     """Help's (key, does) rows: the held Space key sits after the review's own keys."""
     rows = [(" or ".join(s.keys), s.text) for s in SHORTCUTS]
-    return rows[:8] + list(HELD) + rows[8:]
+    return rows[:8] + list(HELD) + rows[8:] + list(IN_GRID)

@@ -15,6 +15,7 @@ from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox
 
 from ...core.errors import FapreviewError, RuleError
 from ...core.generate import ACTIVATIONS, WEIGHTS, Options, Request
+from ...core.sampling import DEFAULT_SIGMA_DIVISOR
 from ...core.lexicon import Entry, Lexicon
 from ..model.request_choices import (Choice, PairFor, entry_label, point_choice, wheel_points,
                                      word_choice)
@@ -84,9 +85,7 @@ class RequestForm(QWidget):
         """The pair override and the core's options, as a form."""
         self.pair1 = QComboBox()
         self.pair2 = QComboBox()
-        for box in (self.pair1, self.pair2):
-            box.addItem(AUTO)
-            box.addItems(emotions)
+        self.set_emotions(emotions)
         self.weights = QComboBox()
         self.weights.addItems(list(WEIGHTS))
         self.activation = QComboBox()
@@ -101,6 +100,13 @@ class RequestForm(QWidget):
         self.length_factor.setRange(0.01, 10.0)
         self.length_factor.setSingleStep(0.1)
         self.length_factor.setValue(1.0)
+        self.sigma_divisor = QDoubleSpinBox()
+        self.sigma_divisor.setObjectName("sigmaDivisor")
+        self.sigma_divisor.setRange(0.5, 100.0)
+        self.sigma_divisor.setSingleStep(0.5)
+        self.sigma_divisor.setValue(DEFAULT_SIGMA_DIVISOR)
+        self.sigma_divisor.setToolTip("The samples' spread: sigma = range length / this "
+                                      "(the command line's --sigma-divisor); larger is tighter")
         pair_row = QHBoxLayout()
         pair_row.addWidget(self.pair1)
         pair_row.addWidget(QLabel("+"))
@@ -109,6 +115,7 @@ class RequestForm(QWidget):
         form.addRow("Pair", pair_row)
         for label, widget in (("Weights", self.weights), ("Activation", self.activation),
                               ("Length factor", self.length_factor), ("Samples", self.samples),
+                              ("Sample spread (sigma divisor)", self.sigma_divisor),
                               ("Seed", self.seed)):
             form.addRow(label, widget)
         box = QGroupBox("Options")
@@ -181,7 +188,19 @@ class RequestForm(QWidget):
         return Options(weights=self.weights.currentText(),  # type: ignore[arg-type]
                        activation=self.activation.currentText(),  # type: ignore[arg-type]
                        length_factor=float(self.length_factor.value()),
-                       samples=int(self.samples.value()), seed=int(self.seed.value()))
+                       samples=int(self.samples.value()), seed=int(self.seed.value()),
+                       sigma_divisor=float(self.sigma_divisor.value()))
+
+    def set_emotions(self, emotions: list[str]) -> None:
+        """The pair's choices, again (the library was reloaded: corrected profiles included)."""
+        for box in (self.pair1, self.pair2):
+            current = box.currentText()
+            box.blockSignals(True)
+            box.clear()
+            box.addItem(AUTO)
+            box.addItems(emotions)
+            box.setCurrentText(current if current in emotions else AUTO)
+            box.blockSignals(False)
 
     def pair(self) -> tuple[str, str] | None:
         a, b = self.pair1.currentText(), self.pair2.currentText()

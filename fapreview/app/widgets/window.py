@@ -15,15 +15,16 @@ from typing import Any
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QButtonGroup, QCheckBox,
-                               QComboBox, QFileDialog, QHBoxLayout, QLabel, QLayout, QLineEdit,
-                               QMainWindow, QPushButton, QRadioButton, QSizePolicy, QSplitter,
-                               QTabWidget, QTextEdit, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QFileDialog, QLabel,
+                               QLineEdit, QMainWindow, QSplitter, QTabWidget, QTextEdit,
+                               QVBoxLayout, QWidget)
 
 from ...core.errors import FapreviewError
 from ...core.lexicon import ARCHETYPES
 from ..model.compare import ComparePages
+from ..model.context import context_faces
 from ..model.controller import ReviewController
+from ..model.correcting import Corrections
 from ..model.messages import message_for
 from ..model.ports import VIEWS, RenderKey, Rendered, RenderPort, StorePort, Target
 from ..model.render_queue import RenderQueue
@@ -31,21 +32,22 @@ from ..model.request_choices import wheel_pair
 from ..model.shortcuts import SHORTCUTS
 from .candidate_list import CandidateList
 from .compare_grid import CompareGrid
+from .editor_panel import EditorPanel
 from .errors import ErrorChannel
 from .export_dialog import ExportDialog
-from .face_view import FaceView
 from .fap_table import FapTable
 from .help_dialog import HelpDialog
+from .player import Playback
 from .poster import Poster
 from .request_form import RequestForm
+from .review_tab import ReviewTab
 from .reviewer_dialog import ReviewerDialog
 
 #: How often a window looks for what other windows or processes stored (a cheap PRAGMA).
 SYNC_INTERVAL_MS = 2000
-
-#: The review tab's buttons: (action name, label); the names are the window's methods.
-REVIEW_BUTTONS = (("previous", "< Prev"), ("approve", "Approve (A)"), ("reject", "Reject (R)"),
-                  ("skip", "Skip (S)"), ("undo", "Undo"), ("next", "Next >"))
+#: The compare grid's arrow keys: action name -> (rows, columns) the selection moves.
+GRID_MOVES = {"next": (0, 1), "previous": (0, -1), "next_candidate": (1, 0),
+              "previous_candidate": (-1, 0)}
 
 
 class MainWindow(QMainWindow):
@@ -63,6 +65,7 @@ class MainWindow(QMainWindow):
         self.poster = Poster(self)
         self.queue = RenderQueue(render, self.poster.post, cache=controller,
                                  on_started=self._render_started)
+        self.corrections = Corrections(controller)
         self._first_render_done = False
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
@@ -90,12 +93,26 @@ class MainWindow(QMainWindow):
         self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.tabs.addTab(self._build_review_tab(), "Review")
         self.tabs.addTab(self._build_compare_tab(), "Compare")
+        self.editor = EditorPanel(self.corrections)
+        self.editor.setObjectName("editorPanel")
+        self.editor.keysChanged.connect(self._request_renders)
+        self.editor.saved.connect(lambda text: self.status.showMessage(text, 6000))
+        self.editor.set_profiles(self.corrections.profile_names())
+        self.tabs.addTab(self.editor, "Correct")
         self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
         self.table = FapTable()
+        self.lineage = QLabel("")
+        self.lineage.setObjectName("lineage")
+        self.lineage.setWordWrap(True)
+        right = QWidget()
+        rl = QVBoxLayout(right)
+        rl.setContentsMargins(0, 0, 0, 0)
+        rl.addWidget(self.lineage)
+        rl.addWidget(self.table, 1)
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         splitter.addWidget(self.tabs)
-        splitter.addWidget(self.table)
+        splitter.addWidget(right)
         for i, stretch in enumerate((0, 1, 0)):
             splitter.setStretchFactor(i, stretch)
         splitter.setSizes([300, 620, 340])
@@ -121,59 +138,25 @@ class MainWindow(QMainWindow):
         return left
 
     def _build_review_tab(self) -> QWidget:
-        """Centre: the header, the large face, the view controls, the comment and the buttons."""
-        self.header = QLabel("")
-        self.header.setObjectName("reviewHeader")
-        self.header.setWordWrap(True)
-        self.header.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
-        self.face = FaceView(minimum=256)
-        self.face.setObjectName("face")
-        self.face.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        """Centre: the header, the large face (and its context on K), the view controls, the
+        player, the comment and the buttons."""
+        self.review = review = ReviewTab()
+        for name in ("header", "face", "comment", "view_front", "view_three", "view_group",
+                     "heat"):
+            setattr(self, name, getattr(review, name))
         self.face.painted.connect(self._painted)
-        self.comment = QLineEdit()
-        self.comment.setObjectName("comment")
-        self.comment.setPlaceholderText("Comment for the next verdict (C)")
-        self.comment.returnPressed.connect(self.face.setFocus)
-        review = QWidget()
-        rl = QVBoxLayout(review)
-        rl.addWidget(self.header)
-        rl.addWidget(self.face, 1)
-        rl.addLayout(self._build_view_controls())
-        rl.addWidget(self.comment)
-        rl.addLayout(self._build_review_buttons())
-        return review
-
-    def _build_view_controls(self) -> QLayout:
-        """Front / three-quarter and the heat map: they set the controller's display state."""
-        self.view_front = QRadioButton("front")
-        self.view_three = QRadioButton("three-quarter")
-        self.view_group = QButtonGroup(self)
-        for i, b in enumerate((self.view_front, self.view_three)):
-            self.view_group.addButton(b, i)
-            b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
-        self.view_front.setChecked(True)
+        review.action.connect(lambda name: self.errors.guard(getattr(self, name))())
         self.view_group.idClicked.connect(
             self.errors.guard(lambda i: self.controller.set_view(VIEWS[i])))
-        self.heat = QCheckBox("heat map")
-        self.heat.setObjectName("heatmap")
-        self.heat.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.heat.toggled.connect(self.errors.guard(self.controller.set_heatmap))
-        controls = QHBoxLayout()
-        for widget in (QLabel("View:"), self.view_front, self.view_three, self.heat):
-            controls.addWidget(widget)
-        controls.addStretch(1)
-        controls.addWidget(QLabel("hold Space: neutral"))
-        return controls
-
-    def _build_review_buttons(self) -> QLayout:
-        buttons = QHBoxLayout()
-        for name, text in REVIEW_BUTTONS:
-            b = QPushButton(text)
-            b.setObjectName(f"button_{name}")
-            b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
-            b.clicked.connect(lambda _c=False, n=name: getattr(self, n)())
-            buttons.addWidget(b)
-        return buttons
+        review.context_box.toggled.connect(lambda _on: self._on_changed({"context"}))
+        self.playback = Playback(self.controller, self.queue, self.face, self.render, self.errors,
+                                 self.poster.post, parent=self)
+        self.playback.changed.connect(self._request_renders)
+        self.playback.clipSaved.connect(
+            lambda path: self.status.showMessage(f"clip written to {path}", 8000))
+        review.add_player(self.playback.bar)
+        return review
 
     def _build_compare_tab(self) -> QWidget:
         self.grid = CompareGrid(ComparePages(self.controller))
@@ -206,6 +189,16 @@ class MainWindow(QMainWindow):
             self.list.follow()
         if what & {"items", "position", "head"}:
             self.table.set_rows(c.fap_rows())
+        if what & {"items", "position"}:
+            self.lineage.setText(self.corrections.lineage_text(c.current_candidate))
+        if what & {"library"}:
+            self.form.set_emotions(sorted(set(ARCHETYPES) | set(c.library)))
+            self.editor.set_profiles(self.corrections.profile_names())
+        if what & {"items", "position", "display"}:
+            self.playback.follow()
+        if what & {"items", "position", "display", "context", "library"}:
+            self.review.show_context(context_faces(c.current_candidate, c.library, c.view)
+                                     if self.review.context_on else None)
         self.header.setText(c.header())
         if self.tabs.currentWidget() is self.grid:
             self.grid.refresh(follow="position" in what or "items" in what)
@@ -215,26 +208,43 @@ class MainWindow(QMainWindow):
         self.heat.blockSignals(True)
         self.heat.setChecked(c.heatmap)
         self.heat.blockSignals(False)
-        if what & {"items", "position", "display"}:
+        if what & {"items", "position", "display", "context", "library"}:
             self._request_renders()
+
+    def _face_key(self) -> RenderKey:
+        """The large face: the player's frame once it plays this sample, else the still (the
+        neutral head while Space is held, or until something is generated)."""
+        return self.playback.face_key() or self.controller.shown_key()
 
     def _request_renders(self) -> None:
         c = self.controller
-        self.face.want(c.shown_key())  # the neutral head until something is generated
+        key = self._face_key()
+        if key != self.face.wanted:
+            self.face.want(key)
         if self.queue.unavailable is not None:
             # no renderer: said once; the review goes on without pictures
             self.face.set_message("Rendering is unavailable: " + self.queue.unavailable
                                   + "\nVerdicts, the FAP table and export still work.")
             return
         keys: list[RenderKey] = []
-        if self.tabs.currentWidget() is self.grid:
+        tab = self.tabs.currentWidget()
+        if tab is self.grid:
             keys.extend(self.grid.keys())
+        elif tab is self.editor:
+            keys.extend(self.editor.keys())
+        else:
+            keys.extend(self.review.context_keys())
         keys.extend(c.main_keys())
+        if tab is self.review:
+            keys[1:1] = self.playback.keys()  # after the face on screen, before the rest
         self.queue.want(keys, self._on_render, self._on_render_error)
 
     def _on_render(self, key: RenderKey, rendered: Rendered) -> None:
         self.face.offer(key, rendered.image)
         self.grid.offer(key, rendered.image)
+        self.review.offer(key, rendered.image)
+        self.editor.offer(key, rendered.image)
+        self.playback.offer(key, rendered.image)
 
     def _painted(self, _key: RenderKey) -> None:
         if not self._first_render_done:
@@ -266,9 +276,19 @@ class MainWindow(QMainWindow):
 
     # -- actions (names match model.shortcuts.SHORTCUTS) ----------------------------------------
 
+    def _in_grid(self) -> bool:
+        return self.tabs.currentWidget() is self.grid
+
     def _judge(self, verdict: str) -> None:
+        if self.tabs.currentWidget() is self.editor:
+            self.status.showMessage("back to the review (or the compare grid) to judge", 4000)
+            return
+        in_grid = self._in_grid()
         target = self.controller.judge(verdict, self.comment.text())  # type: ignore[arg-type]
         self.comment.clear()
+        now = self.controller.current_target
+        if in_grid and now is not None and now[0] != target[0]:
+            self.controller.go_to(target)  # the grid stays on its candidate
         self.status.showMessage(f"{verdict} stored for {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
 
@@ -298,17 +318,28 @@ class MainWindow(QMainWindow):
                                 f"undid your verdict on {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
 
+    def _move(self, name: str) -> bool:
+        """In the compare grid the arrows move the selection within the candidate."""
+        if not self._in_grid():
+            return False
+        self.controller.go_to(self.grid.pages.neighbour(*GRID_MOVES[name]))
+        return True
+
     def next(self) -> None:
-        self.controller.go(1)
+        if not self._move("next"):
+            self.controller.go(1)
 
     def previous(self) -> None:
-        self.controller.go(-1)
+        if not self._move("previous"):
+            self.controller.go(-1)
 
     def next_candidate(self) -> None:
-        self.controller.go_candidate(1)
+        if not self._move("next_candidate"):
+            self.controller.go_candidate(1)
 
     def previous_candidate(self) -> None:
-        self.controller.go_candidate(-1)
+        if not self._move("previous_candidate"):
+            self.controller.go_candidate(-1)
 
     def comment_focus(self) -> None:
         self.comment.setFocus()
@@ -320,7 +351,24 @@ class MainWindow(QMainWindow):
         self.controller.set_heatmap(not self.controller.heatmap)
 
     def toggle_compare(self) -> None:
-        self.tabs.setCurrentIndex(1 - self.tabs.currentIndex())
+        self.tabs.setCurrentWidget(self.review if self._in_grid() else self.grid)
+
+    def play(self) -> None:
+        if self.tabs.currentWidget() is not self.review:
+            self.tabs.setCurrentWidget(self.review)
+        self.playback.toggle()
+
+    def toggle_context(self) -> None:
+        self.review.context_box.toggle()
+
+    def correct(self) -> None:
+        """Open the editor on the candidate (and sample) on screen."""
+        self.editor.open_current()
+        self.tabs.setCurrentWidget(self.editor)
+
+    def toggle_flicker(self) -> None:
+        if self.tabs.currentWidget() is self.editor:
+            self.editor.toggle_flicker()
 
     def find_word(self) -> None:
         self.form.search.setFocus()
@@ -403,6 +451,14 @@ class MainWindow(QMainWindow):
         if kind == QEvent.Type.KeyPress and isinstance(event, QKeyEvent) \
                 and event.key() == Qt.Key.Key_Escape and obj is self.comment:
             self.face.setFocus()
+            return True
+        if kind == QEvent.Type.KeyPress and isinstance(event, QKeyEvent) \
+                and event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter) \
+                and not event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier \
+                and self._in_grid() and isinstance(obj, QWidget) and obj.window() is self \
+                and not self._typing() and self.controller.current_target is not None:
+            with self.errors.reporting():
+                self._enlarge(self.controller.current_target)
             return True
         return super().eventFilter(obj, event)
 
