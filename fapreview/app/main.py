@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
+SHOW = ("player", "editor", "context", "compare")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -44,6 +45,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--screenshot", metavar="PNG",
                    help="start, wait for the first render on screen, save a grab of the window, "
                         "quit (exit status 1 if no render came within --timeout)")
+    p.add_argument("--show", choices=SHOW, metavar="|".join(SHOW),
+                   help="with --screenshot: open this first (the player mid-clip, the editor with "
+                        "a correction side by side, the context faces, the compare grid)")
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
                    help="with --screenshot: how long to wait for the first render (60)")
     p.add_argument("--no-render", action="store_true",
@@ -157,10 +161,60 @@ def _schedule(args: argparse.Namespace, app: QApplication, window: MainWindow,
                       "anyway", file=sys.stderr)
                 status["code"] = 1
             app.quit()
-        # a short pause after the first render lets the background fill the compare grid, etc.
-        window.firstRender.connect(lambda: QTimer.singleShot(300, lambda: grab(True)))
+        # a short pause after the first render lets the background fill the compare grid, etc.;
+        # with --show, what it opens is set up and the shot waits until its faces are rendered
+        def shot() -> None:
+            if args.show:
+                with errors.reporting():
+                    show(window, args.show)
+                wait_settled(window, lambda: grab(True))
+            else:
+                QTimer.singleShot(300, lambda: grab(True))
+        window.firstRender.connect(shot)
         QTimer.singleShot(int(args.timeout * 1000), lambda: grab(False))
     return status
+
+
+def show(window: MainWindow, what: str) -> None:
+    """Open what --show names, as an expert would (for the README's screenshots)."""
+    if what == "compare":
+        window.toggle_compare()
+    elif what == "context":
+        window.toggle_context()
+    elif what == "player":
+        window.play()
+        window.play()  # paused at once: the frames render, then the scrubber goes mid-onset
+        window.playback.seek(window.playback.player.timing.apex_frame // 2)
+    elif what == "editor":
+        window.correct()
+        editor = window.editor.editor
+        if editor is not None:
+            fap = 3 if 3 in editor.ranges else sorted(editor.ranges)[0]
+            lo, hi = editor.ranges[fap]
+            editor.set_range(fap, lo, hi + 250)
+            if editor.edits_values:
+                editor.set_value(fap, hi + 200)  # the jaw opens further on screen
+            editor.set_reason("the mouth should open wider")
+            window.editor.open(editor, editor_view(window), window.controller.main_size,
+                               window.editor.still)
+            window.editor.side.setChecked(True)
+
+
+def editor_view(window: MainWindow) -> str:
+    return window.controller.view
+
+
+def wait_settled(window: MainWindow, then: object, interval_ms: int = 100) -> None:
+    """Call ``then`` once every face on screen (and the player's frames) is rendered."""
+    from PySide6.QtCore import QTimer
+
+    def poll() -> None:
+        player = window.playback.player
+        if window.settled() and (not player.active or player.all_ready):
+            QTimer.singleShot(200, then)  # type: ignore[arg-type]
+        else:
+            QTimer.singleShot(interval_ms, poll)
+    poll()
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ class EditorPanel(QWidget):
 
     # -- building ------------------------------------------------------------------------------
 
-    def _build_source_row(self) -> QHBoxLayout:
+    def _build_source_row(self) -> QVBoxLayout:
         self.title = QLabel("Nothing to correct yet")
         self.title.setObjectName("editorTitle")
         self.title.setWordWrap(True)
@@ -74,11 +74,14 @@ class EditorPanel(QWidget):
         open_profile.clicked.connect(
             lambda: self._guarded(self.open_profile, self.profiles.currentText()))
         row = QHBoxLayout()
-        row.addWidget(self.title, 1)
         for w in (self.current_button, self.profiles, open_profile):
             w.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             row.addWidget(w)
-        return row
+        row.addStretch(1)
+        out = QVBoxLayout()
+        out.addWidget(self.title)
+        out.addLayout(row)
+        return out
 
     def _build_toggles(self) -> QHBoxLayout:
         self.flicker = QPushButton("Show generated (T)")

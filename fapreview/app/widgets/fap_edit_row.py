@@ -27,13 +27,16 @@ class FapEditRow(QWidget):
         self.fap = fap
         self.setObjectName(f"fapRow{fap}")
         self.label = QLabel("")
-        self.label.setMinimumWidth(150)
+        self.label.setFixedWidth(150)
         self.slider = QLabeledRangeSlider(Qt.Orientation.Horizontal)
         self.slider.setObjectName(f"range{fap}")
+        # the handles' own fields hold lo and hi; the slider's ends need no labels of their own
+        self.slider.setEdgeLabelMode(QLabeledRangeSlider.EdgeLabelMode.NoLabel)
         self.slider.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         self.value = QSpinBox()
         self.value.setObjectName(f"value{fap}")
         self.value.setToolTip("The value of the sample on screen")
+        self.value.setPrefix("value ")
         self.drop = QPushButton("Drop")
         self.drop.setObjectName(f"drop{fap}")
         self.drop.setFocusPolicy(Qt.FocusPolicy.NoFocus)
@@ -46,7 +49,6 @@ class FapEditRow(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.label)
         layout.addWidget(self.slider, 1)
-        layout.addWidget(QLabel("value"))
         layout.addWidget(self.value)
         layout.addWidget(self.drop)
 

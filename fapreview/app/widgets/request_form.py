@@ -115,7 +115,7 @@ class RequestForm(QWidget):
         form.addRow("Pair", pair_row)
         for label, widget in (("Weights", self.weights), ("Activation", self.activation),
                               ("Length factor", self.length_factor), ("Samples", self.samples),
-                              ("Sample spread (sigma divisor)", self.sigma_divisor),
+                              ("Sigma divisor", self.sigma_divisor),
                               ("Seed", self.seed)):
             form.addRow(label, widget)
         box = QGroupBox("Options")

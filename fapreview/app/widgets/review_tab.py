@@ -61,7 +61,7 @@ class ReviewTab(QWidget):
 
     def _build_faces(self) -> QLayout:
         """The large face, and the context faces around it (hidden until K)."""
-        self.context = [Captioned(FaceView(minimum=96)) for _ in range(3)]
+        self.context = [Captioned(FaceView(minimum=64)) for _ in range(3)]
         for i, c in enumerate(self.context):
             c.setObjectName(f"context{i}")
             c.hide()
@@ -118,6 +118,8 @@ class ReviewTab(QWidget):
     def show_context(self, faces: list[ContextFace] | None) -> None:
         """Show these faces beside the candidate (neutral, parents), or hide them (None)."""
         self.main.caption.setText("candidate" if faces else "")
+        side = 128 if faces else 256  # four faces fit the centre pane
+        self.face.setMinimumSize(side, side)
         for i, view in enumerate(self.context):
             face = faces[i] if faces and i < len(faces) else None
             view.setVisible(face is not None)

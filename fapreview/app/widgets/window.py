@@ -35,6 +35,7 @@ from .compare_grid import CompareGrid
 from .editor_panel import EditorPanel
 from .errors import ErrorChannel
 from .export_dialog import ExportDialog
+from .face_view import FaceView
 from .fap_table import FapTable
 from .help_dialog import HelpDialog
 from .player import Playback
@@ -48,6 +49,9 @@ SYNC_INTERVAL_MS = 2000
 #: The compare grid's arrow keys: action name -> (rows, columns) the selection moves.
 GRID_MOVES = {"next": (0, 1), "previous": (0, -1), "next_candidate": (1, 0),
               "previous_candidate": (-1, 0)}
+#: The same keys in the review: action name -> (controller method, step).
+STEPS = {"next": ("go", 1), "previous": ("go", -1), "next_candidate": ("go_candidate", 1),
+         "previous_candidate": ("go_candidate", -1)}
 
 
 class MainWindow(QMainWindow):
@@ -318,28 +322,15 @@ class MainWindow(QMainWindow):
                                 f"undid your verdict on {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
 
-    def _move(self, name: str) -> bool:
-        """In the compare grid the arrows move the selection within the candidate."""
-        if not self._in_grid():
-            return False
-        self.controller.go_to(self.grid.pages.neighbour(*GRID_MOVES[name]))
-        return True
-
-    def next(self) -> None:
-        if not self._move("next"):
-            self.controller.go(1)
-
-    def previous(self) -> None:
-        if not self._move("previous"):
-            self.controller.go(-1)
-
-    def next_candidate(self) -> None:
-        if not self._move("next_candidate"):
-            self.controller.go_candidate(1)
-
-    def previous_candidate(self) -> None:
-        if not self._move("previous_candidate"):
-            self.controller.go_candidate(-1)
+    def _step(self, name: str) -> None:
+        """Next / previous sample or candidate (the arrows); in the compare grid they move the
+        selection within the candidate. ``next``, ``previous``, ``next_candidate`` and
+        ``previous_candidate`` are made from this below the class."""
+        if self._in_grid():
+            self.controller.go_to(self.grid.pages.neighbour(*GRID_MOVES[name]))
+            return
+        method, delta = STEPS[name]
+        getattr(self.controller, method)(delta)
 
     def comment_focus(self) -> None:
         self.comment.setFocus()
@@ -468,6 +459,11 @@ class MainWindow(QMainWindow):
         return isinstance(w, (QLineEdit, QTextEdit, QAbstractSpinBox)) or \
             (isinstance(w, QComboBox) and w.isEditable())
 
+    def settled(self) -> bool:
+        """Every face on screen shows what it wants (for a screenshot)."""
+        return all(f.wanted is None or f.showing_wanted for f in self.findChildren(FaceView)
+                   if f.isVisible())
+
     def closeEvent(self, event: QCloseEvent) -> None:
         # Verdicts are committed as they are given; nothing to save here.
         self.sync_timer.stop()
@@ -478,3 +474,7 @@ class MainWindow(QMainWindow):
         for d in self.dialogs.values():
             d.close()
         super().closeEvent(event)
+
+
+for _name in STEPS:  # the arrow keys' actions: MainWindow.next() etc.
+    setattr(MainWindow, _name, lambda self, n=_name: self._step(n))
