@@ -81,6 +81,7 @@ class CompareGrid(QWidget):
             box.setRange(1, 8)
             box.setValue(value)
             box.setObjectName(name)
+            box.setFocusPolicy(Qt.FocusPolicy.ClickFocus)  # the grid's keys stay with the grid
             box.valueChanged.connect(self._reshape)
         self.prev_page = QPushButton("< Page")
         self.next_page = QPushButton("Page >")
@@ -105,6 +106,7 @@ class CompareGrid(QWidget):
         layout.addLayout(top)
         layout.addLayout(self.grid, 1)
         self.cells: list[Cell] = []
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)  # arrows, A/R/S and Return (the window)
         self._build()
 
     def _build(self) -> None:

@@ -217,6 +217,11 @@ class EditorPanel(QWidget):
             self.profiles.setCurrentText(current)
 
     def _rebuild_rows(self) -> None:
+        """One row per FAP of the correction (kept when the FAPs are the same), and the FAPs
+        that can be added."""
+        if self.editor is not None and set(self.rows) == set(self.editor.ranges):
+            self._fill_add_box()
+            return
         for row in self.rows.values():
             self.rows_layout.removeWidget(row)
             row.deleteLater()
@@ -231,6 +236,10 @@ class EditorPanel(QWidget):
             row.dragging.connect(self._drag)
             self.rows_layout.insertWidget(i, row)
             self.rows[r.fap] = row
+        self._fill_add_box()
+
+    def _fill_add_box(self) -> None:
+        assert self.editor is not None
         self.add_box.clear()
         self.add_box.addItems([label for _n, label in self.editor.fap_choices()])
         self.add_box.setCurrentIndex(-1)

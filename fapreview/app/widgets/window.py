@@ -342,7 +342,9 @@ class MainWindow(QMainWindow):
         self.controller.set_heatmap(not self.controller.heatmap)
 
     def toggle_compare(self) -> None:
-        self.tabs.setCurrentWidget(self.review if self._in_grid() else self.grid)
+        back = self._in_grid()
+        self.tabs.setCurrentWidget(self.review if back else self.grid)
+        (self.face if back else self.grid).setFocus()
 
     def play(self) -> None:
         if self.tabs.currentWidget() is not self.review:
@@ -434,7 +436,7 @@ class MainWindow(QMainWindow):
         if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) \
                 and isinstance(event, QKeyEvent) and event.key() == Qt.Key.Key_Space \
                 and isinstance(obj, QWidget) and obj.window() is self \
-                and not self._typing():
+                and not self._typing(obj):
             if not event.isAutoRepeat():
                 with self.errors.reporting():
                     self.controller.set_neutral(kind == QEvent.Type.KeyPress)
@@ -447,17 +449,19 @@ class MainWindow(QMainWindow):
                 and event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter) \
                 and not event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier \
                 and self._in_grid() and isinstance(obj, QWidget) and obj.window() is self \
-                and not self._typing() and self.controller.current_target is not None:
+                and not self._typing(obj) and self.controller.current_target is not None:
             with self.errors.reporting():
                 self._enlarge(self.controller.current_target)
             return True
         return super().eventFilter(obj, event)
 
     @staticmethod
-    def _typing() -> bool:
-        w = QApplication.focusWidget()
-        return isinstance(w, (QLineEdit, QTextEdit, QAbstractSpinBox)) or \
-            (isinstance(w, QComboBox) and w.isEditable())
+    def _typing(obj: QObject | None = None) -> bool:
+        """A text field has the keyboard, or is where this key goes."""
+        def text(w: object) -> bool:
+            return isinstance(w, (QLineEdit, QTextEdit, QAbstractSpinBox)) or \
+                (isinstance(w, QComboBox) and w.isEditable())
+        return text(QApplication.focusWidget()) or text(obj)
 
     def settled(self) -> bool:
         """Every face on screen shows what it wants (for a screenshot)."""
