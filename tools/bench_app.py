@@ -10,6 +10,11 @@ interleaved, because the machines are shared and noisy. What it measures:
 2. From starting ``python -m fapreview.app`` to its first render on screen (target < 3 s), wall
    clock from process spawn. Baseline: a bare process that imports Qt, starts the same render
    service, renders the neutral head and paints it in a QLabel (no store, no window contents).
+3. In the correction editor, from moving open_jaw's range slider (the sample's value with it) to
+   the corrected face painted, with the handle held (256 px renders): median and p90 (target
+   <= 100 ms median). Baseline: the same bare repaint as in 1.
+4. Playback once every frame is cached, at 25 fps: frames shown late (more than one frame
+   interval after they were due) or skipped, per second, on the Qt event loop (target <= 1).
 
 Qt runs offscreen unless a display is given (DISPLAY with QT_QPA_PLATFORM=xcb).
 """
@@ -173,6 +178,66 @@ class _NextKey:
             window.queue._cache.clear()
         return cold
 
+    def _bare_repaint(self, i: int) -> float:
+        from fapreview.app.model.ports import RenderKey
+
+        key = RenderKey(((i, 1),))
+        t0 = time.perf_counter()
+        self.view.want(key)
+        self.view.offer(key, self.other if i % 2 else self.image)
+        return self._wait_painted("bare", key) - t0
+
+    def slider(self, steps: int) -> tuple[list[float], list[float]]:
+        """Open_jaw's slider moved in the editor, handle held, interleaved with bare repaints."""
+        window = self.window
+        window.tabs.setCurrentWidget(window.review)
+        window.correct()
+        panel = window.editor
+        panel.corrected.painted.connect(lambda key: self._mark("editor", key))
+        row = panel.rows[3]
+        lo, hi = panel.editor.ranges[3]
+        row.dragging.emit(True)
+        moved: list[float] = []
+        baseline: list[float] = []
+        for i in range(steps):
+            value = hi + 5 * (i + 1)  # a new face every time: nothing comes from a cache
+            t0 = time.perf_counter()
+            row.slider.setValue((lo, value))
+            row.value.setValue(value)
+            moved.append(self._wait_painted("editor", panel.corrected.wanted) - t0)
+            baseline.append(self._bare_repaint(1000 + i))
+            self.app.processEvents()
+        row.dragging.emit(False)
+        return moved, baseline
+
+    def playback(self, seconds: float = 4.0) -> tuple[float, int, int]:
+        """Play a clip of ``seconds`` (mostly apex) once all its frames are cached; frames shown
+        late or never, per second."""
+        from fapreview.core.animation import Timing
+
+        window = self.window
+        window.tabs.setCurrentWidget(window.review)
+        pb = window.playback
+        pb.bar.loop.setChecked(False)
+        pb.bar.phases["apex"].setValue(seconds - 1.0)
+        window.play()
+        _wait(self.app, lambda: pb.player.all_ready, 120)
+        window.play()  # pause
+        pb.seek(0)
+        pb.shown.clear()
+        t = pb.player.timing
+        assert t == Timing(25, 0.5, seconds - 1.0, 0.5), t
+        window.play()
+        start = pb.player._start
+        _wait(self.app, lambda: not pb.player.playing, seconds * 3)
+        first: dict[int, float] = {}
+        for frame, when in pb.shown:
+            first.setdefault(frame, when)
+        late = sum(1 for i in range(t.n_frames)
+                   if i not in first or first[i] - (start + i / t.fps) > 1 / t.fps)
+        duration = t.n_frames / t.fps
+        return late / duration, late, t.n_frames
+
     def close(self) -> None:
         """Tear the Qt objects down now, while the interpreter is whole (not at its exit)."""
         import gc
@@ -190,6 +255,10 @@ class _NextKey:
         gc.collect()
 
 
+def _p90(xs: list[float]) -> float:
+    return sorted(xs)[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
+
+
 def bench_next(steps: int = 30) -> int:
     from PySide6.QtWidgets import QApplication
 
@@ -197,6 +266,8 @@ def bench_next(steps: int = 30) -> int:
     bench.generate()
     bench.bare_window()
     ahead, baseline = bench.ahead_and_baseline(steps)
+    moved, bare = bench.slider(steps)
+    late_per_s, late, frames = bench.playback()
     cold = bench.not_ahead(min(steps, 5))
     print("1. 'next' key -> next sample painted in the review (512 px renders, Qt platform "
           f"{QApplication.platformName()})")
@@ -206,8 +277,17 @@ def bench_next(steps: int = 30) -> int:
     ratio = statistics.median(ahead) / statistics.median(baseline)
     saved = statistics.median(cold) / statistics.median(ahead)
     print(f"   ratio ahead / bare repaint = {ratio:.2f}; not-ahead / ahead = {saved:.1f}x")
+    print("3. editor: open_jaw's slider moved -> corrected face painted (handle held: 256 px)")
+    print(f"   slider move:              {_ms(moved)}, p90 {_p90(moved) * 1000:.1f} ms   "
+          "target <= 100 ms median")
+    print(f"   baseline (bare repaint):  {_ms(bare)}, p90 {_p90(bare) * 1000:.1f} ms")
+    print("4. playback of a cached clip at 25 fps on the Qt event loop")
+    print(f"   late or skipped frames:   {late_per_s:.2f} per second ({late} of {frames})   "
+          "target <= 1")
     bench.close()
-    return 0 if statistics.median(ahead) < 0.100 else 1
+    ok = statistics.median(ahead) < 0.100 and statistics.median(moved) <= 0.100 \
+        and late_per_s <= 1
+    return 0 if ok else 1
 
 
 # ------------------------------------------------------------------------- 2. start-up

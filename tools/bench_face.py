@@ -8,7 +8,10 @@ are shared and noisy; it is not a timed test. What it measures:
 2. one sample from values to PNG (deform, render 512 x 512, PNG encode) against a bare pyrender
    render of the undeformed head at the same size with the same renderer: ratio (target <= 1.3);
 3. a contact sheet of 3 candidates x 4 samples (+ neutral), with one render process and with a
-   second (warm) process rendering every second image ahead: seconds and speed-up.
+   second (warm) process rendering every second image ahead: seconds and speed-up;
+4. every frame of a 2 s clip (``face.clip.render_clip``: the animated `.fap` export's 51 frames at
+   25 fps, 512 px) against the same number of bare renders (``RenderService.bare_render``):
+   ratio (target <= 1.3).
 """
 
 from __future__ import annotations
@@ -115,10 +118,34 @@ def bench_sheet(repeat: int = 3) -> None:
           f"on {os.cpu_count()} cores (starting that process: {start:.2f} s, once)")
 
 
+def bench_clip(repeat: int = 5) -> float:
+    from fapreview.core.animation import Timing
+    from fapreview.face.clip import render_clip
+    from fapreview.face.render import RenderRequest, RenderService
+
+    timing = Timing()  # 25 fps, 0.5 / 1.0 / 0.5 s: 51 frames
+    req = RenderRequest.of(_profile_values(), size=512)
+    with RenderService() as svc:
+        render_clip(svc, req, timing)  # warm-up
+        svc.bare_render(512, 3)
+        clips, bares = [], []
+        for _ in range(repeat):  # interleaved
+            t = time.perf_counter()
+            render_clip(svc, req, timing)
+            clips.append(time.perf_counter() - t)
+            bares.append(sum(svc.bare_render(512, timing.n_frames)))
+    mc, mb = statistics.median(clips), statistics.median(bares)
+    print(f"all {timing.n_frames} frames of a 2 s clip (512 px, repeated frames rendered once): "
+          f"median {mc:.2f} s; {timing.n_frames} bare renders: {mb:.2f} s; ratio {mc / mb:.2f} "
+          "(target <= 1.3)")
+    return mc / mb
+
+
 def main() -> int:
     bench_deform()
     bench_render()
     bench_sheet()
+    bench_clip()
     return 0
 
 
