@@ -193,11 +193,13 @@ class Player:
         self.position = due
         return due
 
-    def next_due(self, now: float) -> float | None:
-        """Clock time at which the next frame is due (None when not playing)."""
+    def next_due(self) -> float | None:
+        """Clock time at which the frame after the one at the position is due (None when not
+        playing): from the position, not from a later clock reading, so that a tick that came a
+        little early never makes the next one skip a frame."""
         if not self.playing or self._start is None:
             return None
-        return self._start + (self.due(now) + 1) / self.timing.fps
+        return self._start + (self.position + 1) / self.timing.fps
 
     # -- what the bar says -------------------------------------------------------------------
 

@@ -10,6 +10,7 @@ time, so nothing waits on the GUI thread.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from concurrent.futures import Future
@@ -203,11 +204,12 @@ class Playback(QObject):
     # -- playing ------------------------------------------------------------------------------
 
     def _schedule(self) -> None:
-        due = self.player.next_due(self.clock())
+        """The timer fires when the next frame is due (rounded up: never early)."""
+        due = self.player.next_due()
         if due is None:
             self.timer.stop()
             return
-        self.timer.start(max(0, round((due - self.clock()) * 1000)))
+        self.timer.start(max(0, math.ceil((due - self.clock()) * 1000)))
 
     def _tick(self) -> None:
         with self.errors.reporting():

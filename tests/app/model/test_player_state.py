@@ -61,12 +61,13 @@ def test_playback_follows_the_clock_loops_and_stops():
     p.play(10.0)
     assert p.active and p.playing
     assert p.tick(10.0) == 0
-    assert p.tick(10.0 + 0.039) == 0 and p.tick(10.0 + 0.041) == 1
+    assert p.tick(10.0 + 0.039) == 0 and p.next_due() == pytest.approx(10.04)
+    assert p.tick(10.0 + 0.041) == 1
     assert p.tick(10.0 + 1.0) == 25  # a late tick skips frames, never stretches the clip
-    assert p.next_due(11.0) == pytest.approx(10.0 + 26 / 25)
+    assert p.next_due() == pytest.approx(10.0 + 26 / 25)
     assert p.tick(10.0 + 2.04 + 0.1) == 2  # looped
     p.pause()
-    assert p.tick(50.0) == 2 and p.next_due(50.0) is None
+    assert p.tick(50.0) == 2 and p.next_due() is None
     p.set_loop(False)
     p.play(20.0)  # from where it was
     assert p.tick(20.0 + 0.04) == 3
