@@ -195,13 +195,9 @@ def show(window: MainWindow, what: str) -> None:
             if editor.edits_values:
                 editor.set_value(fap, hi + 200)  # the jaw opens further on screen
             editor.set_reason("the mouth should open wider")
-            window.editor.open(editor, editor_view(window), window.controller.main_size,
+            window.editor.open(editor, window.controller.view, window.controller.main_size,
                                window.editor.still)
             window.editor.side.setChecked(True)
-
-
-def editor_view(window: MainWindow) -> str:
-    return window.controller.view
 
 
 def wait_settled(window: MainWindow, then: object, interval_ms: int = 100) -> None:

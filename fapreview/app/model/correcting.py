@@ -104,11 +104,14 @@ class Corrections:
         except FapreviewError:
             return []
 
-    def lineage_text(self, candidate: CandidateItem | None) -> str:
-        """"revision 2 of sadness-0: by anna, 'eyes should close'"; "" for the rules' own."""
+    def lineage_text(self, candidate: CandidateItem | None,
+                     steps: list[LineageStep] | None = None) -> str:
+        """"revision 2 of sadness-0: by anna, 'eyes should close'"; "" for the rules' own
+        (``steps``: its lineage, when already read)."""
         if candidate is None:
             return ""
-        steps = self.lineage(candidate.id)
+        if steps is None:
+            steps = self.lineage(candidate.id)
         if len(steps) < 2:
             return ""
         root = self.controller.candidate(steps[0].candidate_id)

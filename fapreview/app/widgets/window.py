@@ -194,7 +194,10 @@ class MainWindow(QMainWindow):
         if what & {"items", "position", "head"}:
             self.table.set_rows(c.fap_rows())
         if what & {"items", "position"}:
-            self.lineage.setText(self.corrections.lineage_text(c.current_candidate))
+            cand = c.current_candidate
+            steps = self.corrections.lineage(cand.id) if cand is not None else []
+            self.lineage.setText(self.corrections.lineage_text(cand, steps))
+            self.lineage.setToolTip(self.corrections.lineage_detail(steps))
         if what & {"library"}:
             self.form.set_emotions(sorted(set(ARCHETYPES) | set(c.library)))
             self.editor.set_profiles(self.corrections.profile_names())

@@ -142,6 +142,7 @@ def test_saving_a_revision_and_an_archetype_through_the_port(qtbot, make_window,
     assert c.current_candidate.id == c.items[1].id
     assert panel.message.text().startswith(f"stored as candidate {c.items[1].id}")
     assert window.lineage.text() == f"revision 1 of {c.items[0].key}: by dan, 'eyes should close'"
+    assert "revision 1 by dan at today: eyes should close" in window.lineage.toolTip()
 
     panel.profiles.setCurrentText("sadness-0")
     qtbot.mouseClick(panel.findChild(type(panel.save_button), "openProfile"),
