@@ -364,4 +364,10 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # Since figures 3 and 4 (the editor's superqt sliders, the player), the interpreter's final
+    # garbage collection after all figures sometimes aborts in PySide ("none_dealloc"); not
+    # root-caused yet (the app itself exits cleanly). Leave without that collection.
+    os._exit(code)
