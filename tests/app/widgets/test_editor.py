@@ -69,9 +69,9 @@ def test_widgets_and_model_both_ways_and_bad_input(qtbot, make_window, store, re
     # add and drop FAPs; one the head cannot show is marked
     qtbot.waitUntil(lambda: bool(c.cannot_show), timeout=20000)
     panel.open_current()
-    panel.add_box.setEditText("43 shift_tongue_tip")
+    panel.add_box.setEditText("65 raise_l_ear")
     qtbot.keyClick(panel.add_box.lineEdit(), Qt.Key.Key_Return)
-    assert 43 in panel.editor.ranges and "not shown by this head" in panel.rows[43].label.text()
+    assert 65 in panel.editor.ranges and "not shown by this head" in panel.rows[65].label.text()
     qtbot.mouseClick(panel.rows[5].drop, Qt.MouseButton.LeftButton)
     assert 5 not in panel.rows and panel.editor.dropped() == [5]
     assert window.errors.messages == []
