@@ -1,8 +1,9 @@
-"""Sub-commands of the review layer: headless review (``review ...``), ``export`` and ``db ...``.
+"""Sub-commands of the review layer: headless review (``review ...``), ``export`` and ``db ...``
+(in :mod:`.db_cmds`).
 
 Each command opens the store, does one thing through :class:`~fapreview.review.store.Store` (the
 same API the app uses) and closes it; reading commands open the database read-only, so they also
-work on a write-protected copy.
+work on a write-protected copy. ``--db`` takes a path (an SQLite file) or a ``postgresql://`` URL.
 """
 
 from __future__ import annotations
@@ -10,15 +11,15 @@ from __future__ import annotations
 import argparse
 import getpass
 import os
-from pathlib import Path
 
 from ..core.errors import FapreviewError
 from ..core.faps import FAPS
-from ..review.db import default_db_path
+from ..review.db import default_target
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
+from . import db_cmds
 from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
@@ -26,8 +27,9 @@ REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
 def _common() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--db", metavar="PATH",
-                        help=f"the review database (default: $FAPREVIEW_DB or {_shown_default()})")
+    common.add_argument("--db", metavar="PATH|URL",
+                        help="the review: an SQLite file or a postgresql://USER@HOST:PORT/DATABASE "
+                             f"server (default: $FAPREVIEW_DB or {_shown_default()})")
     common.add_argument("--reviewer", metavar="NAME",
                         help=f"who is reviewing (default: ${REVIEWER_ENV} or the login name)")
     return common
@@ -35,7 +37,7 @@ def _common() -> argparse.ArgumentParser:
 
 def _shown_default() -> str:
     try:
-        return str(default_db_path())
+        return str(default_target())
     except Exception:  # never let help text fail
         return "db/fapreview.sqlite3"
 
@@ -54,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_animation_options(p)
     _policy_arg(p)
     p.set_defaults(func=cmd_export)
-    _register_db(sub, common)
+    db_cmds.register(sub, common)
 
 
 def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -95,23 +97,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p.set_defaults(func=cmd_history)
 
 
-def _register_db(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    db = sub.add_parser("db", help="the review database: check, backup, path")
-    dsub = db.add_subparsers(dest="db_command", metavar="ACTION", required=True)
-    p = dsub.add_parser("check", parents=[common], help="integrity, foreign keys and schema version")
-    p.set_defaults(func=cmd_db_check)
-    p = dsub.add_parser("backup", parents=[common], help="an online copy (safe while others write)")
-    p.add_argument("out", metavar="OUT", help="the new file to write")
-    p.set_defaults(func=cmd_db_backup)
-    p = dsub.add_parser("path", parents=[common], help="print where the database is")
-    p.set_defaults(func=cmd_db_path)
-
-
 # ------------------------------------------------------------------------------------ helpers
-
-
-def db_path(args: argparse.Namespace) -> Path:
-    return Path(args.db) if getattr(args, "db", None) else default_db_path()
 
 
 def reviewer(args: argparse.Namespace) -> str:
@@ -126,7 +112,7 @@ def reviewer(args: argparse.Namespace) -> str:
 
 
 def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
-    return Store.open(db_path(args), readonly=readonly)
+    return Store.open(db_cmds.db_target(args), readonly=readonly)
 
 
 def _status_text(row: CandidateRow) -> str:
@@ -154,8 +140,9 @@ def cmd_add(args: argparse.Namespace) -> int:
     with _open(args) as store:
         request_id = store.add_result(result, reviewer(args))
         rows = store.candidates(request_id=request_id)
+        where = store.location
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
-          f"{db_path(args)}")
+          f"{where}")
     for row in rows:
         sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
         print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")
@@ -270,30 +257,4 @@ def cmd_export(args: argparse.Namespace) -> int:
     print(f"exported {report.profiles} approved profiles and {len(report.fap_files)} "
           f"{'animated' if args.animated else 'static'} .fap files to {report.out_dir} "
           f"({report.policy} policy)")
-    return 0
-
-
-def cmd_db_check(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
-        report = store.check()
-    counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
-    print(f"{report.path}: schema version {report.schema_version} (this fapreview: {report.latest_version})")
-    if report.problems:
-        print(f"integrity: {len(report.problems)} problems")
-        for problem in report.problems[:20]:
-            print(f"  {problem}")
-        return 1
-    print(f"integrity: ok; {counts}")
-    return 0
-
-
-def cmd_db_backup(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
-        out = store.backup(args.out)
-    print(f"backed up {store.path} to {out}")
-    return 0
-
-
-def cmd_db_path(args: argparse.Namespace) -> int:
-    print(db_path(args))
     return 0

@@ -9,7 +9,6 @@ candidate and a candidates file cannot drift apart, and what the earlier store w
 from __future__ import annotations
 
 import json
-import sqlite3
 from collections.abc import Sequence
 from types import MappingProxyType
 from typing import Any
@@ -19,6 +18,7 @@ from ..core.errors import FapreviewError
 from ..core.generate import Candidate, Result, Sample
 from ..core.jsonio import request_from_dict, trace_from_dict, trace_to_dict, values_from_dict
 from ..core.profile import Profile, ranges_to_dict
+from .engine.base import Tx
 from .errors import StoreError
 from .records import RequestRow
 
@@ -49,7 +49,7 @@ def check_result(result: Result) -> None:
                              f"{c.pair!r}, not {c.profiles!r}")
 
 
-def insert_result(conn: sqlite3.Connection, result: Result, reviewer_id: int, created: str) -> int:
+def insert_result(tx: Tx, result: Result, reviewer_id: int, created: str) -> int:
     """Write a checked result (:func:`check_result`) as one request row with its candidates and
     samples; the new request's id."""
     request = result.request
@@ -57,7 +57,7 @@ def insert_result(conn: sqlite3.Connection, result: Result, reviewer_id: int, cr
     if activation is None:  # a word's point comes from the lexicon: record the point actually used
         activation, evaluation = (_number(result.context.get(axis)) for axis in ("activation", "evaluation"))
     pair = request.pair or (None, None)
-    cur = conn.execute(
+    request_id = tx.insert(
         "INSERT INTO requests (created, created_by, term, activation, evaluation, pair_a1, pair_a2,"
         " options, lexicon_sha256, library_sha256, request, context)"
         " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -66,20 +66,19 @@ def insert_result(conn: sqlite3.Connection, result: Result, reviewer_id: int, cr
          result.library_digest or None, dumps(request.as_dict(), None),
          dumps(dict(result.context), None)),
     )
-    request_id = int(cur.lastrowid or 0)
     for c in result.candidates:
         pair_a1, pair_a2 = (*c.pair, None)[:2]
         k, l = (*c.profiles, None)[:2]
-        cur = conn.execute(
+        candidate_id = tx.insert(
             "INSERT INTO candidates (request_id, key, name, pair_a1, pair_a2, k, l, faps, trace,"
             " provenance, n_samples) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
             (request_id, c.id, c.profile.name, pair_a1, pair_a2, k, l,
              dumps(ranges_to_dict(c.profile.faps), None), dumps(trace_to_dict(c.trace), None),
              dumps(dict(c.profile.provenance), None), len(c.samples)),
         )
-        conn.executemany(
+        tx.executemany(
             "INSERT INTO samples (candidate_id, idx, seed, fap_values) VALUES (?, ?, ?, ?)",
-            [(cur.lastrowid, i, s.seed, dumps(s.as_dict()["values"], None))
+            [(candidate_id, i, s.seed, dumps(s.as_dict()["values"], None))
              for i, s in enumerate(c.samples)],
         )
     return request_id

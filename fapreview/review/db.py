@@ -1,5 +1,5 @@
 """Where the review database lives, how long a write waits for another program, and the one time
-format it records: what every engine under the store shares (``engine/``; SQLite today)."""
+format it records: what every engine under the store shares (``engine/``: SQLite and PostgreSQL)."""
 
 from __future__ import annotations
 
@@ -28,6 +28,15 @@ def default_db_path() -> Path:
         return checkout / "db" / DEFAULT_NAME
     data_home = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
     return Path(data_home) / "fapreview" / DEFAULT_NAME
+
+
+def default_target() -> str | Path:
+    """What ``Store.open()`` opens without a target: ``$FAPREVIEW_DB`` as given when it is a
+    ``postgresql://`` URL, else :func:`default_db_path`."""
+    env = os.environ.get(ENV_VAR, "").strip()
+    if env.lower().startswith(("postgresql://", "postgres://")):
+        return env
+    return default_db_path()
 
 
 def utc_now() -> str:

@@ -27,6 +27,17 @@ class StoreBusyError(StoreError):
     """Another program held the database for longer than the store is willing to wait."""
 
 
+class StoreUnavailableError(StoreError):
+    """The review server cannot be reached, or the connection to it was lost during a call. What
+    was acknowledged before is stored; the store reconnects on the next call, and a verdict sent
+    again with the same UUID is stored once."""
+
+
+class StoreRightsError(StoreError):
+    """The server refused the operation to the role this store connects as (PostgreSQL's rights
+    and row-level security), or rights were asked of an SQLite file, which has none."""
+
+
 class UnknownTargetError(StoreError, KeyError):
     """A candidate or sample id that the database does not hold."""
 

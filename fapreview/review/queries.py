@@ -4,12 +4,11 @@ transaction the store opened, so what it reads is one snapshot."""
 
 from __future__ import annotations
 
-import json
-import sqlite3
 from collections.abc import Sequence
 from typing import Any
 
 from ..core.generate import Sample, request_label
+from .engine.base import Tx
 from .columns import REQUEST_COLUMNS, candidate_of, request_row, sample_of
 from .policy import Decisions, Policy, Status, Tally, candidate_status, effective_sample_status
 from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
@@ -19,7 +18,7 @@ REQUEST_SQL = f"SELECT {REQUEST_COLUMNS} FROM requests q JOIN reviewers p ON p.i
 
 HISTORY_SQL = (
     "SELECT v.id, p.name, v.candidate_id, s.idx, v.action, v.verdict, v.comment, v.seconds,"
-    " v.created, v.supersedes, v.undoes"
+    " v.created, v.supersedes, v.undoes, v.uuid"
     " FROM verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
     " LEFT JOIN samples s ON s.id = v.sample_id"
 )
@@ -28,30 +27,23 @@ _LIST_SQL = (
     "SELECT c.id, c.request_id, c.key, q.term, q.activation, q.evaluation, c.pair_a1, c.pair_a2,"
     " c.k, c.l, c.n_samples, t.approvals, t.rejections, t.skips"
     " FROM candidates c JOIN requests q ON q.id = c.request_id"
-    " LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1"
+    " LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1 = 1"
 )
 
 
-def in_ids(column: str, ids: Sequence[int] | None) -> tuple[str, tuple[str, ...]]:
-    """A filter on ``column`` (none for None), as one JSON parameter: no cap on the number of ids."""
-    if ids is None:
-        return "", ()
-    return f" AND {column} IN (SELECT value FROM json_each(?))", (json.dumps(list(ids)),)
-
-
-def request(conn: sqlite3.Connection, request_id: int) -> RequestRow | None:
+def request(conn: Tx, request_id: int) -> RequestRow | None:
     row = conn.execute(REQUEST_SQL + " WHERE q.id = ?", (request_id,)).fetchone()
     return None if row is None else request_row(row)
 
 
-def sample_tallies(conn: sqlite3.Connection, ids: Sequence[int] | None = None) -> dict[int, Tally]:
+def sample_tallies(conn: Tx, ids: Sequence[int] | None = None) -> dict[int, Tally]:
     """Sample row id -> tally, for the samples that have verdicts."""
-    where, args = in_ids("candidate_id", ids)
+    where, args = conn.in_ids("candidate_id", ids)
     return {sid: Tally(a, r, k) for sid, a, r, k in conn.execute(
         "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
 
 
-def _sample_decisions(conn: sqlite3.Connection, decide: Decisions, where: str,
+def _sample_decisions(conn: Tx, decide: Decisions, where: str,
                       args: tuple[Any, ...]) -> dict[int, list[Status]]:
     """Candidate id -> its samples' own decisions, for the candidates with judged samples."""
     decided: dict[int, list[Status]] = {}
@@ -62,15 +54,15 @@ def _sample_decisions(conn: sqlite3.Connection, decide: Decisions, where: str,
     return decided
 
 
-def candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | None = None,
+def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
                    ids: Sequence[int] | None = None) -> list[CandidateRow]:
     """Candidates in id order with their status under ``policy``: all, one request's or ``ids``."""
     if request_id is not None:
         where, args = " AND c.request_id = ?", (request_id,)
         sample_where = " AND candidate_id IN (SELECT id FROM candidates WHERE request_id = ?)"
     else:
-        where, args = in_ids("c.id", ids)
-        sample_where, _ = in_ids("candidate_id", ids)
+        where, args = conn.in_ids("c.id", ids)
+        sample_where, _ = conn.in_ids("candidate_id", ids)
     decide = Decisions(policy)
     decided = _sample_decisions(conn, decide, sample_where, args)
     labels: dict[int, str] = {}  # a request's candidates share its label
@@ -87,16 +79,16 @@ def candidate_rows(conn: sqlite3.Connection, policy: Policy, request_id: int | N
     return rows
 
 
-def details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) -> list[CandidateDetail]:
+def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDetail]:
     """Everything about the candidates ``ids`` (all for None), typed, in id order."""
     rows = candidate_rows(conn, policy, ids=ids)
     if not rows:
         return []
-    c_where, args = in_ids("id", ids)
+    c_where, args = conn.in_ids("id", ids)
     requests = {r.id: r for r in map(request_row, conn.execute(
-        REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1{c_where})", args))}
+        REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1 = 1{c_where})", args))}
     payload = {r[0]: r[1:] for r in conn.execute(
-        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1{c_where}", args)}
+        f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1 = 1{c_where}", args)}
     samples = _samples(conn, ids)
     history = _history_by_candidate(conn, ids)
     tallies = sample_tallies(conn, ids)
@@ -120,26 +112,26 @@ def details(conn: sqlite3.Connection, policy: Policy, ids: list[int] | None) -> 
     return out
 
 
-def _samples(conn: sqlite3.Connection, ids: Sequence[int] | None) -> dict[int, list[tuple[int, int, Sample]]]:
+def _samples(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[tuple[int, int, Sample]]]:
     """Candidate id -> its samples in index order, as (row id, index, core sample)."""
-    where, args = in_ids("candidate_id", ids)
+    where, args = conn.in_ids("candidate_id", ids)
     out: dict[int, list[tuple[int, int, Sample]]] = {}
     for sid, cid, idx, seed, values in conn.execute(
-            f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1{where}"
+            f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1 = 1{where}"
             " ORDER BY candidate_id, idx", args):
         out.setdefault(cid, []).append((sid, idx, sample_of(seed, values)))
     return out
 
 
-def _history_by_candidate(conn: sqlite3.Connection, ids: Sequence[int] | None) -> dict[int, list[VerdictRow]]:
-    where, args = in_ids("v.candidate_id", ids)
+def _history_by_candidate(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[VerdictRow]]:
+    where, args = conn.in_ids("v.candidate_id", ids)
     out: dict[int, list[VerdictRow]] = {}
-    for r in conn.execute(HISTORY_SQL + f" WHERE 1{where} ORDER BY v.id", args):
+    for r in conn.execute(HISTORY_SQL + f" WHERE 1 = 1{where} ORDER BY v.id", args):
         out.setdefault(r[2], []).append(verdict_row(r))
     return out
 
 
-def history(conn: sqlite3.Connection, target: Target | None, reviewer: str | None) -> list[VerdictRow]:
+def history(conn: Tx, target: Target | None, reviewer: str | None) -> list[VerdictRow]:
     """The verdict log, oldest first, of one target (a candidate's includes its samples') and/or
     one reviewer."""
     where: list[str] = []
@@ -158,10 +150,10 @@ def history(conn: sqlite3.Connection, target: Target | None, reviewer: str | Non
 
 
 def verdict_row(r: Sequence[Any]) -> VerdictRow:
-    return VerdictRow(r[0], r[1], Target(r[2], r[3]), r[4], r[5], r[6], r[7], r[8], r[9], r[10])
+    return VerdictRow(r[0], r[1], Target(r[2], r[3]), r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11])
 
 
-def judged_by(conn: sqlite3.Connection, reviewer: str) -> set[int]:
+def judged_by(conn: Tx, reviewer: str) -> set[int]:
     """The candidates on which ``reviewer`` has a current verdict (on it or on a sample)."""
     rows = conn.execute(
         "SELECT DISTINCT v.candidate_id FROM current_verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
@@ -171,7 +163,7 @@ def judged_by(conn: sqlite3.Connection, reviewer: str) -> set[int]:
     return {r[0] for r in rows}
 
 
-def statuses(conn: sqlite3.Connection, policy: Policy,
+def statuses(conn: Tx, policy: Policy,
              reviewer: str | None) -> dict[Target, TargetStatus]:
     """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``)."""
     mine: dict[tuple[int, int], Verdict] = {}

@@ -11,7 +11,6 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Literal, NamedTuple, get_args
 
 from ..core.generate import Candidate, Request, Sample
@@ -130,7 +129,8 @@ class SampleRow:
 @dataclass(frozen=True)
 class VerdictRow:
     """One row of the append-only verdict log; ``verdict`` is the reviewer's verdict on the target
-    after this act (None after undoing a first verdict)."""
+    after this act (None after undoing a first verdict); ``uuid`` is the id the client made for
+    it (None on rows of schema 3 and earlier), which makes sending it again harmless."""
 
     id: int
     reviewer: str
@@ -142,6 +142,7 @@ class VerdictRow:
     created: str
     supersedes: int | None
     undoes: int | None
+    uuid: str | None = None
 
 
 @dataclass(frozen=True)
@@ -168,7 +169,7 @@ class CandidateDetail:
 class CheckReport:
     """What ``fapreview db check`` prints."""
 
-    path: Path
+    location: str
     schema_version: int
     latest_version: int
     problems: tuple[str, ...]

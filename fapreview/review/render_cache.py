@@ -4,10 +4,8 @@ and the head; a cache, not a record, so rows are replaced or dropped freely."""
 
 from __future__ import annotations
 
-import sqlite3
-from pathlib import Path
-
 from .db import utc_now
+from .engine.base import Tx
 from .errors import StoreError, UnknownTargetError
 from .records import Target
 from .verdicts import resolve
@@ -15,37 +13,37 @@ from .verdicts import resolve
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
-def sample_id(conn: sqlite3.Connection, sample: Target | str | int, path: Path) -> int:
+def sample_id(tx: Tx, sample: Target | str | int) -> int:
     """The row id of a sample named by its row id (an int) or as a target (``12/0``)."""
     if isinstance(sample, int) and not isinstance(sample, bool):
-        if conn.execute("SELECT 1 FROM samples WHERE id = ?", (sample,)).fetchone() is None:
-            raise UnknownTargetError(f"there is no sample with id {sample} in {path}")
+        if tx.execute("SELECT 1 FROM samples WHERE id = ?", (sample,)).fetchone() is None:
+            raise UnknownTargetError(f"there is no sample with id {sample} in {tx.location}")
         return sample
     target = Target.parse(sample)
     if not target.is_sample:
         raise UnknownTargetError(f"{target} is a candidate; renders belong to samples such as {target}/0")
-    found = resolve(conn, target, path)
+    found = resolve(tx, target)
     assert found is not None
     return found
 
 
-def store(conn: sqlite3.Connection, sample: int, view: str, size: tuple[int, int], head: str,
+def store(tx: Tx, sample: int, view: str, size: tuple[int, int], head: str,
           png: bytes) -> None:
     if not png.startswith(PNG_MAGIC):
         raise StoreError("the render cache holds PNG images only")
     width, height = (int(v) for v in size)
-    conn.execute(
+    tx.execute(
         "INSERT INTO renders (sample_id, view, width, height, head, png, created)"
         " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (sample_id, view, width, height, head)"
         " DO UPDATE SET png = excluded.png, created = excluded.created",
-        (sample, view, width, height, head, sqlite3.Binary(png), utc_now()),
+        (sample, view, width, height, head, bytes(png), utc_now()),
     )
 
 
-def load(conn: sqlite3.Connection, sample: int, view: str, size: tuple[int, int],
+def load(tx: Tx, sample: int, view: str, size: tuple[int, int],
          head: str) -> bytes | None:
     width, height = (int(v) for v in size)
-    row = conn.execute(
+    row = tx.execute(
         "SELECT png FROM renders WHERE sample_id = ? AND view = ? AND width = ?"
         " AND height = ? AND head = ?",
         (sample, view, width, height, head),
@@ -53,5 +51,5 @@ def load(conn: sqlite3.Connection, sample: int, view: str, size: tuple[int, int]
     return None if row is None else bytes(row[0])
 
 
-def clear(conn: sqlite3.Connection) -> int:
-    return conn.execute("DELETE FROM renders").rowcount
+def clear(tx: Tx) -> int:
+    return tx.execute("DELETE FROM renders").rowcount

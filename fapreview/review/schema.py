@@ -1,14 +1,21 @@
 """The review schema as a numbered list of SQL migrations shipped with the package
-(``migrations/NNNN_name.sql``), one set for every engine: a database records the version it has
-reached, older ones are brought up step by step and newer ones refused."""
+(``migrations/NNNN_name.sql``), one set for every engine: each script is written once and rendered
+for SQLite or PostgreSQL by :mod:`fapreview.review.engine.dialect` (``migrations/README.md`` says how
+to write one). A database records the version it has reached, older ones are brought up step by
+step and newer ones refused."""
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
 from importlib import resources
+from typing import TYPE_CHECKING
 
-from .errors import StoreError
+from .db import utc_now
+from .errors import SchemaTooNewError, StoreError
+
+if TYPE_CHECKING:
+    from .engine.base import Tx
 
 
 @dataclass(frozen=True)
@@ -39,3 +46,25 @@ def load_migrations() -> tuple[Migration, ...]:
 
 MIGRATIONS = load_migrations()
 LATEST_VERSION = MIGRATIONS[-1].version
+
+
+def record_step(tx: Tx, step: Migration) -> None:
+    """Note in the ``migrations`` table that ``step`` was applied, inside its transaction."""
+    tx.execute("INSERT INTO migrations (version, name, applied) VALUES (?, ?, ?)",
+               (step.version, step.name, utc_now()))
+
+
+_APPEND_ONLY = re.compile(r"^--\s*@append-only\s+(\w+)\s+by\s", re.MULTILINE)
+
+
+def append_only_tables(migrations: tuple[Migration, ...] = MIGRATIONS) -> tuple[str, ...]:
+    """The tables the migrations declare append-only (``-- @append-only TABLE by COLUMN``), whose
+    triggers ``fapreview db check`` looks for."""
+    return tuple(dict.fromkeys(t for m in migrations for t in _APPEND_ONLY.findall(m.sql)))
+
+
+def too_new(location: object, version: int, what: str = "file") -> SchemaTooNewError:
+    return SchemaTooNewError(
+        f"{location} has schema version {version}, newer than this fapreview understands "
+        f"(up to {LATEST_VERSION}); upgrade fapreview to use it. The {what} was not changed"
+    )

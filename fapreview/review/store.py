@@ -4,53 +4,78 @@ no widget holds SQL and both agree on what "approved" means.
 
 It takes and gives the core's typed objects (a :class:`Result` in; a :class:`CandidateDetail`
 holding the core's :class:`Candidate`, or the :class:`Result` itself, out); every method is one
-transaction of the engine underneath (:mod:`fapreview.review.engine.sqlite`).
+transaction of the engine underneath: an SQLite file (:mod:`fapreview.review.engine.sqlite`) or a
+PostgreSQL server (:mod:`fapreview.review.engine.postgresql`), chosen by the target it opens, with
+the same behaviour on both.
 """
 
 from __future__ import annotations
 
 import os
-import sqlite3
+import uuid as uuids
 from collections.abc import Iterable
 from pathlib import Path
 from types import MappingProxyType
 
 from ..core.generate import Result
 from . import columns, queries, render_cache, verdicts
-from .db import default_db_path, utc_now
-from .engine.sqlite import Database
+from .db import default_target, utc_now
+from .engine import open_database
+from .engine.base import Engine, Tx
 from .errors import StoreError, UnknownTargetError
 from .policy import STATUSES, Policy, Status, parse_policy
 from .records import (CandidateDetail, CandidateRow, CheckReport, RequestRow, Target,
                       TargetStatus, Verdict, VerdictRow)
 from .schema import LATEST_VERSION
 
-_TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders")
+#: The tables of the record, in the order their rows may be copied (each refers only to earlier ones).
+TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders")
 
 
 class Store:
     """The review database. Open one per window or process; every method is one transaction."""
 
-    def __init__(self, db: Database) -> None:
+    def __init__(self, db: Engine) -> None:
         self._db = db
 
     @classmethod
-    def open(cls, path: str | os.PathLike[str] | None = None, *, readonly: bool = False,
+    def open(cls, target: str | os.PathLike[str] | None = None, *, readonly: bool = False,
              patience: float | None = None) -> Store:
-        """Open (or, unless ``readonly``, create) the database at ``path`` (default:
-        :func:`default_db_path`). Raises a :class:`~fapreview.review.errors.StoreError` with a
-        clear message for a foreign, truncated, read-only or newer file, and leaves it untouched.
+        """Open the review at ``target``: a path (an SQLite file, created unless ``readonly``) or
+        a ``postgresql://USER@HOST:PORT/DATABASE`` URL (a server that ``fapreview db init-server``
+        prepared); default :func:`~fapreview.review.db.default_target` (``$FAPREVIEW_DB``, else
+        ``db/fapreview.sqlite3``). Raises a :class:`~fapreview.review.errors.StoreError` with a
+        one-line message for a foreign, truncated, read-only or newer file, an unreachable server,
+        a URL holding a password, ..., and leaves the file or database untouched.
         ``patience``: seconds a write waits for another process (default :data:`db.PATIENCE`)."""
         extra = {} if patience is None else {"patience": patience}
-        return cls(Database.open(default_db_path() if path is None else path, readonly=readonly,
-                                 **extra))
+        return cls(open_database(default_target() if target is None else target,
+                                 readonly=readonly, **extra))
 
     @property
-    def path(self) -> Path:
+    def location(self) -> str:
+        """Where the review is, to show: the SQLite file's path, or the server's URL (which never
+        holds a password)."""
+        return self._db.location
+
+    @property
+    def engine(self) -> str:
+        """``"sqlite"`` or ``"postgresql"``."""
+        return self._db.engine
+
+    @property
+    def path(self) -> Path | None:
+        """The SQLite file (None on a server: see :attr:`location`)."""
         return self._db.path
 
     @property
-    def db(self) -> Database:
+    def role(self) -> str | None:
+        """The server role this store connects as, whose name is the only one its verdicts may be
+        recorded under unless it owns the database (None for an SQLite file)."""
+        return self._db.role
+
+    @property
+    def db(self) -> Engine:
         """The engine's connection, for maintenance (schema version, backup)."""
         return self._db
 
@@ -63,10 +88,14 @@ class Store:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    def __repr__(self) -> str:
+        return f"<fapreview Store {self.engine} {self.location}>"
+
     # -- reviewers ------------------------------------------------------------------------------
 
     def reviewers(self) -> list[str]:
-        return self._db.read(lambda c: [r[0] for r in c.execute("SELECT name FROM reviewers ORDER BY name")])
+        # sorted here, by code point, as SQLite's binary collation does, whatever the server's locale
+        return sorted(self._db.read(lambda tx: [r[0] for r in tx.execute("SELECT name FROM reviewers")]))
 
     def ensure_reviewer(self, name: str) -> str:
         """Register a reviewer before their first verdict (the app's reviewer dialog); returns the
@@ -83,20 +112,20 @@ class Store:
         columns.check_result(result)
         name = verdicts.check_name(reviewer)
 
-        def write(conn: sqlite3.Connection) -> int:
-            return columns.insert_result(conn, result, verdicts.reviewer_id(conn, name), utc_now())
+        def write(tx: Tx) -> int:
+            return columns.insert_result(tx, result, verdicts.reviewer_id(tx, name), utc_now())
 
         return self._db.write(write, doing="storing a result in")
 
     def result(self, request_id: int) -> Result:
         """A stored request and its candidates back as the core's ``Result`` (to render or
         re-export), read in one snapshot."""
-        def read(conn: sqlite3.Connection) -> tuple[RequestRow, list[CandidateDetail]]:
-            request = queries.request(conn, request_id)
+        def read(tx: Tx) -> tuple[RequestRow, list[CandidateDetail]]:
+            request = queries.request(tx, request_id)
             if request is None:
-                raise UnknownTargetError(f"there is no request {request_id} in {self.path}")
-            ids = [r.id for r in queries.candidate_rows(conn, parse_policy(None), request_id=request_id)]
-            return request, queries.details(conn, parse_policy(None), ids)
+                raise UnknownTargetError(f"there is no request {request_id} in {self.location}")
+            ids = [r.id for r in queries.candidate_rows(tx, parse_policy(None), request_id=request_id)]
+            return request, queries.details(tx, parse_policy(None), ids)
 
         request, details = self._db.read(read)
         return Result(request.request, tuple(d.candidate for d in details), request.context,
@@ -113,10 +142,10 @@ class Store:
             raise StoreError(f"unknown status {status!r}; use one of {', '.join(STATUSES)}")
         rule = parse_policy(policy)
 
-        def read(conn: sqlite3.Connection) -> list[CandidateRow]:
-            rows = queries.candidate_rows(conn, rule, request_id=request_id)
+        def read(tx: Tx) -> list[CandidateRow]:
+            rows = queries.candidate_rows(tx, rule, request_id=request_id)
             if unjudged_by is not None:
-                judged = queries.judged_by(conn, unjudged_by)
+                judged = queries.judged_by(tx, unjudged_by)
                 rows = [r for r in rows if r.id not in judged]
             return rows
 
@@ -129,7 +158,7 @@ class Store:
         target = Target.parse(candidate_id)
         details = self.candidate_details([target.candidate_id], policy)
         if not details:
-            raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {self.path}")
+            raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {self.location}")
         return details[0]
 
     def candidate_details(self, ids: Iterable[int] | None = None,
@@ -138,47 +167,62 @@ class Store:
         the app's list."""
         rule = parse_policy(policy)
         wanted = None if ids is None else sorted(set(ids))
-        return self._db.read(lambda conn: queries.details(conn, rule, wanted))
+        return self._db.read(lambda tx: queries.details(tx, rule, wanted))
 
     # -- verdicts -------------------------------------------------------------------------------
 
     def record_verdict(self, reviewer: str, target: Target | str | int, verdict: Verdict,
-                       comment: str | None = None, seconds: float | None = None) -> VerdictRow:
+                       comment: str | None = None, seconds: float | None = None, *,
+                       uuid: str | uuids.UUID | None = None) -> VerdictRow:
         """Append ``reviewer``'s verdict on a candidate or sample; it supersedes their earlier one.
-        Returns the stored row: once this returns, the verdict is on disk."""
-        verdicts.check_verdict(verdict, seconds)
+        Returns the stored row: once this returns, the verdict is committed.
+
+        ``uuid`` is the verdict's own id, made by the caller (``uuid.uuid4()``) once per verdict;
+        when a call fails with :class:`~fapreview.review.errors.StoreUnavailableError`, calling
+        again with the same ``uuid`` stores the verdict once, or returns the row the first call
+        did store. None: the store makes one (fine when nobody will retry)."""
+        verdicts.check_verdict(verdict, seconds, comment)
         where = Target.parse(target)
         name = verdicts.check_name(reviewer)
+        uid = verdicts.check_uuid(uuid)
         return self._db.write(
-            lambda conn: verdicts.record(conn, name, where, verdict, comment or None, seconds,
-                                         self.path),
+            lambda tx: verdicts.record(tx, name, where, verdict, comment or None, seconds, uid),
             doing="recording a verdict in")
 
-    def undo(self, reviewer: str) -> VerdictRow | None:
+    def undo(self, reviewer: str, *, uuid: str | uuids.UUID | None = None) -> VerdictRow | None:
         """Undo ``reviewer``'s latest verdict that is not undone yet, by appending a row that
-        restores what it replaced; repeated undos walk back further. None if nothing is left."""
+        restores what it replaced; repeated undos walk back further. None if nothing is left.
+        ``uuid`` as for :meth:`record_verdict`: an undo sent again with it undoes once."""
         name = verdicts.check_name(reviewer)
-        return self._db.write(lambda conn: verdicts.undo(conn, name), doing="undoing a verdict in")
+        uid = verdicts.check_uuid(uuid)
+        return self._db.write(lambda tx: verdicts.undo(tx, name, uid), doing="undoing a verdict in")
 
     def history(self, target: Target | str | int | None = None,
                 reviewer: str | None = None) -> list[VerdictRow]:
         """The verdict log, oldest first, optionally of one target (a candidate target includes
         its samples' verdicts) and/or one reviewer."""
         where = None if target is None else Target.parse(target)
-        return self._db.read(lambda conn: queries.history(conn, where, reviewer))
+        return self._db.read(lambda tx: queries.history(tx, where, reviewer))
 
     def data_version(self) -> int:
-        """A number that changes whenever another connection (another window or process) has
-        committed to the database since this one last looked; this store's own writes leave it
-        alone. Cheap enough to poll, so a window can notice a colleague's verdicts."""
+        """A number that changes whenever another connection (another window, process or machine)
+        has committed since this one last looked; this store's own writes leave it alone. Never
+        blocks: cheap enough to poll from a GUI timer. SQLite: the file's ``data_version``;
+        PostgreSQL: the notifications heard (the server announces every new verdict and
+        candidate), which arrive within milliseconds of the other's commit."""
         return self._db.data_version()
+
+    def wait_for_change(self, timeout: float, since: int | None = None) -> bool:
+        """Block up to ``timeout`` seconds until :meth:`data_version` differs from ``since``
+        (default: its value now); True if it did. For a worker thread, not the GUI's."""
+        return self._db.wait_for_change(timeout, self.data_version() if since is None else since)
 
     def statuses(self, reviewer: str | None = None, policy: Policy | str | None = None
                  ) -> dict[Target, TargetStatus]:
         """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``),
         in two queries: what a review window needs to colour its whole list."""
         rule = parse_policy(policy)
-        return self._db.read(lambda conn: queries.statuses(conn, rule, reviewer))
+        return self._db.read(lambda tx: queries.statuses(tx, rule, reviewer))
 
     def status(self, target: Target | str | int, policy: Policy | str | None = None) -> Status:
         """The review status of a candidate (as in :class:`CandidateRow`) or of a sample."""
@@ -200,16 +244,14 @@ class Store:
         if not png.startswith(render_cache.PNG_MAGIC):
             raise StoreError("the render cache holds PNG images only")
         self._db.write(
-            lambda conn: render_cache.store(conn, render_cache.sample_id(conn, sample, self.path),
-                                            view, size, head, png),
+            lambda tx: render_cache.store(tx, render_cache.sample_id(tx, sample), view, size, head, png),
             doing="caching a render in")
 
     def cached_render(self, sample: Target | str | int, view: str, size: tuple[int, int],
                       head: str) -> bytes | None:
         """The cached PNG for (sample, view, size, head), or None."""
         return self._db.read(
-            lambda conn: render_cache.load(conn, render_cache.sample_id(conn, sample, self.path),
-                                           view, size, head))
+            lambda tx: render_cache.load(tx, render_cache.sample_id(tx, sample), view, size, head))
 
     def clear_render_cache(self) -> int:
         """Drop every cached render (e.g. after the head changed); returns how many."""
@@ -218,15 +260,20 @@ class Store:
     # -- maintenance ----------------------------------------------------------------------------
 
     def check(self) -> CheckReport:
-        """Integrity, foreign keys, the derived tallies against the log, schema version and row
-        counts."""
+        """Integrity (SQLite: the file; a server: the append-only triggers and row-level security),
+        foreign keys, the derived tallies against the log, schema version and row counts."""
         problems = self._db.integrity_problems() + self._db.read(verdicts.derived_problems,
                                                                  doing="checking")
-        counts = self._db.read(lambda conn: {
-            t: int(conn.execute(f"SELECT count(*) FROM {t}").fetchone()[0]) for t in _TABLES})
-        return CheckReport(self.path, self._db.schema_version, LATEST_VERSION, tuple(problems),
+        counts = self._db.read(lambda tx: {
+            t: int(tx.execute(f"SELECT count(*) FROM {t}").fetchone()[0]) for t in TABLES})
+        return CheckReport(self.location, self._db.schema_version, LATEST_VERSION, tuple(problems),
                            MappingProxyType(counts))
 
     def backup(self, out: str | os.PathLike[str]) -> Path:
-        """An online copy of the database at ``out`` (see :meth:`Database.backup`)."""
-        return self._db.backup(out)
+        """An online copy of the review as a new SQLite file at ``out``, whole or absent: SQLite's
+        backup API for a file, a verified copy (:func:`~fapreview.review.copy.copy_review`) of a
+        server's snapshot."""
+        if self.engine == "sqlite":
+            return self._db.backup(out)  # type: ignore[attr-defined]
+        from .copy import copy_review
+        return Path(copy_review(self, out).target)

@@ -2,17 +2,21 @@
 trigger of ``migrations/0003`` keeps still equal a recount of the log.
 
 Recording or undoing adds a row (see ``migrations/0001_initial.sql``); a reviewer's current
-verdict on a target is the latest row of that reviewer on it.
+verdict on a target is the latest row of that reviewer on it. Every row carries a UUID its client
+made (``migrations/0004``): a verdict sent again with the same UUID, because the connection was
+lost before the first attempt was acknowledged, finds its stored row instead of adding one.
 """
 
 from __future__ import annotations
 
 import re
-import sqlite3
-from pathlib import Path
+import uuid as uuids
+from typing import Any
 
 from .db import utc_now
+from .engine.base import Tx
 from .errors import StoreError, UnknownTargetError
+from .queries import HISTORY_SQL, verdict_row
 from .records import VERDICTS, Target, Verdict, VerdictRow
 
 _NAME = re.compile(r"^[^\x00-\x1f\x7f]{1,64}$")
@@ -26,33 +30,46 @@ def check_name(name: str) -> str:
     return clean
 
 
-def check_verdict(verdict: str, seconds: float | None) -> None:
+def check_verdict(verdict: str, seconds: float | None, comment: str | None = None) -> None:
     if verdict not in VERDICTS:
         raise StoreError(f"unknown verdict {verdict!r}; use approve, reject or skip")
     if seconds is not None and not (seconds >= 0):
         raise StoreError(f"time spent must be 0 seconds or more, not {seconds}")
+    if comment is not None and "\x00" in comment:
+        raise StoreError("a comment cannot hold a NUL character")
 
 
-def reviewer_id(conn: sqlite3.Connection, name: str) -> int:
+def check_uuid(value: str | uuids.UUID | None) -> str:
+    """The verdict's client-made id in its canonical text form (a new one for None)."""
+    if value is None:
+        return str(uuids.uuid4())
+    try:
+        return str(value if isinstance(value, uuids.UUID) else uuids.UUID(str(value)))
+    except ValueError:
+        raise StoreError(f"{value!r} is not a UUID; make one per verdict with uuid.uuid4()") from None
+
+
+def reviewer_id(tx: Tx, name: str) -> int:
     """The reviewer's row id, registering a new reviewer on first use."""
-    row = conn.execute("SELECT id FROM reviewers WHERE name = ?", (name,)).fetchone()
+    row = tx.execute("SELECT id FROM reviewers WHERE name = ?", (name,)).fetchone()
     if row:
         return int(row[0])
-    cur = conn.execute("INSERT INTO reviewers (name, created) VALUES (?, ?)", (name, utc_now()))
-    return int(cur.lastrowid or 0)
+    tx.execute("INSERT INTO reviewers (name, created) VALUES (?, ?) ON CONFLICT (name) DO NOTHING",
+               (name, utc_now()))
+    return int(tx.execute("SELECT id FROM reviewers WHERE name = ?", (name,)).fetchone()[0])
 
 
-def resolve(conn: sqlite3.Connection, target: Target, path: Path) -> int | None:
+def resolve(tx: Tx, target: Target) -> int | None:
     """The sample's row id (None for a candidate target), after checking the target exists."""
-    if conn.execute("SELECT 1 FROM candidates WHERE id = ?", (target.candidate_id,)).fetchone() is None:
-        raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {path}")
+    if tx.execute("SELECT 1 FROM candidates WHERE id = ?", (target.candidate_id,)).fetchone() is None:
+        raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {tx.location}")
     if target.sample_index is None:
         return None
-    row = conn.execute("SELECT id FROM samples WHERE candidate_id = ? AND idx = ?",
-                       (target.candidate_id, target.sample_index)).fetchone()
+    row = tx.execute("SELECT id FROM samples WHERE candidate_id = ? AND idx = ?",
+                     (target.candidate_id, target.sample_index)).fetchone()
     if row is None:
-        count = conn.execute("SELECT count(*) FROM samples WHERE candidate_id = ?",
-                             (target.candidate_id,)).fetchone()[0]
+        count = tx.execute("SELECT count(*) FROM samples WHERE candidate_id = ?",
+                           (target.candidate_id,)).fetchone()[0]
         raise UnknownTargetError(
             f"candidate {target.candidate_id} has no sample {target.sample_index} "
             f"(it has {count}: {target.candidate_id}/0..{target.candidate_id}/{max(count - 1, 0)})"
@@ -61,40 +78,81 @@ def resolve(conn: sqlite3.Connection, target: Target, path: Path) -> int | None:
     return int(row[0])
 
 
-def _latest(conn: sqlite3.Connection, reviewer: int, candidate_id: int,
+def _latest(tx: Tx, reviewer: int, candidate_id: int,
             sample_id: int | None) -> tuple[int, str | None] | None:
-    return conn.execute(
+    return tx.execute(
         "SELECT verdict_id, verdict FROM current_verdicts WHERE candidate_id = ? AND sample_id = ?"
         " AND reviewer_id = ?",
         (candidate_id, sample_id or 0, reviewer),
     ).fetchone()
 
 
-def record(conn: sqlite3.Connection, name: str, target: Target, verdict: Verdict,
-           comment: str | None, seconds: float | None, path: Path) -> VerdictRow:
-    """Append ``name``'s verdict on ``target``; it supersedes their current one, if any."""
-    who = reviewer_id(conn, name)
-    sample_id = resolve(conn, target, path)
-    previous = _latest(conn, who, target.candidate_id, sample_id)
-    supersedes = previous[0] if previous else None
+# One statement, so that a verdict on a server costs one round trip: the reviewer, the target and
+# the verdict it supersedes are looked up by the INSERT itself. No row comes back when the UUID is
+# already stored, the reviewer is new or the target does not exist; record() then finds out which.
+_RECORD_SQL = (
+    "INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict, comment, seconds,"
+    " created, supersedes, uuid)"
+    " SELECT r.id, c.id, s.id, 'verdict', ?, CAST(? AS TEXT), CAST(? AS DOUBLE PRECISION), ?,"
+    " cv.verdict_id, ?"
+    " FROM reviewers r JOIN candidates c ON c.id = ?"
+    " LEFT JOIN samples s ON s.candidate_id = c.id AND s.idx = ?"
+    " LEFT JOIN current_verdicts cv ON cv.candidate_id = c.id AND cv.sample_id = coalesce(s.id, 0)"
+    " AND cv.reviewer_id = r.id"
+    " WHERE r.name = ? AND (s.id IS NOT NULL OR ? = 0)"
+    " ON CONFLICT (uuid) DO NOTHING RETURNING id, supersedes"
+)
+
+
+def record(tx: Tx, name: str, target: Target, verdict: Verdict, comment: str | None,
+           seconds: float | None, uid: str) -> VerdictRow:
+    """Append ``name``'s verdict on ``target``; it supersedes their current one, if any. A UUID
+    already stored gives back its row (the same verdict sent again)."""
     created = utc_now()
-    cur = conn.execute(
-        "INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict, comment,"
-        " seconds, created, supersedes) VALUES (?, ?, ?, 'verdict', ?, ?, ?, ?, ?)",
-        (who, target.candidate_id, sample_id, verdict, comment, seconds, created, supersedes),
-    )
-    return VerdictRow(int(cur.lastrowid or 0), name, target, "verdict", verdict, comment,
-                      seconds, created, supersedes, None)
+    args = (verdict, comment, seconds, created, uid, target.candidate_id, target.sample_index, name,
+            int(target.is_sample))
+    row = tx.execute(_RECORD_SQL, args).fetchone()
+    if row is None:
+        stored = stored_row(tx, uid, name, target, "verdict", verdict)
+        if stored is not None:
+            return stored
+        reviewer_id(tx, name)
+        resolve(tx, target)
+        row = tx.execute(_RECORD_SQL, args).fetchone()
+        if row is None:  # the same UUID was stored by another connection meanwhile
+            stored = stored_row(tx, uid, name, target, "verdict", verdict)
+            assert stored is not None
+            return stored
+    return VerdictRow(int(row[0]), name, target, "verdict", verdict, comment, seconds, created,
+                      row[1], None, uid)
 
 
-def undo(conn: sqlite3.Connection, name: str) -> VerdictRow | None:
+def stored_row(tx: Tx, uid: str, name: str, target: Target | None, action: str,
+               verdict: str | None) -> VerdictRow | None:
+    """The row stored under ``uid``, if any, after checking it is the act being sent again."""
+    found = tx.execute(HISTORY_SQL + " WHERE v.uuid = ?", (uid,)).fetchone()
+    if found is None:
+        return None
+    row = verdict_row(found)
+    if (row.reviewer, row.action) != (name, action) or (
+            target is not None and (row.target, row.verdict) != (target, verdict)):
+        raise StoreError(f"the verdict id {uid} is already used by verdict #{row.id} ({row.reviewer} "
+                         f"{row.action} on {row.target}); make a new UUID for every verdict")
+    return row
+
+
+def undo(tx: Tx, name: str, uid: str) -> VerdictRow | None:
     """Undo ``name``'s latest verdict that is not undone yet, by appending a row that restores
-    what it replaced; None if nothing is left to undo."""
-    row = conn.execute("SELECT id FROM reviewers WHERE name = ?", (name,)).fetchone()
+    what it replaced; None if nothing is left to undo. An undo sent again (same ``uid``) gives back
+    the row the first one stored."""
+    stored = stored_row(tx, uid, name, None, "undo", None)
+    if stored is not None:
+        return stored
+    row = tx.execute("SELECT id FROM reviewers WHERE name = ?", (name,)).fetchone()
     if row is None:
         return None
     who = row[0]
-    last = conn.execute(
+    last = tx.execute(
         "SELECT v.id, v.candidate_id, v.sample_id FROM verdicts v"
         " WHERE v.reviewer_id = ? AND v.action = 'verdict'"
         " AND NOT EXISTS (SELECT 1 FROM verdicts u WHERE u.undoes = v.id)"
@@ -104,50 +162,57 @@ def undo(conn: sqlite3.Connection, name: str) -> VerdictRow | None:
     if last is None:
         return None
     undone_id, candidate_id, sample_id = last
-    before = conn.execute(
-        "SELECT verdict FROM verdicts WHERE reviewer_id = ? AND candidate_id = ?"
-        " AND sample_id IS ? AND id < ? ORDER BY id DESC LIMIT 1",
-        (who, candidate_id, sample_id, undone_id),
-    ).fetchone()
-    restored = before[0] if before else None
-    current = _latest(conn, who, candidate_id, sample_id)
+    restored = _before(tx, who, candidate_id, sample_id, undone_id)
+    current = _latest(tx, who, candidate_id, sample_id)
     supersedes = current[0] if current else None
     created = utc_now()
-    cur = conn.execute(
+    new_id = tx.insert(
         "INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict,"
-        " created, supersedes, undoes) VALUES (?, ?, ?, 'undo', ?, ?, ?, ?)",
-        (who, candidate_id, sample_id, restored, created, supersedes, undone_id),
+        " created, supersedes, undoes, uuid) VALUES (?, ?, ?, 'undo', ?, ?, ?, ?, ?)",
+        (who, candidate_id, sample_id, restored, created, supersedes, undone_id, uid),
     )
     index = None if sample_id is None else int(
-        conn.execute("SELECT idx FROM samples WHERE id = ?", (sample_id,)).fetchone()[0])
-    return VerdictRow(int(cur.lastrowid or 0), name, Target(candidate_id, index), "undo", restored,
-                      None, None, created, supersedes, undone_id)
+        tx.execute("SELECT idx FROM samples WHERE id = ?", (sample_id,)).fetchone()[0])
+    return VerdictRow(new_id, name, Target(candidate_id, index), "undo", restored,
+                      None, None, created, supersedes, undone_id, uid)
+
+
+def _before(tx: Tx, who: int, candidate_id: int, sample_id: int | None, undone_id: int) -> str | None:
+    """The reviewer's verdict on the target just before row ``undone_id`` (None: none)."""
+    same_sample = "sample_id IS NULL" if sample_id is None else "sample_id = ?"
+    args: tuple[Any, ...] = (who, candidate_id) + (() if sample_id is None else (sample_id,))
+    before = tx.execute(
+        f"SELECT verdict FROM verdicts WHERE reviewer_id = ? AND candidate_id = ? AND {same_sample}"
+        " AND id < ? ORDER BY id DESC LIMIT 1", args + (undone_id,)).fetchone()
+    return before[0] if before else None
 
 
 # The tallies are kept by the trigger of migrations/0003 (sample_id 0 = the candidate itself);
-# _RECOUNT_SQL derives the same numbers from the verdict log alone. SQLite takes the bare
-# `verdict` column from the max(id) row of each group.
+# _RECOUNT_SQL derives the same numbers from the verdict log alone: the latest row of each
+# reviewer on each target, counted.
 _RECOUNT_SQL = (
-    "SELECT candidate_id, sample_id, sum(verdict IS 'approve'), sum(verdict IS 'reject'),"
-    " sum(verdict IS 'skip') FROM ("
-    "  SELECT candidate_id, coalesce(sample_id, 0) AS sample_id, verdict, max(id) FROM verdicts"
-    "  GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id"
-    ") GROUP BY candidate_id, sample_id"
+    "SELECT v.candidate_id, coalesce(v.sample_id, 0) AS target,"
+    " sum(CASE WHEN v.verdict = 'approve' THEN 1 ELSE 0 END),"
+    " sum(CASE WHEN v.verdict = 'reject' THEN 1 ELSE 0 END),"
+    " sum(CASE WHEN v.verdict = 'skip' THEN 1 ELSE 0 END)"
+    " FROM verdicts v JOIN (SELECT max(id) AS id FROM verdicts"
+    "  GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id) AS latest ON latest.id = v.id"
+    " GROUP BY v.candidate_id, coalesce(v.sample_id, 0)"
 )
 
 
-def derived_problems(conn: sqlite3.Connection) -> list[str]:
+def derived_problems(tx: Tx) -> list[str]:
     """Where the tallies and current verdicts kept by the trigger differ from the verdict log."""
-    kept = {(c, s): (a, r, k) for c, s, a, r, k in conn.execute(
+    kept = {(c, s): (a, r, k) for c, s, a, r, k in tx.execute(
         "SELECT candidate_id, sample_id, approvals, rejections, skips FROM tallies")}
-    recount = {(c, s): (a, r, k) for c, s, a, r, k in conn.execute(_RECOUNT_SQL)}
+    recount = {(c, s): (a, r, k) for c, s, a, r, k in tx.execute(_RECOUNT_SQL)}
     problems = []
     for key in sorted(set(kept) | set(recount)):
         if kept.get(key, (0, 0, 0)) != recount.get(key, (0, 0, 0)):
             target = Target(key[0]) if key[1] == 0 else f"sample row {key[1]} of {key[0]}"
             problems.append(f"the tally of {target} is {kept.get(key)} but the verdict log gives "
                             f"{recount.get(key)}")
-    stale = conn.execute(
+    stale = tx.execute(
         "SELECT count(*) FROM current_verdicts c WHERE c.verdict_id != (SELECT max(id) FROM verdicts v"
         " WHERE v.candidate_id = c.candidate_id AND coalesce(v.sample_id, 0) = c.sample_id"
         " AND v.reviewer_id = c.reviewer_id)").fetchone()[0]

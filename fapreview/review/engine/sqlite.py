@@ -18,32 +18,29 @@ from __future__ import annotations
 import os
 import sqlite3
 import tempfile
-import threading
-import time
-from collections.abc import Callable
 from pathlib import Path
-from typing import TypeVar
 from urllib.request import pathname2url
 
-from ..db import PATIENCE, utc_now
+from ..db import PATIENCE
 from ..errors import NotAStoreError, ReadOnlyStoreError, StoreError
-from ..schema import MIGRATIONS, Migration
+from ..schema import MIGRATIONS, Migration, record_step, too_new
+from .base import Engine, Tx
+from .dialect import SQLITE
 from .sqlite_errors import is_busy, translate
 from .sqlite_file import (APPLICATION_ID, inspect_file, place, remove_leftovers, require_writable,
-                          too_new, writable_reason)
-
-T = TypeVar("T")
+                          writable_reason)
 
 #: How long one statement waits for a lock inside SQLite before we retry ourselves (milliseconds).
 BUSY_TIMEOUT_MS = 2000
 
 
 def statements(migration: Migration) -> list[str]:
-    """A migration's script split into single statements (triggers included), so that it can run
-    inside a transaction we control; ``executescript`` would commit on its own."""
+    """A migration's script, rendered for SQLite, split into single statements (triggers
+    included), so that it can run inside a transaction we control; ``executescript`` would commit
+    on its own."""
     out: list[str] = []
     pending = ""
-    for line in migration.sql.splitlines(keepends=True):
+    for line in SQLITE.render(migration.sql).splitlines(keepends=True):
         pending += line
         if sqlite3.complete_statement(pending):
             if pending.strip():
@@ -59,22 +56,17 @@ def _only_comments(sql: str) -> bool:
     return all(not line.strip() or line.strip().startswith("--") for line in sql.splitlines())
 
 
-class Database:
-    """One connection to a checked, current database, with the transaction discipline above.
+class Database(Engine):
+    """One connection to a checked, current SQLite file, with the transaction discipline above."""
 
-    Thread-safe by serialisation (a lock around every use), so a worker thread of the app may
-    share it; each window or process should still open its own.
-    """
+    engine = "sqlite"
+    dialect = SQLITE
+    driver_errors = (sqlite3.Error,)
 
     def __init__(self, conn: sqlite3.Connection, path: Path, readonly: bool,
                  patience: float = PATIENCE) -> None:
+        super().__init__(str(path), path, readonly, patience)
         self._conn = conn
-        self.path = path
-        self.readonly = readonly
-        #: How long a write waits for another process before giving up with a clear message; an
-        #: interactive window wants seconds, a batch script may wait the default.
-        self.patience = patience
-        self._lock = threading.RLock()
 
     # -- opening ----------------------------------------------------------------------------
 
@@ -112,69 +104,32 @@ class Database:
 
     # -- transactions -----------------------------------------------------------------------
 
-    def write(self, fn: Callable[[sqlite3.Connection], T], doing: str = "writing to") -> T:
-        """Run ``fn`` in one ``BEGIN IMMEDIATE`` transaction: all of it is stored or none.
+    def begin(self, write: bool) -> Tx:
+        """``BEGIN IMMEDIATE`` for a write: it takes the write lock up front, so SQLite's busy
+        handler can wait for it (a deferred transaction that must upgrade to a write lock fails at
+        once instead); past the busy timeout the engine retries until the patience runs out."""
+        self._conn.execute("BEGIN IMMEDIATE" if write else "BEGIN")
+        return Tx(self._conn, SQLITE, self.location)
 
-        IMMEDIATE takes the write lock up front, so SQLite's busy handler can wait for it (a
-        deferred transaction that must upgrade to a write lock fails at once instead); past the
-        busy timeout we retry until the patience runs out.
-        """
-        if self.readonly:
-            raise ReadOnlyStoreError(f"{self.path} was opened read-only; {doing} it is not possible")
-        with self._lock:
-            self._begin("BEGIN IMMEDIATE", doing)
-            try:
-                result = fn(self._conn)
-                self._conn.execute("COMMIT")
-            except BaseException as err:
-                if self._conn.in_transaction:
-                    self._conn.execute("ROLLBACK")
-                if isinstance(err, sqlite3.Error):
-                    raise translate(err, self.path, doing, self.patience) from err
-                raise
-            return result
+    def _commit(self) -> None:
+        self._conn.execute("COMMIT")
 
-    def read(self, fn: Callable[[sqlite3.Connection], T], doing: str = "reading") -> T:
-        """Run ``fn`` in one read transaction, so that several queries see one snapshot."""
-        with self._lock:
-            deadline = time.monotonic() + self.patience
-            while True:
-                self._begin("BEGIN", doing)
-                try:
-                    result = fn(self._conn)
-                    self._conn.execute("COMMIT")
-                    return result
-                except sqlite3.Error as err:
-                    if self._conn.in_transaction:
-                        self._conn.execute("ROLLBACK")
-                    if is_busy(err) and time.monotonic() < deadline:
-                        time.sleep(0.01)
-                        continue
-                    raise translate(err, self.path, doing, self.patience) from err
-                except BaseException:
-                    if self._conn.in_transaction:
-                        self._conn.execute("ROLLBACK")
-                    raise
+    def _rollback(self) -> None:
+        if self._conn.in_transaction:
+            self._conn.execute("ROLLBACK")
 
-    def _begin(self, statement: str, doing: str) -> None:
-        deadline = time.monotonic() + self.patience
-        delay = 0.005
-        while True:
-            try:
-                self._conn.execute(statement)
-                return
-            except sqlite3.Error as err:
-                if is_busy(err) and time.monotonic() < deadline:
-                    time.sleep(delay)
-                    delay = min(delay * 2, 0.2)
-                    continue
-                raise translate(err, self.path, doing, self.patience) from err
+    def passing(self, err: BaseException) -> bool:
+        return isinstance(err, sqlite3.Error) and is_busy(err)
+
+    def translate(self, err: BaseException, doing: str) -> StoreError:
+        assert isinstance(err, sqlite3.Error)
+        return translate(err, self.path or Path(self.location), doing, self.patience)
 
     # -- schema -------------------------------------------------------------------------------
 
     @property
     def schema_version(self) -> int:
-        return self.read(lambda c: int(c.execute("PRAGMA user_version").fetchone()[0]))
+        return self.read(lambda tx: int(tx.execute("PRAGMA user_version").fetchone()[0]))
 
     def migrate(self, migrations: tuple[Migration, ...] = MIGRATIONS, target: int | None = None) -> int:
         """Bring the schema up to ``target`` (default: the latest), one transaction per step, and
@@ -194,32 +149,31 @@ class Database:
                 ) from err
         return self.schema_version
 
-    def _apply(self, conn: sqlite3.Connection, step: Migration) -> None:
-        current = int(conn.execute("PRAGMA user_version").fetchone()[0])
+    def _apply(self, tx: Tx, step: Migration) -> None:
+        current = int(tx.execute("PRAGMA user_version").fetchone()[0])
         if current >= step.version:
             return
         if current != step.version - 1:
             raise StoreError(f"{self.path}: schema {current} cannot be migrated by step {step.version}")
         for statement in statements(step):
-            conn.execute(statement)
-        conn.execute("INSERT INTO migrations (version, name, applied) VALUES (?, ?, ?)",
-                     (step.version, step.name, utc_now()))
-        conn.execute(f"PRAGMA user_version = {int(step.version)}")
+            tx.execute(statement)
+        record_step(tx, step)
+        tx.execute(f"PRAGMA user_version = {int(step.version)}")
 
     # -- maintenance ------------------------------------------------------------------------
 
     def data_version(self) -> int:
         """Changes whenever another connection has committed since this one last looked (this
         connection's own writes leave it alone)."""
-        return self.read(lambda c: int(c.execute("PRAGMA data_version").fetchone()[0]))
+        return self.read(lambda tx: int(tx.execute("PRAGMA data_version").fetchone()[0]))
 
     def integrity_problems(self) -> list[str]:
         """``PRAGMA integrity_check`` and ``foreign_key_check``: an empty list means healthy."""
 
-        def run(conn: sqlite3.Connection) -> list[str]:
-            rows = [str(r[0]) for r in conn.execute("PRAGMA integrity_check")]
+        def run(tx: Tx) -> list[str]:
+            rows = [str(r[0]) for r in tx.execute("PRAGMA integrity_check")]
             problems = [] if rows == ["ok"] else rows
-            for table, rowid, parent, _ in conn.execute("PRAGMA foreign_key_check"):
+            for table, rowid, parent, _ in tx.execute("PRAGMA foreign_key_check"):
                 problems.append(f"{table} row {rowid} points to a missing {parent} row")
             return problems
 

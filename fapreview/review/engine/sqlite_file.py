@@ -12,8 +12,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import NotAStoreError, ReadOnlyStoreError, SchemaTooNewError
-from ..schema import LATEST_VERSION
+from ..errors import NotAStoreError, ReadOnlyStoreError
+from ..schema import LATEST_VERSION, too_new
 
 #: ``PRAGMA application_id`` of every fapreview database ("FAPR"), so that another program's SQLite
 #: file is recognised as such instead of being "migrated" into ours.
@@ -84,13 +84,6 @@ def _head(path: Path) -> tuple[int, bytes]:
     if len(head) < 100:
         raise NotAStoreError(f"{path} is truncated: {size} bytes, shorter than an SQLite header")
     return size, head
-
-
-def too_new(path: Path, version: int) -> SchemaTooNewError:
-    return SchemaTooNewError(
-        f"{path} has schema version {version}, newer than this fapreview understands "
-        f"(up to {LATEST_VERSION}); upgrade fapreview to use it. The file was not changed"
-    )
 
 
 def writable_reason(path: Path) -> str | None:

@@ -1,6 +1,8 @@
 -- Schema 1 of the fapreview review database: what was asked, what the rules made of it, and what
 -- the experts said. JSON columns hold canonical JSON (sorted keys) in the shape of
 -- fapreview.core.jsonio, so that a stored candidate can be turned back into the core's objects.
+-- One script for both engines: its tokens in double braces, its blocks for one engine and its
+-- directives (comment lines starting with an at sign) are rendered by fapreview/review/engine/dialect.py (see README.md in this folder).
 
 CREATE TABLE migrations (
     version INTEGER PRIMARY KEY,
@@ -9,7 +11,7 @@ CREATE TABLE migrations (
 );
 
 CREATE TABLE reviewers (
-    id      INTEGER PRIMARY KEY,
+    id      {{id}},
     name    TEXT NOT NULL UNIQUE,
     created TEXT NOT NULL
 );
@@ -17,12 +19,12 @@ CREATE TABLE reviewers (
 -- One generation request: a term or a point (a, e), the archetype pair, the options, the digests
 -- of the lexicon and library it was computed from, and the core's context (angles, t, r, w).
 CREATE TABLE requests (
-    id             INTEGER PRIMARY KEY,
+    id             {{id}},
     created        TEXT NOT NULL,
     created_by     INTEGER NOT NULL REFERENCES reviewers (id),
     term           TEXT,
-    activation     REAL,
-    evaluation     REAL,
+    activation     {{real}},
+    evaluation     {{real}},
     pair_a1        TEXT,
     pair_a2        TEXT,
     options        TEXT NOT NULL,
@@ -35,7 +37,7 @@ CREATE TABLE requests (
 -- A candidate profile P_I^(m) from profile k of A1 and l of A2 (A2 and l are NULL for a word of
 -- an archetype's own category): its ranges, the trace of each FAP, its name and provenance.
 CREATE TABLE candidates (
-    id         INTEGER PRIMARY KEY,
+    id         {{id}},
     request_id INTEGER NOT NULL REFERENCES requests (id),
     key        TEXT NOT NULL,
     name       TEXT,
@@ -52,7 +54,7 @@ CREATE INDEX candidates_request ON candidates (request_id);
 
 -- A Gaussian sample of a candidate: the seed and the integer value of every FAP.
 CREATE TABLE samples (
-    id           INTEGER PRIMARY KEY,
+    id           {{id}},
     candidate_id INTEGER NOT NULL REFERENCES candidates (id),
     idx          INTEGER NOT NULL CHECK (idx >= 0),
     seed         INTEGER NOT NULL,
@@ -66,14 +68,14 @@ CREATE TABLE samples (
 -- row replaced (verdict NULL: no verdict any more). The latest row per (reviewer, target) is the
 -- reviewer's current verdict; the rest is history.
 CREATE TABLE verdicts (
-    id           INTEGER PRIMARY KEY,
+    id           {{id}},
     reviewer_id  INTEGER NOT NULL REFERENCES reviewers (id),
     candidate_id INTEGER NOT NULL REFERENCES candidates (id),
     sample_id    INTEGER REFERENCES samples (id),
     action       TEXT NOT NULL CHECK (action IN ('verdict', 'undo')),
     verdict      TEXT CHECK (verdict IN ('approve', 'reject', 'skip')),
     comment      TEXT,
-    seconds      REAL CHECK (seconds IS NULL OR seconds >= 0),
+    seconds      {{real}} CHECK (seconds IS NULL OR seconds >= 0),
     created      TEXT NOT NULL,
     supersedes   INTEGER REFERENCES verdicts (id),
     undoes       INTEGER UNIQUE REFERENCES verdicts (id),
@@ -83,19 +85,37 @@ CREATE TABLE verdicts (
 CREATE INDEX verdicts_target ON verdicts (candidate_id, sample_id, reviewer_id, id);
 CREATE INDEX verdicts_reviewer ON verdicts (reviewer_id, action, id);
 
-CREATE TRIGGER verdicts_no_update BEFORE UPDATE ON verdicts
-BEGIN
-    SELECT RAISE(ABORT, 'verdicts are append-only: record a new verdict instead');
-END;
+-- @append-only verdicts by reviewer_id
 
-CREATE TRIGGER verdicts_no_delete BEFORE DELETE ON verdicts
-BEGIN
-    SELECT RAISE(ABORT, 'verdicts are append-only: record a new verdict instead');
-END;
-
+-- @sqlite
 CREATE TRIGGER verdicts_sample_of_candidate BEFORE INSERT ON verdicts
 WHEN NEW.sample_id IS NOT NULL
      AND (SELECT candidate_id FROM samples WHERE id = NEW.sample_id) IS NOT NEW.candidate_id
 BEGIN
     SELECT RAISE(ABORT, 'a sample verdict must name the candidate the sample belongs to');
 END;
+-- @end
+-- @postgresql
+CREATE FUNCTION verdicts_sample_of_candidate() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+    IF NEW.sample_id IS NOT NULL AND (SELECT candidate_id FROM samples WHERE id = NEW.sample_id)
+                                     IS DISTINCT FROM NEW.candidate_id THEN
+        RAISE EXCEPTION 'a sample verdict must name the candidate the sample belongs to';
+    END IF;
+    RETURN NEW;
+END $$;
+CREATE TRIGGER verdicts_sample_of_candidate BEFORE INSERT ON verdicts
+    FOR EACH ROW EXECUTE FUNCTION verdicts_sample_of_candidate();
+
+-- Rights on a server (fapreview db init-server): the lead adds requests with their candidates and
+-- samples, every panel role reads them, and a reviewer registers only under their own role's name.
+COMMENT ON TABLE migrations IS 'fapreview review store';
+ALTER TABLE reviewers ENABLE ROW LEVEL SECURITY;
+CREATE POLICY reviewers_read ON reviewers FOR SELECT TO fapreview_reviewer, fapreview_lead USING (true);
+CREATE POLICY reviewers_insert_self ON reviewers FOR INSERT TO fapreview_reviewer, fapreview_lead
+    WITH CHECK (name = current_user);
+GRANT INSERT ON reviewers TO fapreview_reviewer, fapreview_lead;
+-- @end
+-- @readable migrations reviewers
+-- @lead-inserts requests candidates samples
+-- @notify candidates

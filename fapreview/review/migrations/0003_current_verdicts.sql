@@ -14,7 +14,7 @@ CREATE TABLE current_verdicts (
     verdict_id   INTEGER NOT NULL,
     verdict      TEXT,
     PRIMARY KEY (candidate_id, sample_id, reviewer_id)
-) WITHOUT ROWID;
+) {{without_rowid}};
 
 CREATE TABLE tallies (
     candidate_id INTEGER NOT NULL,
@@ -23,16 +23,20 @@ CREATE TABLE tallies (
     rejections   INTEGER NOT NULL DEFAULT 0 CHECK (rejections >= 0),
     skips        INTEGER NOT NULL DEFAULT 0 CHECK (skips >= 0),
     PRIMARY KEY (candidate_id, sample_id)
-) WITHOUT ROWID;
+) {{without_rowid}};
 
 INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
-SELECT candidate_id, coalesce(sample_id, 0), reviewer_id, max(id), verdict
-FROM verdicts GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id;
+SELECT v.candidate_id, coalesce(v.sample_id, 0), v.reviewer_id, v.id, v.verdict
+FROM verdicts v
+JOIN (SELECT max(id) AS id FROM verdicts GROUP BY candidate_id, coalesce(sample_id, 0), reviewer_id) AS latest
+  ON latest.id = v.id;
 
 INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
-SELECT candidate_id, sample_id, sum(verdict IS 'approve'), sum(verdict IS 'reject'), sum(verdict IS 'skip')
+SELECT candidate_id, sample_id, sum(CASE WHEN verdict = 'approve' THEN 1 ELSE 0 END),
+       sum(CASE WHEN verdict = 'reject' THEN 1 ELSE 0 END), sum(CASE WHEN verdict = 'skip' THEN 1 ELSE 0 END)
 FROM current_verdicts GROUP BY candidate_id, sample_id;
 
+-- @sqlite
 CREATE TRIGGER verdicts_keep_current AFTER INSERT ON verdicts
 BEGIN
     -- the reviewer's previous verdict on this target leaves the tally...
@@ -58,6 +62,44 @@ BEGIN
         rejections = rejections + excluded.rejections,
         skips      = skips      + excluded.skips;
 END;
+-- @end
+-- @postgresql
+CREATE FUNCTION verdicts_keep_current() RETURNS trigger
+LANGUAGE plpgsql SECURITY DEFINER SET search_path FROM CURRENT AS $$
+DECLARE
+    target integer := coalesce(NEW.sample_id, 0);
+    previous text;
+BEGIN
+    -- the reviewer's previous verdict on this target leaves the tally...
+    SELECT verdict INTO previous FROM current_verdicts
+    WHERE candidate_id = NEW.candidate_id AND sample_id = target AND reviewer_id = NEW.reviewer_id;
+    IF FOUND THEN
+        UPDATE tallies SET
+            approvals  = approvals  - (previous IS NOT DISTINCT FROM 'approve')::integer,
+            rejections = rejections - (previous IS NOT DISTINCT FROM 'reject')::integer,
+            skips      = skips      - (previous IS NOT DISTINCT FROM 'skip')::integer
+        WHERE candidate_id = NEW.candidate_id AND sample_id = target;
+    END IF;
+    -- ...the new one replaces it...
+    INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
+    VALUES (NEW.candidate_id, target, NEW.reviewer_id, NEW.id, NEW.verdict)
+    ON CONFLICT (candidate_id, sample_id, reviewer_id)
+    DO UPDATE SET verdict_id = excluded.verdict_id, verdict = excluded.verdict;
+    -- ...and enters the tally.
+    INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
+    VALUES (NEW.candidate_id, target, (NEW.verdict IS NOT DISTINCT FROM 'approve')::integer,
+            (NEW.verdict IS NOT DISTINCT FROM 'reject')::integer,
+            (NEW.verdict IS NOT DISTINCT FROM 'skip')::integer)
+    ON CONFLICT (candidate_id, sample_id) DO UPDATE SET
+        approvals  = tallies.approvals  + excluded.approvals,
+        rejections = tallies.rejections + excluded.rejections,
+        skips      = tallies.skips      + excluded.skips;
+    RETURN NULL;
+END $$;
+CREATE TRIGGER verdicts_keep_current AFTER INSERT ON verdicts
+    FOR EACH ROW EXECUTE FUNCTION verdicts_keep_current();
+-- @end
+-- @readable current_verdicts tallies
 
 ALTER TABLE candidates ADD COLUMN n_samples INTEGER NOT NULL DEFAULT 0;
 UPDATE candidates SET n_samples = (SELECT count(*) FROM samples WHERE samples.candidate_id = candidates.id);

@@ -1,0 +1,110 @@
+"""``fapreview db ...``: the review database itself. On a file or a server alike: ``check``,
+``backup`` (a new SQLite file), ``path`` and ``copy SRC DST`` (either engine to either, verified);
+on a server only: ``init-server URL`` (schema, roles, row-level security) and ``grant NAME
+[--lead]`` (a reviewer's role). An SQLite path given to these two gets a one-line explanation."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..review.db import default_target
+from ..review.store import Store
+
+
+def db_target(args: argparse.Namespace) -> str | Path:
+    """``--db`` as given (a path or a URL), else the default (``$FAPREVIEW_DB`` or the file)."""
+    return args.db if getattr(args, "db", None) else default_target()
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    db = sub.add_parser("db", help="the review database: check, backup, copy, path; a server's "
+                                   "init-server and grant")
+    dsub = db.add_subparsers(dest="db_command", metavar="ACTION", required=True)
+    p = dsub.add_parser("check", parents=[common], help="integrity, foreign keys and schema version")
+    p.set_defaults(func=cmd_check)
+    p = dsub.add_parser("backup", parents=[common],
+                        help="an online copy as a new SQLite file (safe while others write)")
+    p.add_argument("out", metavar="OUT", help="the new file to write")
+    p.set_defaults(func=cmd_backup)
+    p = dsub.add_parser("path", parents=[common], help="print where the database is")
+    p.set_defaults(func=cmd_path)
+    p = dsub.add_parser("copy", help="copy a whole review between a file and a server, verified")
+    p.add_argument("source", metavar="SRC", help="an SQLite file or a postgresql:// URL")
+    p.add_argument("dest", metavar="DST", help="a new SQLite file, or an empty database that "
+                                               "`db init-server` prepared")
+    p.set_defaults(func=cmd_copy)
+    p = dsub.add_parser("init-server", help="make an empty PostgreSQL database a review store "
+                                            "(schema, roles, row-level security; idempotent)")
+    p.add_argument("url", metavar="URL", help="postgresql://OWNER@HOST:PORT/DATABASE")
+    p.set_defaults(func=cmd_init_server)
+    p = dsub.add_parser("grant", parents=[common], help="add a reviewer (a server role) to the panel")
+    p.add_argument("name", metavar="NAME", help="the reviewer's name, which is their role's")
+    p.add_argument("--lead", action="store_true", help="also a lead: may add requests")
+    p.set_defaults(func=cmd_grant)
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    with Store.open(db_target(args), readonly=True) as store:
+        report = store.check()
+    counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
+    print(f"{report.location}: schema version {report.schema_version} "
+          f"(this fapreview: {report.latest_version})")
+    if report.problems:
+        print(f"integrity: {len(report.problems)} problems")
+        for problem in report.problems[:20]:
+            print(f"  {problem}")
+        return 1
+    print(f"integrity: ok; {counts}")
+    return 0
+
+
+def cmd_backup(args: argparse.Namespace) -> int:
+    with Store.open(db_target(args), readonly=True) as store:
+        out = store.backup(args.out)
+    print(f"backed up {store.location} to {out}")
+    return 0
+
+
+def cmd_path(args: argparse.Namespace) -> int:
+    print(db_target(args))
+    return 0
+
+
+def cmd_copy(args: argparse.Namespace) -> int:
+    from ..review.copy import copy_review
+    with Store.open(args.source, readonly=True) as source:
+        report = copy_review(source, args.dest)
+    counts = ", ".join(f"{n} {t}" for t, n in report.counts.items())
+    print(f"copied {report.source} to {report.target}: {counts}; both read the same "
+          f"(digest {report.digest[:16]})")
+    return 0
+
+
+def cmd_init_server(args: argparse.Namespace) -> int:
+    from ..review.rights import init_server
+    report = init_server(args.url)
+    if report.version_before is None:
+        state = f"created at schema {report.version}"
+    elif report.version_before < report.version:
+        state = f"migrated from schema {report.version_before} to {report.version}"
+    else:
+        state = f"already at schema {report.version}, nothing to do"
+    roles = ", ".join(report.roles_created) or "none (fapreview_reviewer and fapreview_lead exist)"
+    print(f"{report.location}: review store {state}; roles created: {roles}; the database is "
+          "closed to PUBLIC")
+    print(f"next, for each reviewer: fapreview db grant NAME [--lead] --db {report.location}")
+    return 0
+
+
+def cmd_grant(args: argparse.Namespace) -> int:
+    from ..review.rights import grant
+    report = grant(db_target(args), args.name, args.lead)
+    what = "lead and reviewer" if report.lead else "reviewer"
+    made = "new role" if report.created else "existing role"
+    print(f"{report.name} is a {what} of {report.location} ({made} {report.name}, which the server "
+          "holds to its own verdicts)")
+    print(f"set a password with psql: \\password {report.name} (fapreview never handles one); "
+          f"they connect with --db postgresql://{report.name}@HOST:PORT/DATABASE and keep the "
+          "password in ~/.pgpass")
+    return 0

@@ -1,0 +1,141 @@
+"""A whole review copied from one store to another, either engine to either (``fapreview db copy
+SRC DST``; ``db backup`` of a server), and proved: the same row counts and the same digest of what
+the review says (every request's result, the verdict log, the export) on both sides.
+
+Rows keep their ids, so the copy exports the very same bytes. The source is read in one snapshot
+and the target written in one transaction, into a target that holds nothing yet (a new SQLite
+file, built beside its name and linked into place only once verified; or a server database that
+``fapreview db init-server`` prepared and nobody wrote to). The tallies and current verdicts are
+rebuilt by the target's own triggers as the verdicts arrive in id order.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import secrets
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from ..core.datafile import dumps
+from ..core.jsonio import result_to_dict
+from .engine.base import Tx
+from .engine.location import parse
+from .engine.sqlite_file import place, remove_leftovers
+from .errors import ExportError, StoreError
+from .export import build_export
+from .policy import parse_policy
+from .store import TABLES, Store
+
+#: The columns of each table a copy carries (the derived tables are rebuilt by triggers).
+COLUMNS: Mapping[str, str] = MappingProxyType({
+    "reviewers": "id, name, created",
+    "requests": "id, created, created_by, term, activation, evaluation, pair_a1, pair_a2, options,"
+                " lexicon_sha256, library_sha256, request, context",
+    "candidates": "id, request_id, key, name, pair_a1, pair_a2, k, l, faps, trace, provenance, n_samples",
+    "samples": "id, candidate_id, idx, seed, fap_values",
+    "verdicts": "id, reviewer_id, candidate_id, sample_id, action, verdict, comment, seconds, created,"
+                " supersedes, undoes, uuid",
+    "renders": "id, sample_id, view, width, height, head, png, created",
+})
+assert tuple(COLUMNS) == TABLES
+
+
+@dataclass(frozen=True)
+class CopyReport:
+    """What was copied where: rows per table, and the digest both sides gave."""
+
+    source: str
+    target: str
+    counts: Mapping[str, int]
+    digest: str
+
+
+def review_digest(store: Store) -> str:
+    """SHA-256 of what the review says: every request's result, the verdict log and the export
+    under the default policy (or that nothing is approved), in canonical JSON and bytes."""
+    digest = hashlib.sha256()
+    for request_id in sorted({row.request_id for row in store.candidates()}):
+        digest.update(dumps(result_to_dict(store.result(request_id)), None).encode())
+    digest.update(dumps([asdict(v) for v in store.history()], None).encode())
+    try:
+        files = build_export(store, parse_policy(None)).contents
+    except ExportError:
+        files = {"(nothing approved)": b""}
+    for name in sorted(files):
+        digest.update(name.encode() + b"\0" + hashlib.sha256(files[name]).digest())
+    return digest.hexdigest()
+
+
+def copy_review(source: Store, target: str | os.PathLike[str]) -> CopyReport:
+    """Copy everything in ``source`` into the empty ``target`` (a new SQLite path or a prepared
+    server URL) and verify it; a :class:`StoreError` says why not, leaving no new file behind."""
+    rows = source.db.read(_read_all, doing="copying")
+    counts = {table: len(found) for table, found in rows.items()}
+    where = parse(target)
+    if isinstance(where, Path):
+        return _copy_to_file(source, rows, counts, where)
+    with Store.open(str(where)) as dest:
+        _require_empty(dest)
+        dest.db.write(lambda tx: _write_all(tx, rows), doing="copying into")
+        return _verified(source, dest, counts)
+
+
+def _read_all(tx: Tx) -> dict[str, list[Any]]:
+    return {table: tx.execute(f"SELECT {columns} FROM {table} ORDER BY id").fetchall()
+            for table, columns in COLUMNS.items()}
+
+
+def _write_all(tx: Tx, rows: Mapping[str, list[Any]]) -> None:
+    for table, columns in COLUMNS.items():
+        if rows[table]:
+            marks = ", ".join("?" * len(columns.split(",")))
+            tx.executemany(f"INSERT INTO {table} ({columns}) VALUES ({marks})", rows[table])
+            follow = tx.dialect.follow_ids(table)
+            if follow:
+                tx.execute(follow)
+
+
+def _copy_to_file(source: Store, rows: Mapping[str, list[Any]], counts: dict[str, int],
+                  path: Path) -> CopyReport:
+    if path.exists():
+        raise StoreError(f"{path} already exists; choose a new name for the copy")
+    tmp = path.with_name(f".{path.name}.copy-{secrets.token_hex(4)}")
+    try:
+        with Store.open(tmp) as dest:
+            dest.db.write(lambda tx: _write_all(tx, rows), doing="copying into")
+            report = _verified(source, dest, counts)
+        try:
+            place(tmp, path)
+        except FileExistsError:
+            raise StoreError(f"{path} already exists; choose a new name for the copy") from None
+    finally:
+        remove_leftovers(tmp)
+    return CopyReport(report.source, str(path), report.counts, report.digest)
+
+
+def _require_empty(dest: Store) -> None:
+    held = {t: n for t, n in dest.check().counts.items() if n}
+    if held:
+        listed = ", ".join(f"{n} {t}" for t, n in held.items())
+        raise StoreError(f"{dest.location} is not empty ({listed}); copy into a new database: "
+                         "`fapreview db init-server URL`, then `fapreview db copy`, then `db grant`")
+
+
+def _verified(source: Store, dest: Store, counts: dict[str, int]) -> CopyReport:
+    checked = dest.check()
+    got = dict(checked.counts)
+    if checked.problems:
+        raise StoreError(f"the copy in {dest.location} fails its check ({checked.problems[0]}); do "
+                         "not use it")
+    if got != counts:
+        raise StoreError(f"the copy in {dest.location} does not hold what {source.location} holds "
+                         f"(rows {got} instead of {counts}); do not use it")
+    mine, theirs = review_digest(source), review_digest(dest)
+    if mine != theirs:
+        raise StoreError(f"the copy in {dest.location} does not read as {source.location} does "
+                         f"(digest {theirs[:12]} instead of {mine[:12]}); do not use it")
+    return CopyReport(source.location, dest.location, MappingProxyType(counts), mine)

@@ -1,0 +1,220 @@
+"""What differs between SQLite and PostgreSQL in the store's SQL, in one place.
+
+The review SQL (``queries``, ``verdicts``, ``columns``, ``render_cache``) is written once, with
+``?`` placeholders and constructs both engines share; a :class:`Dialect` turns it into what its
+engine runs (PostgreSQL's ``%s``), renders the one construct that differs at query time (a list of
+ids), and renders the migrations (``migrations/README.md``):
+
+* tokens: ``{{id}}`` (an integer primary key the engine numbers), ``{{real}}`` (an 8-byte float),
+  ``{{blob}}``, ``{{without_rowid}}`` and ``{{bytes HEX}}`` (a byte-string literal);
+* blocks: lines between ``-- @sqlite`` (or ``-- @postgresql``) and ``-- @end`` exist for that
+  engine only (triggers, whose languages differ);
+* directives, one comment line each, expanded per engine by :meth:`Dialect.directive`:
+  ``-- @append-only TABLE by COLUMN`` (no update, no delete: on both engines; on PostgreSQL also
+  truncate refused, row-level security letting a reviewer insert rows only under their own
+  reviewer id in COLUMN, every panel role reading, and a notification on insert),
+  ``-- @lead-inserts TABLE...``, ``-- @readable TABLE...``, ``-- @cache TABLE...`` and
+  ``-- @notify TABLE...`` (rights and notifications: PostgreSQL only; SQLite has one file and
+  its ``data_version``).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+#: The group roles of a panel on PostgreSQL (``fapreview db init-server`` creates them).
+REVIEWER_ROLE = "fapreview_reviewer"
+LEAD_ROLE = "fapreview_lead"
+PANEL = f"{REVIEWER_ROLE}, {LEAD_ROLE}"
+#: The channel on which PostgreSQL announces new rows (``NOTIFY``), the payload naming the table.
+CHANNEL = "fapreview_changes"
+
+_TOKEN = re.compile(r"\{\{(\w+)(?: ([0-9A-Fa-f]+))?\}\}")
+_BLOCK = re.compile(r"^--\s*@(sqlite|postgresql|end)\s*$")
+_DIRECTIVE = re.compile(r"^--\s*@(append-only|lead-inserts|readable|cache|notify)\s+(.+?)\s*$")
+_APPEND_ONLY = re.compile(r"^(\w+) by (\w+)$")
+
+
+class Dialect:
+    """SQLite's dialect; :class:`PostgresDialect` overrides what PostgreSQL says differently."""
+
+    name = "sqlite"
+    types = {"id": "INTEGER PRIMARY KEY", "real": "REAL", "blob": "BLOB",
+             "without_rowid": "WITHOUT ROWID"}
+
+    def sql(self, text: str) -> str:
+        """A statement of the review SQL (``?`` placeholders) as this engine takes it."""
+        return text
+
+    def in_ids(self, column: str, ids: Sequence[int] | None) -> tuple[str, tuple[Any, ...]]:
+        """A filter `` AND column IN ids`` (none for None) as one parameter: no cap on the count."""
+        if ids is None:
+            return "", ()
+        return f" AND {column} IN (SELECT value FROM json_each(?))", (json.dumps(list(ids)),)
+
+    def bytes_literal(self, hex_digits: str) -> str:
+        return f"X'{hex_digits.upper()}'"
+
+    def executemany(self, raw: Any, sql: str, rows: Iterable[Sequence[Any]]) -> None:
+        raw.executemany(sql, rows)
+
+    def inserted_id(self, raw: Any, sql: str, args: Sequence[Any]) -> int:
+        return int(raw.execute(sql, args).lastrowid)
+
+    def follow_ids(self, table: str) -> str | None:
+        """After rows were inserted with their ids given (a copy): what makes the engine number
+        the next row after them (SQLite does by itself)."""
+        return None
+
+    # -- migrations -----------------------------------------------------------------------------
+
+    def render(self, script: str) -> str:
+        """A migration script as this engine runs it: blocks kept or dropped, directives expanded,
+        tokens replaced."""
+        out: list[str] = []
+        block: str | None = None
+        for number, line in enumerate(script.splitlines(), 1):
+            marker = _BLOCK.match(line.strip())
+            if marker:
+                block = None if marker[1] == "end" else marker[1]
+                continue
+            if block is not None and block != self.name:
+                continue
+            directive = _DIRECTIVE.match(line.strip())
+            if directive:
+                out.append(self.directive(directive[1], directive[2], number))
+                continue
+            out.append(_TOKEN.sub(self._token, line))
+        return "\n".join(out) + "\n"
+
+    def _token(self, match: re.Match[str]) -> str:
+        if match[1] == "bytes" and match[2]:
+            return self.bytes_literal(match[2])
+        if match[1] not in self.types:
+            raise ValueError(f"unknown migration token {match[0]}")
+        return self.types[match[1]]
+
+    def directive(self, kind: str, args: str, line: int) -> str:
+        """The SQL of one directive line (see the module's docstring)."""
+        if kind == "append-only":
+            table, _ = _append_only_args(args, line)
+            return self.append_only(table)
+        return ""
+
+    def append_only(self, table: str) -> str:
+        """The triggers that refuse every update and delete of ``table``'s rows."""
+        message = _refusal(table)
+        return "\n".join(
+            f"CREATE TRIGGER {table}_no_{event.lower()} BEFORE {event} ON {table}\nBEGIN\n"
+            f"    SELECT RAISE(ABORT, '{message}');\nEND;\n"
+            for event in ("UPDATE", "DELETE"))
+
+
+class PostgresDialect(Dialect):
+    """PostgreSQL: ``%s`` placeholders, arrays for id lists, PL/pgSQL triggers and the rights of
+    the panel's roles."""
+
+    name = "postgresql"
+    types = {"id": "INTEGER GENERATED BY DEFAULT AS IDENTITY PRIMARY KEY",
+             "real": "DOUBLE PRECISION", "blob": "BYTEA", "without_rowid": ""}
+
+    def __init__(self) -> None:
+        self._cache: dict[str, str] = {}
+
+    def sql(self, text: str) -> str:
+        found = self._cache.get(text)
+        if found is None:
+            found = self._cache[text] = text.replace("%", "%%").replace("?", "%s")
+        return found
+
+    def in_ids(self, column: str, ids: Sequence[int] | None) -> tuple[str, tuple[Any, ...]]:
+        if ids is None:
+            return "", ()
+        return f" AND {column} = ANY(?)", (list(ids),)
+
+    def bytes_literal(self, hex_digits: str) -> str:
+        return f"'\\x{hex_digits.lower()}'::bytea"
+
+    def executemany(self, raw: Any, sql: str, rows: Iterable[Sequence[Any]]) -> None:
+        raw.cursor().executemany(sql, rows)
+
+    def inserted_id(self, raw: Any, sql: str, args: Sequence[Any]) -> int:
+        return int(raw.execute(sql + " RETURNING id", args).fetchone()[0])
+
+    def follow_ids(self, table: str) -> str | None:
+        return (f"SELECT setval(pg_get_serial_sequence('{table}', 'id'), max(id)) FROM {table}"
+                " HAVING max(id) IS NOT NULL")
+
+    def directive(self, kind: str, args: str, line: int) -> str:
+        if kind == "append-only":
+            table, owner = _append_only_args(args, line)
+            return self.append_only(table) + self.owned_rows(table, owner) + self.notify(table)
+        tables = [t.strip() for t in args.replace(",", " ").split()]
+        render = {"lead-inserts": self.lead_inserts, "readable": self.readable,
+                  "cache": self.cache, "notify": self.notify}[kind]
+        return "".join(render(t) for t in tables)
+
+    def append_only(self, table: str) -> str:
+        message = _refusal(table)
+        triggers = "".join(
+            f"CREATE TRIGGER {table}_no_{event.lower()} BEFORE {event} ON {table}\n"
+            f"    FOR EACH {'STATEMENT' if event == 'TRUNCATE' else 'ROW'}"
+            f" EXECUTE FUNCTION fapreview_refuse('{message}');\n"
+            for event in ("UPDATE", "DELETE", "TRUNCATE"))
+        return _REFUSE_FUNCTION + triggers
+
+    def owned_rows(self, table: str, owner: str) -> str:
+        """Row-level security: every panel role reads; a reviewer inserts only rows whose
+        ``owner`` column is their own reviewer id (the ``reviewers`` row named as their role)."""
+        return (f"ALTER TABLE {table} ENABLE ROW LEVEL SECURITY;\n"
+                f"CREATE POLICY {table}_read ON {table} FOR SELECT TO {PANEL} USING (true);\n"
+                f"CREATE POLICY {table}_insert_own ON {table} FOR INSERT TO {REVIEWER_ROLE}\n"
+                f"    WITH CHECK ({owner} IN (SELECT id FROM reviewers WHERE name = current_user));\n"
+                f"GRANT SELECT ON {table} TO {PANEL};\nGRANT INSERT ON {table} TO {REVIEWER_ROLE};\n")
+
+    def lead_inserts(self, table: str) -> str:
+        return f"GRANT SELECT ON {table} TO {PANEL};\nGRANT INSERT ON {table} TO {LEAD_ROLE};\n"
+
+    def readable(self, table: str) -> str:
+        return f"GRANT SELECT ON {table} TO {PANEL};\n"
+
+    def cache(self, table: str) -> str:
+        return f"GRANT SELECT, INSERT, UPDATE, DELETE ON {table} TO {PANEL};\n"
+
+    def notify(self, table: str) -> str:
+        return (_NOTIFY_FUNCTION + f"CREATE TRIGGER {table}_notify AFTER INSERT ON {table}\n"
+                f"    FOR EACH STATEMENT EXECUTE FUNCTION fapreview_notify();\n")
+
+
+_REFUSE_FUNCTION = """CREATE OR REPLACE FUNCTION fapreview_refuse() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+    RAISE EXCEPTION '%', TG_ARGV[0];
+END $$;
+"""
+
+_NOTIFY_FUNCTION = f"""CREATE OR REPLACE FUNCTION fapreview_notify() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+    PERFORM pg_notify('{CHANNEL}', TG_TABLE_NAME);
+    RETURN NULL;
+END $$;
+"""
+
+
+def _append_only_args(args: str, line: int) -> tuple[str, str]:
+    match = _APPEND_ONLY.match(args)
+    if not match:
+        raise ValueError(f"line {line}: write '-- @append-only TABLE by COLUMN', not {args!r}")
+    return match[1], match[2]
+
+
+def _refusal(table: str) -> str:
+    """'verdicts are append-only: record a new verdict instead' (the row's noun: the table's name
+    without its plural s)."""
+    return f"{table} are append-only: record a new {table[:-1] if table.endswith('s') else table} instead"
+
+
+SQLITE = Dialect()
+POSTGRESQL = PostgresDialect()

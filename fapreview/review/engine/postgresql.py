@@ -1,0 +1,236 @@
+"""The review database on a PostgreSQL server, through psycopg 3, for a panel spread over machines.
+
+The same discipline as the SQLite file, by the server's means:
+
+* One connection in autocommit mode; every store method is one explicit transaction (``BEGIN``
+  ... ``COMMIT``; reads ``REPEATABLE READ, READ ONLY``, so that several queries see one
+  snapshot). A call returns only after ``COMMIT`` was acknowledged, so what it returned is stored.
+* A serialisation failure or a deadlock reruns the whole transaction (within the patience).
+* A connection found dead when a transaction begins (the server was restarted since the last
+  call) is replaced at once, since nothing of that transaction was sent; lost later, the call
+  raises :class:`~fapreview.review.errors.StoreUnavailableError` (one line, saying what to do)
+  and the next call reconnects. A verdict retried with the same UUID is then stored once.
+* The schema is made and migrated by ``fapreview db init-server`` (:mod:`fapreview.review.rights`)
+  as the database's owner; opening checks it is there and current, and never changes it.
+* Other machines' commits are heard through ``LISTEN``/``NOTIFY`` (:mod:`.pg_listen`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import psycopg
+from psycopg import pq
+from psycopg.conninfo import conninfo_to_dict
+
+from ..db import PATIENCE
+from ..errors import NotAStoreError, StoreError
+from ..schema import MIGRATIONS, Migration, append_only_tables, record_step, too_new
+from .base import Engine, Tx
+from .dialect import POSTGRESQL
+from .location import ServerUrl, mask
+from .pg_errors import connect_error, is_lost, is_passing, reason, translate
+from .pg_listen import Listener, close_quietly
+
+#: ``COMMENT ON TABLE migrations`` of every fapreview database on a server (migrations/0001).
+MARKER = "fapreview review store"
+_DEFAULTS = {"connect_timeout": "10", "application_name": "fapreview", "keepalives_idle": "30",
+             "keepalives_interval": "10", "keepalives_count": "3"}
+_READ = "BEGIN ISOLATION LEVEL REPEATABLE READ, READ ONLY"
+_LOCK = "SELECT pg_advisory_xact_lock(hashtext('fapreview migrations'))"
+
+
+def connection_params(url: ServerUrl) -> dict[str, Any]:
+    """libpq's parameters for ``url``, with fapreview's defaults where the URL says nothing."""
+    try:
+        params: dict[str, Any] = dict(conninfo_to_dict(url.url))
+    except psycopg.Error as err:
+        raise StoreError(f"{mask(url.url)} is not a valid PostgreSQL URL ({reason(err)}); write "
+                         "postgresql://USER@HOST:PORT/DATABASE") from None
+    if "password" in params:
+        raise StoreError("the URL holds a password, and fapreview never takes one in a URL: put it "
+                         "in ~/.pgpass or $PGPASSWORD")
+    return {**_DEFAULTS, **params}
+
+
+class Database(Engine):
+    """One connection to a checked, current review database on a server."""
+
+    engine = "postgresql"
+    dialect = POSTGRESQL
+    driver_errors = (psycopg.Error,)
+
+    def __init__(self, url: ServerUrl, readonly: bool = False, patience: float = PATIENCE) -> None:
+        super().__init__(url.url, None, readonly, patience)
+        self._params = connection_params(url)
+        self._conn: psycopg.Connection | None = None
+        self._own_pids: set[int] = set()
+        self._role: str | None = None
+        self._listener = Listener(self._new_connection, lambda: self._own_pids)
+
+    @classmethod
+    def open(cls, url: ServerUrl, *, readonly: bool = False, patience: float = PATIENCE,
+             migrations: tuple[Migration, ...] = MIGRATIONS) -> Database:
+        """Connect and check that the database holds a current fapreview schema."""
+        db = cls(url, readonly, patience)
+        try:
+            version = db.inspect()
+            latest = migrations[-1].version
+            if version is None:
+                raise StoreError(f"{db.location} holds no review yet: its owner runs `fapreview db "
+                                 f"init-server {db.location}` first")
+            if version > latest:
+                raise too_new(db.location, version, "database")
+            if version < latest:
+                raise StoreError(
+                    f"{db.location} has schema version {version} and this fapreview needs {latest}: "
+                    f"the database's owner migrates it with `fapreview db init-server {db.location}`")
+        except BaseException:
+            db.close()
+            raise
+        return db
+
+    def inspect(self) -> int | None:
+        """The schema version of a fapreview database, None for an empty database; a database of
+        another program is refused."""
+        def look(tx: Tx) -> tuple[Any, ...]:
+            return tx.execute(
+                "SELECT obj_description(to_regclass('migrations'), 'pg_class'), current_user,"
+                " (SELECT count(*) FROM pg_tables WHERE schemaname = current_schema())").fetchone()
+
+        marker, self._role, tables = self.read(look, doing="opening")
+        if marker == MARKER:
+            return self.schema_version
+        if tables:
+            raise NotAStoreError(f"{self.location} is a database of another program ({tables} "
+                                 "tables, no fapreview schema); fapreview leaves it alone")
+        return None
+
+    # -- connections ----------------------------------------------------------------------------
+
+    def _new_connection(self) -> psycopg.Connection:
+        try:
+            conn = psycopg.connect(**self._params, autocommit=True)
+            conn.execute(f"SET lock_timeout = {int(self.patience * 1000)}")
+        except psycopg.Error as err:
+            raise connect_error(err, self.location) from None
+        return conn
+
+    def _connection(self) -> psycopg.Connection:
+        """The live connection, a new one if there is none (or it was lost)."""
+        if self._conn is None or self._conn.closed:
+            self._conn = self._new_connection()
+            self._own_pids.add(self._conn.info.backend_pid)
+        return self._conn
+
+    def _drop(self) -> None:
+        close_quietly(self._conn)
+        self._conn = None
+
+    # -- transactions ---------------------------------------------------------------------------
+
+    def begin(self, write: bool) -> Tx:
+        statement = "BEGIN" if write else _READ
+        conn = self._connection()
+        try:
+            conn.execute(statement)
+        except psycopg.Error as err:
+            if not is_lost(err, conn):
+                raise
+            self._drop()  # dead since the last call (a server restart): nothing was sent yet
+            conn = self._connection()
+            conn.execute(statement)
+        return Tx(conn, POSTGRESQL, self.location)
+
+    def _commit(self) -> None:
+        assert self._conn is not None
+        self._conn.execute("COMMIT")
+
+    def _rollback(self) -> None:
+        conn = self._conn
+        if conn is None or conn.closed:
+            return
+        if conn.info.transaction_status == pq.TransactionStatus.IDLE:
+            return
+        try:
+            conn.execute("ROLLBACK")
+        except psycopg.Error:
+            self._drop()
+
+    def passing(self, err: BaseException) -> bool:
+        return is_passing(err)
+
+    def translate(self, err: BaseException, doing: str) -> StoreError:
+        lost = is_lost(err, self._conn)
+        if lost:
+            self._drop()
+        return translate(err, self.location, doing, self._role, self.patience, lost)
+
+    # -- schema -------------------------------------------------------------------------------
+
+    @property
+    def schema_version(self) -> int:
+        return self.read(lambda tx: int(tx.execute(
+            "SELECT coalesce(max(version), 0) FROM migrations").fetchone()[0]))
+
+    @property
+    def role(self) -> str | None:
+        return self._role
+
+    def migrate(self, migrations: tuple[Migration, ...] = MIGRATIONS) -> int:
+        """Bring the schema up to the latest, one transaction per step under an advisory lock (two
+        owners migrating at once do it once); the version reached."""
+        for step in migrations:
+            try:
+                self.write(lambda tx, step=step: _apply(tx, step),
+                           doing=f"migrating (step {step.version}, {step.name})")
+            except StoreError as err:
+                raise StoreError(f"migration to schema {step.version} ({step.name}) failed, the "
+                                 f"database stays at the previous version: {err}") from err
+        return self.schema_version
+
+    # -- maintenance ----------------------------------------------------------------------------
+
+    def data_version(self) -> int:
+        return self._listener.version()
+
+    def wait_for_change(self, timeout: float, since: int) -> bool:
+        return self._listener.wait(timeout, since)
+
+    def integrity_problems(self) -> list[str]:
+        """What keeps the log a record on a server: its append-only triggers and row-level
+        security, present and enabled (the server itself enforces keys and checks)."""
+        def run(tx: Tx) -> list[str]:
+            problems = []
+            for table in append_only_tables():
+                found = {name for (name,) in tx.execute(
+                    "SELECT tgname FROM pg_trigger WHERE tgrelid = to_regclass(?) AND tgenabled != 'D'",
+                    (table,))}
+                for event in ("update", "delete", "truncate"):
+                    if f"{table}_no_{event}" not in found:
+                        problems.append(f"the trigger {table}_no_{event} that keeps {table} "
+                                        "append-only is missing or disabled")
+                secured = tx.execute("SELECT relrowsecurity FROM pg_class WHERE oid = to_regclass(?)",
+                                     (table,)).fetchone()
+                if not (secured and secured[0]):
+                    problems.append(f"row-level security is off on {table}")
+            return problems
+
+        return self.read(run, doing="checking")
+
+    def close(self) -> None:
+        with self._lock:
+            self._listener.close()
+            self._drop()
+
+
+def _apply(tx: Tx, step: Migration) -> None:
+    tx.execute(_LOCK)
+    exists = tx.execute("SELECT to_regclass('migrations') IS NOT NULL").fetchone()[0]
+    current = int(tx.execute("SELECT coalesce(max(version), 0) FROM migrations").fetchone()[0]) if exists else 0
+    if current >= step.version:
+        return
+    if current != step.version - 1:
+        raise StoreError(f"{tx.location}: schema {current} cannot be migrated by step {step.version}")
+    tx.raw.execute(POSTGRESQL.render(step.sql))  # a script: no parameters, so no placeholders
+    record_step(tx, step)
