@@ -1,12 +1,88 @@
-"""Fixtures of the store tests: a fresh database file per test."""
+"""Fixtures of the store tests: a fresh database per test, on each engine.
+
+``store`` (and ``target``, ``new_target``) run every test that takes them twice: on a new SQLite
+file and on a new database of a real PostgreSQL server. The server is a throwaway cluster started
+once per session (``pg_server.py``); each test's database is a copy of a template that
+``fapreview db init-server`` prepared, dropped when the test ends. A test about files alone pins
+the engine: ``@pytest.mark.parametrize("engine", ["sqlite"], indirect=True)``.
+"""
 
 from __future__ import annotations
 
+import itertools
+import os
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
 
+from pg_server import Server
 from fapreview.review.store import Store
+
+ENGINES = ("sqlite", "postgresql")
+TEMPLATE = "fapreview_template"
+#: A role that must give a password (scram-sha-256), for the tests of ~/.pgpass and $PGPASSWORD.
+PASSWORD_ROLE = "pwuser"
+
+
+class Panel:
+    """The session's server: fresh databases copied from the prepared template."""
+
+    def __init__(self, server: Server) -> None:
+        self.server = server
+        self._names = itertools.count()
+
+    def new_database(self, template: str | None = TEMPLATE) -> str:
+        """A new database (a prepared review store unless ``template`` is None); its name."""
+        name = f"t{os.getpid()}_{next(self._names)}"
+        self.server.create_database(name, template)
+        return name
+
+    def url(self, database: str, role: str | None = None) -> str:
+        return self.server.url(database) if role is None else self.server.url(database, role)
+
+
+@pytest.fixture(scope="session")
+def pg() -> Iterator[Panel]:
+    """A real PostgreSQL server for the session (never skipped: a missing server is an error)."""
+    from fapreview.review.rights import init_server
+    server = Server(password_roles=(PASSWORD_ROLE,))
+    try:
+        server.start()
+        init_server(server.create_database(TEMPLATE))
+        yield Panel(server)
+    finally:
+        server.remove()
+
+
+@pytest.fixture(params=ENGINES)
+def engine(request: pytest.FixtureRequest) -> str:
+    return request.param
+
+
+@pytest.fixture
+def new_target(engine: str, tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[Callable[[], str | Path]]:
+    """Makes fresh, empty review stores of this test's engine: a path or a server URL."""
+    made: list[str] = []
+    count = itertools.count()
+
+    def make() -> str | Path:
+        if engine == "sqlite":
+            return tmp_path / f"reviews{next(count) or ''}.sqlite3"
+        panel: Panel = request.getfixturevalue("pg")
+        made.append(panel.new_database())
+        return panel.url(made[-1])
+
+    yield make
+    if made:
+        panel = request.getfixturevalue("pg")
+        for name in made:
+            panel.server.drop_database(name)
+
+
+@pytest.fixture
+def target(new_target: Callable[[], str | Path]) -> str | Path:
+    return new_target()
 
 
 @pytest.fixture
@@ -15,6 +91,6 @@ def db_path(tmp_path: Path) -> Path:
 
 
 @pytest.fixture
-def store(db_path: Path):
-    with Store.open(db_path) as s:
+def store(target: str | Path) -> Iterator[Store]:
+    with Store.open(target) as s:
         yield s

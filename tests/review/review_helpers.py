@@ -59,3 +59,21 @@ def sha256(path: Path) -> str:
 def snapshot(folder: Path) -> dict[str, str]:
     """Every file under ``folder`` (hidden ones too) -> its hash."""
     return {str(p.relative_to(folder)): sha256(p) for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def raw_connection(store: Any) -> Any:
+    """A plain driver connection to ``store``'s database, behind the store's back (autocommit):
+    sqlite3 for a file, psycopg for a server (as the store's own role)."""
+    if store.engine == "sqlite":
+        import sqlite3
+        return sqlite3.connect(store.path, isolation_level=None)
+    import psycopg
+    return psycopg.connect(store.location, autocommit=True)
+
+
+def raw_errors() -> tuple[type[BaseException], ...]:
+    """What either driver raises for a statement the database refuses."""
+    import sqlite3
+
+    import psycopg
+    return (sqlite3.DatabaseError, psycopg.Error)

@@ -1,20 +1,20 @@
-"""Real processes on one database file: a writer killed with SIGKILL loses nothing it reported
-stored, and two writers at once both get everything recorded with no "database is locked"."""
+"""Real processes on one database (a file, or a server's database): a writer killed with SIGKILL
+loses nothing it reported stored, and two writers at once both get everything recorded with no
+"database is locked"."""
 
 from __future__ import annotations
 
 import signal
-import sqlite3
 import subprocess
 from pathlib import Path
 
-from review_helpers import HERE, PYTHON, make_result
+from review_helpers import HERE, PYTHON, make_result, raw_connection
 from fapreview.review.store import Store
 
 WRITER = str(HERE / "verdict_writer.py")
 
 
-def _writer(db: Path, reviewer: str, count: int, candidates: int, start: Path | None = None) -> subprocess.Popen[str]:
+def _writer(db: Path | str, reviewer: str, count: int, candidates: int, start: Path | None = None) -> subprocess.Popen[str]:
     args = [PYTHON, WRITER, str(db), reviewer, str(count), str(candidates)] + ([str(start)] if start else [])
     return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1)
 
@@ -28,9 +28,10 @@ def _stored(lines: list[str]) -> list[tuple[int, str, str, str]]:
     return out
 
 
-def test_sigkill_mid_way_loses_nothing_reported(db_path: Path) -> None:
+def test_sigkill_mid_way_loses_nothing_reported(target: Path | str) -> None:
     """Three writers killed at different points; every line a writer printed (after its commit)
     names a verdict that is in the database, and at most the one in flight is unreported."""
+    db_path = target
     with Store.open(db_path) as store:
         store.add_result(make_result(candidates=5, samples=2), "anna")
     reported: list[tuple[int, str, str, str]] = []
@@ -47,9 +48,10 @@ def test_sigkill_mid_way_loses_nothing_reported(db_path: Path) -> None:
         assert proc.returncode == -signal.SIGKILL
         reported += _stored(lines + rest.splitlines())
     assert len(reported) >= 1 + 25 + 60
-    conn = sqlite3.connect(db_path)
+    conn = raw_connection(store)
     try:
-        assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+        if store.engine == "sqlite":  # a server checks itself; its check is store.check() below
+            assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
         stored = {r[0]: r[1:] for r in conn.execute("SELECT id, verdict, comment FROM verdicts")}
     finally:
         conn.close()
@@ -61,7 +63,8 @@ def test_sigkill_mid_way_loses_nothing_reported(db_path: Path) -> None:
         assert store.check().ok
 
 
-def test_two_writers_at_once_record_everything(db_path: Path, tmp_path: Path) -> None:
+def test_two_writers_at_once_record_everything(target: Path | str, tmp_path: Path) -> None:
+    db_path = target
     with Store.open(db_path) as store:
         store.add_result(make_result(candidates=10, samples=2), "anna")
     start = tmp_path / "go"

@@ -148,6 +148,7 @@ except ExportError as err:
 """
 
 
+@pytest.mark.parametrize("engine", ["sqlite"], indirect=True)  # about files, not the engine
 @pytest.mark.parametrize("existing", [False, True])
 def test_a_full_disk_leaves_no_partial_files(judged: Store, tmp_path: Path, existing: bool) -> None:
     """RLIMIT_FSIZE caps every file this process writes: the small .fap files fit, profiles.json
@@ -172,6 +173,7 @@ def test_a_full_disk_leaves_no_partial_files(judged: Store, tmp_path: Path, exis
     assert (snapshot(out) if existing else {}) == before
 
 
+@pytest.mark.parametrize("engine", ["sqlite"], indirect=True)
 def test_a_real_full_disk(judged: Store, tmp_path: Path) -> None:
     """The same on a small tmpfs (needs root and mount; skipped elsewhere)."""
     mount = tmp_path / "tiny"

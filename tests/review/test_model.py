@@ -4,9 +4,6 @@ log only grows."""
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path
-
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -26,10 +23,11 @@ ops = st.lists(
 )
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(ops)
-def test_store_matches_an_undo_stack_model(sequence: list[tuple[str, ...]]) -> None:
-    with tempfile.TemporaryDirectory() as tmp, Store.open(Path(tmp) / "m.sqlite3") as store:
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(sequence=ops)
+def test_store_matches_an_undo_stack_model(new_target, sequence: list[tuple[str, ...]]) -> None:
+    with Store.open(new_target()) as store:  # a fresh database per example, on either engine
         store.add_result(make_result(candidates=2, samples=2), "anna")
         current: dict[tuple[str, Target], str | None] = {}
         stacks: dict[str, list[tuple[Target, str | None]]] = {r: [] for r in REVIEWERS}

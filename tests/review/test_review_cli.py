@@ -21,8 +21,8 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
 
 
 def test_headless_review_session(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                 monkeypatch: pytest.MonkeyPatch) -> None:
-    db = str(tmp_path / "r.sqlite3")
+                                 monkeypatch: pytest.MonkeyPatch, target: Path | str) -> None:
+    db = str(target)  # a new file, or a prepared server database
     monkeypatch.setenv("FAPREVIEW_REVIEWER", "anna")
     code, out, _ = run(capsys, "review", "add", "depressed", "--samples", "2", "--db", db)
     assert code == 0 and "request 1: depressed, 4 candidates" in out

@@ -3,12 +3,11 @@ status, render cache, and the round trip back to the core's objects."""
 
 from __future__ import annotations
 
-import sqlite3
 from dataclasses import replace
 
 import pytest
 
-from review_helpers import make_result, result_dict
+from review_helpers import make_result, raw_connection, raw_errors, result_dict
 from fapreview.core.datafile import dumps
 from fapreview.core.errors import FapreviewError
 from fapreview.core.generate import Options, Request, generate
@@ -90,9 +89,9 @@ def test_latest_verdict_per_reviewer_counts_and_history_stays(store: Store) -> N
 def test_verdicts_cannot_be_edited_or_deleted_in_place(store: Store) -> None:
     store.add_result(make_result(), "anna")
     store.record_verdict("anna", "1", "approve")
-    conn = sqlite3.connect(store.path)
+    conn = raw_connection(store)  # even the database's owner, on a server
     for sql in ("UPDATE verdicts SET verdict = 'reject'", "DELETE FROM verdicts"):
-        with pytest.raises(sqlite3.DatabaseError, match="append-only"):
+        with pytest.raises(raw_errors(), match="append-only"):
             conn.execute(sql)
     assert conn.execute("SELECT verdict FROM verdicts").fetchall() == [("approve",)]
     conn.close()
@@ -188,12 +187,12 @@ def test_render_cache(store: Store) -> None:
     assert store.clear_render_cache() == 1
 
 
-def test_two_store_objects_on_one_file_see_each_other(db_path) -> None:
-    with Store.open(db_path) as a, Store.open(db_path) as b:
+def test_two_store_objects_on_one_file_see_each_other(target) -> None:
+    with Store.open(target) as a, Store.open(target) as b:
         a.add_result(make_result(), "anna")
         b.record_verdict("bob", "1", "approve")
         assert a.status("1") == "approved"
-        with Store.open(db_path, readonly=True) as r:
+        with Store.open(target, readonly=True) as r:
             assert [c.status for c in r.candidates()] == ["approved", "pending"]
             with pytest.raises(StoreError, match="read-only"):
                 r.record_verdict("anna", "1", "approve")
@@ -217,7 +216,7 @@ def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
     store.record_verdict("anna", "1", "approve")
     store.record_verdict("bob", "1/0", "reject")
     assert store.check().problems == ()
-    conn = sqlite3.connect(store.path, isolation_level=None)  # damage the derived table
+    conn = raw_connection(store)  # damage the derived table
     conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")  # behind the store's back
     conn.close()
     problems = store.check().problems
@@ -247,6 +246,7 @@ def test_data_version_moves_only_for_other_connections_writes(store: Store) -> N
     v0 = store.data_version()
     store.add_result(make_result(), "ann")
     assert store.data_version() == v0
-    with Store.open(store.path) as other:
+    with Store.open(store.location) as other:
         other.record_verdict("bob", Target(store.candidates()[0].id, None), "approve")
+    store.wait_for_change(5.0, since=v0)  # a server's notification takes a moment to arrive
     assert store.data_version() != v0

@@ -67,7 +67,7 @@ END;
 CREATE FUNCTION verdicts_keep_current() RETURNS trigger
 LANGUAGE plpgsql SECURITY DEFINER SET search_path FROM CURRENT AS $$
 DECLARE
-    target integer := coalesce(NEW.sample_id, 0);
+    target bigint := coalesce(NEW.sample_id, 0);
     previous text;
 BEGIN
     -- the reviewer's previous verdict on this target leaves the tally...
