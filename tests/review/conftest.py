@@ -10,36 +10,15 @@ the engine: ``@pytest.mark.parametrize("engine", ["sqlite"], indirect=True)``.
 from __future__ import annotations
 
 import itertools
-import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
 
-from pg_server import Server
+from pg_server import PASSWORD_ROLE, TEMPLATE, Panel, Server
 from fapreview.review.store import Store
 
 ENGINES = ("sqlite", "postgresql")
-TEMPLATE = "fapreview_template"
-#: A role that must give a password (scram-sha-256), for the tests of ~/.pgpass and $PGPASSWORD.
-PASSWORD_ROLE = "pwuser"
-
-
-class Panel:
-    """The session's server: fresh databases copied from the prepared template."""
-
-    def __init__(self, server: Server) -> None:
-        self.server = server
-        self._names = itertools.count()
-
-    def new_database(self, template: str | None = TEMPLATE) -> str:
-        """A new database (a prepared review store unless ``template`` is None); its name."""
-        name = f"t{os.getpid()}_{next(self._names)}"
-        self.server.create_database(name, template)
-        return name
-
-    def url(self, database: str, role: str | None = None) -> str:
-        return self.server.url(database) if role is None else self.server.url(database, role)
 
 
 @pytest.fixture(scope="session")

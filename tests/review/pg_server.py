@@ -12,6 +12,7 @@ row-level security want (connect as each reviewer's role), except the roles name
 
 from __future__ import annotations
 
+import itertools
 import os
 import pwd
 import re
@@ -23,6 +24,10 @@ from pathlib import Path
 from urllib.parse import quote
 
 ADMIN = "fapadmin"
+#: The database the test session's ``init-server`` prepares, which each test's database copies.
+TEMPLATE = "fapreview_template"
+#: A role that must give a password (scram-sha-256), for the tests of ~/.pgpass and $PGPASSWORD.
+PASSWORD_ROLE = "pwuser"
 
 
 def find_bin() -> Path:
@@ -114,3 +119,20 @@ def quote_role(name: str) -> str:
 def _has_c_utf8() -> bool:
     done = subprocess.run(["locale", "-a"], capture_output=True, text=True)
     return any(line.lower() in ("c.utf8", "c.utf-8") for line in done.stdout.splitlines())
+
+
+class Panel:
+    """The test session's server: fresh databases copied from the prepared template."""
+
+    def __init__(self, server: Server) -> None:
+        self.server = server
+        self._names = itertools.count()
+
+    def new_database(self, template: str | None = TEMPLATE) -> str:
+        """A new database (a prepared review store unless ``template`` is None); its name."""
+        name = f"t{os.getpid()}_{next(self._names)}"
+        self.server.create_database(name, template)
+        return name
+
+    def url(self, database: str, role: str | None = None) -> str:
+        return self.server.url(database) if role is None else self.server.url(database, role)

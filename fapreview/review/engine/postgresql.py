@@ -50,6 +50,10 @@ def connection_params(url: ServerUrl) -> dict[str, Any]:
     if "password" in params:
         raise StoreError("the URL holds a password, and fapreview never takes one in a URL: put it "
                          "in ~/.pgpass or $PGPASSWORD")
+    port = str(params.get("port", ""))
+    if port and not all(p.strip().isdigit() for p in port.split(",")):
+        raise StoreError(f"{mask(url.url)} is not a valid PostgreSQL URL (its port {port!r} is not a "
+                         "number); write postgresql://USER@HOST:PORT/DATABASE")
     return {**_DEFAULTS, **params}
 
 
