@@ -1,11 +1,18 @@
-"""Benchmark of the review store (not a timed test): prints figures and their ratio to a baseline
-measured side by side in the same run, since these machines are shared and noisy.
+"""Benchmark of the review store on both engines (not a timed test): prints figures and their ratio
+to a baseline measured side by side in the same run, since these machines are shared and noisy.
 
-* Recording one verdict with durable settings (WAL, synchronous=FULL, one transaction each),
-  against the floor of a bare durable SQLite commit of one row in the same folder. Target: median
-  under 5 ms.
+* Recording one verdict, durable (SQLite: WAL, synchronous=FULL; PostgreSQL: fsync and
+  synchronous_commit on, the server's defaults), median p50 and p99, against the floor of a bare
+  INSERT + COMMIT of one row on the same engine (PostgreSQL: on the store's own connection:
+  BEGIN, INSERT, COMMIT, as psycopg sends an INSERT and a commit; a single autocommitted INSERT,
+  which is how the store sends a verdict, is shown too). Targets: SQLite median under 5 ms;
+  PostgreSQL p50 at most 1.5 x its bare INSERT + COMMIT. The ratio depends on how long the disk
+  takes to flush a commit: a slow flush hides the store's own work.
 * Listing 10,000 candidates with their review status (majority policy, 4 samples each, ~20,000
   verdicts), against a bare SELECT of the same rows without status. Target: under 100 ms.
+
+PostgreSQL runs on a throwaway cluster in /tmp (``tests/review/pg_server.py``: Debian's
+``postgresql`` package, a Unix socket only), started and removed by the benchmark.
 
 Run: ``.venv/bin/python -m tools.bench_store`` (or ``make bench``); ``--quick`` for a smaller run.
 """
@@ -13,6 +20,7 @@ Run: ``.venv/bin/python -m tools.bench_store`` (or ``make bench``); ``--quick`` 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import random
 import sqlite3
 import statistics
@@ -29,7 +37,9 @@ from fapreview.review.db import utc_now
 from fapreview.review.store import Store
 
 VERDICT_TARGET_MS = 5.0
+VERDICT_TARGET_RATIO = 1.5
 LIST_TARGET_MS = 100.0
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _result(request: int, candidates: int, samples: int) -> Result:
@@ -55,13 +65,95 @@ def _ms(fn: Callable[[], object]) -> float:
 
 
 def _summary(times: list[float]) -> str:
-    q = statistics.quantiles(times, n=10)
-    return f"median {statistics.median(times):7.3f} ms  p90 {q[-1]:7.3f} ms"
+    q = statistics.quantiles(times, n=100)
+    return f"p50 {statistics.median(times):7.3f} ms  p90 {q[89]:7.3f} ms  p99 {q[98]:7.3f} ms"
 
 
-def bench_verdicts(folder: Path, n: int) -> tuple[float, float]:
-    store = Store.open(folder / "verdicts.sqlite3")
+def bench_verdicts(store: Store, baseline: Callable[[], object], n: int, engine: str,
+                   floor: Callable[[], object] | None = None) -> float:
+    """Interleaved, so both see the same disk and the same neighbours; the ratio of the p50s.
+    ``floor``: a single autocommitted INSERT (one message), shown beside the baseline."""
     store.add_result(_result(0, 50, 2), "anna")
+    verdicts = ("approve", "reject", "skip")
+    store_times, base_times, floor_times = [], [], []
+    for i in range(n):
+        target = f"{i % 50 + 1}" if i % 2 else f"{i % 50 + 1}/{i % 2}"
+        store_times.append(_ms(lambda: store.record_verdict(f"r{i % 3}", target, verdicts[i % 3], "c", 1.0)))
+        base_times.append(_ms(baseline))
+        if floor is not None:
+            floor_times.append(_ms(floor))
+    s, b = statistics.median(store_times), statistics.median(base_times)
+    ok = s < VERDICT_TARGET_MS if engine == "sqlite" else s / b <= VERDICT_TARGET_RATIO
+    goal = f"median < {VERDICT_TARGET_MS:g} ms" if engine == "sqlite" else f"p50 <= {VERDICT_TARGET_RATIO}x"
+    print(f"record one verdict ({engine:<10})  store    {_summary(store_times)}")
+    print(f"                                 baseline {_summary(base_times)}   (bare INSERT + COMMIT)")
+    if floor_times:
+        print(f"                                 floor    {_summary(floor_times)}   (one autocommitted "
+              f"INSERT: {s / statistics.median(floor_times):4.2f}x)")
+    print(f"                                 ratio {s / b:5.2f}x (p99 {_p99(store_times) / _p99(base_times):4.2f}x); "
+          f"target {goal}: {'OK' if ok else 'MISSED'}")
+    return s if engine == "sqlite" else s / b
+
+
+def _p99(times: list[float]) -> float:
+    return statistics.quantiles(times, n=100)[98]
+
+
+def fill(store: Store, candidates: int, rng: random.Random) -> tuple[list[int], int]:
+    """10,000 candidates in requests of 100 and two verdicts each on average (bulk, set-up only)."""
+    for r in range(candidates // 100):
+        store.add_result(_result(r, 100, 4), "anna")
+    for name in ("anna", "bob", "carl"):
+        store.ensure_reviewer(name)
+
+    def bulk(tx: Any) -> tuple[list[int], int]:
+        reviewers = [r[0] for r in tx.execute("SELECT id FROM reviewers")]
+        samples = {(c, i): s for s, c, i in tx.execute("SELECT id, candidate_id, idx FROM samples")}
+        ids = [r[0] for r in tx.execute("SELECT id FROM candidates ORDER BY id")]
+        rows = []
+        for cid in ids:
+            for who in rng.sample(reviewers, 2):
+                sample = rng.choice([None, None, 0, 1])
+                rows.append((who, cid, None if sample is None else samples[cid, sample],
+                             rng.choice(("approve", "reject", "skip")), utc_now()))
+        tx.executemany("INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict,"
+                       " created) VALUES (?, ?, ?, 'verdict', ?, ?)", rows)
+        return ids, len(rows)
+
+    return store.db.write(bulk)
+
+
+def bench_listing(reader: Store, ids: list[int], verdicts: int, runs: int, engine: str) -> float:
+    rng = random.Random(2)
+
+    def baseline() -> list[Any]:
+        return reader.db.read(lambda tx: tx.execute(
+            "SELECT c.id, c.request_id, c.key, q.term, c.pair_a1, c.pair_a2, c.k, c.l"
+            " FROM candidates c JOIN requests q ON q.id = c.request_id ORDER BY c.id").fetchall())
+
+    listed = reader.candidates()
+    assert len(listed) == len(ids), len(listed)
+    store_times, base_times = [], []
+    for _ in range(runs):
+        store_times.append(_ms(reader.candidates))
+        base_times.append(_ms(baseline))
+    filtered = [_ms(lambda: reader.candidates(status="approved")) for _ in range(max(3, runs // 3))]
+    detail = [_ms(lambda: reader.candidate(rng.choice(ids))) for _ in range(runs)]
+    window = [_ms(lambda: reader.statuses("anna")) for _ in range(max(3, runs // 3))]
+    s, b = statistics.median(store_times), statistics.median(base_times)
+    counts = {st: sum(1 for r in listed if r.status == st) for st in ("approved", "rejected", "pending")}
+    print(f"list {len(ids)} + status ({engine:<10})  store    median {s:7.3f} ms   {counts}, {verdicts} verdicts")
+    print(f"                                 baseline median {b:7.3f} ms   (bare SELECT, no status)")
+    print(f"                                 ratio {s / b:5.2f}x; target < {LIST_TARGET_MS:g} ms: "
+          f"{'OK' if s < LIST_TARGET_MS else 'MISSED'}")
+    print(f"list --status approved           store    median {statistics.median(filtered):7.3f} ms")
+    print(f"one candidate's details          store    median {statistics.median(detail):7.3f} ms")
+    print(f"statuses of all candidates and samples (a window's list, {len(ids) * 5} targets)"
+          f"  median {statistics.median(window):7.3f} ms")
+    return s
+
+
+def run_sqlite(folder: Path, n: int, runs: int) -> bool:
     base = sqlite3.connect(folder / "baseline.sqlite3", isolation_level=None)
     base.execute("PRAGMA journal_mode = WAL")
     base.execute("PRAGMA synchronous = FULL")
@@ -72,95 +164,75 @@ def bench_verdicts(folder: Path, n: int) -> tuple[float, float]:
         base.execute("INSERT INTO t (v, at) VALUES (?, ?)", ("approve", utc_now()))
         base.execute("COMMIT")
 
-    verdicts = ("approve", "reject", "skip")
-    store_times, base_times = [], []
-    for i in range(n):  # interleaved, so both see the same disk and the same neighbours
-        target = f"{i % 50 + 1}" if i % 2 else f"{i % 50 + 1}/{i % 2}"
-        store_times.append(_ms(lambda: store.record_verdict(f"r{i % 3}", target, verdicts[i % 3], "c", 1.0)))
-        base_times.append(_ms(baseline))
-    store.close()
+    with Store.open(folder / "verdicts.sqlite3") as store:
+        verdict_ms = bench_verdicts(store, baseline, n, "sqlite")
     base.close()
-    s, b = statistics.median(store_times), statistics.median(base_times)
-    print(f"record one verdict (durable)     store    {_summary(store_times)}")
-    print(f"                                 baseline {_summary(base_times)}   (bare durable commit)")
-    print(f"                                 ratio {s / b:5.2f}x; target median < {VERDICT_TARGET_MS:g} ms: "
-          f"{'OK' if s < VERDICT_TARGET_MS else 'MISSED'}")
-    return s, b
+    with Store.open(folder / "listing.sqlite3") as store:
+        ids, count = fill(store, 10_000, random.Random(1))
+    with Store.open(folder / "listing.sqlite3", readonly=True) as reader:
+        list_ms = bench_listing(reader, ids, count, runs, "sqlite")
+    return verdict_ms < VERDICT_TARGET_MS and list_ms < LIST_TARGET_MS
 
 
-def bench_listing(folder: Path, candidates: int, runs: int) -> tuple[float, float]:
-    path = folder / "listing.sqlite3"
-    store = Store.open(path)
-    per_request = 100
-    for r in range(candidates // per_request):
-        store.add_result(_result(r, per_request, 4), "anna")
-    store.close()
-    rng = random.Random(1)
-    verdicts = ("approve", "reject", "skip")
-    conn = sqlite3.connect(path, isolation_level=None)  # set-up only: bulk verdicts at once
-    conn.execute("BEGIN")
-    ids = [r[0] for r in conn.execute("SELECT id FROM candidates")]
-    for name in ("anna", "bob", "carl"):
-        conn.execute("INSERT OR IGNORE INTO reviewers (name, created) VALUES (?, ?)", (name, utc_now()))
-    reviewers = [r[0] for r in conn.execute("SELECT id FROM reviewers")]
-    rows = []
-    for cid in ids:
-        for who in rng.sample(reviewers, 2):
-            sample = rng.choice([None, None, 0, 1])
-            sid = None if sample is None else conn.execute(
-                "SELECT id FROM samples WHERE candidate_id = ? AND idx = ?", (cid, sample)).fetchone()[0]
-            rows.append((who, cid, sid, rng.choice(verdicts), utc_now()))
-    conn.executemany("INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict,"
-                     " created) VALUES (?, ?, ?, 'verdict', ?, ?)", rows)
-    conn.execute("COMMIT")
-    conn.close()
+def run_postgres(n: int, runs: int) -> bool:
+    spec = importlib.util.spec_from_file_location("pg_server", ROOT / "tests" / "review" / "pg_server.py")
+    assert spec and spec.loader
+    pg_server = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pg_server)
+    from fapreview.review.rights import init_server
+    try:
+        server = pg_server.Server(settings=())  # the server's defaults: fsync and synchronous_commit on
+    except RuntimeError as err:
+        print(f"PostgreSQL: not measured ({err})")
+        return False
+    try:
+        server.start()
+        print(f"PostgreSQL {server.version} in {server.folder} (Unix socket, fsync on)")
+        urls = [server.create_database(name) for name in ("verdicts", "listing")]
+        for url in urls:
+            init_server(url)
+        with Store.open(urls[0]) as store:
+            store.db.write(lambda tx: tx.execute(
+                "CREATE TABLE bench_baseline (id BIGINT GENERATED BY DEFAULT AS IDENTITY PRIMARY KEY,"
+                " v TEXT, at TEXT)"))
 
-    reader = Store.open(path, readonly=True)
-    raw = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+            insert = "INSERT INTO bench_baseline (v, at) VALUES (?, ?)"
 
-    def baseline() -> list[Any]:
-        return raw.execute(
-            "SELECT c.id, c.request_id, c.key, q.term, c.pair_a1, c.pair_a2, c.k, c.l"
-            " FROM candidates c JOIN requests q ON q.id = c.request_id ORDER BY c.id").fetchall()
+            def baseline() -> None:  # BEGIN, INSERT, COMMIT: psycopg's INSERT + commit()
+                store.db.write(lambda tx: tx.execute(insert, ("approve", utc_now())))
 
-    listed = reader.candidates()
-    assert len(listed) == candidates, len(listed)
-    store_times, base_times = [], []
-    for _ in range(runs):
-        store_times.append(_ms(reader.candidates))
-        base_times.append(_ms(baseline))
-    filtered = [_ms(lambda: reader.candidates(status="approved")) for _ in range(max(3, runs // 3))]
-    detail = [_ms(lambda: reader.candidate(rng.choice(ids))) for _ in range(runs)]
-    window = [_ms(lambda: reader.statuses("anna")) for _ in range(max(3, runs // 3))]
-    reader.close()
-    raw.close()
-    s, b = statistics.median(store_times), statistics.median(base_times)
-    counts = {st: sum(1 for r in listed if r.status == st) for st in ("approved", "rejected", "pending")}
-    print(f"list {candidates} candidates + status store    {_summary(store_times)}   {counts}, {len(rows)} verdicts")
-    print(f"                                 baseline {_summary(base_times)}   (bare SELECT, no status)")
-    print(f"                                 ratio {s / b:5.2f}x; target < {LIST_TARGET_MS:g} ms: "
-          f"{'OK' if s < LIST_TARGET_MS else 'MISSED'}")
-    print(f"list --status approved           store    median {statistics.median(filtered):7.3f} ms")
-    print(f"one candidate's details          store    median {statistics.median(detail):7.3f} ms")
-    print(f"statuses of all candidates and samples (a window's list, {len(ids) * 5} targets)"
-          f"  median {statistics.median(window):7.3f} ms")
-    return s, b
+            def floor() -> None:
+                store.db.write_one(insert, ("approve", utc_now()))
+
+            ratio = bench_verdicts(store, baseline, n, "postgresql", floor)
+        with Store.open(urls[1]) as store:
+            ids, count = fill(store, 10_000, random.Random(1))
+        with Store.open(urls[1], readonly=True) as reader:
+            list_ms = bench_listing(reader, ids, count, runs, "postgresql")
+    finally:
+        server.remove()
+    return ratio <= VERDICT_TARGET_RATIO and list_ms < LIST_TARGET_MS
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (same sizes)")
-    parser.add_argument("--dir", help="where to put the databases (default: a temporary folder "
-                                      "on the same disk as the checkout, in .bench/)")
+    parser.add_argument("--engine", choices=("both", "sqlite", "postgresql"), default="both",
+                        help="measure one engine only (default: both, side by side)")
+    parser.add_argument("--dir", help="where to put the SQLite databases (default: a temporary "
+                                      "folder on the same disk as the checkout, in .bench/)")
     args = parser.parse_args(argv if argv is not None else [])
-    root = Path(args.dir) if args.dir else Path(__file__).resolve().parents[1] / ".bench"
+    root = Path(args.dir) if args.dir else ROOT / ".bench"
     root.mkdir(parents=True, exist_ok=True)
+    n, runs = (200, 5) if args.quick else (1000, 15)
     print(f"review store benchmark: SQLite {sqlite3.sqlite_version}, databases in {root}")
-    with tempfile.TemporaryDirectory(dir=root) as tmp:
-        folder = Path(tmp)
-        verdict_ms, _ = bench_verdicts(folder, 100 if args.quick else 500)
-        list_ms, _ = bench_listing(folder, 10_000, 5 if args.quick else 15)
-    return 0 if verdict_ms < VERDICT_TARGET_MS and list_ms < LIST_TARGET_MS else 1
+    ok = True
+    if args.engine != "postgresql":
+        with tempfile.TemporaryDirectory(dir=root) as tmp:
+            ok = run_sqlite(Path(tmp), n, runs)
+    if args.engine != "sqlite":
+        ok &= run_postgres(n, runs)
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -184,10 +184,13 @@ class Store:
         verdicts.check_verdict(verdict, seconds, comment)
         where = Target.parse(target)
         name = verdicts.check_name(reviewer)
-        uid = verdicts.check_uuid(uuid)
-        return self._db.write(
-            lambda tx: verdicts.record(tx, name, where, verdict, comment or None, seconds, uid),
-            doing="recording a verdict in")
+        args = verdicts.record_args(name, where, verdict, comment or None, seconds,
+                                    verdicts.check_uuid(uuid))
+        doing = "recording a verdict in"
+        row = self._db.write_one(verdicts.RECORD_SQL, args, doing)  # the usual case, at once
+        if row is not None:
+            return verdicts.recorded(args, row)
+        return self._db.write(lambda tx: verdicts.record(tx, args), doing)
 
     def undo(self, reviewer: str, *, uuid: str | uuids.UUID | None = None) -> VerdictRow | None:
         """Undo ``reviewer``'s latest verdict that is not undone yet, by appending a row that

@@ -87,10 +87,11 @@ def _latest(tx: Tx, reviewer: int, candidate_id: int,
     ).fetchone()
 
 
-# One statement, so that a verdict on a server costs one round trip: the reviewer, the target and
-# the verdict it supersedes are looked up by the INSERT itself. No row comes back when the UUID is
-# already stored, the reviewer is new or the target does not exist; record() then finds out which.
-_RECORD_SQL = (
+# One statement, so that a verdict on a server costs one round trip (Engine.write_one): the
+# reviewer, the target and the verdict it supersedes are looked up by the INSERT itself. No row
+# comes back when the UUID is already stored, the reviewer is new or the target does not exist;
+# record() then finds out which, in a transaction.
+RECORD_SQL = (
     "INSERT INTO verdicts (reviewer_id, candidate_id, sample_id, action, verdict, comment, seconds,"
     " created, supersedes, uuid)"
     " SELECT r.id, c.id, s.id, 'verdict', ?, CAST(? AS TEXT), CAST(? AS DOUBLE PRECISION), ?,"
@@ -104,27 +105,39 @@ _RECORD_SQL = (
 )
 
 
-def record(tx: Tx, name: str, target: Target, verdict: Verdict, comment: str | None,
-           seconds: float | None, uid: str) -> VerdictRow:
-    """Append ``name``'s verdict on ``target``; it supersedes their current one, if any. A UUID
-    already stored gives back its row (the same verdict sent again)."""
-    created = utc_now()
-    args = (verdict, comment, seconds, created, uid, target.candidate_id, target.sample_index, name,
-            int(target.is_sample))
-    row = tx.execute(_RECORD_SQL, args).fetchone()
-    if row is None:
+def record_args(name: str, target: Target, verdict: Verdict, comment: str | None,
+                seconds: float | None, uid: str) -> tuple[Any, ...]:
+    """The parameters of :data:`RECORD_SQL` (its time is taken now)."""
+    return (verdict, comment, seconds, utc_now(), uid, target.candidate_id, target.sample_index,
+            name, int(target.is_sample))
+
+
+def recorded(args: tuple[Any, ...], row: tuple[Any, ...]) -> VerdictRow:
+    """The row :data:`RECORD_SQL` stored, from its parameters and what it returned."""
+    verdict, comment, seconds, created, uid, candidate_id, index, name, _ = args
+    return VerdictRow(int(row[0]), name, Target(candidate_id, index), "verdict", verdict, comment,
+                      seconds, created, row[1], None, uid)
+
+
+def record(tx: Tx, args: tuple[Any, ...]) -> VerdictRow:
+    """Append a verdict (:func:`record_args`): it supersedes the reviewer's current one on the
+    target, if any. A UUID already stored gives back its row (the same verdict sent again)."""
+    row = tx.execute(RECORD_SQL, args).fetchone()
+    if row is not None:
+        return recorded(args, row)
+    verdict, _, _, _, uid, candidate_id, index, name, _ = args
+    target = Target(candidate_id, index)
+    stored = stored_row(tx, uid, name, target, "verdict", verdict)
+    if stored is not None:
+        return stored
+    reviewer_id(tx, name)
+    resolve(tx, target)
+    row = tx.execute(RECORD_SQL, args).fetchone()
+    if row is None:  # the same UUID was stored by another connection meanwhile
         stored = stored_row(tx, uid, name, target, "verdict", verdict)
-        if stored is not None:
-            return stored
-        reviewer_id(tx, name)
-        resolve(tx, target)
-        row = tx.execute(_RECORD_SQL, args).fetchone()
-        if row is None:  # the same UUID was stored by another connection meanwhile
-            stored = stored_row(tx, uid, name, target, "verdict", verdict)
-            assert stored is not None
-            return stored
-    return VerdictRow(int(row[0]), name, target, "verdict", verdict, comment, seconds, created,
-                      row[1], None, uid)
+        assert stored is not None
+        return stored
+    return recorded(args, row)
 
 
 def stored_row(tx: Tx, uid: str, name: str, target: Target | None, action: str,

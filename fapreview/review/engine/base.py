@@ -78,6 +78,13 @@ class Engine(ABC):
             raise ReadOnlyStoreError(f"{self.location} was opened read-only; {doing} it is not possible")
         return self._transaction(fn, doing, write=True)
 
+    def write_one(self, sql: str, args: Sequence[Any], doing: str = "writing to") -> Any:
+        """Run one statement of the review SQL as a transaction of its own and return its first
+        row (None if it gives none). The statement must be safe to run twice (the verdict's
+        insert is, by its UUID): an engine may send it again after a lost connection. A server
+        runs it in a single round trip."""
+        return self.write(lambda tx: tx.execute(sql, args).fetchone(), doing)
+
     def read(self, fn: Callable[[Tx], T], doing: str = "reading") -> T:
         """Run ``fn`` in one read transaction, so that several queries see one snapshot."""
         return self._transaction(fn, doing, write=False)

@@ -17,6 +17,9 @@ The same discipline as the SQLite file, by the server's means:
 
 from __future__ import annotations
 
+import itertools
+import time
+from collections.abc import Sequence
 from typing import Any
 
 import psycopg
@@ -145,6 +148,30 @@ class Database(Engine):
             conn = self._connection()
             conn.execute(statement)
         return Tx(conn, POSTGRESQL, self.location)
+
+    def write_one(self, sql: str, args: Sequence[Any], doing: str = "writing to") -> Any:
+        """One statement in autocommit: the server commits it before it answers, so the answer
+        is the acknowledgement, and a verdict costs one round trip. A connection lost on the way
+        is replaced and the statement sent once more (it is safe to run twice)."""
+        if self.readonly:
+            return super().write_one(sql, args, doing)  # refused there, with the message
+        text = POSTGRESQL.sql(sql)
+        with self._lock:
+            deadline = time.monotonic() + self.patience
+            for attempt in itertools.count():
+                conn = self._connection()
+                try:
+                    cursor = conn.execute(text, args)
+                    return cursor.fetchone() if cursor.description else None
+                except psycopg.Error as err:
+                    if is_lost(err, conn) and attempt == 0:
+                        self._drop()
+                        continue
+                    if self.passing(err) and time.monotonic() < deadline:
+                        time.sleep(0.01)
+                        continue
+                    raise self.translate(err, doing) from err
+        raise AssertionError("unreachable")
 
     def _commit(self) -> None:
         assert self._conn is not None

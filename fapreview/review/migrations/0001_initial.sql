@@ -98,14 +98,16 @@ END;
 -- @postgresql
 CREATE FUNCTION verdicts_sample_of_candidate() RETURNS trigger LANGUAGE plpgsql AS $$
 BEGIN
-    IF NEW.sample_id IS NOT NULL AND (SELECT candidate_id FROM samples WHERE id = NEW.sample_id)
-                                     IS DISTINCT FROM NEW.candidate_id THEN
+    IF (SELECT candidate_id FROM samples WHERE id = NEW.sample_id) IS DISTINCT FROM NEW.candidate_id THEN
         RAISE EXCEPTION 'a sample verdict must name the candidate the sample belongs to';
     END IF;
     RETURN NEW;
 END $$;
 CREATE TRIGGER verdicts_sample_of_candidate BEFORE INSERT ON verdicts
-    FOR EACH ROW EXECUTE FUNCTION verdicts_sample_of_candidate();
+    FOR EACH ROW WHEN (NEW.sample_id IS NOT NULL) EXECUTE FUNCTION verdicts_sample_of_candidate();
+-- Most rows undo nothing: the index that keeps undoes unique holds only the rows that do.
+ALTER TABLE verdicts DROP CONSTRAINT verdicts_undoes_key;
+CREATE UNIQUE INDEX verdicts_undoes ON verdicts (undoes) WHERE undoes IS NOT NULL;
 
 -- Rights on a server (fapreview db init-server): the lead adds requests with their candidates and
 -- samples, every panel role reads them, and a reviewer registers only under their own role's name.

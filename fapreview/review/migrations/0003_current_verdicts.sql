@@ -14,7 +14,7 @@ CREATE TABLE current_verdicts (
     verdict_id   INTEGER NOT NULL,
     verdict      TEXT,
     PRIMARY KEY (candidate_id, sample_id, reviewer_id)
-) {{without_rowid}};
+) {{updated_in_place}};
 
 CREATE TABLE tallies (
     candidate_id INTEGER NOT NULL,
@@ -23,7 +23,7 @@ CREATE TABLE tallies (
     rejections   INTEGER NOT NULL DEFAULT 0 CHECK (rejections >= 0),
     skips        INTEGER NOT NULL DEFAULT 0 CHECK (skips >= 0),
     PRIMARY KEY (candidate_id, sample_id)
-) {{without_rowid}};
+) {{updated_in_place}};
 
 INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
 SELECT v.candidate_id, coalesce(v.sample_id, 0), v.reviewer_id, v.id, v.verdict
@@ -64,37 +64,53 @@ BEGIN
 END;
 -- @end
 -- @postgresql
+-- The same bookkeeping with the fewest statements, and safe when two connections judge at once:
+-- a reviewer's row in current_verdicts is locked before it is changed, and a first verdict that
+-- loses a race for its row goes round again as a change of mind. It runs as the owner (SECURITY
+-- DEFINER), so that reviewers, who may only read tallies, need not be allowed to write them.
 CREATE FUNCTION verdicts_keep_current() RETURNS trigger
 LANGUAGE plpgsql SECURITY DEFINER SET search_path FROM CURRENT AS $$
 DECLARE
     target bigint := coalesce(NEW.sample_id, 0);
     previous text;
 BEGIN
-    -- the reviewer's previous verdict on this target leaves the tally...
-    SELECT verdict INTO previous FROM current_verdicts
-    WHERE candidate_id = NEW.candidate_id AND sample_id = target AND reviewer_id = NEW.reviewer_id;
-    IF FOUND THEN
-        UPDATE tallies SET
-            approvals  = approvals  - (previous IS NOT DISTINCT FROM 'approve')::integer,
-            rejections = rejections - (previous IS NOT DISTINCT FROM 'reject')::integer,
-            skips      = skips      - (previous IS NOT DISTINCT FROM 'skip')::integer
-        WHERE candidate_id = NEW.candidate_id AND sample_id = target;
-    END IF;
-    -- ...the new one replaces it...
-    INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
-    VALUES (NEW.candidate_id, target, NEW.reviewer_id, NEW.id, NEW.verdict)
-    ON CONFLICT (candidate_id, sample_id, reviewer_id)
-    DO UPDATE SET verdict_id = excluded.verdict_id, verdict = excluded.verdict;
-    -- ...and enters the tally.
-    INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
-    VALUES (NEW.candidate_id, target, (NEW.verdict IS NOT DISTINCT FROM 'approve')::integer,
-            (NEW.verdict IS NOT DISTINCT FROM 'reject')::integer,
-            (NEW.verdict IS NOT DISTINCT FROM 'skip')::integer)
-    ON CONFLICT (candidate_id, sample_id) DO UPDATE SET
-        approvals  = tallies.approvals  + excluded.approvals,
-        rejections = tallies.rejections + excluded.rejections,
-        skips      = tallies.skips      + excluded.skips;
-    RETURN NULL;
+    LOOP
+        SELECT verdict INTO previous FROM current_verdicts
+        WHERE candidate_id = NEW.candidate_id AND sample_id = target AND reviewer_id = NEW.reviewer_id
+        FOR UPDATE;
+        IF FOUND THEN
+            -- the new verdict replaces the reviewer's previous one on this target...
+            UPDATE current_verdicts SET verdict_id = NEW.id, verdict = NEW.verdict
+            WHERE candidate_id = NEW.candidate_id AND sample_id = target AND reviewer_id = NEW.reviewer_id;
+            -- ...which leaves the tally as the new one enters it
+            IF previous IS DISTINCT FROM NEW.verdict THEN
+                UPDATE tallies SET
+                    approvals  = approvals  + (NEW.verdict IS NOT DISTINCT FROM 'approve')::integer
+                                            - (previous IS NOT DISTINCT FROM 'approve')::integer,
+                    rejections = rejections + (NEW.verdict IS NOT DISTINCT FROM 'reject')::integer
+                                            - (previous IS NOT DISTINCT FROM 'reject')::integer,
+                    skips      = skips      + (NEW.verdict IS NOT DISTINCT FROM 'skip')::integer
+                                            - (previous IS NOT DISTINCT FROM 'skip')::integer
+                WHERE candidate_id = NEW.candidate_id AND sample_id = target;
+            END IF;
+            RETURN NULL;
+        END IF;
+        -- the reviewer's first verdict on this target enters the tally
+        INSERT INTO current_verdicts (candidate_id, sample_id, reviewer_id, verdict_id, verdict)
+        VALUES (NEW.candidate_id, target, NEW.reviewer_id, NEW.id, NEW.verdict)
+        ON CONFLICT (candidate_id, sample_id, reviewer_id) DO NOTHING;
+        IF FOUND THEN
+            INSERT INTO tallies (candidate_id, sample_id, approvals, rejections, skips)
+            VALUES (NEW.candidate_id, target, (NEW.verdict IS NOT DISTINCT FROM 'approve')::integer,
+                    (NEW.verdict IS NOT DISTINCT FROM 'reject')::integer,
+                    (NEW.verdict IS NOT DISTINCT FROM 'skip')::integer)
+            ON CONFLICT (candidate_id, sample_id) DO UPDATE SET
+                approvals  = tallies.approvals  + excluded.approvals,
+                rejections = tallies.rejections + excluded.rejections,
+                skips      = tallies.skips      + excluded.skips;
+            RETURN NULL;
+        END IF;
+    END LOOP;
 END $$;
 CREATE TRIGGER verdicts_keep_current AFTER INSERT ON verdicts
     FOR EACH ROW EXECUTE FUNCTION verdicts_keep_current();
