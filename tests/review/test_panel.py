@@ -8,6 +8,8 @@ import subprocess
 import time
 from collections import Counter
 
+import pytest
+
 from pg_server import Panel
 from review_helpers import HERE, PYTHON, make_result
 from fapreview.review.rights import grant
@@ -41,3 +43,37 @@ def test_twenty_reviewers_at_once_lose_nothing(pg: Panel) -> None:
         assert admin.check().ok  # the tallies the trigger kept equal a recount of the log
         assert sum(r.tally.reviewers for r in admin.candidates()) == REVIEWERS * CANDIDATES
     print(f"{REVIEWERS} x {EACH} verdicts in {elapsed:.1f} s")
+
+
+@pytest.mark.parametrize("mode", ["immediate", "fast"])
+def test_a_server_restart_loses_and_duplicates_nothing(pg: Panel, mode: str) -> None:
+    """The server stopped (as by a crash, or by its administrator) and started again while a
+    reviewer's loop records 400 verdicts: the loop sees one-line errors while it is down, sends
+    each failed verdict again with its UUID, and every verdict is stored exactly once."""
+    url = pg.url(pg.new_database())
+    with Store.open(url) as admin:
+        admin.add_result(make_result(candidates=5, samples=2), "lead")
+    proc = subprocess.Popen([PYTHON, str(HERE / "retrying_writer.py"), url, "anna", "400", "5"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1)
+    assert proc.stdout is not None
+    lines: list[str] = []
+    for line in proc.stdout:
+        lines.append(line)
+        if sum(1 for seen in lines if seen.startswith("stored")) == 100:
+            break
+    pg.server.stop(mode)
+    time.sleep(1.0)
+    pg.server.start()
+    rest, err = proc.communicate(timeout=300)
+    lines += rest.splitlines(keepends=True)
+    assert proc.returncode == 0, err
+    stored = [line.split() for line in lines if line.startswith("stored")]
+    errors = [line for line in lines if line.startswith("error")]
+    assert sorted(int(parts[4]) for parts in stored) == list(range(400))
+    assert errors and all(line.count("\n") == 1 for line in errors)
+    assert all("review server" in line and "try again" in line for line in errors), errors[:3]
+    with Store.open(url) as admin:
+        history = admin.history(reviewer="anna")
+        assert [v.comment for v in history] == [f"anna #{i}" for i in range(400)]
+        assert sorted(v.id for v in history) == sorted(int(parts[1]) for parts in stored)
+        assert admin.check().ok
