@@ -1,7 +1,9 @@
 """A database written before the store took typed objects still reads the same: ``data/schema3``
 holds an SQL dump of a schema-3 file that the earlier code wrote from real core results (through
 the store's API, as ``review add`` and the app do) and what list, show, history, the results and
-the exports gave for it then (``make_fixture.py`` made both, with that code)."""
+the exports gave for it then (``make_fixture.py`` made both, with that code). Every test runs on
+the file itself and on a copy of it on a PostgreSQL server (``fapreview db copy``): both engines
+give the same text and the same bytes."""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import pytest
 from fapreview.cli.main import main
 from fapreview.core.datafile import dumps
 from fapreview.core.jsonio import result_to_dict
+from fapreview.review.copy import copy_review
 from fapreview.review.store import Store
 
 DATA = Path(__file__).resolve().parent / "data" / "schema3"
@@ -24,18 +27,24 @@ EXPECTED = json.loads((DATA / "expected.json").read_text("utf-8"))
 APPLICATION_ID = 0x46415052
 
 
-@pytest.fixture(scope="module")
-def old_db(tmp_path_factory: pytest.TempPathFactory) -> Path:
+@pytest.fixture(scope="module", params=["sqlite", "postgresql"])
+def old_db(tmp_path_factory: pytest.TempPathFactory, request: pytest.FixtureRequest) -> Path | str:
     path = tmp_path_factory.mktemp("schema3") / "old.sqlite3"
     conn = sqlite3.connect(path)
     conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
     conn.executescript((DATA / "dump.sql").read_text("utf-8"))
     conn.execute("PRAGMA user_version = 3")
     conn.close()
-    return path
+    if request.param == "sqlite":
+        return path
+    pg = request.getfixturevalue("pg")
+    url = pg.url(pg.new_database())
+    with Store.open(path, readonly=True) as source:  # migrates the file to the latest schema
+        copy_review(source, url)
+    return url
 
 
-def _run(db: Path, *argv: str) -> str:
+def _run(db: Path | str, *argv: str) -> str:
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         code = main([*argv, "--db", str(db)])
@@ -54,16 +63,16 @@ def _sha(text: str) -> str:
     ("history", ("review", "history")),
     ("show policy", ("review", "show", "1", "--policy", "at-least-2")),
 ])
-def test_listings_read_the_same(old_db: Path, name: str, argv: tuple[str, ...]) -> None:
+def test_listings_read_the_same(old_db: Path | str, name: str, argv: tuple[str, ...]) -> None:
     assert _run(old_db, *argv) == EXPECTED[name]
 
 
-def test_every_candidate_shows_the_same(old_db: Path) -> None:
+def test_every_candidate_shows_the_same(old_db: Path | str) -> None:
     for cid, text in EXPECTED["show"].items():
         assert _run(old_db, "review", "show", cid) == text, f"review show {cid}"
 
 
-def test_results_read_back_the_same(old_db: Path) -> None:
+def test_results_read_back_the_same(old_db: Path | str) -> None:
     with Store.open(old_db, readonly=True) as store:
         got = {rid: _sha(dumps(result_to_dict(store.result(int(rid)))))
                for rid in EXPECTED["result sha256"]}
@@ -71,7 +80,7 @@ def test_results_read_back_the_same(old_db: Path) -> None:
 
 
 @pytest.mark.parametrize("kind", ["static", "animated"])
-def test_exports_are_the_same_bytes(old_db: Path, tmp_path: Path, kind: str) -> None:
+def test_exports_are_the_same_bytes(old_db: Path | str, tmp_path: Path, kind: str) -> None:
     out = tmp_path / "out"
     line = _run(old_db, "export", "-o", str(out), *(["--animated"] if kind == "animated" else []))
     assert line.replace(str(out), "OUT") == EXPECTED["export"][kind]["stdout"]

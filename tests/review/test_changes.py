@@ -1,0 +1,58 @@
+"""Hearing other connections' commits, the same way on both engines: ``data_version()`` never
+blocks and changes once another connection (window, process, machine) committed a verdict or a
+candidate, never for the store's own writes; ``wait_for_change`` blocks a worker up to a timeout.
+On a server this is LISTEN/NOTIFY, and it survives the server's restart."""
+
+from __future__ import annotations
+
+import time
+
+from pg_server import Panel
+from review_helpers import make_result
+from fapreview.review.store import Store
+
+
+def test_other_writers_are_heard_own_writes_are_not(target) -> None:
+    with Store.open(target) as mine, Store.open(target) as theirs:
+        v0 = mine.data_version()
+        mine.add_result(make_result(), "anna")
+        mine.record_verdict("anna", "1", "approve")
+        assert not mine.wait_for_change(0.3, since=v0)  # own writes: no change, after a wait
+        assert mine.data_version() == v0
+        theirs.record_verdict("bob", "1", "reject")
+        assert mine.wait_for_change(5.0, since=v0)
+        v1 = mine.data_version()
+        assert v1 != v0 and mine.status("1") == "rejected"
+        theirs.add_result(make_result("suspicious", pair=("anger", "disgust")), "bob")  # candidates too
+        assert mine.wait_for_change(5.0, since=v1)
+
+
+def test_polling_is_cheap(target) -> None:
+    with Store.open(target) as store:
+        store.data_version()
+        start = time.perf_counter()
+        for _ in range(200):
+            store.data_version()
+        assert (time.perf_counter() - start) / 200 < 0.005  # a GUI timer may call it freely
+        start = time.monotonic()
+        assert not store.wait_for_change(0.2)
+        assert 0.15 < time.monotonic() - start < 2.0
+
+
+def test_a_listener_hears_again_after_the_server_restarts(pg: Panel) -> None:
+    url = pg.url(pg.new_database())
+    with Store.open(url) as mine:
+        v0 = mine.data_version()
+        pg.server.stop("fast")
+        start = time.perf_counter()
+        assert mine.data_version() == v0  # the server is gone: still instant, no change
+        assert time.perf_counter() - start < 0.5
+        pg.server.start()
+        with Store.open(url) as theirs:
+            theirs.add_result(make_result(), "bob")
+        assert mine.wait_for_change(10.0, since=v0)
+        v1 = mine.data_version()
+        with Store.open(url) as theirs:  # and it listens again: a later commit is heard too
+            theirs.record_verdict("bob", "1", "approve")
+        assert mine.wait_for_change(10.0, since=v1)
+        assert mine.status("1") == "approved"  # the store itself reconnected on its own

@@ -1,0 +1,98 @@
+"""``fapreview db copy SRC DST``: a whole review from a file to a server and back, verified, giving
+byte-identical exports from either engine; a target that holds anything is refused."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pg_server import Panel
+from review_helpers import make_result, snapshot
+from fapreview.cli.main import main
+from fapreview.core.generate import Options, Request, generate
+from fapreview.core.lexicon import load_lexicon
+from fapreview.core.library import load_library
+from fapreview.review.copy import copy_review, review_digest
+from fapreview.review.errors import StoreError
+from fapreview.review.export import export
+from fapreview.review.rights import grant
+from fapreview.review.store import Store
+
+PNG = b"\x89PNG\r\n\x1a\n" + bytes(range(256))
+
+
+def _judged(path: Path) -> Path:
+    """A file with real results, verdicts with floats and comments of every kind, undos, renders."""
+    with Store.open(path) as store:
+        lexicon, library = load_lexicon(), load_library()
+        store.add_result(generate(Request("depressed", options=Options(samples=2, seed=3)), lexicon, library), "anna")
+        store.add_result(generate(Request(None, 0.4, -2.1, options=Options(samples=1)), lexicon, library), "bob")
+        for i, (who, target, verdict) in enumerate([
+                ("anna", "1", "approve"), ("bob", "1", "approve"), ("carl", "1", "reject"),
+                ("anna", "2/1", "approve"), ("bob", "3", "reject"), ("anna", "5", "approve"),
+                ("zoë", "6/0", "approve"), ("anna", "1/1", "reject")]):
+            store.record_verdict(who, target, verdict, comment=f"«{who}» 'n°{i}'\n%s ?",  # type: ignore[arg-type]
+                                 seconds=[None, 0.1, 1e-7, 12.5, 3.0][i % 5])
+        store.undo("carl")
+        store.undo("anna")
+        store.cache_render("1/0", "front", (64, 64), "head:1", PNG)
+    return path
+
+
+def test_a_file_to_a_server_and_back_reads_and_exports_the_same(pg: Panel, tmp_path: Path) -> None:
+    source = _judged(tmp_path / "lab.sqlite3")
+    url = pg.url(pg.new_database())
+    back = tmp_path / "back.sqlite3"
+    with Store.open(source, readonly=True) as s:
+        there = copy_review(s, url)
+        assert there.counts == {"reviewers": 4, "requests": 2, "candidates": 8, "samples": 12,
+                                "verdicts": 10, "renders": 1}
+        digest, history = review_digest(s), s.history()
+        export(s, tmp_path / "from_file")
+    with Store.open(url) as server:
+        assert there.digest == digest == review_digest(server) and server.history() == history
+        assert server.cached_render("1/0", "front", (64, 64), "head:1") == PNG
+        export(server, tmp_path / "from_server")
+        assert copy_review(server, back).digest == digest
+        server.record_verdict("dora", "8", "approve")  # ids go on after the copied ones
+        assert server.history()[-1].id == history[-1].id + 1
+    with Store.open(back, readonly=True) as returned:
+        export(returned, tmp_path / "back_again")
+        assert returned.history() == history and returned.check().ok
+    assert snapshot(tmp_path / "from_file") == snapshot(tmp_path / "from_server") == snapshot(
+        tmp_path / "back_again")
+
+
+def test_a_target_that_holds_anything_is_refused(pg: Panel, tmp_path: Path) -> None:
+    source = tmp_path / "lab.sqlite3"
+    with Store.open(source) as s:
+        s.add_result(make_result(), "anna")
+    name = pg.new_database()
+    grant(pg.url(name), "anna")  # a reviewer registered already
+    with Store.open(source, readonly=True) as s:
+        with pytest.raises(StoreError, match=r"is not empty \(1 reviewers\).*init-server.*copy.*grant"):
+            copy_review(s, pg.url(name))
+        with pytest.raises(StoreError, match="already exists"):
+            copy_review(s, source)
+        with Store.open(pg.url(name)) as server:
+            assert server.check().counts["requests"] == 0  # nothing was written
+    left = sorted(p.name for p in tmp_path.iterdir() if not p.name.endswith(("-wal", "-shm")))
+    assert left == ["lab.sqlite3"]  # no half-made copy
+
+
+def test_db_copy_and_backup_from_the_command_line(pg: Panel, tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    source = _judged(tmp_path / "lab.sqlite3")
+    url = pg.url(pg.new_database())
+    assert main(["db", "copy", str(source), url]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"copied {source} to {url}: 4 reviewers, 2 requests, 8 candidates") and "digest" in out
+    assert main(["db", "copy", str(source), url]) == 2
+    assert "is not empty" in capsys.readouterr().err
+    assert main(["db", "backup", str(tmp_path / "b.sqlite3"), "--db", url]) == 0
+    assert capsys.readouterr().out == f"backed up {url} to {tmp_path / 'b.sqlite3'}\n"
+    with Store.open(tmp_path / "b.sqlite3", readonly=True) as copy, Store.open(source, readonly=True) as s:
+        assert review_digest(copy) == review_digest(s)
+    assert sorted(p.name for p in tmp_path.iterdir() if not p.name.endswith(("-wal", "-shm"))) == [
+        "b.sqlite3", "lab.sqlite3"]
