@@ -19,6 +19,9 @@ SYSTEM_PACKAGES=(
   libxcb-render-util0 libxcb-render0 libxcb-shape0 libxcb-util1 libxcb-xkb1
   # a real window in tests, and the source of the head asset's build script
   xvfb xauth assimp-testmodels
+  # the review store on a server: the tests start a throwaway PostgreSQL cluster of their own
+  # (/usr/lib/postgresql/NN/bin); the cluster the package makes need not run
+  postgresql
 )
 
 say() { printf 'setup: %s\n' "$*"; }

@@ -82,7 +82,7 @@ class Database(Engine):
             if readonly:
                 raise StoreError(f"there is no review database at {file} yet (`fapreview review add` creates one)")
             _create(file, migrations)
-        header = inspect_file(file)
+        header = inspect_file(file, latest)
         if header.user_version > latest:
             raise too_new(file, header.user_version)
         probe, version = _probe(file, latest, readonly)

@@ -31,7 +31,7 @@ class FileHeader:
     user_version: int
 
 
-def inspect_file(path: Path) -> FileHeader:
+def inspect_file(path: Path, latest: int = LATEST_VERSION) -> FileHeader:
     """Refuse anything that is not a whole fapreview database, reading only the header.
 
     The header's schema version can lag behind a WAL that was never checkpointed, but versions only
@@ -59,7 +59,7 @@ def inspect_file(path: Path) -> FileHeader:
             f"{path} is an SQLite database of another program, not a fapreview database "
             f"(application id {app_id:#x}); fapreview leaves it alone"
         )
-    if version > LATEST_VERSION:
+    if version > latest:
         raise too_new(path, version)
     return FileHeader(size, page_size, pages, version)
 
