@@ -44,7 +44,10 @@ def test_sigkill_mid_way_loses_nothing_reported(target: Path | str) -> None:
             if line.startswith("stored") and len(lines) > kill_after:
                 proc.send_signal(signal.SIGKILL)
                 break
-        rest, _ = proc.communicate(timeout=30)  # lines printed before the kill are still in the pipe
+        # lines printed before the kill are still in the pipe, or already in proc.stdout's buffer
+        # (communicate() would read the pipe behind that buffer's back and miss them)
+        rest = proc.stdout.read()
+        proc.wait(timeout=30)
         assert proc.returncode == -signal.SIGKILL
         reported += _stored(lines + rest.splitlines())
     assert len(reported) >= 1 + 25 + 60

@@ -64,8 +64,9 @@ def test_a_server_restart_loses_and_duplicates_nothing(pg: Panel, mode: str) -> 
     pg.server.stop(mode)
     time.sleep(1.0)
     pg.server.start()
-    rest, err = proc.communicate(timeout=300)
-    lines += rest.splitlines(keepends=True)
+    lines += proc.stdout.read().splitlines(keepends=True)  # with what proc.stdout has buffered
+    err = proc.stderr.read() if proc.stderr else ""
+    proc.wait(timeout=300)
     assert proc.returncode == 0, err
     stored = [line.split() for line in lines if line.startswith("stored")]
     errors = [line for line in lines if line.startswith("error")]

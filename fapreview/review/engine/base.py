@@ -175,7 +175,3 @@ class Engine(ABC):
 
     @abstractmethod
     def close(self) -> None: ...
-
-    def require(self, condition: bool, message: str) -> None:
-        if not condition:
-            raise StoreError(f"{self.location}: {message}")

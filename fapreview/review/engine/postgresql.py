@@ -4,7 +4,8 @@ The same discipline as the SQLite file, by the server's means:
 
 * One connection in autocommit mode; every store method is one explicit transaction (``BEGIN``
   ... ``COMMIT``; reads ``REPEATABLE READ, READ ONLY``, so that several queries see one
-  snapshot). A call returns only after ``COMMIT`` was acknowledged, so what it returned is stored.
+  snapshot), or a single statement that the server commits before it answers (a verdict: one
+  round trip). A call returns only once the commit was acknowledged, so what it returned is stored.
 * A serialisation failure or a deadlock reruns the whole transaction (within the patience).
 * A connection found dead when a transaction begins (the server was restarted since the last
   call) is replaced at once, since nothing of that transaction was sent; lost later, the call
