@@ -32,14 +32,14 @@ _LIST_SQL = (
 
 
 def request(conn: Tx, request_id: int) -> RequestRow | None:
-    row = conn.execute(REQUEST_SQL + " WHERE q.id = ?", (request_id,)).fetchone()
-    return None if row is None else request_row(row)
+    found = conn.rows(REQUEST_SQL + " WHERE q.id = ?", (request_id,))
+    return request_row(found[0]) if found else None
 
 
 def sample_tallies(conn: Tx, ids: Sequence[int] | None = None) -> dict[int, Tally]:
     """Sample row id -> tally, for the samples that have verdicts."""
     where, args = conn.in_ids("candidate_id", ids)
-    return {sid: Tally(a, r, k) for sid, a, r, k in conn.execute(
+    return {sid: Tally(a, r, k) for sid, a, r, k in conn.rows(
         "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
 
 
@@ -47,7 +47,7 @@ def _sample_decisions(conn: Tx, decide: Decisions, where: str,
                       args: tuple[Any, ...]) -> dict[int, list[Status]]:
     """Candidate id -> its samples' own decisions, for the candidates with judged samples."""
     decided: dict[int, list[Status]] = {}
-    for cid, a, r, k in conn.execute(
+    for cid, a, r, k in conn.rows(
             "SELECT candidate_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0"
             + where, args):
         decided.setdefault(cid, []).append(decide[a, r, k])
@@ -68,7 +68,7 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
     labels: dict[int, str] = {}  # a request's candidates share its label
     empty = Tally()
     rows = []
-    for cid, rid, key, term, a, e, p1, p2, k, l, n, ta, tr, ts in conn.execute(
+    for cid, rid, key, term, a, e, p1, p2, k, l, n, ta, tr, ts in conn.rows(
             _LIST_SQL + where + " ORDER BY c.id", args):
         tally = empty if ta is None else Tally(ta, tr, ts)
         own = decide[tally]
@@ -85,9 +85,9 @@ def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDe
     if not rows:
         return []
     c_where, args = conn.in_ids("id", ids)
-    requests = {r.id: r for r in map(request_row, conn.execute(
+    requests = {r.id: r for r in map(request_row, conn.rows(
         REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1 = 1{c_where})", args))}
-    payload = {r[0]: r[1:] for r in conn.execute(
+    payload = {r[0]: r[1:] for r in conn.rows(
         f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1 = 1{c_where}", args)}
     samples = _samples(conn, ids)
     history = _history_by_candidate(conn, ids)
@@ -116,7 +116,7 @@ def _samples(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[tuple[int, i
     """Candidate id -> its samples in index order, as (row id, index, core sample)."""
     where, args = conn.in_ids("candidate_id", ids)
     out: dict[int, list[tuple[int, int, Sample]]] = {}
-    for sid, cid, idx, seed, values in conn.execute(
+    for sid, cid, idx, seed, values in conn.rows(
             f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1 = 1{where}"
             " ORDER BY candidate_id, idx", args):
         out.setdefault(cid, []).append((sid, idx, sample_of(seed, values)))
@@ -126,7 +126,7 @@ def _samples(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[tuple[int, i
 def _history_by_candidate(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[VerdictRow]]:
     where, args = conn.in_ids("v.candidate_id", ids)
     out: dict[int, list[VerdictRow]] = {}
-    for r in conn.execute(HISTORY_SQL + f" WHERE 1 = 1{where} ORDER BY v.id", args):
+    for r in conn.rows(HISTORY_SQL + f" WHERE 1 = 1{where} ORDER BY v.id", args):
         out.setdefault(r[2], []).append(verdict_row(r))
     return out
 
@@ -146,7 +146,7 @@ def history(conn: Tx, target: Target | None, reviewer: str | None) -> list[Verdi
         where.append("p.name = ?")
         args.append(reviewer)
     sql = HISTORY_SQL + (" WHERE " + " AND ".join(where) if where else "") + " ORDER BY v.id"
-    return [verdict_row(r) for r in conn.execute(sql, args)]
+    return [verdict_row(r) for r in conn.rows(sql, args)]
 
 
 def verdict_row(r: Sequence[Any]) -> VerdictRow:
@@ -155,7 +155,7 @@ def verdict_row(r: Sequence[Any]) -> VerdictRow:
 
 def judged_by(conn: Tx, reviewer: str) -> set[int]:
     """The candidates on which ``reviewer`` has a current verdict (on it or on a sample)."""
-    rows = conn.execute(
+    rows = conn.rows(
         "SELECT DISTINCT v.candidate_id FROM current_verdicts v JOIN reviewers p ON p.id = v.reviewer_id"
         " WHERE p.name = ? AND v.verdict IS NOT NULL",
         (reviewer,),
@@ -168,7 +168,7 @@ def statuses(conn: Tx, policy: Policy,
     """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``)."""
     mine: dict[tuple[int, int], Verdict] = {}
     if reviewer is not None:
-        mine = {(c, s): v for c, s, v in conn.execute(
+        mine = {(c, s): v for c, s, v in conn.rows(
             "SELECT v.candidate_id, v.sample_id, v.verdict FROM current_verdicts v"
             " JOIN reviewers p ON p.id = v.reviewer_id WHERE p.name = ? AND v.verdict IS NOT NULL",
             (reviewer,))}
@@ -177,7 +177,7 @@ def statuses(conn: Tx, policy: Policy,
     out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
     decide = Decisions(policy)
     decided = {sid: decide[t] for sid, t in sample_tallies(conn).items()}
-    for sid, cid, idx in conn.execute("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
+    for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
         st = effective_sample_status(decided.get(sid, "pending"), own[cid])
         out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
     return out

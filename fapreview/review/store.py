@@ -95,7 +95,7 @@ class Store:
 
     def reviewers(self) -> list[str]:
         # sorted here, by code point, as SQLite's binary collation does, whatever the server's locale
-        return sorted(self._db.read(lambda tx: [r[0] for r in tx.execute("SELECT name FROM reviewers")]))
+        return sorted(self._db.read(lambda tx: [r[0] for r in tx.rows("SELECT name FROM reviewers")]))
 
     def ensure_reviewer(self, name: str) -> str:
         """Register a reviewer before their first verdict (the app's reviewer dialog); returns the

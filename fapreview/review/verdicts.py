@@ -216,9 +216,9 @@ _RECOUNT_SQL = (
 
 def derived_problems(tx: Tx) -> list[str]:
     """Where the tallies and current verdicts kept by the trigger differ from the verdict log."""
-    kept = {(c, s): (a, r, k) for c, s, a, r, k in tx.execute(
+    kept = {(c, s): (a, r, k) for c, s, a, r, k in tx.rows(
         "SELECT candidate_id, sample_id, approvals, rejections, skips FROM tallies")}
-    recount = {(c, s): (a, r, k) for c, s, a, r, k in tx.execute(_RECOUNT_SQL)}
+    recount = {(c, s): (a, r, k) for c, s, a, r, k in tx.rows(_RECOUNT_SQL)}
     problems = []
     for key in sorted(set(kept) | set(recount)):
         if kept.get(key, (0, 0, 0)) != recount.get(key, (0, 0, 0)):

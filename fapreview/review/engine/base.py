@@ -35,6 +35,11 @@ class Tx:
     def execute(self, sql: str, args: Sequence[Any] = ()) -> Any:
         return self.raw.execute(self.dialect.sql(sql), args)
 
+    def rows(self, sql: str, args: Sequence[Any] = ()) -> list[Any]:
+        """Every row of a query, fetched at once: iterating a server's cursor row by row costs a
+        Python call per row, which a listing of 10,000 candidates cannot afford."""
+        return self.raw.execute(self.dialect.sql(sql), args).fetchall()
+
     def executemany(self, sql: str, rows: Iterable[Sequence[Any]]) -> None:
         self.dialect.executemany(self.raw, self.dialect.sql(sql), rows)
 
