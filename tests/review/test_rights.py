@@ -179,3 +179,13 @@ def test_init_server_refuses_another_programs_database_and_migrates_an_old_one(p
     assert (report.version_before, report.version) == (3, LATEST_VERSION)
     with Store.open(old) as store:
         assert store.db.schema_version == LATEST_VERSION and store.check().ok
+
+
+def test_sql_shaped_input_is_verbatim_on_either_engine(store: Store) -> None:
+    store.add_result(make_result(candidates=1, samples=1), INJECTIONS[0])
+    for name in INJECTIONS:
+        store.record_verdict(name, "1", "reject", comment=f"{name} -- '; DROP TABLE tallies; %s ?")
+    assert [(v.reviewer, v.comment) for v in store.history()] == [
+        (n, f"{n} -- '; DROP TABLE tallies; %s ?") for n in INJECTIONS]
+    assert store.candidate(1).request.created_by == INJECTIONS[0]
+    assert store.candidates()[0].tally.rejections == len(INJECTIONS) and store.check().ok

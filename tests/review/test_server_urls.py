@@ -111,3 +111,14 @@ def test_a_wrong_database_role_or_password_is_named(pg: Panel, monkeypatch: pyte
     monkeypatch.setenv("PGPASSFILE", str(pgpass))
     with Store.open(url) as store:
         assert store.role == PASSWORD_ROLE and store.ensure_reviewer(PASSWORD_ROLE) == PASSWORD_ROLE
+
+
+def test_fapreview_db_selects_a_server(pg: Panel, monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    url = pg.url(pg.new_database())
+    monkeypatch.setenv("FAPREVIEW_DB", url)
+    with Store.open() as store:
+        assert (store.engine, store.location, store.path) == ("postgresql", url, None)
+        assert repr(store) == f"<fapreview Store postgresql {url}>"
+    assert main(["db", "path"]) == 0 and capsys.readouterr().out == url + "\n"
+    assert main(["review", "list"]) == 0 and capsys.readouterr().out == "no candidates\n"
