@@ -24,10 +24,9 @@ HISTORY_SQL = (
 )
 
 _LIST_SQL = (
-    "SELECT c.id, c.request_id, c.key, q.term, q.activation, q.evaluation, c.pair_a1, c.pair_a2,"
-    " c.k, c.l, c.n_samples, t.approvals, t.rejections, t.skips"
-    " FROM candidates c JOIN requests q ON q.id = c.request_id"
-    " LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1 = 1"
+    "SELECT c.id, c.request_id, c.key, c.pair_a1, c.pair_a2, c.k, c.l, c.n_samples,"
+    " t.approvals, t.rejections, t.skips"
+    " FROM candidates c LEFT JOIN tallies t ON t.candidate_id = c.id AND t.sample_id = 0 WHERE 1 = 1"
 )
 
 
@@ -65,18 +64,30 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
         sample_where, _ = conn.in_ids("candidate_id", ids)
     decide = Decisions(policy)
     decided = _sample_decisions(conn, decide, sample_where, args)
-    labels: dict[int, str] = {}  # a request's candidates share its label
-    empty = Tally()
-    rows = []
-    for cid, rid, key, term, a, e, p1, p2, k, l, n, ta, tr, ts in conn.rows(
+    labels = _labels(conn, request_id)
+    tallies: dict[tuple[int, int, int], Tally] = {}  # one Tally per distinct count: few of them
+    rows: list[CandidateRow] = []
+    append = rows.append
+    for cid, rid, key, p1, p2, k, l, n, ta, tr, ts in conn.rows(
             _LIST_SQL + where + " ORDER BY c.id", args):
-        tally = empty if ta is None else Tally(ta, tr, ts)
-        own = decide[tally]
-        approved, status = candidate_status(own, n, decided.get(cid))
-        label = labels.get(rid) or labels.setdefault(rid, request_label(term, a, e).text)
-        rows.append(CandidateRow(cid, rid, key, label, (p1,) if p2 is None else (p1, p2),
-                                 (k,) if p2 is None else (k, l), n, tally, own, approved, status))
+        counts = (0, 0, 0) if ta is None else (ta, tr, ts)
+        tally = tallies.get(counts) or tallies.setdefault(counts, Tally(*counts))
+        own = decide[counts]
+        judged = decided.get(cid)
+        if judged is None:  # candidate_status(own, n, None), which most candidates are, inline
+            approved, status = (n if own == "approved" else 0), own
+        else:
+            approved, status = candidate_status(own, n, judged)
+        append(CandidateRow(cid, rid, key, labels[rid], (p1,) if p2 is None else (p1, p2),
+                            (k,) if p2 is None else (k, l), n, tally, own, approved, status))
     return rows
+
+
+def _labels(conn: Tx, request_id: int | None) -> dict[int, str]:
+    """Request id -> its label, which all its candidates share."""
+    where, args = ("", ()) if request_id is None else (" WHERE id = ?", (request_id,))
+    return {rid: request_label(term, a, e).text for rid, term, a, e in conn.rows(
+        "SELECT id, term, activation, evaluation FROM requests" + where, args)}
 
 
 def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDetail]:
