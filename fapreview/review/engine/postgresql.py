@@ -38,8 +38,11 @@ from .pg_listen import Listener, close_quietly
 
 #: ``COMMENT ON TABLE migrations`` of every fapreview database on a server (migrations/0001).
 MARKER = "fapreview review store"
-_DEFAULTS = {"connect_timeout": "10", "application_name": "fapreview", "keepalives_idle": "30",
-             "keepalives_interval": "10", "keepalives_count": "3"}
+#: libpq's settings unless the URL gives its own: give up connecting after 10 s, and notice a
+#: server or network gone silent within about 20 s (TCP keepalives, unacknowledged sends) rather
+#: than the system's two hours.
+_DEFAULTS = {"connect_timeout": "10", "application_name": "fapreview", "keepalives_idle": "10",
+             "keepalives_interval": "5", "keepalives_count": "2", "tcp_user_timeout": "20000"}
 _READ = "BEGIN ISOLATION LEVEL REPEATABLE READ, READ ONLY"
 _LOCK = "SELECT pg_advisory_xact_lock(hashtext('fapreview migrations'))"
 
