@@ -12,8 +12,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import NotAStoreError, ReadOnlyStoreError, SchemaTooNewError
-from ..schema import LATEST_VERSION
+from ..errors import NotAStoreError, ReadOnlyStoreError
+from ..schema import LATEST_VERSION, too_new
 
 #: ``PRAGMA application_id`` of every fapreview database ("FAPR"), so that another program's SQLite
 #: file is recognised as such instead of being "migrated" into ours.
@@ -31,7 +31,7 @@ class FileHeader:
     user_version: int
 
 
-def inspect_file(path: Path) -> FileHeader:
+def inspect_file(path: Path, latest: int = LATEST_VERSION) -> FileHeader:
     """Refuse anything that is not a whole fapreview database, reading only the header.
 
     The header's schema version can lag behind a WAL that was never checkpointed, but versions only
@@ -59,7 +59,7 @@ def inspect_file(path: Path) -> FileHeader:
             f"{path} is an SQLite database of another program, not a fapreview database "
             f"(application id {app_id:#x}); fapreview leaves it alone"
         )
-    if version > LATEST_VERSION:
+    if version > latest:
         raise too_new(path, version)
     return FileHeader(size, page_size, pages, version)
 
@@ -84,13 +84,6 @@ def _head(path: Path) -> tuple[int, bytes]:
     if len(head) < 100:
         raise NotAStoreError(f"{path} is truncated: {size} bytes, shorter than an SQLite header")
     return size, head
-
-
-def too_new(path: Path, version: int) -> SchemaTooNewError:
-    return SchemaTooNewError(
-        f"{path} has schema version {version}, newer than this fapreview understands "
-        f"(up to {LATEST_VERSION}); upgrade fapreview to use it. The file was not changed"
-    )
 
 
 def writable_reason(path: Path) -> str | None:
