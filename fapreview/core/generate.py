@@ -259,7 +259,7 @@ def generate(request: Request, lexicon: Lexicon, library: Library) -> Result:
     omega_i = wheel.angle(a_i, e_i, opts.angle)
     (a1, a2), why = choose_pair(request, lexicon, library, entry, omega_i)
     library.profiles_of(a1), library.profiles_of(a2)  # an emotion the library lacks, first
-    e1, e2 = position(lexicon, a1), position(lexicon, a2)
+    e1, e2 = (position(lexicon, library.wheel_emotion(a)) for a in (a1, a2))
     omega1 = wheel.angle(e1.activation, e1.evaluation, opts.angle)
     omega2 = wheel.angle(e2.activation, e2.evaluation, opts.angle)
     context.update({"pair": [a1, a2], "pair_reason": why, "omega": omega_i})

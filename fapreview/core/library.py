@@ -20,6 +20,19 @@ from .profile import Profile, ranges_to_dict
 
 FORMAT = "fapreview-library"
 PACKAGED = "fapreview/core/data/archetypes.json"
+#: The provenance kind of a profile of the library corrected by an expert
+#: (:func:`fapreview.core.revision.corrected_profile`): an emotion of its own, which takes the
+#: place on the wheel of the archetype it corrects (its provenance's ``archetype``).
+CORRECTED = "corrected"
+
+
+def wheel_archetype(profile: Profile) -> str:
+    """The emotion whose place on the wheel ``profile`` takes: the archetype a corrected profile
+    corrects, else its own archetype."""
+    prov = profile.provenance
+    if prov.get("kind") == CORRECTED and isinstance(prov.get("archetype"), str):
+        return str(prov["archetype"])
+    return str(profile.archetype or profile.name)
 
 
 def profile_to_dict(profile: Profile) -> dict[str, Any]:
@@ -99,6 +112,13 @@ class Library(Mapping[str, tuple[Profile, ...]]):
                 f"the library ({self.origin}) has no profile of {brief(archetype)}; "
                 f"it holds {', '.join(sorted(self._profiles)) or 'nothing'}"
             ) from None
+
+    def wheel_emotion(self, emotion: str) -> str:
+        """Where ``emotion`` sits on the wheel, by name: itself, or for a corrected profile of
+        the library (``sadness-0.r3``) the archetype it corrects, so that it can be one of a
+        pair although the lexicon has no word for it."""
+        profiles = self._profiles.get(emotion)
+        return wheel_archetype(profiles[0]) if profiles else emotion
 
     def all_profiles(self) -> list[Profile]:
         return [p for group in self._profiles.values() for p in group]

@@ -21,12 +21,13 @@ from .errors import (ExportError, NotAStoreError, ReadOnlyStoreError, SchemaTooN
                      StoreRightsError, StoreUnavailableError)
 from .export import ExportReport, build_export, export
 from .policy import AtLeast, Majority, Policy, Tally, Unanimous, parse_policy
-from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
-                      VerdictRow)
+from .records import (CandidateDetail, CandidateRow, LineageRow, ProfileRevisionRow, RequestRow,
+                      SampleRow, Target, TargetStatus, VerdictRow)
 from .store import Store
 
 __all__ = [
-    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "Majority",
+    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "LineageRow",
+    "Majority", "ProfileRevisionRow",
     "NotAStoreError", "Policy", "ReadOnlyStoreError", "RequestRow", "SampleRow", "SchemaTooNewError",
     "Store", "StoreError", "StoreRightsError", "StoreUnavailableError", "Tally", "Target",
     "TargetStatus", "Unanimous", "VerdictRow", "build_export", "default_db_path", "default_target",

@@ -22,6 +22,7 @@ from typing import Any
 
 from ..core.datafile import dumps
 from ..core.jsonio import result_to_dict
+from ..core.library import profile_to_dict
 from .engine.base import Tx
 from .engine.location import parse
 from .engine.sqlite_file import place, remove_leftovers
@@ -35,11 +36,17 @@ COLUMNS: Mapping[str, str] = MappingProxyType({
     "reviewers": "id, name, created",
     "requests": "id, created, created_by, term, activation, evaluation, pair_a1, pair_a2, options,"
                 " lexicon_sha256, library_sha256, request, context",
-    "candidates": "id, request_id, key, name, pair_a1, pair_a2, k, l, faps, trace, provenance, n_samples",
+    "candidates": "id, request_id, key, name, pair_a1, pair_a2, k, l, faps, trace, provenance, n_samples,"
+                  " revision_id",
     "samples": "id, candidate_id, idx, seed, fap_values",
     "verdicts": "id, reviewer_id, candidate_id, sample_id, action, verdict, comment, seconds, created,"
                 " supersedes, undoes, uuid",
     "renders": "id, sample_id, view, width, height, head, png, created",
+    # after their candidates, which the copy brings along (the trigger then makes none)
+    "revisions": "id, reviewer_id, parent_id, root_id, sample_id, created, reason, correction,"
+                 " changes, faps, trace, provenance, seed, sigma_divisor, samples, uuid",
+    "profile_revisions": "id, reviewer_id, created, parent_name, parent, faps, reason, correction,"
+                         " changes, uuid",
 })
 assert tuple(COLUMNS) == TABLES
 
@@ -55,12 +62,17 @@ class CopyReport:
 
 
 def review_digest(store: Store) -> str:
-    """SHA-256 of what the review says: every request's result, the verdict log and the export
-    under the default policy (or that nothing is approved), in canonical JSON and bytes."""
+    """SHA-256 of what the review says: every request's result, the verdict log, every
+    candidate's lineage, the corrected library profiles and the export under the default policy
+    (or that nothing is approved), in canonical JSON and bytes."""
     digest = hashlib.sha256()
     for request_id in sorted({row.request_id for row in store.candidates()}):
         digest.update(dumps(result_to_dict(store.result(request_id)), None).encode())
     digest.update(dumps([asdict(v) for v in store.history()], None).encode())
+    chains = store.lineages(row.id for row in store.candidates())
+    digest.update(dumps([[asdict(step) for step in chains[i]] for i in sorted(chains)], None).encode())
+    digest.update(dumps([[r.id, r.reviewer, r.created, r.uuid, profile_to_dict(r.profile)]
+                         for r in store.corrected_profiles()], None).encode())
     try:
         files = build_export(store, parse_policy(None)).contents
     except ExportError:

@@ -33,7 +33,8 @@ from ..core.library import parse_library
 from ..core.profile import ranges_to_dict
 from .errors import ExportError
 from .policy import Policy, parse_policy
-from .records import CandidateDetail, SampleRow, VerdictRow
+from .records import CandidateDetail, LineageRow, SampleRow, VerdictRow
+from .revisions import lineage_dicts
 from .store import Store
 
 PROFILES_FILE = "profiles.json"
@@ -46,6 +47,7 @@ CSV_COLUMNS = (
     "file", "label", "activation", "evaluation", "pair", "profiles", "candidate", "candidate_key",
     "sample", "seed", "candidate_status", "sample_status", "candidate_approvals",
     "candidate_rejections", "sample_approvals", "sample_rejections", "reviewers", "profile_id",
+    "revision_of",
 )
 
 
@@ -85,6 +87,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
                  onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> ExportReport:
     """The export of what ``store`` approves under ``policy``, in memory, not written yet."""
     details = store.candidate_details(policy=policy)
+    chains = store.lineages(d.row.id for d in details)
     motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -101,8 +104,10 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             index = next_index.get(label, 0)
             next_index[label] = index + 1
             profile_id = f"{label}-{index}"
-            profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files))
-        rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id) for s in approved_samples]
+            profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files,
+                                           chains[detail.row.id]))
+        rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id, chains[detail.row.id])
+                 for s in approved_samples]
     fap_names = list(files)
     if not profiles and not fap_names:
         counts = {s: sum(1 for d in details if d.row.status == s) for s in ("pending", "rejected")}
@@ -170,9 +175,12 @@ def _tally_dict(t: Any) -> dict[str, int]:
 
 
 def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: str,
-                   policy: Policy, sample_files: Mapping[int, str]) -> dict[str, Any]:
+                   policy: Policy, sample_files: Mapping[int, str],
+                   chain: list[LineageRow]) -> dict[str, Any]:
+    """One approved profile; a revision's provenance also holds its whole lineage, from the
+    rules' candidate through each correction."""
     row, req, profile = detail.row, detail.request, detail.candidate.profile
-    return {
+    entry: dict[str, Any] = {
         "id": profile_id,
         "archetype": label,
         "index": index,
@@ -204,10 +212,13 @@ def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: 
             for s in detail.samples
         ],
     }
+    if len(chain) > 1:
+        entry["provenance"]["lineage"] = lineage_dicts(chain)
+    return entry
 
 
 def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
-             profile_id: str) -> dict[str, Any]:
+             profile_id: str, chain: list[LineageRow]) -> dict[str, Any]:
     row, req = detail.row, detail.request
     reviewers = sorted({v.reviewer for v in detail.current
                         if v.target in (row.target, sample.target)})
@@ -222,6 +233,7 @@ def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
         "candidate_approvals": row.tally.approvals, "candidate_rejections": row.tally.rejections,
         "sample_approvals": sample.tally.approvals, "sample_rejections": sample.tally.rejections,
         "reviewers": " ".join(reviewers), "profile_id": profile_id,
+        "revision_of": "" if chain[-1].parent_id is None else chain[-1].parent_id,
     }
 
 

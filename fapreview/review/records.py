@@ -13,7 +13,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, NamedTuple, get_args
 
+from ..core.correction import FapChange
 from ..core.generate import Candidate, Request, Sample
+from ..core.profile import Profile
 from .errors import UnknownTargetError
 from .policy import Status, Tally
 
@@ -163,6 +165,52 @@ class CandidateDetail:
         for row in self.history:
             latest[(row.reviewer, row.target)] = row
         return tuple(sorted((r for r in latest.values() if r.verdict), key=lambda r: r.id))
+
+
+@dataclass(frozen=True)
+class LineageRow:
+    """One step of a candidate's lineage, root first: the rules' candidate (``revision_id``,
+    ``parent_id`` and ``reviewer`` None; ``created`` its request's time), or a revision of its
+    parent: who, when, why, what it changed (the FAP diff), the correction as asked, the sample
+    it was made on and how its samples were drawn."""
+
+    candidate_id: int
+    key: str
+    created: str
+    parent_id: int | None = None
+    revision_id: int | None = None
+    reviewer: str | None = None
+    reason: str | None = None
+    changes: tuple[FapChange, ...] = ()
+    correction: Mapping[str, Any] = field(default_factory=dict)
+    on_sample: Target | None = None
+    seed: int | None = None
+    sigma_divisor: float | None = None
+    uuid: str | None = None
+
+    @property
+    def is_revision(self) -> bool:
+        return self.revision_id is not None
+
+
+@dataclass(frozen=True)
+class ProfileRevisionRow:
+    """A profile of the archetype library as an expert corrected it: the stored row (id, who,
+    when, why, the diff, the profile it corrects by name) and the library profile it is
+    (``profile``, named ``ROOT.rN``, its provenance saying all of that)."""
+
+    id: int
+    reviewer: str
+    created: str
+    parent_name: str
+    reason: str
+    changes: tuple[FapChange, ...]
+    profile: Profile
+    uuid: str
+
+    @property
+    def name(self) -> str:
+        return self.profile.name
 
 
 @dataclass(frozen=True)

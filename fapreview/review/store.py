@@ -17,19 +17,25 @@ from collections.abc import Iterable
 from pathlib import Path
 from types import MappingProxyType
 
+from ..core.correction import Correction
 from ..core.generate import Result
-from . import columns, queries, render_cache, verdicts
+from ..core.profile import Profile
+from ..core.revision import draw_options
+from ..core.sampling import DEFAULT_SIGMA_DIVISOR
+from . import columns, profile_revisions, queries, render_cache, revisions, verdicts
 from .db import default_target, utc_now
 from .engine import open_database
 from .engine.base import Engine, Tx
 from .errors import StoreError, UnknownTargetError
 from .policy import STATUSES, Policy, Status, parse_policy
-from .records import (CandidateDetail, CandidateRow, CheckReport, RequestRow, Target,
-                      TargetStatus, Verdict, VerdictRow)
+from .records import (CandidateDetail, CandidateRow, CheckReport, LineageRow, ProfileRevisionRow,
+                      RequestRow, Target, TargetStatus, Verdict, VerdictRow)
 from .schema import LATEST_VERSION
 
-#: The tables of the record, in the order their rows may be copied (each refers only to earlier ones).
-TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders")
+#: The tables of the record, in the order their rows may be copied (each refers only to earlier
+#: ones, but for the revision that made a candidate, which is checked at commit).
+TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders", "revisions",
+          "profile_revisions")
 
 
 class Store:
@@ -238,6 +244,49 @@ class Store:
                 return sample.status
         raise UnknownTargetError(f"candidate {t.candidate_id} has no sample {t.sample_index}")
 
+    # -- revisions (fapreview.review.revisions, profile_revisions) ----------------------------
+
+    def add_revision(self, reviewer: str, target: Target | str | int, correction: Correction, *,
+                     samples: int = 4, seed: int | None = None,
+                     sigma_divisor: float = DEFAULT_SIGMA_DIVISOR,
+                     uuid: str | uuids.UUID | None = None) -> CandidateRow:
+        """Store ``reviewer``'s correction of a candidate, or of the sample on screen (``12/1``,
+        whose values the correction may edit), as a revision: a new candidate linked to its
+        parent, with ``samples`` fresh Gaussian samples of the corrected ranges (from ``seed``,
+        drawn when None, and recorded) after the edited sample when values were edited. All in one
+        transaction; the parent stays as it was. The new candidate's row. ``uuid`` as for
+        :meth:`record_verdict`: sent again with it, the revision is stored once."""
+        name = verdicts.check_name(reviewer)
+        where = Target.parse(target)
+        draw = draw_options(samples, seed, sigma_divisor)
+        uid = revisions.revision_uuid(uuid)
+        return self._db.write(lambda tx: revisions.add(tx, name, where, correction, draw, uid,
+                                                       utc_now()), doing="storing a revision in")
+
+    def lineage(self, candidate_id: int | str | Target) -> list[LineageRow]:
+        """Where a candidate comes from, root first: the rules' candidate, then each revision."""
+        cid = Target.parse(candidate_id).candidate_id
+        return self.lineages([cid])[cid]
+
+    def lineages(self, ids: Iterable[int]) -> dict[int, list[LineageRow]]:
+        """The lineage of each candidate of ``ids``, in one snapshot (the export's chains)."""
+        wanted = sorted({int(i) for i in ids})
+        return self._db.read(lambda tx: revisions.lineages(tx, wanted))
+
+    def correct_archetype(self, reviewer: str, profile: Profile, correction: Correction, *,
+                          uuid: str | uuids.UUID | None = None) -> ProfileRevisionRow:
+        """Store ``reviewer``'s correction of a profile of the archetype library as a corrected
+        profile (``sadness-0.r3``: "corrected by NAME from sadness-0: reason"); its row."""
+        name = verdicts.check_name(reviewer)
+        uid = revisions.revision_uuid(uuid)
+        return self._db.write(lambda tx: profile_revisions.add(tx, name, profile, correction, uid,
+                                                               utc_now()),
+                              doing="storing a corrected profile in")
+
+    def corrected_profiles(self) -> list[ProfileRevisionRow]:
+        """Every corrected library profile, oldest first."""
+        return self._db.read(profile_revisions.rows)
+
     # -- render cache ---------------------------------------------------------------------------
 
     def cache_render(self, sample: Target | str | int, view: str, size: tuple[int, int],
@@ -267,6 +316,7 @@ class Store:
         foreign keys, the derived tallies against the log, schema version and row counts."""
         problems = self._db.integrity_problems() + self._db.read(verdicts.derived_problems,
                                                                  doing="checking")
+        problems += self._db.read(revisions.problems, doing="checking")
         counts = self._db.read(lambda tx: {
             t: int(tx.execute(f"SELECT count(*) FROM {t}").fetchone()[0]) for t in TABLES})
         return CheckReport(self.location, self._db.schema_version, LATEST_VERSION, tuple(problems),

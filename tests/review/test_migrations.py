@@ -24,16 +24,17 @@ from fapreview.review.store import Store
 
 DUMP = Path(__file__).resolve().parent / "data" / "schema3" / "dump.sql"
 
-#: What the coming "revisions" feature would add: a table and one directive.
-REVISIONS = Migration(len(MIGRATIONS) + 1, "revisions", """
-CREATE TABLE revisions (
+#: What a coming feature would add: a table and one directive (schema 5 has revisions already, so
+#: the example table is called annotations).
+REVISIONS = Migration(len(MIGRATIONS) + 1, "annotations", """
+CREATE TABLE annotations (
     id           {{id}},
     reviewer_id  INTEGER NOT NULL REFERENCES reviewers (id),
     candidate_id INTEGER NOT NULL REFERENCES candidates (id),
     reason       TEXT NOT NULL,
     created      TEXT NOT NULL
 );
--- @append-only revisions by reviewer_id
+-- @append-only annotations by reviewer_id
 """)
 
 
@@ -63,8 +64,9 @@ def test_the_dialects_render_what_differs() -> None:
     assert POSTGRESQL.sql("a = ? AND b LIKE '5%'") == "a = %s AND b LIKE '5%%'"
     with pytest.raises(ValueError, match="append-only TABLE by COLUMN"):
         SQLITE.render("-- @append-only verdicts")
-    assert append_only_tables() == ("verdicts",)
-    assert append_only_tables(MIGRATIONS + (REVISIONS,)) == ("verdicts", "revisions")
+    assert append_only_tables() == ("verdicts", "revisions", "profile_revisions")
+    assert append_only_tables(MIGRATIONS + (REVISIONS,)) == ("verdicts", "revisions",
+                                                             "profile_revisions", "annotations")
 
 
 def _add_revisions(target: str | Path) -> None:
@@ -87,12 +89,12 @@ def test_a_new_append_only_table_is_one_directive_on_both_engines(target: str | 
     with pytest.raises(SchemaTooNewError):  # and this fapreview leaves the newer review alone
         Store.open(target)
     conn = _raw(target)
-    conn.execute("INSERT INTO revisions (reviewer_id, candidate_id, reason, created)"
+    conn.execute("INSERT INTO annotations (reviewer_id, candidate_id, reason, created)"
                  " VALUES (1, 1, 'too strong', 'now')")
-    for sql in ("UPDATE revisions SET reason = 'x'", "DELETE FROM revisions"):
-        with pytest.raises(raw_errors(), match="revisions are append-only: record a new revision instead"):
+    for sql in ("UPDATE annotations SET reason = 'x'", "DELETE FROM annotations"):
+        with pytest.raises(raw_errors(), match="annotations are append-only: record a new annotation instead"):
             conn.execute(sql)
-    assert conn.execute("SELECT reason FROM revisions").fetchall() == [("too strong",)]
+    assert conn.execute("SELECT reason FROM annotations").fetchall() == [("too strong",)]
     conn.close()
 
 
@@ -111,12 +113,12 @@ def test_on_a_server_the_new_table_has_the_panels_rights(pg: Panel) -> None:
     _add_revisions(url)
     with psycopg.connect(pg.url(name, "anna"), autocommit=True) as anna:
         ids = dict(anna.execute("SELECT name, id FROM reviewers").fetchall())
-        insert = "INSERT INTO revisions (reviewer_id, candidate_id, reason, created) VALUES (%s, 1, 'r', 'now')"
+        insert = "INSERT INTO annotations (reviewer_id, candidate_id, reason, created) VALUES (%s, 1, 'r', 'now')"
         anna.execute(insert, (ids["anna"],))
         with pytest.raises(psycopg.errors.InsufficientPrivilege, match="row-level security"):
             anna.execute(insert, (ids["bob"],))
         with pytest.raises(psycopg.errors.InsufficientPrivilege):
-            anna.execute("DELETE FROM revisions")
+            anna.execute("DELETE FROM annotations")
 
 
 def test_db_check_on_a_server_sees_a_disabled_trigger_or_policy(pg: Panel) -> None:

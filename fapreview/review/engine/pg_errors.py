@@ -97,11 +97,16 @@ def translate(err: BaseException, location: str, doing: str, role: str | None,
     return StoreError(f"{location}: {doing} the database failed: {why}")
 
 
+#: What a reviewer does only under their own name, by the table whose row-level security says so.
+_OWN_ROWS = {"reviewers": "register", "revisions": "add revisions",
+             "profile_revisions": "correct library profiles"}
+
+
 def _refused(why: str, location: str, doing: str, role: str | None) -> StoreRightsError:
     who = role or "this role"
     if "row-level security" in why:
         table = re.search(r'table "([^"]+)"', why)
-        what = "register" if table and table[1] == "reviewers" else "record verdicts"
+        what = _OWN_ROWS.get(table[1] if table else "", "record verdicts")
         return StoreRightsError(
             f"the server refused {doing} {location} to the role {who}: a reviewer may {what} only "
             f"under their own name ({who}); record as {who}, or connect as the reviewer named")

@@ -7,7 +7,10 @@ dumped as SQL, and what list, show, history, the results and both exports gave f
 
 Not a test; ``test_stored_data.py`` reads what it wrote. Since schema 4 (verdict UUIDs) the two
 ``profiles.json`` hashes are those of the same export with ``"schema": 4``, the one line an export
-read through a migrated file changes (checked: putting back 3 gives the hashes made then).
+read through a migrated file changes (checked: putting back 3 gives the hashes made then). Since
+schema 5 (revisions) they are those of ``"schema": 5``, and ``summary.csv`` has a last column
+``revision_of``, empty on every row of this review (checked: putting back 4 and dropping that
+column gives the hashes before).
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path
