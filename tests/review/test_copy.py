@@ -3,6 +3,7 @@ byte-identical exports from either engine; a target that holds anything is refus
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -10,11 +11,13 @@ import pytest
 from pg_server import Panel
 from review_helpers import make_result, snapshot
 from fapreview.cli.main import main
+from fapreview.core.correction import parse_correction
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.review.copy import copy_review, review_digest
 from fapreview.review.errors import StoreError
+from fapreview.review.profile_revisions import library_text
 from fapreview.review.export import export
 from fapreview.review.rights import grant
 from fapreview.review.store import Store
@@ -97,3 +100,48 @@ def test_db_copy_and_backup_from_the_command_line(pg: Panel, tmp_path: Path,
         assert review_digest(copy) == review_digest(s)
     assert sorted(p.name for p in tmp_path.iterdir() if not p.name.endswith(("-wal", "-shm"))) == [
         "b.sqlite3", "lab.sqlite3"]
+
+
+def _revised(path: Path) -> Path:
+    """A file with revisions (one of a revision, approved; one rejected) and corrected library
+    profiles, beside the judged results."""
+    _judged(path)
+    with Store.open(path) as store:
+        first = store.add_revision("anna", "1/1", parse_correction("«lids» close", ["19=-200:-50"],
+                                                                   ["19=-100"]), samples=2, seed=8)
+        second = store.add_revision("bob", first.id, parse_correction("jaw 'n°2'", ["3=100:200"]),
+                                    samples=1, seed=9)
+        store.add_revision("carl", "2", parse_correction("no jaw", drops=["3"]), samples=1, seed=10)
+        store.record_verdict("anna", second.id, "approve")
+        store.record_verdict("bob", f"{first.id}/0", "approve")
+        parent = load_library().profiles_of("sadness")[0]
+        made = store.correct_archetype("zoë", parent, parse_correction("droop", ["19=20:120"]))
+        store.correct_archetype("anna", made.profile, parse_correction("again", ["20=0:50"]))
+    return path
+
+
+def test_revisions_copy_to_a_server_and_back_and_export_the_same_bytes(pg: Panel,
+                                                                       tmp_path: Path) -> None:
+    source = _revised(tmp_path / "lab.sqlite3")
+    url = pg.url(pg.new_database())
+    with Store.open(source, readonly=True) as s:
+        there = copy_review(s, url)
+        assert (there.counts["revisions"], there.counts["profile_revisions"]) == (3, 2)
+        chains, corrected = s.lineages(r.id for r in s.candidates()), s.corrected_profiles()
+        export(s, tmp_path / "from_file")
+    with Store.open(url) as server:
+        assert there.digest == review_digest(server) and server.check().ok
+        assert server.lineages(r.id for r in server.candidates()) == chains
+        assert server.corrected_profiles() == corrected
+        assert library_text(corrected, 5) == library_text(server.corrected_profiles(), 5)
+        export(server, tmp_path / "from_server")
+        copy_review(server, tmp_path / "back.sqlite3")
+        later = server.add_revision("dora", "1", parse_correction("later", ["3=1:2"]))
+        assert later.key == "fear0+sadness0.r4"  # ids go on after the copied ones
+    with Store.open(tmp_path / "back.sqlite3", readonly=True) as back:
+        export(back, tmp_path / "back_again")
+        assert back.lineages(r.id for r in back.candidates()) == chains and back.check().ok
+    exported = json.loads((tmp_path / "from_file" / "profiles.json").read_text())
+    assert any("lineage" in p["provenance"] for p in exported["profiles"])
+    assert snapshot(tmp_path / "from_file") == snapshot(tmp_path / "from_server") == snapshot(
+        tmp_path / "back_again")
