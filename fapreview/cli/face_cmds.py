@@ -53,13 +53,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sample", type=int, default=1, metavar="K",
                    help="Gaussian sample 1..N of the candidate; 0 = the centres of its ranges (1)")
     _add_image_options(p)
-    p.add_argument("--mode", choices=("expression", "pair", "heatmap"), default="expression",
-                   help="the expression, neutral beside expression, or a displacement heat map")
+    p.add_argument("--mode", choices=("expression", "pair", "heatmap", "difference"),
+                   default="expression",
+                   help="the expression, neutral beside expression, a displacement heat map, or "
+                        "the heat map of where the face differs from --base")
     p.add_argument("--pair-view", dest="mode", action="store_const", const="pair",
                    help="same as --mode pair")
     p.add_argument("--heatmap", dest="mode", action="store_const", const="heatmap",
                    help="same as --mode heatmap")
     p.add_argument("--heat-max", type=float, metavar="MM", help="top of the heat map's scale in mm")
+    p.add_argument("--base", metavar="F:V,...|centres",
+                   help="with --mode difference: the values the face is compared with (as --values), "
+                        "or 'centres': the candidate's range centres")
     add_animation_options(p)
     p.add_argument("--animate", dest="animated", action="store_true",
                    help="the onset-apex-offset clip the animated .fap files hold: -o clip.mp4, "
@@ -170,7 +175,7 @@ _INT = re.compile(r"[+-]?[0-9]{1,4000}\Z")
 MAX_HEAT_MM = 1000.0
 
 
-def parse_values(text: str) -> dict[int, int]:
+def parse_values(text: str, option: str = "--values") -> dict[int, int]:
     """``3:400,open_jaw:200`` -> {3: 400, 3...}; FAPs by number or name, values as plain
     integers (ASCII digits, no ``_``), each FAP once."""
     out: dict[int, int] = {}
@@ -179,12 +184,12 @@ def parse_values(text: str) -> dict[int, int]:
         if not sep:
             key, sep, value = part.partition("=")
         if not sep:
-            raise FapreviewError(f"--values takes FAP:VALUE pairs, got {brief(part)}")
+            raise FapreviewError(f"{option} takes FAP:VALUE pairs, got {brief(part)}")
         fap = fap_number(key.strip())
         if not _INT.match(value.strip()):
-            raise FapreviewError(f"--values: {brief(value)} is not an integer")
+            raise FapreviewError(f"{option}: {brief(value)} is not an integer")
         if fap in out:
-            raise FapreviewError(f"--values: FAP {fap} is given twice")
+            raise FapreviewError(f"{option}: FAP {fap} is given twice")
         out[fap] = int(value)
     return out
 
@@ -235,6 +240,23 @@ def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str, dic
     return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}", {}
 
 
+def base_from_args(args: argparse.Namespace) -> dict[int, int]:
+    """``--base`` of ``render --mode difference``: FAP values, or the range centres of the
+    candidate rendered; refused without the difference mode, and that mode without it."""
+    base = getattr(args, "base", None)
+    if (base is None) != (args.mode != "difference"):
+        raise FapreviewError("--mode difference compares the face with --base F:V,... or --base "
+                             "centres" if base is None else "--base is used only with --mode difference")
+    if base is None:
+        return {}
+    if base.strip().lower() != "centres":
+        return parse_values(base, "--base")
+    if args.term is None and not getattr(args, "ae", None) and not args.json:
+        raise FapreviewError("--base centres needs a candidate: TERM, --ae A,E or --json FILE")
+    result = jsonio.read_result(args.json) if args.json else result_from_args(args)
+    return values_of(candidate_of(result, args.candidate), 0)
+
+
 def check_image_args(args: argparse.Namespace) -> None:
     """The image options of ``render`` and ``sheet``, checked before anything is generated."""
     from ..face.render import MAX_SIZE
@@ -246,8 +268,9 @@ def check_image_args(args: argparse.Namespace) -> None:
         if not (math.isfinite(heat) and 0 < heat <= MAX_HEAT_MM):
             raise FapreviewError(f"--heat-max takes millimetres, more than 0 and at most "
                                  f"{MAX_HEAT_MM:g}, got {heat:g}")
-        if args.mode != "heatmap":
-            print("fapreview: warning: --heat-max is used only with --mode heatmap", file=sys.stderr)
+        if args.mode not in ("heatmap", "difference"):
+            print("fapreview: warning: --heat-max is used only with --mode heatmap or difference",
+                  file=sys.stderr)
 
 
 def report(unsupported: Mapping[int, str], problems, stream=None) -> None:
@@ -266,8 +289,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     check_image_args(args)
     values, what, hidden = values_from_args(args)
     check_values(values)  # a value beyond its bound fails before the renderer starts
+    base = base_from_args(args)
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
-                           heat_max_mm=args.heat_max, wrinkles=args.wrinkles)
+                           heat_max_mm=args.heat_max, wrinkles=args.wrinkles,
+                           base_values=tuple(base.items()))
     if args.animated:
         return _render_clip(args, req, what, hidden)
     with RenderService(args.mesh) as svc:

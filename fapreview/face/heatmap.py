@@ -1,4 +1,5 @@
-"""Displacement heat maps: skin coloured by how far each vertex moved from the neutral face.
+"""Displacement heat maps: skin coloured by how far each vertex moved from the neutral face, or
+(a difference map) from where another set of FAP values put it.
 
 Kept apart from the renderer (no OpenGL here) because the colours are plain data: the app may
 want the same scale for a legend.
@@ -23,6 +24,12 @@ def heat_colors(displacement: np.ndarray, vmax_mm: float | None = None) -> tuple
     rgb = STOPS[i] * (1 - f) + STOPS[i + 1] * f
     rgba = np.c_[np.round(rgb * 255), np.full(len(mm), 255)].astype(np.uint8)
     return rgba, top
+
+
+def difference(skin: np.ndarray, base_skin: np.ndarray) -> np.ndarray:
+    """(n,) metres between two poses of one head's skin, (n, 3) each: what a difference map
+    colours, so that it is the "did not move" colour wherever the two sets of values agree."""
+    return np.linalg.norm(np.asarray(skin, float) - np.asarray(base_skin, float), axis=1)
 
 
 def add_scale_bar(image: np.ndarray, vmax_mm: float) -> np.ndarray:

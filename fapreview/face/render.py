@@ -32,7 +32,7 @@ from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
-from .heatmap import heat_colors
+from .heatmap import difference, heat_colors
 from .mesh import Head, load_head, vertex_normals
 from .pose import Pose, deform
 from .quality import safe_pose
@@ -40,11 +40,11 @@ from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
-Mode = Literal["expression", "pair", "heatmap"]
+Mode = Literal["expression", "pair", "heatmap", "difference"]
 VIEWS: tuple[str, ...] = ("front", "three-quarter")
 #: Vertical field of view of the camera: narrow, like a portrait lens, so the face is not distorted.
 FOV_DEGREES = 16.5
-MODES: tuple[str, ...] = ("expression", "pair", "heatmap")
+MODES: tuple[str, ...] = ("expression", "pair", "heatmap", "difference")
 BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
 #: OpenGL's GL_LINEAR (texture filter), named here so that no other module needs OpenGL's constants.
@@ -60,7 +60,9 @@ __all__ = ["RenderRequest", "RenderResult", "RenderService", "camera_pose", "cho
 @dataclass(frozen=True)
 class RenderRequest:
     """One image to make. ``values`` is a sorted tuple of (FAP, value) pairs (zeros dropped), so
-    that requests are hashable and equal when they ask for the same picture."""
+    that requests are hashable and equal when they ask for the same picture. ``base_values``
+    (same form) are what mode ``difference`` compares ``values`` with: the face of ``values``
+    coloured by how far each point of its skin is from where ``base_values`` put it."""
 
     values: tuple[tuple[int, int], ...] = ()
     view: str = "front"
@@ -72,10 +74,15 @@ class RenderRequest:
     #: shade the folds the FAPs cause (forehead lines, the brows' furrow, nasolabial folds, the
     #: nose's wrinkle: ``wrinkles.py``); off shows the bare deformed skin
     wrinkles: bool = True
+    base_values: tuple[tuple[int, int], ...] = ()
 
     def __post_init__(self) -> None:
-        vals = as_dict(self.values)
-        object.__setattr__(self, "values", tuple(sorted((f, v) for f, v in vals.items() if v != 0)))
+        for name in ("values", "base_values"):
+            vals = as_dict(getattr(self, name))
+            object.__setattr__(self, name, tuple(sorted((f, v) for f, v in vals.items() if v != 0)))
+        if self.base_values and self.mode != "difference":
+            raise RenderRequestError(f"base values are compared only in mode 'difference', not "
+                                     f"{self.mode!r}")
         if self.view not in VIEWS:
             raise RenderRequestError(f"view {self.view!r}: use one of {', '.join(VIEWS)}")
         if self.mode not in MODES:
@@ -423,7 +430,12 @@ class RenderService:
         elif req.mode == "pair":
             image = np.concatenate([draw(sc.neutral), draw(pose, shading=shading)], axis=1)
         else:
-            colors, vmax = heat_colors(pose.local_displacement, req.heat_max_mm)
+            moved = pose.local_displacement
+            if req.mode == "difference":  # where the two poses differ, on the face of ``values``
+                base, base_notes = safe_pose(sc.rig, dict(req.base_values))
+                moved = difference(pose.skin, base.skin)
+                problems += tuple(f"base: {n}" for n in base_notes)
+            colors, vmax = heat_colors(moved, req.heat_max_mm)
             image = draw(pose, colors)
             from .heatmap import add_scale_bar
 
