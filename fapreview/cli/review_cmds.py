@@ -19,7 +19,7 @@ from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
-from . import db_cmds
+from . import db_cmds, revision_cmds
 from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
@@ -50,6 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add ``review``, ``export`` and ``db`` to the fapreview parser."""
     common = _common()
     _register_review(sub, common)
+    revision_cmds.register_archetypes(sub, common)  # under the core's `archetypes`, made before
     p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
     p.add_argument("-o", "--out", required=True, metavar="DIR",
                    help="a new or empty folder, or an earlier export (replaced as a whole)")
@@ -95,6 +96,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p.add_argument("id", nargs="?", metavar="ID", help="only this candidate (12) or sample (12/0)")
     p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
     p.set_defaults(func=cmd_history)
+    revision_cmds.register_review(rsub, common)
 
 
 # ------------------------------------------------------------------------------------ helpers
@@ -212,7 +214,8 @@ def _samples_and_verdicts(detail: CandidateDetail) -> list[str]:
 def cmd_show(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         detail = store.candidate(args.id, parse_policy(args.policy))
-    print("\n".join(_show(detail)))
+        chain = store.lineage(detail.row.id)
+    print("\n".join(_show(detail) + [""] * (len(chain) > 1) + revision_cmds.lineage_lines(chain)))
     return 0
 
 
