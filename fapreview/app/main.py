@@ -119,11 +119,16 @@ def _make_window(args: argparse.Namespace, data: tuple[Lexicon, Library],
     none is given and a database is open)."""
     from .adapters.store import StoreAdapter
     from .model.controller import ReviewController
+    from .model.library_source import LibrarySource
     from .widgets.window import MainWindow
 
     store = _open_store(args.db, errors)
     reviewer = args.reviewer or ("demo" if args.generate and args.screenshot else None)
-    controller = ReviewController(*data, store)
+    lexicon, files = data
+    controller = ReviewController(lexicon, files, store)
+    controller.load_library = LibrarySource(files, lambda: controller.store)  # + corrected ones
+    with errors.reporting():
+        controller.reload_library()
     window = MainWindow(controller, render, errors, open_store=StoreAdapter.open)
     if reviewer:
         with errors.reporting():

@@ -58,7 +58,7 @@ class RenderAdapter:
     :class:`fapreview.face.render.RenderService`, which is started on a helper thread: requests
     made before it is ready wait for it."""
 
-    MODES = {"plain": "expression", "heatmap": "heatmap"}
+    MODES = {"plain": "expression", "heatmap": "heatmap", "difference": "difference"}
 
     def __init__(self, mesh_dir: str | os.PathLike[str] | None = None) -> None:
         self.mesh_dir = None if mesh_dir is None else str(mesh_dir)
@@ -102,7 +102,7 @@ class RenderAdapter:
     def _request(self, key: RenderKey) -> Any:
         from ...face.render import RenderRequest
         return RenderRequest(values=key.values, view=key.view, size=key.size,
-                             mode=self.MODES[key.mode])
+                             mode=self.MODES[key.mode], base_values=key.base)
 
     def _submit_now(self, ready: Future[Any], key: RenderKey, out: Future[Rendered]) -> None:
         try:

@@ -10,16 +10,12 @@ from pathlib import Path
 from typing import Any
 
 from ...core.correction import Correction
-from ...core.errors import FapreviewError
 from ...core.generate import Result
+from ...core.profile import Profile
 from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
 from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
                            Target, TargetStatus, Verdict)
-
-#: Said when the store of this build has no revisions yet (they come with the store's next step).
-NO_REVISIONS = "saving revisions needs the store's revisions (not in this build)"
-
 
 def _store_target(target: Target) -> StoreTarget:
     return StoreTarget(int(target[0]), None if target[1] is None else int(target[1]))
@@ -94,31 +90,21 @@ class StoreAdapter:
         self.store.cache_render(_store_target(key.sample_id), key.view, (key.size, key.size),
                                 head, png)
 
-    def _revisions(self, name: str) -> Any:
-        """The store's method ``name`` for revisions; a clear refusal while it has none."""
-        method = getattr(self.store, name, None)
-        if method is None:
-            raise FapreviewError(NO_REVISIONS)
-        return method
-
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:
-        add = self._revisions("add_revision")
-        new = add(reviewer, _store_target(target), correction, samples=samples, seed=seed,
-                  sigma_divisor=sigma_divisor)
-        return getattr(new, "id", new)
+        return self.store.add_revision(reviewer, _store_target(target), correction,
+                                       samples=samples, seed=seed, sigma_divisor=sigma_divisor).id
 
     def lineage(self, candidate_id: Any) -> list[LineageStep]:
-        steps = self._revisions("lineage")(int(candidate_id))
-        return [LineageStep(s.candidate_id, getattr(s, "parent_id", None),
-                            getattr(s, "reviewer", None),
-                            None if getattr(s, "time", None) is None else str(s.time),
-                            getattr(s, "reason", None), tuple(getattr(s, "changes", ())))
-                for s in steps]
+        return [LineageStep(s.candidate_id, s.parent_id, s.reviewer,
+                            s.created if s.is_revision else None, s.reason, s.changes)
+                for s in self.store.lineage(int(candidate_id))]
 
-    def correct_archetype(self, reviewer: str, profile_name: str,
-                          correction: Correction) -> str:
-        return str(self._revisions("correct_archetype")(reviewer, profile_name, correction))
+    def correct_archetype(self, reviewer: str, profile: Profile, correction: Correction) -> str:
+        return self.store.correct_archetype(reviewer, profile, correction).name
+
+    def corrected_profiles(self) -> list[Profile]:
+        return [row.profile for row in self.store.corrected_profiles()]
 
     def export_preview(self, policy: str, animated: bool) -> ExportSummary:
         try:

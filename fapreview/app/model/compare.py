@@ -25,6 +25,8 @@ class CompareCell:
     mine: Verdict | None
     current: bool
     key: RenderKey
+    #: the cell shows its sample's difference from the range centres (a heat map), not the face
+    difference: bool = False
 
 
 class ComparePages:
@@ -35,6 +37,7 @@ class ComparePages:
         self.rows = rows
         self.cols = cols
         self.page = 0
+        self.differences: set[Target] = set()  # the cells toggled to their difference map
 
     @property
     def cell_count(self) -> int:
@@ -85,9 +88,29 @@ class ComparePages:
         return (cand.id, ids[i]) if 0 <= i < len(ids) else None
 
     def difference_from_centres_key(self, target: Target) -> RenderKey | None:
-        """A cell's heat map of its sample's difference from the range centres: needs a face
-        render mode (the difference of two poses) that does not exist yet, so None (no fake)."""
-        return None
+        """A cell's heat map of its sample's difference from its candidate's range centres (None
+        for a candidate without samples, which shows its centres already)."""
+        if target[1] is None:
+            return None
+        c = self.controller
+        return RenderKey.of(c.sample_values(target), c.view, self.cell_size, "difference",
+                            base=c.sample_values((target[0], None)))
+
+    def toggle_difference(self, target: Target) -> bool:
+        """Show a cell's difference map instead of its face, or back; True when it shows it now
+        (a candidate without samples has none to show)."""
+        if target in self.differences or self.difference_from_centres_key(target) is None:
+            self.differences.discard(target)
+            return False
+        self.differences.add(target)
+        return True
+
+    def _key(self, target: Target) -> RenderKey:
+        if target in self.differences:
+            key = self.difference_from_centres_key(target)
+            if key is not None:
+                return key
+        return self.controller.key_for(target, size=self.cell_size)
 
     def targets(self) -> list[Target]:
         """The targets of the page on screen."""
@@ -101,8 +124,7 @@ class ComparePages:
 
     def keys(self) -> list[RenderKey]:
         """The renders the page on screen needs."""
-        c = self.controller
-        return [c.key_for(t, size=self.cell_size) for t in self.targets()]
+        return [self._key(t) for t in self.targets()]
 
     def title(self) -> str:
         cand = self.controller.current_candidate
@@ -126,6 +148,6 @@ class ComparePages:
             mine = c.status(t).mine
             caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
                        else f"centre · {mine or 'not judged'}")
-            out.append(CompareCell(t, caption, mine, t == current,
-                                   c.key_for(t, size=self.cell_size)))
+            out.append(CompareCell(t, caption, mine, t == current, self._key(t),
+                                   t in self.differences))
         return out

@@ -107,6 +107,8 @@ class ReviewController:
         if store is not None and self.reviewer is not None:
             store.ensure_reviewer(self.reviewer)
         self.reload()
+        if self.load_library is not None:  # the corrected profiles of the database now open
+            self.reload_library()
         if old is not None and old is not store:
             old.close()
 

@@ -78,7 +78,10 @@ class Corrections:
         source = editor.source
         if source.kind == "archetype":
             assert source.profile_name is not None
-            name = store.correct_archetype(c.reviewer, source.profile_name, correction)
+            profile = find_profile(c.library, source.profile_name)
+            if profile is None:
+                raise FapreviewError(f"the library has no profile {source.profile_name!r} any more")
+            name = store.correct_archetype(c.reviewer, profile, correction)
             c.reload_library()
             return name
         assert source.target is not None

@@ -221,11 +221,11 @@ class Editor:
         """The face before the correction (``still``: the review's own key of the sample)."""
         return still or RenderKey.of(self.source.shown_values, view, size, "plain")
 
-    def difference_key(self, view: View, size: int) -> RenderKey | None:
-        """Heat map of where the corrected face differs from the generated one: needs a face
-        render mode for the difference of two poses, which does not exist yet (None until then;
-        the editor shows no heat map rather than a fake one)."""
-        return None
+    def difference_key(self, view: View, size: int) -> RenderKey:
+        """Heat map of where the corrected face differs from the generated one: the corrected
+        face, coloured by how far its skin is from the generated face's."""
+        return RenderKey.of(self.preview_values(), view, size, "difference",
+                            base=self.source.shown_values)
 
     def rows(self) -> list[EditRow]:
         before = self.source.faps

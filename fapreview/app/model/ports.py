@@ -17,12 +17,13 @@ from typing import Any, Literal, Protocol
 from ...core.animation import Timing
 from ...core.correction import Correction, FapChange
 from ...core.generate import Result
+from ...core.profile import Profile
 from ...core.rules import TraceEntry
 
 Verdict = Literal["approve", "reject", "skip"]
 View = Literal["front", "three-quarter"]
 VIEWS: tuple[View, ...] = ("front", "three-quarter")
-Mode = Literal["plain", "heatmap"]
+Mode = Literal["plain", "heatmap", "difference"]
 
 
 @dataclass(frozen=True)
@@ -81,19 +82,22 @@ class RenderKey:
     """Everything that changes a picture; frozen and hashable so it keys the cache.
 
     ``values`` are sorted (FAP, value) pairs; ``sample_id`` lets the store cache the PNG (None for
-    the neutral face, which is the same for every sample)."""
+    the neutral face, which is the same for every sample); ``base`` (pairs too) is what mode
+    ``difference`` compares ``values`` with (the generated face, the range centres)."""
 
     values: tuple[tuple[int, int], ...]
     view: View = "front"
     size: int = 512
     mode: Mode = "plain"
     sample_id: Any = field(default=None, compare=True)
+    base: tuple[tuple[int, int], ...] = ()
 
     @classmethod
     def of(cls, values: Mapping[int, int], view: View, size: int, mode: Mode,
-           sample_id: Any = None) -> RenderKey:
-        return cls(tuple(sorted((int(k), int(v)) for k, v in values.items())), view, size, mode,
-                   sample_id)
+           sample_id: Any = None, base: Mapping[int, int] | None = None) -> RenderKey:
+        def pairs(vals: Mapping[int, int]) -> tuple[tuple[int, int], ...]:
+            return tuple(sorted((int(k), int(v)) for k, v in vals.items()))
+        return cls(pairs(values), view, size, mode, sample_id, pairs(base or {}))
 
     @classmethod
     def neutral(cls, view: View, size: int) -> RenderKey:
@@ -159,10 +163,13 @@ class StorePort(PngCache, Protocol):
         """The chain from the rules' candidate to this one: per step the candidate id, parent id,
         reviewer, time, reason and the FAP changes (core.correction.FapChange)."""
 
-    def correct_archetype(self, reviewer: str, profile_name: str,
-                          correction: Correction) -> str:
+    def correct_archetype(self, reviewer: str, profile: Profile, correction: Correction) -> str:
         """Store a corrected profile of the archetype library (provenance "corrected by NAME
         from sadness-0: reason"); the new profile's name. The controller's library reloads."""
+
+    def corrected_profiles(self) -> list[Profile]:
+        """The library profiles corrected in this database, oldest first: what the app adds to
+        the library it loaded (the request form's pairs, generate, the editor's list)."""
 
     def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
 

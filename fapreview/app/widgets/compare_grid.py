@@ -24,6 +24,7 @@ STATUS_COLOURS = {"approve": QColor("#2b8a3e"), "reject": QColor("#c92a2a"),
 class Cell(QWidget):
     verdict = Signal(object, str)  # (target, verdict)
     enlarge = Signal(object)
+    difference = Signal(object)  # the target whose difference map is toggled
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -47,6 +48,16 @@ class Cell(QWidget):
                               self.verdict.emit(self.target, v))
             buttons.addWidget(b)
             self.buttons[verdict] = b
+        self.diff = QPushButton("Diff")
+        self.diff.setObjectName("cell_difference")
+        self.diff.setCheckable(True)
+        self.diff.setToolTip("Heat map of this sample's difference from the centres of its "
+                             "candidate's ranges")
+        self.diff.setMinimumWidth(30)
+        self.diff.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.diff.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.diff.clicked.connect(lambda _c=False: self.target and self.difference.emit(self.target))
+        buttons.addWidget(self.diff)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
         layout.addWidget(self.face, 1)
@@ -64,6 +75,10 @@ class Cell(QWidget):
         self.face.set_border(QColor("#4dabf7") if cell is not None and cell.current else colour)
         for v, b in self.buttons.items():
             b.setStyleSheet("font-weight: bold" if v == mine else "")
+        self.diff.blockSignals(True)
+        self.diff.setChecked(cell is not None and cell.difference)
+        self.diff.setEnabled(cell is not None and cell.target[1] is not None)
+        self.diff.blockSignals(False)
 
 
 class CompareGrid(QWidget):
@@ -118,6 +133,7 @@ class CompareGrid(QWidget):
             cell = Cell(self)
             cell.verdict.connect(self.verdictGiven)
             cell.enlarge.connect(self.enlarge)
+            cell.difference.connect(self._toggle_difference)
             self.grid.addWidget(cell, i // self.pages.cols, i % self.pages.cols)
             self.cells.append(cell)
 
@@ -125,6 +141,11 @@ class CompareGrid(QWidget):
         self.pages.set_shape(self.rows.value(), self.cols.value())
         self._build()
         self.refresh(follow=False)  # set_shape has turned to the current sample's page
+        self.keysChanged.emit()
+
+    def _toggle_difference(self, target: object) -> None:
+        self.pages.toggle_difference(target)  # type: ignore[arg-type]
+        self.refresh(follow=False)
         self.keysChanged.emit()
 
     def _turn(self, delta: int) -> None:

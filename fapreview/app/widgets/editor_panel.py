@@ -91,10 +91,15 @@ class EditorPanel(QWidget):
         self.side = QCheckBox("side by side")
         self.side.setObjectName("sideBySide")
         self.side.toggled.connect(self._side_by_side)
+        self.difference = QCheckBox("difference heat map")
+        self.difference.setObjectName("differenceMap")
+        self.difference.setToolTip("The corrected face coloured by how far each point of its "
+                                   "skin is from the generated face's")
+        self.difference.toggled.connect(self._difference)
         self.face_caption = QLabel("")
         self.face_caption.setObjectName("faceCaption")
         row = QHBoxLayout()
-        for w in (self.flicker, self.side):
+        for w in (self.flicker, self.side, self.difference):
             w.setFocusPolicy(Qt.FocusPolicy.NoFocus)
             row.addWidget(w)
         row.addWidget(self.face_caption, 1)
@@ -261,8 +266,10 @@ class EditorPanel(QWidget):
         self._show_check()
         self.generated.setVisible(e.side_by_side or e.showing == "generated")
         self.corrected.setVisible(e.side_by_side or e.showing == "corrected")
-        self.face_caption.setText("generated | corrected" if e.side_by_side else
-                                  f"showing the {e.showing} face")
+        heat = " (the difference heat map)" if self.difference.isChecked() else ""
+        self.face_caption.setText(f"generated | corrected{heat}" if e.side_by_side else
+                                  f"showing the {e.showing} face"
+                                  + (heat if e.showing == "corrected" else ""))
 
     def _show_check(self) -> None:
         assert self.editor is not None
@@ -282,7 +289,8 @@ class EditorPanel(QWidget):
         if e is None:
             return []
         size = DRAG_SIZE if self.dragging else self.size
-        corrected = e.corrected_key(self.view, size)
+        corrected = (e.difference_key(self.view, size) if self.difference.isChecked()
+                     else e.corrected_key(self.view, size))
         generated = e.generated_key(self.view, self.size, self.still)
         self.corrected.want(corrected)
         self.generated.want(generated)
@@ -356,6 +364,11 @@ class EditorPanel(QWidget):
         if self.editor is not None:
             self.editor.showing = "generated" if on else "corrected"
             self._show_editor()
+
+    def _difference(self, _on: bool) -> None:
+        if self.editor is not None:
+            self._show_editor()
+            self.keysChanged.emit()
 
     def _side_by_side(self, on: bool) -> None:
         if self.editor is not None:

@@ -1,13 +1,13 @@
 """Corrections without Qt: opening the editor on the sample on screen or on a library profile,
-storing through the store port (a hand-written port over the real store, as the revisions are
-not in the store yet), refusing bad input with nothing stored, the lineage line, the context faces
-beside a candidate and the compare grid's arrow keys."""
+storing through the store port (a hand-written port over the real store that records the calls,
+and the real store's revisions), refusing bad input with nothing stored, the lineage line, the
+context faces beside a candidate and the compare grid's arrow keys and difference maps."""
 
 from __future__ import annotations
 
 import pytest
 
-from fapreview.app.adapters.store import NO_REVISIONS, StoreAdapter
+from fapreview.app.adapters.store import StoreAdapter
 from fapreview.app.model.compare import ComparePages
 from fapreview.app.model.context import context_faces
 from fapreview.app.model.controller import ReviewController
@@ -35,9 +35,9 @@ class Revising(StoreAdapter):
     def lineage(self, candidate_id):
         return self.steps.get(candidate_id, [LineageStep(candidate_id)])
 
-    def correct_archetype(self, reviewer, profile_name, correction):
-        self.calls.append(("archetype", reviewer, profile_name, correction))
-        return f"{profile_name}-corrected"
+    def correct_archetype(self, reviewer, profile, correction):
+        self.calls.append(("archetype", reviewer, profile.name, correction))
+        return f"{profile.name}-corrected"
 
 
 @pytest.fixture
@@ -101,20 +101,32 @@ def test_an_archetype_correction_reloads_the_library(controller, revising, libra
         fixes.for_profile("nope")
 
 
-def test_the_real_store_without_revisions_says_so_and_stores_nothing(controller):
+def test_the_real_store_stores_the_revision_and_its_lineage(controller):
     c = controller
     fixes = Corrections(c)
+    fixes.seed = 5
     editor = fixes.for_current()
+    parent, target = c.current_candidate, c.current_target
     fap = sorted(editor.ranges)[0]
-    editor.set_range(fap, editor.ranges[fap][0], editor.ranges[fap][1] + 10)
-    editor.set_reason("x")
+    lo, hi = editor.ranges[fap]
+    editor.set_range(fap, lo, hi + 10)
+    editor.set_value(fap, hi + 5)
+    editor.set_reason("a little more")
     before = len(c.items)
-    with pytest.raises(FapreviewError, match=r"needs the store's revisions \(not in this build\)"):
-        fixes.save(editor)
-    assert NO_REVISIONS.startswith("saving revisions")
-    c.reload()
-    assert len(c.items) == before
-    assert fixes.lineage_text(c.current_candidate) == ""  # no lineage to show, no error
+    new_id = fixes.save(editor)
+    assert len(c.items) == before + 1 and c.current_target == (new_id, 0)
+    new = c.current_candidate
+    assert dict(new.faps) == {**dict(parent.faps), fap: (lo, hi + 10)}
+    # the edited sample first (its other values as on screen), then as many fresh ones as the
+    # parent has samples
+    assert dict(new.samples[0].values) == {**dict(c.sample_values(target)), fap: hi + 5}
+    assert len(new.samples) == 1 + len(parent.samples) and new.parents == parent.parents
+    assert fixes.lineage_text(new) == f"revision 1 of {parent.key}: by rev, 'a little more'"
+    steps = fixes.lineage(new_id)
+    assert [(s.candidate_id, s.parent_id, s.reviewer) for s in steps] == [
+        (parent.id, None, None), (new_id, parent.id, "rev")]
+    assert [(ch.fap, ch.before, ch.after) for ch in steps[1].changes] == [(fap, (lo, hi), (lo, hi + 10))]
+    assert fixes.lineage_text(parent) == "" and c.candidate(parent.id).faps == parent.faps
 
 
 def test_the_lineage_line(controller, revising):
@@ -153,7 +165,16 @@ def test_compare_arrows_move_within_the_candidate(controller):
     assert pages.neighbour(0, 1) == (cand.id, 1)
     assert pages.neighbour(1, 0) == (cand.id, 2)  # one row down of a 1x2 grid
     assert pages.neighbour(0, -1) is None and pages.neighbour(2, 0) is None
-    assert pages.difference_from_centres_key(c.current_target) is None
+    target = c.current_target
+    key = pages.difference_from_centres_key(target)
+    assert (key.mode, key.size, key.sample_id) == ("difference", pages.cell_size, None)
+    assert dict(key.values) == dict(cand.samples[0].values)
+    assert dict(key.base) == {f: centre_value(r) for f, r in cand.faps.items()}
+    assert pages.difference_from_centres_key((cand.id, None)) is None
+    assert pages.toggle_difference(target) and pages.cells()[0].difference
+    assert pages.keys()[0] == key and pages.cells()[1].key == c.key_for((cand.id, 1), size=pages.cell_size)
+    assert not pages.toggle_difference(target) and pages.keys()[0].mode == "plain"
+    assert not pages.toggle_difference((cand.id, None))
 
 
 def test_reload_library_without_a_loader_keeps_the_library(store, lexicon, library):

@@ -37,7 +37,9 @@ def test_a_range_and_a_value_make_a_correction_and_a_preview():
     key = e.corrected_key("front", 256)
     assert dict(key.values) == {3: 200, 19: -100, 31: 80} and key.size == 256
     assert e.generated_key("front", 512).values == tuple(sorted(SAMPLE.items()))
-    assert e.difference_key("front", 512) is None  # a named place: no face mode for it yet
+    diff = e.difference_key("front", 256)  # the corrected face, coloured by its distance from the generated
+    assert (diff.mode, diff.values, diff.size) == ("difference", key.values, 256)
+    assert diff.base == tuple(sorted(SAMPLE.items()))
     e.revert()
     assert e.ranges == FAPS and e.values == SAMPLE and not e.edited
 

@@ -61,10 +61,10 @@ def test_widgets_and_model_both_ways_and_bad_input(qtbot, make_window, store, re
     qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)
     assert "needs a reason" in panel.message.text()
     qtbot.keyClicks(panel.reason, "lower brow")
-    qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)  # the store has no revisions
-    assert panel.message.text() == "saving revisions needs the store's revisions (not in this build)"
+    qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)  # the real store: a revision
+    assert panel.message.text().startswith(f"stored as candidate {before + 1} (a revision")
     c.reload()
-    assert len(c.items) == before
+    assert len(c.items) == before + 1 and c.current_candidate.id == before + 1
 
     # add and drop FAPs; one the head cannot show is marked
     qtbot.waitUntil(lambda: bool(c.cannot_show), timeout=20000)
@@ -124,9 +124,9 @@ class Revising(StoreAdapter):
             return [LineageStep(candidate_id)]
         return [LineageStep(root), LineageStep(candidate_id, root, "dan", "today", "eyes should close")]
 
-    def correct_archetype(self, reviewer, profile_name, correction):
-        self.asked = (reviewer, profile_name, dict(correction.ranges))
-        return profile_name
+    def correct_archetype(self, reviewer, profile, correction):
+        self.asked = (reviewer, profile.name, dict(correction.ranges))
+        return profile.name
 
 
 def test_saving_a_revision_and_an_archetype_through_the_port(qtbot, make_window, db_path, render):
