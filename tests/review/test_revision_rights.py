@@ -9,27 +9,13 @@ from __future__ import annotations
 import psycopg
 import pytest
 
-from pg_server import Panel
-from review_helpers import make_result
+from test_rights import panel  # noqa: F401 - the fixture: 3 candidates by lena; anna and bob
 from fapreview.core.correction import parse_correction
 from fapreview.core.library import load_library
 from fapreview.review.errors import StoreRightsError
-from fapreview.review.rights import grant
 from fapreview.review.store import Store
 
 EYES = parse_correction("eyes open too wide", ["19=-150:-50"])
-
-
-@pytest.fixture
-def panel(pg: Panel) -> dict[str, str]:
-    """One request of 2 candidates added by the lead; reviewers anna and bob."""
-    name = pg.new_database()
-    url = pg.url(name)
-    with Store.open(url) as admin:
-        admin.add_result(make_result(candidates=2, samples=2), "lena")
-    for who, lead in (("anna", False), ("bob", False), ("lena", True)):
-        grant(url, who, lead=lead)
-    return {"admin": url, **{who: pg.url(name, who) for who in ("anna", "bob", "lena")}}
 
 
 def test_a_reviewer_adds_revisions_under_their_own_name_only(panel: dict[str, str]) -> None:
@@ -47,7 +33,7 @@ def test_a_reviewer_adds_revisions_under_their_own_name_only(panel: dict[str, st
         assert mine.name == f"sadness-0.r{mine.id}"  # (a refused insert may have used an id)
     with Store.open(panel["bob"]) as bob:  # a colleague judges anna's revision like any candidate
         bob.record_verdict("bob", row.id, "approve")
-        assert bob.status(row.id) == "approved" and len(bob.candidates()) == 4
+        assert bob.status(row.id) == "approved" and len(bob.candidates()) == 5
     with Store.open(panel["admin"]) as admin:
         assert admin.check().ok and admin.check().counts["revisions"] == 2
 

@@ -15,24 +15,30 @@ from fapreview.review.store import Store
 HERE = Path(__file__).parent
 
 
+def _said(proc: subprocess.Popen[str]):
+    """What the app prints, a line at a time, as (word, number)."""
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        word, number = line.split()
+        yield word, int(number)
+
+
 def test_sigkill_inside_a_revisions_transaction_stores_it_whole_or_not_at_all(tmp_path: Path) -> None:
     db = tmp_path / "review.sqlite3"
-    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
     proc = subprocess.Popen([sys.executable, str(HERE / "kill_revision_target.py"), str(db)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "QT_QPA_PLATFORM": "offscreen"})
     saved, inside = [], None
     try:
-        assert proc.stdout is not None
-        while inside is None:
-            line = proc.stdout.readline()
-            assert line, proc.stderr.read() if proc.stderr else "the app ended early"
-            if line.startswith("saved "):
-                saved.append(int(line.split()[1]))
-            elif line.startswith("inside "):
-                inside = int(line.split()[1])
-        proc.send_signal(signal.SIGKILL)  # mid-transaction: the rows are written, not committed
+        for word, number in _said(proc):
+            if word == "inside":  # mid-transaction: the rows are written, not committed
+                inside = number
+                break
+            saved.append(number)
+        proc.send_signal(signal.SIGKILL)
     finally:
         proc.wait(timeout=30)
+    assert inside is not None, proc.stderr.read() if proc.stderr else "the app ended early"
     assert proc.returncode == -signal.SIGKILL and saved == [5, 6, 7] and inside == 8
     with Store.open(db) as store:
         report = store.check()  # integrity, foreign keys, each revision's candidate and samples
