@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
-SHOW = ("player", "editor", "context", "compare")
+SHOW = ("player", "editor", "context", "compare", "compare-difference", "difference", "revision")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -47,7 +47,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "quit (exit status 1 if no render came within --timeout)")
     p.add_argument("--show", choices=SHOW, metavar="|".join(SHOW),
                    help="with --screenshot: open this first (the player mid-clip, the editor with "
-                        "a correction side by side, the context faces, the compare grid)")
+                        "a correction side by side, the context faces, the compare grid (its first "
+                        "two samples against their range centres), the editor's difference map, "
+                        "the review of the revision it saves)")
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
                    help="with --screenshot: how long to wait for the first render (60)")
     p.add_argument("--no-render", action="store_true",
@@ -182,27 +184,41 @@ def _schedule(args: argparse.Namespace, app: QApplication, window: MainWindow,
 
 def show(window: MainWindow, what: str) -> None:
     """Open what --show names, as an expert would (for the README's screenshots)."""
-    if what == "compare":
+    if what in ("compare", "compare-difference"):
         window.toggle_compare()
+        if what == "compare-difference":
+            for cell in window.grid.cells[:2]:
+                cell.diff.click()
     elif what == "context":
         window.toggle_context()
     elif what == "player":
         window.play()
         window.play()  # paused at once: the frames render, then the scrubber goes mid-onset
         window.playback.seek(window.playback.player.timing.apex_frame // 2)
-    elif what == "editor":
-        window.correct()
-        editor = window.editor.editor
-        if editor is not None:
-            fap = 3 if 3 in editor.ranges else sorted(editor.ranges)[0]
-            lo, hi = editor.ranges[fap]
-            editor.set_range(fap, lo, hi + 250)
-            if editor.edits_values:
-                editor.set_value(fap, hi + 200)  # the jaw opens further on screen
-            editor.set_reason("the mouth should open wider")
-            window.editor.open(editor, window.controller.view, window.controller.main_size,
-                               window.editor.still)
-            window.editor.side.setChecked(True)
+    elif what in ("editor", "difference", "revision"):
+        _correct_the_jaw(window)
+        if what == "difference":
+            window.editor.difference.setChecked(True)
+        elif what == "revision":
+            window.editor.save()  # stored: the review shows the revision and its lineage
+            window.tabs.setCurrentWidget(window.review)
+
+
+def _correct_the_jaw(window: MainWindow) -> None:
+    """The editor on the sample on screen, open_jaw opened further, side by side."""
+    window.correct()
+    editor = window.editor.editor
+    if editor is None:
+        return
+    fap = 3 if 3 in editor.ranges else sorted(editor.ranges)[0]
+    lo, hi = editor.ranges[fap]
+    editor.set_range(fap, lo, hi + 250)
+    if editor.edits_values:
+        editor.set_value(fap, hi + 200)  # the jaw opens further on screen
+    editor.set_reason("the mouth should open wider")
+    window.editor.open(editor, window.controller.view, window.controller.main_size,
+                       window.editor.still)
+    window.editor.side.setChecked(True)
 
 
 def wait_settled(window: MainWindow, then: object, interval_ms: int = 100) -> None:

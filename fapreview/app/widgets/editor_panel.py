@@ -91,13 +91,14 @@ class EditorPanel(QWidget):
         self.side = QCheckBox("side by side")
         self.side.setObjectName("sideBySide")
         self.side.toggled.connect(self._side_by_side)
-        self.difference = QCheckBox("difference heat map")
+        self.difference = QCheckBox("difference map")
         self.difference.setObjectName("differenceMap")
         self.difference.setToolTip("The corrected face coloured by how far each point of its "
                                    "skin is from the generated face's")
         self.difference.toggled.connect(self._difference)
         self.face_caption = QLabel("")
         self.face_caption.setObjectName("faceCaption")
+        self.face_caption.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         row = QHBoxLayout()
         for w in (self.flicker, self.side, self.difference):
             w.setFocusPolicy(Qt.FocusPolicy.NoFocus)
@@ -266,10 +267,9 @@ class EditorPanel(QWidget):
         self._show_check()
         self.generated.setVisible(e.side_by_side or e.showing == "generated")
         self.corrected.setVisible(e.side_by_side or e.showing == "corrected")
-        heat = " (the difference heat map)" if self.difference.isChecked() else ""
-        self.face_caption.setText(f"generated | corrected{heat}" if e.side_by_side else
-                                  f"showing the {e.showing} face"
-                                  + (heat if e.showing == "corrected" else ""))
+        right = "difference map" if self.difference.isChecked() else "corrected face"
+        self.face_caption.setText(f"generated | {right.split()[0]}" if e.side_by_side else
+                                  f"showing the {'generated face' if e.showing == 'generated' else right}")
 
     def _show_check(self) -> None:
         assert self.editor is not None

@@ -45,7 +45,7 @@ def test_correct_a_sample_see_the_revision_and_export_its_chain(qtbot, make_wind
     eyes, chin = slice(int(0.25 * h), int(0.45 * h)), slice(int(0.72 * h), int(0.85 * h))
     assert warm(edited[eyes]).sum() > warm(agree[eyes]).sum() + 100  # the lid moved
     assert np.abs(edited[chin] - agree[chin]).max() <= 2  # the chin did not
-    assert "difference heat map" in panel.face_caption.text()
+    assert panel.face_caption.text() == "generated | difference"
 
     qtbot.keyClicks(panel.reason, "eyes should close")
     qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)
