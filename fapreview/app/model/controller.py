@@ -155,6 +155,8 @@ class ReviewController:
         if self.store.data_version() == self._seen_version:
             return False
         self.reload()
+        if self.load_library is not None:  # a colleague may have corrected a library profile
+            self.reload_library()
         return True
 
     def reload_library(self) -> None:

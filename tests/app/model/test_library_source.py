@@ -40,3 +40,19 @@ def test_a_corrected_archetype_joins_the_library_and_generate_uses_it(store, lex
     c.set_store(other)  # another database: its own corrections (none)
     assert "sadness-0.r1" not in c.library and set(c.library) == set(library)
     c.close()
+
+
+def test_another_window_hears_of_a_corrected_profile(store, db_path, lexicon, library):
+    ours = ReviewController(lexicon, library, store, "rev")
+    theirs = ReviewController(lexicon, library, StoreAdapter.open(db_path), "eve")
+    for c in (ours, theirs):
+        c.load_library = LibrarySource(library, lambda c=c: c.store)
+    fixes = Corrections(ours)
+    editor = fixes.for_profile("fear-0")
+    editor.drop(3)
+    editor.set_reason("no jaw")
+    assert fixes.save(editor) == "fear-0.r1"
+    assert "fear-0.r1" not in theirs.library
+    assert theirs.sync() and "fear-0.r1" in theirs.library  # as the window's timer does
+    theirs.close()
+
