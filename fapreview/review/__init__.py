@@ -11,6 +11,8 @@ The app and the command line use only this API (no SQL outside the package)::
                              uuid=uuid.uuid4())      # the same UUID again on a retry: stored once
         rows = store.candidates(status="approved", policy="majority")
         detail = store.candidate(12)                 # detail.candidate is the core's Candidate
+        row = store.add_revision("anna", "12/1", correction, samples=4)  # a new candidate
+        chain = store.lineage(row.id)                # the rules' candidate, then each revision
         version = store.data_version()               # changes when another machine commits
         export(store, "out", policy="majority", animated=False)
 """

@@ -141,8 +141,15 @@ def _candidate_of(tx: Tx, revision_id: int) -> CandidateRow:
 
 def lineages(tx: Tx, ids: Sequence[int]) -> dict[int, list[LineageRow]]:
     """Candidate id -> its lineage, root first (the rules' candidate, then each revision), for
-    every id asked; an unknown id is refused. Every revision is read once: there are few."""
-    steps = {int(r[0]): _step(r) for r in tx.rows(_STEPS)}
+    every id asked; an unknown id is refused. One query per generation of parents, so that the
+    app's lineage line costs a query or two however many revisions the review holds."""
+    steps: dict[int, LineageRow] = {}
+    frontier = sorted({int(i) for i in ids})
+    while frontier:
+        where, args = tx.in_ids("c.id", frontier)
+        found = [_step(r) for r in tx.rows(_STEPS + " WHERE 1 = 1" + where, args)]
+        steps.update((step.candidate_id, step) for step in found)
+        frontier = sorted({int(step.parent_id) for step in found} - set(steps))  # type: ignore[arg-type]
     walked: dict[int, tuple[int, list[LineageRow]]] = {}
     for cid in ids:
         chain, at = [], int(cid)
