@@ -11,6 +11,8 @@ The app and the command line use only this API (no SQL outside the package)::
                              uuid=uuid.uuid4())      # the same UUID again on a retry: stored once
         rows = store.candidates(status="approved", policy="majority")
         detail = store.candidate(12)                 # detail.candidate is the core's Candidate
+        row = store.add_revision("anna", "12/1", correction, samples=4)  # a new candidate
+        chain = store.lineage(row.id)                # the rules' candidate, then each revision
         version = store.data_version()               # changes when another machine commits
         export(store, "out", policy="majority", animated=False)
 """
@@ -21,12 +23,13 @@ from .errors import (ExportError, NotAStoreError, ReadOnlyStoreError, SchemaTooN
                      StoreRightsError, StoreUnavailableError)
 from .export import ExportReport, build_export, export
 from .policy import AtLeast, Majority, Policy, Tally, Unanimous, parse_policy
-from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
-                      VerdictRow)
+from .records import (CandidateDetail, CandidateRow, LineageRow, ProfileRevisionRow, RequestRow,
+                      SampleRow, Target, TargetStatus, VerdictRow)
 from .store import Store
 
 __all__ = [
-    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "Majority",
+    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "LineageRow",
+    "Majority", "ProfileRevisionRow",
     "NotAStoreError", "Policy", "ReadOnlyStoreError", "RequestRow", "SampleRow", "SchemaTooNewError",
     "Store", "StoreError", "StoreRightsError", "StoreUnavailableError", "Tally", "Target",
     "TargetStatus", "Unanimous", "VerdictRow", "build_export", "default_db_path", "default_target",
