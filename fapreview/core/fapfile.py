@@ -1,10 +1,13 @@
 """ASCII `.fap` files, as MPEG-4 players (Greta, Xface, VREng...) read them.
 
 The writer emits the subset every examined reader agrees on: header
-``2.1 <name> <fps> <frames>``, then per frame 68 mask flags and ``<frame> <values>``; integers
-only, frames 0..N-1, FAPs 1 and 2 off, no comments or blank lines, LF line ends. The reader is
-strict but accepts every valid file, including comments before the header, CRLF line ends and the
-sub-fields of FAP 1 (4 integers) and FAP 2 (6 integers).
+``2.1 <name> <fps> <frames>`` of at most 78 characters (an ASCII name, cut to fit), then per frame
+68 mask flags and ``<frame> <values>``; integers only, frames 0..N-1 (at most 65,535), FAPs 1 and 2
+off, no comments or blank lines, LF line ends. A player target (:mod:`fapreview.core.players`)
+adds its own rule: the xface target writes every lip partner Xface would fill, the greta target
+only 25 fps. The reader is strict but accepts every valid file, including comments before the
+header, CRLF line ends and the sub-fields of FAP 1 (4 integers) and FAP 2 (6 integers); read as
+Xface reads (``player="xface"``), it takes decimal values too.
 """
 
 from __future__ import annotations
@@ -20,7 +23,9 @@ from .animation import DEFAULT_FPS, MAX_FRAMES, Timing, TimingError, check_fps
 from .datafile import read_bytes
 from .errors import FapFileError, brief
 from .faps import FAPS, HIGH_LEVEL, N_FAPS, UNIDIRECTIONAL
-from .profile import round_half_away
+from .names import ascii_token, cut_to, file_token
+from .players import (Player, check_frame_count, check_player, check_player_fps,
+                      xface_file_values)
 from .values import BOUNDS, beyond_bound, check_values, fap_value
 
 VERSION = "2.1"
@@ -35,11 +40,14 @@ SUBFIELD_RANGES: Mapping[int, tuple[tuple[str, int, int], ...]] = {
 }
 #: Sub-field counts of the high-level FAPs (viseme, expression) in a value line.
 SUBFIELDS = {fap: len(fields) for fap, fields in SUBFIELD_RANGES.items()}
-MAX_HEADER = 79  # VREng crashes on a header of 80 characters or more
+#: VREng reads the header into 80 bytes: 78 characters with its newline and terminator.
+MAX_HEADER = 78
 #: The largest `.fap` file read: more than the longest animation the writer makes (MAX_FRAMES
 #: frames of every FAP), and a stop for an endless stream.
 MAX_FAP_BYTES = 128 * 2**20
 _INT = re.compile(r"[+-]?[0-9]+\Z")
+#: A value as Xface reads it (a float): 12, -0.5, 1e-30.
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?\Z")
 #: Integers longer than this are refused as such (Python converts at most 4300 digits).
 MAX_DIGITS = 4000
 _VERSION = re.compile(r"[0-9]+\.[0-9]+\Z")
@@ -51,7 +59,8 @@ class Frame:
 
     number: int
     mask: tuple[bool, ...]  # 68 flags, index 0 = FAP 1
-    values: Mapping[int, int]  # low-level FAP -> value, for masked FAPs 3-68
+    values: Mapping[int, float]  # low-level FAP -> value, for masked FAPs 3-68 (int but for
+    # a file read as Xface reads it, which may hold decimals)
     high_level: Mapping[int, tuple[int, ...]]  # FAP 1 / 2 -> their sub-fields, when masked
 
 
@@ -71,14 +80,14 @@ class FapSequence:
         return len(self.frames) / self.fps
 
 
-def file_token(text: str) -> str:
-    """``text`` with every run of characters unsafe in a file name or a header token made ``_``."""
-    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text)
-
-
-def safe_name(name: str) -> str:
-    """A header name token: no white space, short enough for every reader."""
-    return (file_token(name.strip()) or "fapreview")[:48]
+def header_line(name: str, fps: int, n_frames: int) -> str:
+    """``2.1 <name> <fps> <frames>`` in at most :data:`MAX_HEADER` characters: the name as one
+    ASCII token, cut to fit (and then ending in a digest of the whole, so that names cut to fit
+    stay distinct)."""
+    tail = f" {fps} {n_frames}"
+    budget = MAX_HEADER - len(VERSION) - 1 - len(tail)
+    token = ascii_token(name) if name.strip() else "fapreview"
+    return f"{VERSION} {cut_to(token, budget)}{tail}"
 
 
 def _check_values(values: Mapping[int, int]) -> dict[int, int]:
@@ -96,50 +105,57 @@ def _check_values(values: Mapping[int, int]) -> dict[int, int]:
     return dict(sorted(out.items()))
 
 
-def _frame_lines(number: int, values: Mapping[int, int], mask: set[int]) -> list[str]:
+def _frame_lines(number: int, values: Mapping[int, float], mask: set[int]) -> list[str]:
     flags = " ".join("1" if n in mask else "0" for n in range(1, N_FAPS + 1))
     line = " ".join([str(number)] + [str(values.get(n, 0)) for n in sorted(mask)])
     return [flags, line]
 
 
-def format_frames(name: str, frames: list[Mapping[int, int]], fps: int = DEFAULT_FPS) -> str:
-    """A `.fap` text of several frames; every frame masks the FAPs used by any frame."""
+def format_frames(name: str, frames: list[Mapping[int, int]], fps: int = DEFAULT_FPS,
+                  player: Player = "generic") -> str:
+    """A `.fap` text of several frames for ``player`` (:mod:`fapreview.core.players`); every
+    frame masks the FAPs used by any frame."""
     try:
         check_fps(fps)
     except TimingError as err:
         raise FapFileError(str(err)) from None
+    check_player_fps(check_player(player), fps)
     if not frames:
         raise FapFileError("a .fap file needs at least one frame")
-    checked = [_check_values(f) for f in frames]
+    check_frame_count(len(frames), fps)
+    checked: list[Mapping[int, float]] = [_check_values(f) for f in frames]
+    if player == "xface":
+        checked = [xface_file_values(f) for f in checked]  # type: ignore[arg-type]
     mask = set().union(*(f.keys() for f in checked))
-    header = f"{VERSION} {safe_name(name)} {fps} {len(checked)}"
-    assert len(header) <= MAX_HEADER, header
-    lines = [header]
+    lines = [header_line(name, fps, len(checked))]
     for i, values in enumerate(checked):
         lines += _frame_lines(i, values, mask)
     return "\n".join(lines) + "\n"
 
 
-def format_static(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS) -> str:
+def format_static(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS,
+                  player: Player = "generic") -> str:
     """A static expression: one frame."""
-    return format_frames(name, [values], fps)
+    return format_frames(name, [values], fps, player)
 
 
 def format_sequence(name: str, values: Mapping[int, int], fps: int = DEFAULT_FPS,
-                    onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> str:
+                    onset: float = 0.5, apex: float = 1.0, offset: float = 0.5,
+                    player: Player = "generic") -> str:
     """The animated expression: neutral, up to ``values`` (linear onset), held, back down; the
     frames of :class:`~fapreview.core.animation.Timing`, which the app and clips play too."""
-    return format_frames(name, Timing(fps, onset, apex, offset).frames(_check_values(values)), fps)
+    frames = Timing(fps, onset, apex, offset).frames(_check_values(values))
+    return format_frames(name, frames, fps, player)  # type: ignore[arg-type]
 
 
 def format_expression(name: str, values: Mapping[int, int], animated: bool = False,
                       fps: int = DEFAULT_FPS, onset: float = 0.5, apex: float = 1.0,
-                      offset: float = 0.5) -> str:
-    """The static expression, or with ``animated`` its onset-apex-offset sequence: the one
-    choice the command line and the export both offer."""
+                      offset: float = 0.5, player: Player = "generic") -> str:
+    """The static expression, or with ``animated`` its onset-apex-offset sequence, for
+    ``player``: the choices the command line and the export both offer."""
     if animated:
-        return format_sequence(name, values, fps, onset, apex, offset)
-    return format_static(name, values, fps)
+        return format_sequence(name, values, fps, onset, apex, offset, player)
+    return format_static(name, values, fps, player)
 
 
 def write_text_atomic(path: str | Path, text: str, encoding: str = "ascii") -> None:
@@ -163,11 +179,18 @@ def write_text_atomic(path: str | Path, text: str, encoding: str = "ascii") -> N
 # --- reading -----------------------------------------------------------------------------------
 
 
-def _ints(tokens: list[str], path: str | None, lineno: int, what: str) -> list[int]:
-    out = []
+def _ints(tokens: list[str], path: str | None, lineno: int, what: str,
+          decimals: bool = False) -> list[float]:
+    """The numbers of a line: integers, or with ``decimals`` (a file read as Xface reads it)
+    decimals too, such as the xface target's 1e-30."""
+    out: list[float] = []
     for tok in tokens:
+        if decimals and not _INT.match(tok) and _DECIMAL.match(tok):
+            out.append(float(tok))
+            continue
         if not _INT.match(tok):
-            raise FapFileError(f"{what}: {brief(tok)} is not an integer", path, lineno)
+            hint = " (a file for Xface? read it as Xface does)" if _DECIMAL.match(tok) else ""
+            raise FapFileError(f"{what}: {brief(tok)} is not an integer{hint}", path, lineno)
         if len(tok) > MAX_DIGITS:
             raise FapFileError(f"{what}: an integer of {len(tok)} digits is beyond every FAP's "
                                "bound", path, lineno)
@@ -175,8 +198,10 @@ def _ints(tokens: list[str], path: str | None, lineno: int, what: str) -> list[i
     return out
 
 
-def parse_fap(text: str, path: str | None = None) -> FapSequence:
-    """Parse a `.fap` text; a malformed one raises :class:`FapFileError` with the line number."""
+def parse_fap(text: str, path: str | None = None, player: Player = "generic") -> FapSequence:
+    """Parse a `.fap` text; a malformed one raises :class:`FapFileError` with the line number.
+    ``player="xface"`` reads it as Xface does, which takes decimal values too."""
+    decimals = check_player(player) == "xface"
     lines = text.split("\n")
     if lines and lines[-1] == "":
         lines.pop()  # the final newline
@@ -202,7 +227,7 @@ def parse_fap(text: str, path: str | None = None) -> FapSequence:
         if j + 1 >= len(body):
             raise FapFileError("the file ends after a mask line: its value line is missing",
                                path, first + j)
-        frames.append(_frame(mask, body[j + 1], len(frames), path, first + j + 1))
+        frames.append(_frame(mask, body[j + 1], len(frames), path, first + j + 1, decimals))
     if len(frames) != count:
         raise FapFileError(f"the header says {count} frames, the file holds {len(frames)}",
                            path, i + 1)
@@ -248,17 +273,20 @@ def _mask(line: str, path: str | None, lineno: int) -> tuple[bool, ...]:
     return tuple(f == "1" for f in flags)
 
 
-def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, lineno: int) -> Frame:
+def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, lineno: int,
+           decimals: bool = False) -> Frame:
     """One frame from its mask and its value line: the frame number, then the value (or, for the
     high-level FAPs, the subfields) of each FAP the mask sets, in FAP order."""
     if not line.strip():
         raise FapFileError("blank line where a value line was expected", path, lineno)
-    tokens = _ints(line.split(), path, lineno, "value line")
+    tokens = _ints(line.split(), path, lineno, "value line", decimals)
     number, rest = tokens[0], tokens[1:]
+    if not isinstance(number, int):
+        raise FapFileError(f"frame number {brief(number)} is not an integer", path, lineno)
     if number != expected:
         raise FapFileError(f"frame number {brief(number)}, expected {expected} (frames are "
                            "numbered 0, 1, ... in order)", path, lineno)
-    values: dict[int, int] = {}
+    values: dict[int, float] = {}
     high: dict[int, tuple[int, ...]] = {}
     pos = 0
     for fap in (f for f in range(1, N_FAPS + 1) if mask[f - 1]):
@@ -268,7 +296,7 @@ def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, l
                 f"frame {number}: the mask sets {sum(mask)} FAPs but the values stop at "
                 f"FAP {fap}", path, lineno)
         if fap in SUBFIELDS:
-            high[fap] = tuple(rest[pos:pos + width])
+            high[fap] = tuple(rest[pos:pos + width])  # type: ignore[arg-type]
             problem = _subfield_problem(fap, high[fap])
         else:
             values[fap] = rest[pos]
@@ -282,7 +310,7 @@ def _frame(mask: tuple[bool, ...], line: str, expected: int, path: str | None, l
     return Frame(number, mask, values, high)
 
 
-def _value_problem(fap: int, value: int) -> str | None:
+def _value_problem(fap: int, value: float) -> str | None:
     if -BOUNDS[fap] <= value <= BOUNDS[fap] and (value >= 0 or fap not in UNIDIRECTIONAL):
         return None  # the common case, without building a message
     if fap in UNIDIRECTIONAL and value < 0:
@@ -292,7 +320,7 @@ def _value_problem(fap: int, value: int) -> str | None:
 
 def _subfield_problem(fap: int, fields: tuple[int, ...]) -> str | None:
     for (name, lo, hi), value in zip(SUBFIELD_RANGES[fap], fields):
-        if not lo <= value <= hi:
+        if not isinstance(value, int) or not lo <= value <= hi:
             return (f"FAP {fap} ({FAPS[fap].name}): {name} is {brief(value)}, "
                     f"outside {lo}-{hi}")
     return None
@@ -323,9 +351,9 @@ def fap_warnings(seq: FapSequence) -> list[str]:
     return out + check_values(peak)
 
 
-def read_fap(path: str | Path) -> FapSequence:
+def read_fap(path: str | Path, player: Player = "generic") -> FapSequence:
     """A `.fap` file, read through :func:`~fapreview.core.datafile.read_bytes` (at most
-    :data:`MAX_FAP_BYTES`) and :func:`parse_fap`."""
+    :data:`MAX_FAP_BYTES`) and :func:`parse_fap` (as ``player`` reads it)."""
     file = Path(path)
     raw = read_bytes(file, ".fap file", lambda message: FapFileError(message, str(file)),
                      MAX_FAP_BYTES)
@@ -334,4 +362,4 @@ def read_fap(path: str | Path) -> FapSequence:
     except UnicodeDecodeError as err:
         line = raw[: err.start].count(b"\n") + 1
         raise FapFileError("not an ASCII text file", str(file), line) from None
-    return parse_fap(text, str(file))
+    return parse_fap(text, str(file), player)
