@@ -10,6 +10,29 @@ from ..core.errors import FapreviewError
 from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Result, generate
 from ..core.lexicon import Lexicon, load_lexicon
 from ..core.library import Library, load_library
+from ..core.players import PLAYERS, TARGETS
+
+#: The flags that give each remedy a core error names (``FapreviewError.remedies``): the core's
+#: messages name no flag, since the app shows them too.
+REMEDY_FLAGS = {
+    "activation=shifted": "--activation shifted", "angle=atan2": "--angle atan2",
+    "pair": "--pair A1,A2", "clamp": "--clamp", "samples": "--samples N", "fps=25": "--fps 25",
+    "player=generic": "--player generic", "player=xface": "--player xface",
+}
+
+
+def message_with_flags(err: FapreviewError) -> str:
+    """The error's one-line message, with the flags of the remedies it names, if any."""
+    flags = [REMEDY_FLAGS[r] for r in err.remedies if r in REMEDY_FLAGS]
+    return f"{err} ({' or '.join(flags)})" if flags else str(err)
+
+
+def add_player_option(p: argparse.ArgumentParser) -> None:
+    """``--player``: the target the `.fap` files are written for."""
+    p.add_argument("--player", choices=PLAYERS, default="generic",
+                   help="the player the .fap files are for: "
+                        + "; ".join(f"{name}: {what}" for name, what in TARGETS.items())
+                        + " (generic)")
 
 
 def add_source_options(p: argparse.ArgumentParser) -> None:

@@ -13,15 +13,17 @@ from ..core import jsonio
 from ..core.animation import Timing
 from ..core.datafile import dumps
 from ..core.errors import FapreviewError
-from ..core.fapfile import fap_warnings, file_token, format_expression, read_fap, write_text_atomic
+from ..core.fapfile import fap_warnings, format_expression, read_fap, write_text_atomic
 from ..core.faps import FAPS
 from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
+from ..core.names import ascii_token, sample_stem
+from ..core.players import PLAYERS, filled_by_xface
 from ..core.reproduce import table2_report
 from ..core.values import range_warnings
-from .common import (add_animation_options, add_request_options, add_source_options,
-                     result_from_args, sources_from_args)
+from .common import (add_animation_options, add_player_option, add_request_options,
+                     add_source_options, result_from_args, sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,6 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("-o", "--out", metavar="DIR", help="write one JSON file and one .fap per sample")
     add_animation_options(p)
+    add_player_option(p)
     p.set_defaults(func=cmd_generate)
 
     p = sub.add_parser("lexicon", help="list the words loaded (provisional ones marked)")
@@ -45,6 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     fsub = p.add_subparsers(dest="fap_command", metavar="ACTION", required=True)
     v = fsub.add_parser("validate", help="say whether a .fap file is valid and what it holds")
     v.add_argument("file", metavar="FILE")
+    v.add_argument("--player", choices=PLAYERS, default="generic",
+                   help="read it as this player does: xface also reads decimals, and says which "
+                        "lip FAPs Xface fills from their partners (generic)")
     v.set_defaults(func=cmd_fap_validate)
 
     p = sub.add_parser("reproduce", help="compare with the paper")
@@ -85,16 +91,19 @@ def context_line(result: Result) -> str:
 
 def output_files(result: Result, args: argparse.Namespace) -> dict[str, str]:
     """Name -> text of every file ``generate -o`` writes: one JSON file for the whole result and
-    one .fap per sample (static, or animated). All are made, and so checked, before any is
-    written; the timing is checked even for static files, which use its frame rate only."""
+    one .fap per sample (static, or animated, for ``--player``), named by what it holds
+    (``depressed_fear0+sadness0_sample1.fap``: samples counted from 1, ASCII for any word). All
+    are made, and so checked, before any is written; the timing is checked even for static
+    files, which use its frame rate only."""
     Timing(args.fps, args.onset, args.apex, args.offset)
-    label = file_token(result.request.label.token)
-    files = {f"{label}.json": dumps(jsonio.result_to_dict(result))}
+    label = result.request.label.token
+    files = {f"{ascii_token(label)}.json": dumps(jsonio.result_to_dict(result))}
     for c in result.candidates:
         for k, s in enumerate(c.samples):
-            files[f"{label}_{file_token(c.id)}_s{k}.fap"] = format_expression(
-                f"{label}_{c.id}_s{k}", s.values, args.animated, args.fps, args.onset, args.apex,
-                args.offset)
+            stem = sample_stem(label, c.id, k + 1)
+            files[f"{stem}.fap"] = format_expression(
+                stem, s.values, args.animated, args.fps, args.onset, args.apex, args.offset,
+                args.player)
     return files
 
 
@@ -186,13 +195,17 @@ def _action_units(aus: object) -> str:
 
 
 def cmd_fap_validate(args: argparse.Namespace) -> int:
-    seq = read_fap(args.file)
+    seq = read_fap(args.file, args.player)
     for warning in fap_warnings(seq):
         print(f"fapreview: warning: {warning}", file=sys.stderr)
     used = sorted({n for fr in seq.frames for n, on in enumerate(fr.mask, start=1) if on})
     print(f"{args.file}: valid .fap (version {seq.version}, name {seq.name}, {seq.fps:g} fps, "
           f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''}, {seq.seconds:g} s)")
     print(f"FAPs used: {', '.join(f'{n} {FAPS[n].name}' for n in used) or 'none'}")
+    if args.player == "xface":
+        filled = {f: p for fr in seq.frames for f, p in filled_by_xface(fr.values).items()}
+        print("Xface fills: " + (", ".join(f"FAP {f} from FAP {p}" for f, p in sorted(filled.items()))
+                                 or "nothing (every lip partner is written)"))
     if len(seq.frames) == 1:
         values = seq.frames[0].values
         print("values: " + " ".join(f"{k}={v}" for k, v in values.items()))

@@ -60,6 +60,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--heatmap", dest="mode", action="store_const", const="heatmap",
                    help="same as --mode heatmap")
     p.add_argument("--heat-max", type=float, metavar="MM", help="top of the heat map's scale in mm")
+    p.add_argument("--as-player", choices=("generic", "xface"), default="generic",
+                   help="draw what this player shows of the values: xface fills each inner or outer "
+                        "lip FAP that is 0 from its partner, as Xface does (generic)")
     add_animation_options(p)
     p.add_argument("--animate", dest="animated", action="store_true",
                    help="the onset-apex-offset clip the animated .fap files hold: -o clip.mp4, "
@@ -222,7 +225,7 @@ def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str, dic
     if args.values:
         return parse_values(args.values), "values", {}
     if args.fap:
-        seq = read_fap(args.fap)
+        seq = read_fap(args.fap, getattr(args, "as_player", "generic"))
         if not 0 <= args.frame < len(seq.frames):
             raise FapreviewError(f"{args.fap} has frames 0-{len(seq.frames) - 1}, not {args.frame}")
         return (dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}",
@@ -265,6 +268,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     check_image_args(args)
     values, what, hidden = values_from_args(args)
+    values = _as_player(args.as_player, values)
     check_values(values)  # a value beyond its bound fails before the renderer starts
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
                            heat_max_mm=args.heat_max, wrinkles=args.wrinkles)
@@ -276,6 +280,19 @@ def cmd_render(args: argparse.Namespace) -> int:
     result.save(args.out)
     print(f"wrote {args.out} ({what}, {len(req.values)} FAPs, {args.mode}, {args.view}, {args.size} px)")
     return 0
+
+
+def _as_player(player: str, values: Mapping[int, float]) -> dict[int, int]:
+    """The values as ``player`` shows them (``render --as-player``), each FAP that player fills
+    named on stderr: the expert sees what the player will show, and why it differs."""
+    from ..core.players import filled_by_xface, shown_by
+
+    shown = shown_by(player, values)  # type: ignore[arg-type]
+    if player == "xface":
+        for fap, partner in filled_by_xface(values).items():
+            print(f"fapreview: as Xface shows it: FAP {fap} ({FAPS[fap].name}) = {shown[fap]}, "
+                  f"from FAP {partner}", file=sys.stderr)
+    return shown
 
 
 def _render_clip(args: argparse.Namespace, req, what: str, hidden: Mapping[int, str]) -> int:

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 from ..core.errors import FapreviewError
 from . import core_cmds, face_cmds, review_cmds
+from .common import message_with_flags
 
 MODULES = (core_cmds, face_cmds, review_cmds)
 
@@ -56,7 +57,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.close()
         return 0
     except FapreviewError as err:
-        print(f"fapreview: error: {err}", file=sys.stderr)
+        print(f"fapreview: error: {message_with_flags(err)}", file=sys.stderr)
         return 2
     except OSError as err:
         where = f" ({err.filename})" if getattr(err, "filename", None) else ""

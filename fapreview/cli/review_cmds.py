@@ -20,7 +20,7 @@ from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
 from . import db_cmds
-from .common import add_animation_options, add_request_options, result_from_args
+from .common import add_animation_options, add_player_option, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
@@ -54,6 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--out", required=True, metavar="DIR",
                    help="a new or empty folder, or an earlier export (replaced as a whole)")
     add_animation_options(p)
+    add_player_option(p)
     _policy_arg(p)
     p.set_defaults(func=cmd_export)
     db_cmds.register(sub, common)
@@ -253,8 +254,9 @@ def cmd_history(args: argparse.Namespace) -> int:
 def cmd_export(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
-                        args.apex, args.offset)
+                        args.apex, args.offset, args.player)
+    target = "" if args.player == "generic" else f" for {args.player.capitalize()}"
     print(f"exported {report.profiles} approved profiles and {len(report.fap_files)} "
-          f"{'animated' if args.animated else 'static'} .fap files to {report.out_dir} "
+          f"{'animated' if args.animated else 'static'} .fap files{target} to {report.out_dir} "
           f"({report.policy} policy)")
     return 0

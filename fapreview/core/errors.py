@@ -5,7 +5,18 @@ from __future__ import annotations
 
 
 class FapreviewError(Exception):
-    """A failure the user can act on; ``str(err)`` is the whole message."""
+    """A failure the user can act on; ``str(err)`` is the whole message.
+
+    The message names no command-line flag, since the app shows it too; ``remedies`` names the
+    options that answer it by their core names (``clamp``, ``fps=25``...), so that the command
+    line can add its own flags (``--clamp``) and the app point at its own controls."""
+
+    remedies: tuple[str, ...] = ()
+
+    def answered_by(self, *remedies: str) -> FapreviewError:
+        """This error, with the options that answer it (returned, for ``raise ... from``)."""
+        self.remedies = tuple(remedies)
+        return self
 
 
 class ProfileError(FapreviewError, ValueError):
@@ -51,6 +62,11 @@ class FapFileError(FapreviewError, ValueError):
         if line is not None:
             where = f"{where}:{line}"
         super().__init__(f"{where}: {message}")
+
+
+class PlayerError(FapreviewError, ValueError):
+    """What a player target cannot hold (another frame rate than Greta plays, more frames than
+    VREng counts) or a player fapreview does not write for."""
 
 
 #: How many characters of a value a message quotes at most.

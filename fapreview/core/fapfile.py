@@ -188,9 +188,11 @@ def _ints(tokens: list[str], path: str | None, lineno: int, what: str,
         if decimals and not _INT.match(tok) and _DECIMAL.match(tok):
             out.append(float(tok))
             continue
+        if not _INT.match(tok) and _DECIMAL.match(tok):
+            raise FapFileError(f"{what}: {brief(tok)} is not an integer (a file for Xface? read "
+                               "it as Xface does)", path, lineno).answered_by("player=xface")
         if not _INT.match(tok):
-            hint = " (a file for Xface? read it as Xface does)" if _DECIMAL.match(tok) else ""
-            raise FapFileError(f"{what}: {brief(tok)} is not an integer{hint}", path, lineno)
+            raise FapFileError(f"{what}: {brief(tok)} is not an integer", path, lineno)
         if len(tok) > MAX_DIGITS:
             raise FapFileError(f"{what}: an integer of {len(tok)} digits is beyond every FAP's "
                                "bound", path, lineno)

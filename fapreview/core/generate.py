@@ -195,12 +195,13 @@ def ratio(a_i: float, a_arch: float, form: Activation, name: str) -> float:
     if denominator == 0:
         raise RuleError(
             f"the activation ratio for {name} divides by zero under activation={form!r} "
-            "(its activation is 0); use --activation shifted"
-        )
+            "(its activation is 0); use the shifted activation scale"
+        ).answered_by("activation=shifted")
     if act(a_i, form) == 0:
         raise RuleError(
             f"the activation ratio for {name} is 0 under activation={form!r} (the point's "
-            "activation is 0): every FAP would be 0, the neutral face; use --activation shifted")
+            "activation is 0): every FAP would be 0, the neutral face; use the shifted activation "
+            "scale").answered_by("activation=shifted")
     return act(a_i, form) / denominator
 
 
@@ -238,7 +239,7 @@ def choose_pair(request: Request, lexicon: Lexicon, library: Library, entry: Ent
                for a, e in lexicon.anchors.items() if a in library]
     if request.options.angle == "atan":
         raise RuleError("the literal angle tan^-1(a/e) cannot find adjacent archetypes on the "
-                        "wheel (opposite quadrants coincide); name the pair with --pair")
+                        "wheel (opposite quadrants coincide); name the pair").answered_by("pair")
     return wheel.adjacent_pair(omega, anchors), "adjacent on the wheel"
 
 
@@ -288,7 +289,8 @@ def _arc_position(omega_i: float, start: tuple[str, float], end: tuple[str, floa
         where = (f"the point's angle {omega_i:.1f} deg is not on the arc from {a1} "
                  f"({omega1:.1f} deg) to {a2} ({omega2:.1f} deg)")
         if not opts.clamp:
-            raise RuleError(f"{where}; name another pair, or clamp with --clamp")
+            raise RuleError(f"{where}; name another pair, or clamp the point to the arc's nearer "
+                            "end").answered_by("pair", "clamp")
         notes = (f"t = {t:.3f} clamped to {min(max(t, 0.0), 1.0):.0f}: {where}",)
     return min(max(t, 0.0), 1.0), notes
 
@@ -313,7 +315,8 @@ def _check_size(n_candidates: int, opts: Options) -> None:
     if n_candidates > MAX_CANDIDATES or n_candidates * opts.samples > MAX_SAMPLES:
         raise RuleError(f"the request would make {n_candidates} candidates of {opts.samples} "
                         f"samples; fapreview makes at most {MAX_CANDIDATES} candidates and "
-                        f"{MAX_SAMPLES} samples at once (use fewer profiles or --samples)")
+                        f"{MAX_SAMPLES} samples at once (use fewer profiles or fewer samples)"
+                        ).answered_by("samples")
 
 
 def _made(label: str, m: int, merged: tuple[dict[int, Range], dict[int, TraceEntry]],
@@ -364,7 +367,8 @@ def _result(request: Request, candidates: list[Candidate], context: dict[str, An
     if candidates and len(neutral) == len(candidates):
         raise RuleError(f"every candidate for {request.label.text} comes out as the neutral face "
                         "(each FAP 0 or dropped): the activation ratios are too small to move the "
-                        "face; use --activation shifted or another point")
+                        "face; use the shifted activation scale or another point"
+                        ).answered_by("activation=shifted")
     for i in neutral:
         c = candidates[i]
         note = f"candidate {c.id} is the neutral face: every FAP is 0 or dropped"

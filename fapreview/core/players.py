@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Literal
 
-from .errors import FapFileError
+from .errors import PlayerError
 from .profile import round_half_away
 
 Player = Literal["generic", "xface", "greta"]
@@ -49,7 +49,7 @@ XFACE_ZERO = 1e-30
 def check_player(player: str) -> Player:
     """``player`` if it is a target fapreview writes for, else a one-line refusal."""
     if player not in PLAYERS:
-        raise FapFileError(f"unknown player {player!r}: write for one of {', '.join(PLAYERS)}")
+        raise PlayerError(f"unknown player {player!r}: write for one of {', '.join(PLAYERS)}")
     return player  # type: ignore[return-value]
 
 
@@ -57,16 +57,17 @@ def check_player_fps(player: Player, fps: int) -> None:
     """The greta target refuses another frame rate than Greta plays: its files would play too
     fast or too slow, with nothing to say so."""
     if player == "greta" and fps != GRETA_FPS:
-        raise FapFileError(
+        raise PlayerError(
             f"Greta plays every .fap file at {GRETA_FPS} fps whatever its header says, so a "
             f"{fps} fps file would play {fps / GRETA_FPS:.2f} times as long as written; "
-            f"write for Greta at {GRETA_FPS} fps (or for the generic target)")
+            f"write for Greta at {GRETA_FPS} fps (or for the generic target)"
+        ).answered_by(f"fps={GRETA_FPS}", "player=generic")
 
 
 def check_frame_count(n_frames: int, fps: int) -> None:
     """At most :data:`MAX_FILE_FRAMES` frames in a file, which VREng can count."""
     if n_frames > MAX_FILE_FRAMES:
-        raise FapFileError(
+        raise PlayerError(
             f"{n_frames} frames: VREng keeps a file's frame count in 16 bits, so a .fap file holds "
             f"at most {MAX_FILE_FRAMES} ({MAX_FILE_FRAMES / fps:.0f} s at {fps} fps); use a lower "
             "frame rate or shorter phases")

@@ -52,8 +52,8 @@ def angle(activation: float, evaluation: float, form: AngleForm = "atan2") -> fl
         if evaluation == 0:
             raise RuleError(
                 f"the literal angle tan^-1(a/e) divides by zero at evaluation 0 (a = {activation}); "
-                "use --angle atan2"
-            )
+                "use the atan2 angle"
+            ).answered_by("angle=atan2")
         return math.degrees(math.atan(activation / evaluation))
     raise RuleError(f"unknown angle form {form!r} (atan2 or atan)")
 

@@ -1,5 +1,6 @@
-"""Export what the experts approved: one `.fap` per approved sample, a JSON profile set that loads
-back as a library (``--library FILE``), and a CSV summary.
+"""Export what the experts approved: one `.fap` per approved sample, written for a player target
+(:mod:`fapreview.core.players`: generic, xface, greta), a JSON profile set that loads back as a
+library, and a CSV summary with the reviewers' comments.
 
 "The final profiles are those that are approved by experts" (the paper, section 5), so nothing
 unapproved leaves the database. An export is all or nothing: every file is written into a fresh
@@ -26,12 +27,15 @@ from typing import Any
 
 from ..core.datafile import dumps
 from ..core.errors import FapreviewError
-from ..core.fapfile import DEFAULT_FPS, file_token, format_expression
+from ..core.fapfile import DEFAULT_FPS, format_expression
 from ..core.jsonio import trace_to_dict
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
+from ..core.players import Player, check_player, check_player_fps
 from ..core.profile import ranges_to_dict
+from .comments import summary_comments
 from .errors import ExportError
+from .export_names import request_names, sample_file
 from .policy import Policy, parse_policy
 from .records import CandidateDetail, SampleRow, VerdictRow
 from .store import Store
@@ -46,7 +50,10 @@ CSV_COLUMNS = (
     "file", "label", "activation", "evaluation", "pair", "profiles", "candidate", "candidate_key",
     "sample", "seed", "candidate_status", "sample_status", "candidate_approvals",
     "candidate_rejections", "sample_approvals", "sample_rejections", "reviewers", "profile_id",
+    "comments",
 )
+#: How the files move: (animated, fps, onset, apex, offset).
+Motion = tuple[bool, int, float, float, float]
 
 
 @dataclass(frozen=True)
@@ -68,24 +75,31 @@ class ExportReport:
 
 def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str | None = None,
            animated: bool = False, fps: int = DEFAULT_FPS, onset: float = 0.5, apex: float = 1.0,
-           offset: float = 0.5) -> ExportReport:
+           offset: float = 0.5, player: Player = "generic") -> ExportReport:
     """Write the approved profiles and samples of ``store`` under ``policy`` into ``out_dir``.
 
     ``out_dir`` must be new, empty, or an earlier export (which is then replaced as a whole).
-    ``animated`` writes onset-apex-offset sequences instead of single frames.
+    ``animated`` writes onset-apex-offset sequences instead of single frames; ``player`` is the
+    target the `.fap` files are written for (generic, xface, greta).
     """
     out = Path(out_dir)
-    report = build_export(store, parse_policy(policy), animated, fps, onset, apex, offset)
+    report = build_export(store, parse_policy(policy), animated, fps, onset, apex, offset, player)
     _check_destination(out)
     _write_all(out, report.contents)
     return replace(report, out_dir=out)
 
 
 def build_export(store: Store, policy: Policy, animated: bool = False, fps: int = DEFAULT_FPS,
-                 onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> ExportReport:
+                 onset: float = 0.5, apex: float = 1.0, offset: float = 0.5,
+                 player: Player = "generic") -> ExportReport:
     """The export of what ``store`` approves under ``policy``, in memory, not written yet."""
+    try:
+        check_player_fps(check_player(player), fps)
+    except FapreviewError as err:
+        raise ExportError(f"nothing was exported: {err}").answered_by(*err.remedies) from None
     details = store.candidate_details(policy=policy)
-    motion = (animated, fps, onset, apex, offset)
+    names = request_names(details)
+    motion: Motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
     rows: list[dict[str, Any]] = []
@@ -95,7 +109,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
         if detail.row.status != "approved" and not approved_samples:
             continue
         label = detail.request.request.label.token
-        sample_files = _fap_files(detail, approved_samples, label, motion, files)
+        sample_files = _fap_files(detail, approved_samples, names, (motion, player), files)
         profile_id = ""
         if detail.row.status == "approved":
             index = next_index.get(label, 0)
@@ -112,39 +126,41 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
         )
     files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
     # last: the largest, and the marker of a whole export
-    files[PROFILES_FILE] = _library_text(store, policy, motion, profiles).encode("utf-8")
+    files[PROFILES_FILE] = _library_text(store, policy, (motion, player), profiles).encode("utf-8")
     return ExportReport(MappingProxyType(files), policy.name, len(profiles), tuple(fap_names))
 
 
 # --------------------------------------------------------------------------------- contents
 
 
-def _fap_files(detail: CandidateDetail, samples: list[SampleRow], label: str,
-               motion: tuple[bool, int, float, float, float], files: dict[str, bytes]
-               ) -> dict[int, str]:
+def _fap_files(detail: CandidateDetail, samples: list[SampleRow], names: Mapping[int, str],
+               target: tuple[Motion, Player], files: dict[str, bytes]) -> dict[int, str]:
     """One `.fap` per approved sample, added to ``files``; sample index -> its file name."""
-    names: dict[int, str] = {}
+    motion, player = target
+    out: dict[int, str] = {}
     for sample in samples:
-        stem = f"{_slug(label)}_c{detail.row.id}_s{sample.index}"
+        name = sample_file(detail, sample, names)
         try:
-            text = format_expression(stem, sample.sample.values, *motion)
+            text = format_expression(name.removesuffix(".fap"), sample.sample.values, *motion,
+                                     player=player)
         except FapreviewError as err:
-            raise ExportError(f"candidate {sample.target}: cannot write its .fap file: {err}") from None
-        names[sample.index] = f"{stem}.fap"
-        files[names[sample.index]] = text.encode("ascii")
-    return names
+            raise ExportError(f"candidate {detail.row.id} ({detail.row.key}), sample "
+                              f"{sample.index + 1}: cannot write its .fap file: {err}") from None
+        out[sample.index] = name
+        files[name] = text.encode("ascii")
+    return out
 
 
-def _library_text(store: Store, policy: Policy, motion: tuple[bool, int, float, float, float],
+def _library_text(store: Store, policy: Policy, target: tuple[Motion, Player],
                   profiles: list[dict[str, Any]]) -> str:
     """``profiles.json``, checked to load back as a library, which is its promise."""
-    animated, fps, onset, apex, offset = motion
+    (animated, fps, onset, apex, offset), player = target
     library = {
         "format": LIBRARY_FORMAT,
         "version": 1,
         "export": {"tool": "fapreview", "policy": policy.name, "animated": animated, "fps": fps,
                    **({"onset": onset, "apex": apex, "offset": offset} if animated else {}),
-                   "schema": store.db.schema_version},
+                   "player": player, "schema": store.db.schema_version},
         "profiles": profiles,
     }
     text = dumps(library)
@@ -154,10 +170,6 @@ def _library_text(store: Store, policy: Policy, motion: tuple[bool, int, float, 
         except FapreviewError as err:
             raise ExportError(f"the exported profile set would not load as a library: {err}") from None
     return text
-
-
-def _slug(text: str) -> str:
-    return file_token(text).lstrip(".") or "profile"
 
 
 def _verdict_dict(v: VerdictRow) -> dict[str, Any]:
@@ -216,12 +228,13 @@ def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
         "activation": "" if req.activation is None else f"{req.activation:g}",
         "evaluation": "" if req.evaluation is None else f"{req.evaluation:g}",
         "pair": "+".join(row.pair), "profiles": "+".join(str(k) for k in row.profiles),
-        "candidate": row.id, "candidate_key": row.key, "sample": sample.index,
+        "candidate": row.id, "candidate_key": row.key, "sample": sample.index + 1,
         "seed": sample.sample.seed,
         "candidate_status": row.status, "sample_status": sample.status,
         "candidate_approvals": row.tally.approvals, "candidate_rejections": row.tally.rejections,
         "sample_approvals": sample.tally.approvals, "sample_rejections": sample.tally.rejections,
         "reviewers": " ".join(reviewers), "profile_id": profile_id,
+        "comments": summary_comments(detail, sample),
     }
 
 

@@ -43,7 +43,7 @@ def test_generate_writes_json_and_one_fap_per_sample(tmp_path):
     faps = sorted(tmp_path.glob("*.fap"))
     assert len(faps) == 2 * len(data["candidates"])
     first = data["candidates"][0]
-    seq = read_fap(tmp_path / f"suspicious_{first['id']}_s0.fap")
+    seq = read_fap(tmp_path / f"suspicious_{first['id']}_sample1.fap")
     assert {str(k): v for k, v in seq.frames[0].values.items()} == first["samples"][0]["values"]
 
 
@@ -52,7 +52,7 @@ def test_generate_writes_animated_files(tmp_path):
         "--apex", "0.2", "--offset", "0.4", "-o", str(tmp_path))
     data = json.loads((tmp_path / "worried.json").read_text())
     first = data["candidates"][0]
-    seq = read_fap(tmp_path / f"worried_{first['id']}_s0.fap")
+    seq = read_fap(tmp_path / f"worried_{first['id']}_sample1.fap")
     assert seq.fps == 10 and len(seq.frames) == 3 + 2 + 4
     apex = {str(k): v for k, v in seq.frames[3].values.items()}
     assert apex == first["samples"][0]["values"]
@@ -86,7 +86,7 @@ def test_bad_input_gets_one_line_and_no_traceback(args, message):
 
 def test_fap_validate(tmp_path):
     run("generate", "depressed", "--samples", "1", "-o", str(tmp_path))
-    out = run("fap", "validate", str(tmp_path / "depressed_fear0+sadness0_s0.fap")).stdout
+    out = run("fap", "validate", str(tmp_path / "depressed_fear0+sadness0_sample1.fap")).stdout
     assert "valid .fap" in out and "open_jaw" in out
     bad = tmp_path / "bad.fap"
     bad.write_text("2.1 x 25 1\n0 0 1\n0 5\n")

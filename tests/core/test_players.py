@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, strategies as st
 
-from fapreview.core.errors import FapFileError
+from fapreview.core.errors import FapFileError, PlayerError
 from fapreview.core.fapfile import (MAX_HEADER, format_frames, format_sequence, format_static,
                                     parse_fap)
 from fapreview.core.faps import LOW_LEVEL, UNIDIRECTIONAL
@@ -85,20 +85,20 @@ def test_generic_reading_refuses_the_decimals_only_xface_reads() -> None:
 
 
 def test_greta_target_refuses_another_frame_rate() -> None:
-    with pytest.raises(FapFileError, match="Greta plays every .fap file at 25 fps") as info:
+    with pytest.raises(PlayerError, match="Greta plays every .fap file at 25 fps") as info:
         format_static("g", {3: 100}, fps=30, player="greta")
     assert "1.20 times as long" in str(info.value) and "--" not in str(info.value)
     assert format_static("g", {3: 100}, player="greta") == format_static("g", {3: 100})
-    with pytest.raises(FapFileError, match="unknown player 'vreng'"):
+    with pytest.raises(PlayerError, match="unknown player 'vreng'"):
         format_static("g", {3: 100}, player="vreng")  # type: ignore[arg-type]
 
 
 def test_vreng_frame_count_in_16_bits() -> None:
     assert len(parse_fap(format_frames("v", [{3: 1}] * 65_535, fps=1000)).frames) == 65_535
-    with pytest.raises(FapFileError, match="65536 frames: VREng keeps .* at most 65535"):
+    with pytest.raises(PlayerError, match="65536 frames: VREng keeps .* at most 65535"):
         format_frames("v", [{3: 1}] * 65_536, fps=1000)
     # 60 + 60 + 0 s at 1000 fps: the longest Timing, refused before a line is written
-    with pytest.raises(FapFileError, match="120000 frames"):
+    with pytest.raises(PlayerError, match="120000 frames"):
         format_sequence("v", {3: 1}, fps=1000, onset=60, apex=60, offset=0)
 
 

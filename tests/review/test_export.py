@@ -42,8 +42,9 @@ def test_only_approved_items_are_exported(judged: Store, tmp_path: Path) -> None
     out = tmp_path / "out"
     report = export(judged, out)
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["depressed_c1_s0.fap", "depressed_c2_s0.fap", "depressed_c2_s1.fap",
-                     "depressed_c4_s1.fap", "depressed_c5_s0.fap", "profiles.json", "summary.csv"]
+    assert names == ["depressed_fear0+sadness0_sample1.fap", "depressed_fear1+sadness0_sample1.fap",
+                     "depressed_fear1+sadness0_sample2.fap", "depressed_fear3+sadness0_sample2.fap",
+                     "depressed_fear4+sadness0_sample1.fap", "profiles.json", "summary.csv"]
     assert report.profiles == 3
     data = json.loads((out / "profiles.json").read_text())
     assert [p["provenance"]["candidate"]["store_id"] for p in data["profiles"]] == [1, 2, 4]
@@ -56,11 +57,11 @@ def test_only_approved_items_are_exported(judged: Store, tmp_path: Path) -> None
         ("anna", "1/1", "reject"), ("bob", "1/1", "reject")}
     assert first["provenance"]["request"]["term"] == "depressed"
     assert first["provenance"]["lexicon_digest"] == "a" * 64
-    assert [s["file"] for s in first["samples"]] == ["depressed_c1_s0.fap", None]
+    assert [s["file"] for s in first["samples"]] == ["depressed_fear0+sadness0_sample1.fap", None]
     rows = list(csv.DictReader((out / "summary.csv").open()))
     assert [r["file"] for r in rows] == [n for n in names if n.endswith(".fap")]
     assert rows[-1]["candidate_status"] == "rejected" and rows[-1]["profile_id"] == ""
-    fap = read_fap(out / "depressed_c4_s1.fap")
+    fap = read_fap(out / "depressed_fear3+sadness0_sample2.fap")
     assert len(fap.frames) == 1 and dict(fap.frames[0].values) == {3: 191, 19: -203}
 
 
@@ -103,16 +104,16 @@ def test_reexport_is_byte_identical_and_replaces_the_old_export(judged: Store, t
     judged.undo("bob")  # both rejections of 1/1 undone: it follows its approved candidate again
     judged.undo("anna")
     export(judged, tmp_path / "a")
-    assert "depressed_c1_s1.fap" in snapshot(tmp_path / "a")
+    assert "depressed_fear0+sadness0_sample2.fap" in snapshot(tmp_path / "a")
     judged.record_verdict("bob", "2", "reject")  # candidate 2 no longer approved
     export(judged, tmp_path / "a")
-    assert not any(name.startswith("depressed_c2") for name in snapshot(tmp_path / "a"))
+    assert not any(name.startswith("depressed_fear1+") for name in snapshot(tmp_path / "a"))
     assert sorted(p.name for p in tmp_path.iterdir() if p.is_dir()) == ["a", "b"]  # no temporary folders
 
 
 def test_animated_export(judged: Store, tmp_path: Path) -> None:
     export(judged, tmp_path / "anim", animated=True, fps=25, onset=0.2, apex=0.4, offset=0.2)
-    fap = read_fap(tmp_path / "anim" / "depressed_c2_s1.fap")
+    fap = read_fap(tmp_path / "anim" / "depressed_fear1+sadness0_sample2.fap")
     assert len(fap.frames) == 5 + 10 + 5
     assert dict(fap.frames[0].values) == {3: 0, 19: 0}
     assert max(f.values[3] for f in fap.frames) == 191

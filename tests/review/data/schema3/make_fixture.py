@@ -8,6 +8,11 @@ dumped as SQL, and what list, show, history, the results and both exports gave f
 Not a test; ``test_stored_data.py`` reads what it wrote. Since schema 4 (verdict UUIDs) the two
 ``profiles.json`` hashes are those of the same export with ``"schema": 4``, the one line an export
 read through a migrated file changes (checked: putting back 3 gives the hashes made then).
+Since the export names its files by what they hold (``depressed_fear0+sadness0_sample1.fap``, not
+``depressed_c1_s0.fap``), counts samples from 1 in ``summary.csv``, adds its ``comments`` column and
+records the player target in ``profiles.json``, both exports' hashes are those of the same
+database exported by that code (checked: every ``.fap`` body is byte-identical to the one made
+then, paired by content; only the header's name token differs).
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path
