@@ -17,7 +17,7 @@ from ..core.players import PLAYERS, TARGETS
 REMEDY_FLAGS = {
     "activation=shifted": "--activation shifted", "angle=atan2": "--angle atan2",
     "pair": "--pair A1,A2", "clamp": "--clamp", "samples": "--samples N", "fps=25": "--fps 25",
-    "player=generic": "--player generic", "player=xface": "--player xface",
+    "player=generic": "--player generic", "player=xface": "--player xface", "seed": "--seed N",
 }
 
 

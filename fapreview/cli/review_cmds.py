@@ -139,7 +139,7 @@ def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
 def cmd_add(args: argparse.Namespace) -> int:
     result = result_from_args(args)  # carries the lexicon's and library's digests
     with _open(args) as store:
-        request_id = store.add_result(result, reviewer(args))
+        request_id = store.add_result_once(result, reviewer(args))
         rows = store.candidates(request_id=request_id)
         where = store.location
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "

@@ -51,3 +51,13 @@ class PolicyError(StoreError, ValueError):
 
 class ExportError(StoreError):
     """An export that could not be completed; nothing of it was left behind."""
+
+
+class DuplicateRequestError(StoreError):
+    """A request identical to one already stored (same word or point, pair, options, lexicon and
+    library): its candidates and samples would be the same, seeds and all. ``request_id`` is the
+    stored one, where the reviewer can go instead."""
+
+    def __init__(self, message: str, request_id: int) -> None:
+        super().__init__(message)
+        self.request_id = request_id

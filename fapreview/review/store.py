@@ -18,7 +18,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 from ..core.generate import Result
-from . import columns, queries, render_cache, verdicts
+from . import columns, queries, render_cache, same_request, verdicts
 from .db import default_target, utc_now
 from .engine import open_database
 from .engine.base import Engine, Tx
@@ -113,6 +113,20 @@ class Store:
         name = verdicts.check_name(reviewer)
 
         def write(tx: Tx) -> int:
+            return columns.insert_result(tx, result, verdicts.reviewer_id(tx, name), utc_now())
+
+        return self._db.write(write, doing="storing a result in")
+
+    def add_result_once(self, result: Result, reviewer: str) -> int:
+        """:meth:`add_result`, unless an identical request is stored already (same word or point,
+        pair, options, lexicon and library: the same candidates and seeds): then
+        :class:`~fapreview.review.errors.DuplicateRequestError` names it, and nothing is stored.
+        The check and the insert are one transaction."""
+        columns.check_result(result)
+        name = verdicts.check_name(reviewer)
+
+        def write(tx: Tx) -> int:
+            same_request.refuse_duplicate(tx, result)
             return columns.insert_result(tx, result, verdicts.reviewer_id(tx, name), utc_now())
 
         return self._db.write(write, doing="storing a result in")

@@ -14,8 +14,12 @@ from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
-from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
-                           Target, TargetStatus, Verdict)
+from ...review.comments import comments_of
+from ...review.errors import DuplicateRequestError
+from ...review.status_reasons import reading
+from ..model.ports import (AlreadyStoredError, CandidateItem, CommentItem, ExportSummary,
+                           LineageStep, RenderKey, SampleItem, Target, TargetStatus, Undone,
+                           Verdict)
 
 #: Said when the store of this build has no revisions yet (they come with the store's next step).
 NO_REVISIONS = "saving revisions needs the store's revisions (not in this build)"
@@ -53,7 +57,11 @@ class StoreAdapter:
         self.store.ensure_reviewer(name)
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
-        request_id = self.store.add_result(result, reviewer)
+        try:
+            request_id = self.store.add_result_once(result, reviewer)
+        except DuplicateRequestError as err:
+            stored = [row.id for row in self.store.candidates(request_id=err.request_id)]
+            raise AlreadyStoredError(str(err), stored) from None
         return [row.id for row in self.store.candidates(request_id=request_id)]
 
     def candidates(self) -> list[CandidateItem]:
@@ -79,8 +87,25 @@ class StoreAdapter:
         self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)
 
     def undo(self, reviewer: str) -> Target | None:
+        undone = self.undo_last(reviewer)
+        return None if undone is None else undone.target
+
+    def undo_last(self, reviewer: str) -> Undone | None:
         row = self.store.undo(reviewer)
-        return None if row is None else (row.target.candidate_id, row.target.sample_index)
+        if row is None:
+            return None
+        before = next((v for v in self.store.history(row.target, reviewer) if v.id == row.undoes),
+                      None)
+        return Undone((row.target.candidate_id, row.target.sample_index),
+                      None if before is None else before.comment)
+
+    def comments(self, candidate_id: Any) -> list[CommentItem]:
+        return [CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created)
+                for c in comments_of(self.store.history(int(candidate_id)))]
+
+    def status_reason(self, target: Target) -> str:
+        detail = self.store.candidate(int(target[0]))
+        return reading(detail, None if target[1] is None else int(target[1]), parse_policy(None))
 
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":
@@ -120,9 +145,11 @@ class StoreAdapter:
                           correction: Correction) -> str:
         return str(self._revisions("correct_archetype")(reviewer, profile_name, correction))
 
-    def export_preview(self, policy: str, animated: bool) -> ExportSummary:
+    def export_preview(self, policy: str, animated: bool,
+                       player: str = "generic") -> ExportSummary:
         try:
-            report = build_export(self.store, parse_policy(policy), animated)
+            report = build_export(self.store, parse_policy(policy), animated,
+                                  player=player)  # type: ignore[arg-type]
         except ExportError as err:
             return ExportSummary((), str(err))
         names = tuple(sorted(report.contents))
@@ -130,11 +157,13 @@ class StoreAdapter:
         return ExportSummary(names,
                              f"{profiles} approved profile(s) and {len(faps)} approved sample(s): "
                              f"{len(faps)} .fap file(s) "
-                             f"({'animated' if animated else 'static'}), profiles.json "
-                             f"(loads back with --library) and summary.csv")
+                             f"({'animated' if animated else 'static'}, for {player}), "
+                             "profiles.json (loads back as a profile library) and summary.csv")
 
-    def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary:
-        report = export(self.store, out_dir, policy, animated)
+    def export(self, out_dir: Path, policy: str, animated: bool,
+               player: str = "generic") -> ExportSummary:
+        report = export(self.store, out_dir, policy, animated,
+                        player=player)  # type: ignore[arg-type]
         return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")

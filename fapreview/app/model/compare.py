@@ -7,6 +7,7 @@ are wanted) is decided and tested without Qt; the grid only draws :meth:`Compare
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -35,6 +36,11 @@ class ComparePages:
         self.rows = rows
         self.cols = cols
         self.page = 0
+        #: Whether a render is at hand (the window's render queue, memory or the store's cache):
+        #: a cell then shows the review's render of its sample, scaled, rather than wait for one
+        #: of its own size (after a generation the background has rendered every sample at the
+        #: review's size, and the grid's first page would otherwise be "Rendering..." for seconds).
+        self.is_cached: Callable[[RenderKey], bool] | None = None
 
     @property
     def cell_count(self) -> int:
@@ -99,10 +105,18 @@ class ComparePages:
         start = self.page * self.cell_count
         return all_targets[start:start + self.cell_count]
 
+    def key(self, target: Target) -> RenderKey:
+        """A cell's render: of the cell's size, unless only the review's is at hand."""
+        own = self.controller.key_for(target, size=self.cell_size)
+        if self.is_cached is not None and not self.is_cached(own):
+            review = self.controller.key_for(target)
+            if self.is_cached(review):
+                return review
+        return own
+
     def keys(self) -> list[RenderKey]:
         """The renders the page on screen needs."""
-        c = self.controller
-        return [c.key_for(t, size=self.cell_size) for t in self.targets()]
+        return [self.key(t) for t in self.targets()]
 
     def title(self) -> str:
         cand = self.controller.current_candidate
@@ -126,6 +140,5 @@ class ComparePages:
             mine = c.status(t).mine
             caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
                        else f"centre · {mine or 'not judged'}")
-            out.append(CompareCell(t, caption, mine, t == current,
-                                   c.key_for(t, size=self.cell_size)))
+            out.append(CompareCell(t, caption, mine, t == current, self.key(t)))
         return out

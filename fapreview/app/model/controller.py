@@ -17,10 +17,12 @@ from ...core import generate as gen
 from ...core.errors import FapreviewError, RuleError
 from ...core.lexicon import Lexicon
 from ...core.library import Library
+from ...core.players import PLAYERS, Player, filled_by_xface, shown_by
 from ...core.profile import centre_value
+from .comments import CommentBook
 from .fap_rows import FapRow, fap_rows
-from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
-                    Verdict, View, sample_keys)
+from .ports import (VIEWS, AlreadyStoredError, CandidateItem, RenderKey, SampleItem, StorePort,
+                    Target, TargetStatus, Verdict, View, sample_keys)
 
 #: List filters: label -> predicate on (my verdict, overall status).
 FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
@@ -41,8 +43,7 @@ class NoStoreError(FapreviewError):
     """An action that needs the database while none is open."""
 
     def __init__(self) -> None:
-        super().__init__("no review database is open: use File > Open database... "
-                         "(or start with --db PATH)")
+        super().__init__("no review database is open: use File > Open database...")
 
 
 class ReviewController:
@@ -74,6 +75,10 @@ class ReviewController:
         self.heatmap = False
         self.neutral = False
         self.cannot_show: Mapping[int, str] = {}
+        #: Whose showing the faces are drawn as: "xface" applies Xface's lip partner rule.
+        self.player: Player = "generic"
+        self.comments = CommentBook()
+        self._reasons: dict[Target, str] = {}
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateItem] = {}
@@ -166,6 +171,8 @@ class ReviewController:
         return self._by_id.get(candidate_id)
 
     def _refresh_statuses_quiet(self) -> None:
+        self._reasons.clear()
+        self.comments.forget()
         if self.store is None or self.reviewer is None:
             self.statuses = {}
         else:
@@ -187,7 +194,12 @@ class ReviewController:
         result = gen.generate(request, self.lexicon, self.library)
         if not result.candidates:
             raise RuleError("the request gave no candidate (the library holds no profile for it)")
-        ids = store.add_result(result, self.reviewer)
+        try:
+            ids = store.add_result(result, self.reviewer)
+        except AlreadyStoredError as err:  # never a silent duplicate: say where the first one is
+            stored = [self._by_id[i] for i in err.candidate_ids if i in self._by_id]
+            err.target = sample_keys(stored[:1])[0] if stored else None
+            raise
         self.reload()
         new = [self._by_id[i] for i in ids if i in self._by_id]
         if new:
@@ -263,7 +275,13 @@ class ReviewController:
         seconds = max(0.0, self.clock() - self._shown_since) if target == current else None
         if seconds is not None and not math.isfinite(seconds):
             seconds = None
-        store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
+        typed = self.comments.take(target)  # the comment typed on this target, and no other
+        comment = typed if comment is None else comment
+        try:
+            store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
+        except BaseException:
+            self.comments.give_back(target, typed)
+            raise
         self._refresh_statuses_quiet()
         what = {"statuses"}
         if target == current and self.position is not None \
@@ -279,7 +297,10 @@ class ReviewController:
         store = self.require_store()
         if self.reviewer is None:
             return None
-        target = store.undo(self.reviewer)
+        undone = store.undo_last(self.reviewer)
+        target = None if undone is None else undone.target
+        if undone is not None:
+            self.comments.give_back(undone.target, undone.comment)
         self._refresh_statuses_quiet()
         self._changed("statuses")
         if target is not None:
@@ -308,6 +329,17 @@ class ReviewController:
             self.neutral = bool(on)
             self._changed("display")
 
+    def set_player(self, player: Player) -> None:
+        """Draw the faces as ``player`` shows them ("xface": its lip partner rule applied)."""
+        if player not in PLAYERS:
+            raise FapreviewError(f"unknown player {player!r}")
+        self.player = player
+        self._changed("display")
+
+    def shown_values(self, target: Target) -> dict[int, int]:
+        """The values drawn for a target: its sample's, as the chosen player shows them."""
+        return shown_by(self.player, self.sample_values(target))
+
     def sample_values(self, target: Target) -> Mapping[int, int]:
         """What a target looks like: its sample's values, or the range centres of a candidate
         without samples."""
@@ -319,9 +351,9 @@ class ReviewController:
     def key_for(self, target: Target, size: int | None = None, view: View | None = None,
                 heatmap: bool | None = None) -> RenderKey:
         mode = "heatmap" if (self.heatmap if heatmap is None else heatmap) else "plain"
-        return RenderKey.of(self.sample_values(target), view or self.view,
-                            size or self.main_size, mode,
-                            target if target[1] is not None else None)
+        stored = target[1] is not None and self.player == "generic"  # the store caches as stored
+        return RenderKey.of(self.shown_values(target), view or self.view,
+                            size or self.main_size, mode, target if stored else None)
 
     def neutral_key(self, size: int | None = None) -> RenderKey:
         return RenderKey.neutral(self.view, size or self.main_size)
@@ -384,8 +416,30 @@ class ReviewController:
         which = f"sample {sample.index + 1} of {len(cand.samples)}" if sample else "centre of ranges"
         st = self.status(target)
         mine = st.mine or "not judged"
-        return (f"{cand.label} — {which} — yours: {mine}; status: {st.status} "
+        return (f"{cand.label} — {which} — yours: {mine} — {self.status_reason(target)} "
                 f"({n}/{len(self.targets)})")
+
+    def status_reason(self, target: Target) -> str:
+        """The policy's reading of the target's status ("approved: sample 2 approved by anna
+        (majority)"), read once per target until the statuses change."""
+        if target not in self._reasons:
+            reason = self.store.status_reason(target) if self.store is not None else ""
+            self._reasons[target] = reason or f"status: {self.status(target).status}"
+        return self._reasons[target]
+
+    def describe(self, target: Target) -> str:
+        """A target as people name it: "depressed · fear0+sadness0, sample 2" (samples counted
+        from 1, the candidate by its label, never by a database id)."""
+        cand = self._by_id.get(target[0])
+        if cand is None:
+            return "a candidate no longer listed"
+        sample = next((s for s in cand.samples if s.id == target[1]), None)
+        return f"{cand.label}, " + (f"sample {sample.index + 1}" if sample else "the candidate")
+
+    def header_tooltip(self) -> str:
+        """The header's tooltip: every comment stored on the current candidate and its samples."""
+        cand = self.current_candidate
+        return "" if cand is None else self.comments.history_text(self.store, cand.id)
 
     def header(self) -> str:
         """The text above the render: :meth:`describe_current`, and the FAPs of the current
@@ -396,4 +450,14 @@ class ReviewController:
         if hidden:
             text += ("\nThis head cannot show FAP " + ", ".join(map(str, hidden))
                      + " (marked in the table)")
+        target = self.current_target
+        if self.player == "xface" and target is not None:
+            filled = filled_by_xface(self.sample_values(target))
+            text += "\nAs Xface shows it: " + (", ".join(
+                f"FAP {f} from {p}" for f, p in filled.items()) or "no lip FAP filled") + \
+                " (Xface fills a lip FAP that is 0 from its partner)"
+        stored = self.comments.stored(self.store, cand.id if cand is not None else None)
+        if stored:
+            more = f" (and {len(stored) - 1} more: hover here)" if len(stored) > 1 else ""
+            text += f"\nLatest comment: {stored[-1]}{more}"
         return text

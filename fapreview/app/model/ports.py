@@ -16,6 +16,7 @@ from typing import Any, Literal, Protocol
 
 from ...core.animation import Timing
 from ...core.correction import Correction, FapChange
+from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...core.rules import TraceEntry
 
@@ -65,6 +66,40 @@ class TargetStatus:
 
     mine: Verdict | None = None
     status: str = "pending"
+
+
+@dataclass(frozen=True)
+class CommentItem:
+    """A reviewer's comment as the app shows it: who, on what (``candidate`` or ``sample 2``),
+    with which verdict, when."""
+
+    reviewer: str
+    on: str
+    verdict: str | None
+    text: str
+    time: str
+
+    def __str__(self) -> str:
+        return f"{self.reviewer} ({self.verdict or 'undone'}, {self.on}): {self.text}"
+
+
+@dataclass(frozen=True)
+class Undone:
+    """An undone verdict: the target it was on and the comment it carried (put back into the
+    comment field, so that undoing never loses what was typed)."""
+
+    target: Target
+    comment: str | None = None
+
+
+class AlreadyStoredError(FapreviewError):
+    """A request identical to one already stored; ``candidate_ids`` are the stored one's, so the
+    window can offer to go there, and ``target`` (set by the controller) is its first sample."""
+
+    def __init__(self, message: str, candidate_ids: Sequence[Any]) -> None:
+        super().__init__(message)
+        self.candidate_ids = tuple(candidate_ids)
+        self.target: Target | None = None
 
 
 @dataclass(frozen=True)
@@ -133,7 +168,8 @@ class StorePort(PngCache, Protocol):
     def ensure_reviewer(self, name: str) -> None: ...
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
-        """Store a generated result; the ids of its candidates, in order."""
+        """Store a generated result; the ids of its candidates, in order. An identical request
+        stored already raises :class:`AlreadyStoredError` and stores nothing."""
 
     def candidates(self) -> list[CandidateItem]: ...
 
@@ -148,6 +184,16 @@ class StorePort(PngCache, Protocol):
 
     def undo(self, reviewer: str) -> Target | None:
         """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
+
+    def undo_last(self, reviewer: str) -> Undone | None:
+        """:meth:`undo`, also giving the undone verdict's comment."""
+
+    def comments(self, candidate_id: Any) -> list[CommentItem]:
+        """Every comment on the candidate and its samples, by every reviewer, oldest first."""
+
+    def status_reason(self, target: Target) -> str:
+        """Why the target has its status: the policy's reading ("approved: sample 2 approved by
+        anna (majority)")."""
 
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:
@@ -164,9 +210,11 @@ class StorePort(PngCache, Protocol):
         """Store a corrected profile of the archetype library (provenance "corrected by NAME
         from sadness-0: reason"); the new profile's name. The controller's library reloads."""
 
-    def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
+    def export_preview(self, policy: str, animated: bool,
+                       player: str = "generic") -> ExportSummary: ...
 
-    def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary: ...
+    def export(self, out_dir: Path, policy: str, animated: bool,
+               player: str = "generic") -> ExportSummary: ...
 
     def close(self) -> None: ...
 

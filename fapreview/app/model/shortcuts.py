@@ -23,10 +23,12 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("previous", ("Left",), "Previous sample", "Review"),
     Shortcut("next_candidate", ("Down",), "First sample of the next candidate", "Review"),
     Shortcut("previous_candidate", ("Up",), "First sample of the previous candidate", "Review"),
-    Shortcut("comment_focus", ("C",), "Type a comment for the next verdict (Return or Esc: back)",
-             "Review"),
+    Shortcut("comment_focus", ("C",), "Type a comment on this sample, stored with its verdict "
+             "(Return or Esc: back)", "Review"),
     Shortcut("toggle_view", ("V",), "Front / three-quarter view", "View"),
     Shortcut("toggle_heatmap", ("H",), "Displacement heat map on / off", "View"),
+    Shortcut("toggle_xface", ("X",), "The faces as Xface shows them (it fills a lip FAP that is 0 "
+             "from its partner) / as stored", "View"),
     Shortcut("toggle_compare", ("G",), "Compare all samples of the candidate in a grid / back",
              "View"),
     Shortcut("play", ("P",), "Play / pause the sample as its onset-apex-offset animation (the "

@@ -1,22 +1,42 @@
 """Every stored candidate and its samples with their status, filterable, one click to go there.
 
 Display only: rows come from the controller's items and statuses; a click asks the controller to
-move, and the list follows the controller's position with its signals blocked.
+move, and the list follows the controller's position with its signals blocked. The status
+column's tooltip is the policy's reading (why it is approved), asked of the controller when the
+tooltip is wanted: one read of one candidate, not one per row at every refresh.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from PySide6.QtCore import Qt, Signal
-from PySide6.QtGui import QBrush, QColor
-from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel, QTreeWidget,
-                               QTreeWidgetItem, QVBoxLayout, QWidget)
+from PySide6.QtCore import QEvent, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QHelpEvent
+from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel, QToolTip,
+                               QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from ..model.controller import FILTERS, ReviewController
 from ..model.ports import Target
 
 COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96"}
+STATUS_COLUMN = 2
+
+
+class ReasonTree(QTreeWidget):
+    """The list's tree: over the status column, the tooltip says why (``reason(target)``)."""
+
+    def __init__(self, reason, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.reason = reason
+
+    def viewportEvent(self, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.ToolTip and isinstance(event, QHelpEvent):
+            item = self.itemAt(event.pos())
+            target = None if item is None else item.data(0, Qt.ItemDataRole.UserRole)
+            if target is not None and self.columnAt(event.pos().x()) == STATUS_COLUMN:
+                QToolTip.showText(event.globalPos(), self.reason(target), self.viewport())
+                return True
+        return super().viewportEvent(event)
 
 
 class CandidateList(QWidget):
@@ -30,7 +50,7 @@ class CandidateList(QWidget):
         self.filter.addItems(list(FILTERS))
         self.filter.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.filter.currentTextChanged.connect(lambda _t: self.refresh())
-        self.tree = QTreeWidget()
+        self.tree = ReasonTree(controller.status_reason)
         self.tree.setObjectName("candidateList")
         self.tree.setHeaderLabels(["candidate / sample", "yours", "status"])
         self.tree.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
                                QHBoxLayout, QLabel, QLineEdit, QPushButton, QRadioButton,
                                QVBoxLayout, QWidget)
 
+from ...core.players import PLAYERS, TARGETS
 from ..model.ports import StorePort
 from .errors import ErrorChannel
 
@@ -33,6 +35,12 @@ class ExportDialog(QDialog):
         self.policy = QComboBox()
         self.policy.setEditable(True)
         self.policy.addItems(list(POLICIES))
+        self.player = QComboBox()
+        self.player.setObjectName("exportPlayer")
+        self.player.addItems(list(PLAYERS))
+        for i, name in enumerate(PLAYERS):
+            self.player.setItemData(i, TARGETS[name], Qt.ItemDataRole.ToolTipRole)
+        self.player.setToolTip("\n".join(f"{n}: {t}" for n, t in TARGETS.items()))
         self.summary = QLabel("")
         self.summary.setObjectName("exportSummary")
         self.summary.setWordWrap(True)
@@ -48,6 +56,7 @@ class ExportDialog(QDialog):
         for w in (self.static, self.animated):
             w.toggled.connect(self.update_summary)
         self.policy.currentTextChanged.connect(self.update_summary)
+        self.player.currentTextChanged.connect(self.update_summary)
         row = QHBoxLayout()
         row.addWidget(self.folder, 1)
         row.addWidget(browse)
@@ -57,6 +66,7 @@ class ExportDialog(QDialog):
         kind.addWidget(self.static)
         kind.addWidget(self.animated)
         form.addRow("Files", kind)
+        form.addRow("For the player", self.player)
         form.addRow("Approved when", self.policy)
         layout = QVBoxLayout(self)
         layout.addLayout(form)
@@ -74,7 +84,8 @@ class ExportDialog(QDialog):
 
     def update_summary(self) -> None:
         with self.report.reporting("Export"):
-            s = self.store.export_preview(self.policy.currentText(), self.animated.isChecked())
+            s = self.store.export_preview(self.policy.currentText(), self.animated.isChecked(),
+                                          self.player.currentText())
             self.summary.setText(s.text + ("\n" + ", ".join(s.files[:6])
                                            + (" ..." if len(s.files) > 6 else "")
                                            if s.files else ""))
@@ -85,5 +96,6 @@ class ExportDialog(QDialog):
         written (the store guarantees it)."""
         with self.report.reporting("Export failed"):
             out = self.store.export(Path(self.folder.text()).expanduser(),
-                                    self.policy.currentText(), self.animated.isChecked())
+                                    self.policy.currentText(), self.animated.isChecked(),
+                                    self.player.currentText())
             self.result.setText(out.text)

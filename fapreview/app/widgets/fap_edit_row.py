@@ -3,13 +3,14 @@
 
 Display only: the row shows an :class:`~fapreview.app.model.editor.EditRow` with its signals
 blocked, and says what the expert did through its own signals; the editor model checks it.
+superqt is imported when the first row is made (the Correct tab), not with the window: importing
+it costs a third of a second of the start-up's path to the first render.
 """
 
 from __future__ import annotations
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QSpinBox, QWidget
-from superqt import QLabeledRangeSlider
 
 from ..model.editor import EditRow
 
@@ -23,6 +24,8 @@ class FapEditRow(QWidget):
     dragging = Signal(bool)  # a slider handle is held (True) or let go (False)
 
     def __init__(self, fap: int, parent: QWidget | None = None) -> None:
+        from superqt import QLabeledRangeSlider  # here, not at import: see the module's docstring
+
         super().__init__(parent)
         self.fap = fap
         self.setObjectName(f"fapRow{fap}")

@@ -27,9 +27,14 @@ class FapTable(QTableWidget):
         self.setFocusPolicy(Qt.FocusPolicy.NoFocus)  # keys stay with the review
         self.setAlternatingRowColors(True)
         self.setMinimumWidth(340)
+        # Fit the pane's width (no sideways scrolling at 1280 px): the numbers and names take what
+        # they need, the rule takes the rest and wraps within its row.
         header = self.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
-        header.setStretchLastSection(True)
+        for col in range(len(COLUMNS) - 1):
+            header.setSectionResizeMode(col, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(len(COLUMNS) - 1, QHeaderView.ResizeMode.Stretch)
+        self.setWordWrap(True)
+        self.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         self._shown: tuple[tuple[int, int, int, str, str], ...] = ()
 
     def set_rows(self, rows: list[FapRow]) -> None:
@@ -56,6 +61,5 @@ class FapTable(QTableWidget):
                 if j in (0, 3):
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 self.setItem(i, j, item)
-        self.resizeColumnsToContents()
         self.setUpdatesEnabled(True)
         self._shown = shape

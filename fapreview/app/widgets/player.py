@@ -141,7 +141,7 @@ class Playback(QObject):
         if target is None:
             self.player.load({}, c.view, c.main_size, None)
         else:
-            self.player.load(c.sample_values(target), c.view, c.main_size,
+            self.player.load(c.shown_values(target), c.view, c.main_size,
                              c.key_for(target, heatmap=False))
         if not self.player.playing:
             self.timer.stop()

@@ -9,9 +9,10 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QFont
-from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QHBoxLayout,
-                               QLabel, QLayout, QLineEdit, QListWidget, QListWidgetItem,
-                               QProgressBar, QPushButton, QSpinBox, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox,
+                               QHBoxLayout, QLabel, QLayout, QLineEdit, QListWidget,
+                               QListWidgetItem, QProgressBar, QPushButton, QSizePolicy, QSpinBox,
+                               QVBoxLayout, QWidget)
 
 from ...core.errors import FapreviewError, RuleError
 from ...core.generate import ACTIVATIONS, WEIGHTS, Options, Request
@@ -41,6 +42,11 @@ class RequestForm(QWidget):
         self.chosen = QLabel("Nothing chosen yet")
         self.chosen.setObjectName("chosen")
         self.chosen.setWordWrap(True)
+        self.chosen.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
+        # three lines, whatever the text: a caption that wraps must not resize the wheel above
+        # it, or the marker lands away from the click (the whole text is in the tooltip)
+        self.chosen.setFixedHeight(3 * self.chosen.fontMetrics().lineSpacing() + 4)
+        self.chosen.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
         options = self._build_options(emotions)
         generate_row = self._build_generate_row()
         layout = QVBoxLayout(self)
@@ -105,8 +111,12 @@ class RequestForm(QWidget):
         self.sigma_divisor.setRange(0.5, 100.0)
         self.sigma_divisor.setSingleStep(0.5)
         self.sigma_divisor.setValue(DEFAULT_SIGMA_DIVISOR)
-        self.sigma_divisor.setToolTip("The samples' spread: sigma = range length / this "
-                                      "(the command line's --sigma-divisor); larger is tighter")
+        self.sigma_divisor.setToolTip("The samples' spread: sigma = range length / this; larger "
+                                      "is tighter")
+        self.clamp = QCheckBox("to the arc's nearer end")
+        self.clamp.setObjectName("clamp")
+        self.clamp.setToolTip("When a named pair's arc does not hold the point, use the arc's "
+                              "nearer end (t clamped to 0..1, and the trace says so)")
         pair_row = QHBoxLayout()
         pair_row.addWidget(self.pair1)
         pair_row.addWidget(QLabel("+"))
@@ -116,7 +126,7 @@ class RequestForm(QWidget):
         for label, widget in (("Weights", self.weights), ("Activation", self.activation),
                               ("Length factor", self.length_factor), ("Samples", self.samples),
                               ("Sigma divisor", self.sigma_divisor),
-                              ("Seed", self.seed)):
+                              ("Seed", self.seed), ("Clamp", self.clamp)):
             form.addRow(label, widget)
         box = QGroupBox("Options")
         box.setLayout(form)
@@ -182,6 +192,7 @@ class RequestForm(QWidget):
 
     def _show(self, choice: Choice) -> None:
         self.chosen.setText(choice.text)
+        self.chosen.setToolTip(choice.text)
         self.wheel.set_point(choice.point, choice.pair, choice.term)
 
     def options(self) -> Options:
@@ -189,7 +200,8 @@ class RequestForm(QWidget):
                        activation=self.activation.currentText(),  # type: ignore[arg-type]
                        length_factor=float(self.length_factor.value()),
                        samples=int(self.samples.value()), seed=int(self.seed.value()),
-                       sigma_divisor=float(self.sigma_divisor.value()))
+                       sigma_divisor=float(self.sigma_divisor.value()),
+                       clamp=self.clamp.isChecked())
 
     def set_emotions(self, emotions: list[str]) -> None:
         """The pair's choices, again (the library was reloaded: corrected profiles included)."""

@@ -50,7 +50,7 @@ class ReviewTab(QWidget):
         self.face.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.comment = QLineEdit()
         self.comment.setObjectName("comment")
-        self.comment.setPlaceholderText("Comment for the next verdict (C)")
+        self.comment.setPlaceholderText("Comment on this sample, stored with its verdict (C)")
         self.comment.returnPressed.connect(self.face.setFocus)
         self.layout_ = QVBoxLayout(self)
         self.layout_.addWidget(self.header)
@@ -87,12 +87,19 @@ class ReviewTab(QWidget):
         self.context_box.setToolTip("The neutral face and the two parent profiles beside the "
                                     "candidate (the paper's Fig. 3)")
         self.context_box.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.xface = QCheckBox("as Xface (X)")
+        self.xface.setObjectName("asXface")
+        self.xface.setToolTip("Draw the faces as Xface shows them: it fills an inner or outer lip "
+                              "FAP that is 0 from its partner (the xface export writes both)")
+        self.xface.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         controls = QHBoxLayout()
-        for widget in (QLabel("View:"), self.view_front, self.view_three, self.heat,
-                       self.context_box):
+        view = QLabel("View:")
+        view.setToolTip("Hold Space to see the neutral face instead")  # also in Help (F1)
+        self.face.setToolTip("Hold Space: the neutral face")
+        for widget in (view, self.view_front, self.view_three, self.heat, self.context_box,
+                       self.xface):
             controls.addWidget(widget)
         controls.addStretch(1)
-        controls.addWidget(QLabel("hold Space: neutral"))
         return controls
 
     def _build_buttons(self) -> QLayout:

@@ -15,9 +15,8 @@ from typing import Any
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QFileDialog, QLabel,
-                               QLineEdit, QMainWindow, QSplitter, QTabWidget, QTextEdit,
-                               QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QApplication, QFileDialog, QLabel, QMainWindow, QSplitter,
+                               QTabWidget, QVBoxLayout, QWidget)
 
 from ...core.errors import FapreviewError
 from ...core.lexicon import ARCHETYPES
@@ -26,11 +25,13 @@ from ..model.context import context_faces
 from ..model.controller import ReviewController
 from ..model.correcting import Corrections
 from ..model.messages import message_for
-from ..model.ports import VIEWS, RenderKey, Rendered, RenderPort, StorePort, Target
+from ..model.ports import VIEWS, AlreadyStoredError, RenderKey, Rendered, RenderPort, StorePort, Target
 from ..model.render_queue import RenderQueue
 from ..model.request_choices import wheel_pair
 from ..model.shortcuts import SHORTCUTS
+from .already_stored import AlreadyStoredBox
 from .candidate_list import CandidateList
+from .comment_field import CommentBinding, is_typing
 from .compare_grid import CompareGrid
 from .editor_panel import EditorPanel
 from .errors import ErrorChannel
@@ -70,7 +71,7 @@ class MainWindow(QMainWindow):
         self.queue = RenderQueue(render, self.poster.post, cache=controller,
                                  on_started=self._render_started)
         self.corrections = Corrections(controller)
-        self._first_render_done = False
+        self._first_render_done = self._service_up = False
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
         errors.show_in(self)
@@ -148,6 +149,9 @@ class MainWindow(QMainWindow):
         for name in ("header", "face", "comment", "view_front", "view_three", "view_group",
                      "heat"):
             setattr(self, name, getattr(review, name))
+        self.comment_binding = CommentBinding(self.controller, self.comment)
+        review.xface.toggled.connect(self.errors.guard(
+            lambda on: self.controller.set_player("xface" if on else "generic")))
         self.face.painted.connect(self._painted)
         review.action.connect(lambda name: self.errors.guard(getattr(self, name))())
         self.view_group.idClicked.connect(
@@ -164,6 +168,7 @@ class MainWindow(QMainWindow):
 
     def _build_compare_tab(self) -> QWidget:
         self.grid = CompareGrid(ComparePages(self.controller))
+        self.grid.pages.is_cached = lambda key: self.queue.cached(key) is not None  # at hand
         self.grid.setObjectName("compareGrid")
         self.grid.verdictGiven.connect(self.errors.guard(self._grid_verdict))
         self.grid.enlarge.connect(self.errors.guard(self._enlarge))
@@ -207,14 +212,17 @@ class MainWindow(QMainWindow):
             self.review.show_context(context_faces(c.current_candidate, c.library, c.view)
                                      if self.review.context_on else None)
         self.header.setText(c.header())
+        self.header.setToolTip(c.header_tooltip())
+        self.comment_binding.show()
         if self.tabs.currentWidget() is self.grid:
             self.grid.refresh(follow="position" in what or "items" in what)
         self.view_group.blockSignals(True)
         (self.view_front if c.view == "front" else self.view_three).setChecked(True)
         self.view_group.blockSignals(False)
-        self.heat.blockSignals(True)
-        self.heat.setChecked(c.heatmap)
-        self.heat.blockSignals(False)
+        for box, on in ((self.heat, c.heatmap), (self.review.xface, c.player == "xface")):
+            box.blockSignals(True)
+            box.setChecked(on)
+            box.blockSignals(False)
         if what & {"items", "position", "display", "context", "library"}:
             self._request_renders()
 
@@ -257,6 +265,7 @@ class MainWindow(QMainWindow):
         if not self._first_render_done:
             self._first_render_done = True
             self.firstRender.emit()
+            self._ask_cannot_show()
 
     def _on_render_error(self, key: RenderKey, err: BaseException) -> None:
         text = message_for(err)
@@ -271,9 +280,16 @@ class MainWindow(QMainWindow):
             self._request_renders()  # says that rendering is unavailable, and why
             self.errors.report(error, "No renderer")
             return
-        with self.errors.reporting():
-            self.controller.set_cannot_show(self.render.cannot_show() if self.render else {})
+        self._service_up = True
+        self._ask_cannot_show()
         self.status.showMessage("Renderer ready", 3000)
+
+    def _ask_cannot_show(self) -> None:
+        """What the head cannot show, once the service is up and the first face painted: asking
+        builds the head's rig on this thread, which the first render needs first."""
+        if self._service_up and self._first_render_done and self.render is not None:
+            with self.errors.reporting():
+                self.controller.set_cannot_show(self.render.cannot_show())
 
     def _update_title(self) -> None:
         c = self.controller
@@ -291,13 +307,11 @@ class MainWindow(QMainWindow):
             self.status.showMessage("back to the review (or the compare grid) to judge", 4000)
             return
         in_grid = self._in_grid()
-        target = self.controller.judge(verdict, self.comment.text())  # type: ignore[arg-type]
-        self.comment.clear()
+        target = self.controller.judge(verdict)  # type: ignore[arg-type]  # with its own comment
         now = self.controller.current_target
         if in_grid and now is not None and now[0] != target[0]:
             self.controller.go_to(target)  # the grid stays on its candidate
-        self.status.showMessage(f"{verdict} stored for {target[0]}"
-                                + (f"/{target[1]}" if target[1] is not None else ""), 4000)
+        self.status.showMessage(f"{verdict} stored for {self.controller.describe(target)}", 4000)
 
     def _sync(self) -> None:
         try:
@@ -320,10 +334,9 @@ class MainWindow(QMainWindow):
         self._judge("skip")
 
     def undo(self) -> None:
-        target = self.controller.undo()
+        target = self.controller.undo()  # its comment is back in the field (_on_changed)
         self.status.showMessage("nothing to undo" if target is None else
-                                f"undid your verdict on {target[0]}"
-                                + (f"/{target[1]}" if target[1] is not None else ""), 4000)
+                                f"undid your verdict on {self.controller.describe(target)}", 4000)
 
     def _step(self, name: str) -> None:
         """Next / previous sample or candidate (the arrows); in the compare grid they move the
@@ -343,6 +356,9 @@ class MainWindow(QMainWindow):
 
     def toggle_heatmap(self) -> None:
         self.controller.set_heatmap(not self.controller.heatmap)
+
+    def toggle_xface(self) -> None:
+        self.controller.set_player("generic" if self.controller.player == "xface" else "xface")
 
     def toggle_compare(self) -> None:
         back = self._in_grid()
@@ -372,7 +388,11 @@ class MainWindow(QMainWindow):
 
     def generate(self) -> None:
         request = self.form.request()
-        new = self.controller.generate(request)
+        try:
+            new = self.controller.generate(request)
+        except AlreadyStoredError as err:  # nothing stored: offer the stored one instead
+            self.dialogs["already_stored"] = AlreadyStoredBox.offer(err, self._enlarge, self)
+            return
         ids = [c.id for c in new]
         self.queue.background(self.controller.batch_keys(ids), self.form.set_progress)
         self.status.showMessage(f"{len(new)} candidate(s) stored; rendering in the background",
@@ -422,8 +442,7 @@ class MainWindow(QMainWindow):
         dialog.open()
 
     def _grid_verdict(self, target: Target, verdict: str) -> None:
-        self.controller.judge(verdict, self.comment.text(), target=target)  # type: ignore[arg-type]
-        self.comment.clear()
+        self.controller.judge(verdict, target=target)  # type: ignore[arg-type]
 
     def _enlarge(self, target: Target) -> None:
         self.controller.go_to(target)
@@ -439,7 +458,7 @@ class MainWindow(QMainWindow):
         if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) \
                 and isinstance(event, QKeyEvent) and event.key() == Qt.Key.Key_Space \
                 and isinstance(obj, QWidget) and obj.window() is self \
-                and not self._typing(obj):
+                and not is_typing(obj):
             if not event.isAutoRepeat():
                 with self.errors.reporting():
                     self.controller.set_neutral(kind == QEvent.Type.KeyPress)
@@ -452,19 +471,11 @@ class MainWindow(QMainWindow):
                 and event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter) \
                 and not event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier \
                 and self._in_grid() and isinstance(obj, QWidget) and obj.window() is self \
-                and not self._typing(obj) and self.controller.current_target is not None:
+                and not is_typing(obj) and self.controller.current_target is not None:
             with self.errors.reporting():
                 self._enlarge(self.controller.current_target)
             return True
         return super().eventFilter(obj, event)
-
-    @staticmethod
-    def _typing(obj: QObject | None = None) -> bool:
-        """A text field has the keyboard, or is where this key goes."""
-        def text(w: object) -> bool:
-            return isinstance(w, (QLineEdit, QTextEdit, QAbstractSpinBox)) or \
-                (isinstance(w, QComboBox) and w.isEditable())
-        return text(QApplication.focusWidget()) or text(obj)
 
     def settled(self) -> bool:
         """Every face on screen shows what it wants (for a screenshot)."""

@@ -150,7 +150,9 @@ def test_reviewer_generate_judge_undo_compare_export(qtbot, make_window, store, 
     qtbot.mouseClick(dialog.export_button, Qt.MouseButton.LeftButton)
     assert "wrote" in dialog.result.text(), errors.messages
     faps = sorted(p.name for p in out.glob("*.fap"))
-    got = {(int(m[1]), int(m[2])) for m in (re.search(r"_c(\d+)_s(\d+)\.fap$", f) for f in faps)}
+    ids = {item.key: item.id for item in c.items}  # files say what they hold: word, key, sample
+    got = {(ids[m[1]], int(m[2]) - 1)
+           for m in (re.search(r"^depressed_(.+)_sample(\d+)\.fap$", f) for f in faps)}
     assert got == approved
     assert (out / "profiles.json").is_file() and (out / "summary.csv").is_file()
     assert errors.messages == []

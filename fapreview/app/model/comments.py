@@ -1,0 +1,73 @@
+"""Comments in the review: the one being typed belongs to the sample it was typed on, an undone
+verdict gives its comment back, and past comments are shown again.
+
+Without this, a comment typed (C) on sample 1 was stored on whichever sample was judged next, an
+undo lost what had been typed, and nobody saw a comment once it was stored. Qt-free: the window
+puts :meth:`CommentBook.draft` into its comment field and the field's edits into
+:meth:`CommentBook.set_draft`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .ports import CommentItem, StorePort, Target
+
+
+class CommentBook:
+    """The drafts of one window (target -> text not stored yet) and the stored comments of the
+    candidates shown, read once per candidate until :meth:`forget` (after a verdict, an undo or a
+    reload)."""
+
+    def __init__(self) -> None:
+        self._drafts: dict[Target, str] = {}
+        self._stored: dict[Any, list[CommentItem]] = {}
+
+    # -- drafts ----------------------------------------------------------------------------------
+
+    def draft(self, target: Target | None) -> str:
+        """What was typed on ``target`` and not stored yet ("" for none)."""
+        return "" if target is None else self._drafts.get(target, "")
+
+    def set_draft(self, target: Target | None, text: str) -> None:
+        """``text`` typed on ``target`` (an empty text drops the draft)."""
+        if target is None:
+            return
+        if text:
+            self._drafts[target] = text
+        else:
+            self._drafts.pop(target, None)
+
+    def take(self, target: Target) -> str | None:
+        """The draft of ``target``, for the verdict given on it now (the draft is gone then)."""
+        text = self._drafts.pop(target, "").strip()
+        return text or None
+
+    def give_back(self, target: Target, comment: str | None) -> None:
+        """An undone verdict's comment, back into its target's draft (what is typed there now,
+        if anything, is kept after it)."""
+        if comment:
+            typed = self._drafts.get(target, "")
+            self._drafts[target] = comment if not typed or typed == comment \
+                else f"{comment} {typed}"
+
+    # -- stored comments -------------------------------------------------------------------------
+
+    def stored(self, store: StorePort | None, candidate_id: Any) -> list[CommentItem]:
+        """Every stored comment on the candidate and its samples, oldest first."""
+        if store is None or candidate_id is None:
+            return []
+        if candidate_id not in self._stored:
+            self._stored[candidate_id] = store.comments(candidate_id)
+        return self._stored[candidate_id]
+
+    def forget(self) -> None:
+        """The store changed: read stored comments again when next asked."""
+        self._stored.clear()
+
+    def history_text(self, store: StorePort | None, candidate_id: Any) -> str:
+        """The stored comments, one a line, for the header's tooltip ("" when there are none)."""
+        items = self.stored(store, candidate_id)
+        if not items:
+            return ""
+        return "Comments (oldest first):\n" + "\n".join(f"{c.time[:16]}  {c}" for c in items)
