@@ -4,13 +4,18 @@ is shown ("approved: sample 2 approved by anna (majority)").
 A candidate with one approved and one rejected sample is approved, and a sample without a verdict
 of its own follows its candidate (:mod:`fapreview.review.policy`); without the reading an expert
 sees "approved" and cannot tell whose verdict made it so. Samples are counted from 1.
+
+The readings are made from one candidate's verdict log alone (:meth:`Store.history`), which the
+app reads once per candidate it shows: each reviewer's latest verdict per target, counted as the
+store counts them, decided by the policy as the store decides.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 
-from .policy import AtLeast, Majority, Policy, Unanimous
+from .policy import AtLeast, Majority, Policy, Status, Tally, Unanimous, profile_status
 from .records import CandidateDetail, Target, VerdictRow
 
 #: What each verdict reads as in a reading.
@@ -43,56 +48,81 @@ def evidence(rows: Iterable[VerdictRow]) -> str:
                      for v in ("approve", "reject", "skip") if v in by_verdict)
 
 
-def _on(detail: CandidateDetail, target: Target) -> list[VerdictRow]:
-    return [v for v in detail.current if v.target == target]
+@dataclass(frozen=True)
+class Judged:
+    """One target's review: each reviewer's current verdict on it, and the policy's decision
+    over them (its own status, before a sample follows its candidate)."""
+
+    target: Target
+    current: tuple[VerdictRow, ...]
+    own: Status
 
 
-def _samples_evidence(detail: CandidateDetail, status: str) -> list[str]:
-    """``sample 2 approved by anna`` for each sample decided on its own with ``status``."""
-    out = []
-    for s in detail.samples:
-        if s.own_status == status:
-            verdict = {"approved": "approve", "rejected": "reject"}[status]
-            names = [v.reviewer for v in _on(detail, s.target) if v.verdict == verdict]
-            out.append(f"sample {s.index + 1} {status} by {_names(names)}")
+def judged(history: Sequence[VerdictRow], policy: Policy) -> dict[Target, Judged]:
+    """Target -> its review, for every target of the log (one candidate's, as a rule)."""
+    latest: dict[tuple[str, Target], VerdictRow] = {}
+    for row in sorted(history, key=lambda r: r.id):
+        latest[(row.reviewer, row.target)] = row
+    current: dict[Target, list[VerdictRow]] = {}
+    for row in latest.values():
+        if row.verdict:
+            current.setdefault(row.target, []).append(row)
+    out = {}
+    for target, rows in current.items():
+        counts = [sum(r.verdict == v for r in rows) for v in ("approve", "reject", "skip")]
+        out[target] = Judged(target, tuple(rows), policy.status(Tally(*counts)))
     return out
 
 
-def candidate_reading(detail: CandidateDetail, policy: Policy) -> str:
+def candidate_reading(candidate_id: int, reviews: dict[Target, Judged], policy: Policy) -> str:
     """Why the candidate has its status under ``policy``."""
-    row = detail.row
-    own = evidence(_on(detail, row.target))
-    if row.own_status != "pending":
-        return f"{row.status}: {own} ({policy.name})"
-    approved = _samples_evidence(detail, "approved")
-    rejected = _samples_evidence(detail, "rejected")
-    if row.status == "approved":
-        return f"{row.status}: {'; '.join(approved)} ({policy.name})" + \
-            "".join(f"; {r}" for r in rejected)
-    parts = ([f"{own}, which is not {rule_text(policy)}"] if own else []) + rejected
+    own = reviews.get(Target(candidate_id))
+    samples = sorted((t.sample_index, j) for t, j in reviews.items()
+                     if t.candidate_id == candidate_id and t.is_sample)
+    if own is not None and own.own != "pending":
+        return f"{own.own}: {evidence(own.current)} ({policy.name})"
+    decided = {s: [f"sample {i + 1} {s} by {_names(r.reviewer for r in j.current if r.verdict == v)}"
+                   for i, j in samples if j.own == s]
+               for s, v in (("approved", "approve"), ("rejected", "reject"))}
+    if profile_status("pending", len(decided["approved"])) == "approved":
+        return f"approved: {'; '.join(decided['approved'])} ({policy.name})" + \
+            "".join(f"; {r}" for r in decided["rejected"])
+    said = evidence(own.current) if own is not None else ""
+    parts = ([f"{said}, which is not {rule_text(policy)}"] if said else []) + decided["rejected"]
     if not parts:
         return "pending: no verdict yet"
     return f"pending: {'; '.join(parts)} ({policy.name})"
 
 
-def sample_reading(detail: CandidateDetail, index: int, policy: Policy) -> str:
-    """Why sample ``index`` (0-based, as stored) has its status: its own verdicts, or else those
-    on its candidate as a whole, which it follows."""
-    sample = next(s for s in detail.samples if s.index == index)
-    own = evidence(_on(detail, sample.target))
-    if sample.own_status != "pending":
-        return f"{sample.status}: {own} ({policy.name})"
-    on_candidate = evidence(_on(detail, detail.row.target))
-    if detail.row.own_status != "pending":
-        return f"{sample.status}: follows its candidate, {on_candidate} ({policy.name})"
-    said = "; ".join(p for p in (own, on_candidate and f"on its candidate {on_candidate}") if p)
+def sample_reading(target: Target, reviews: dict[Target, Judged], policy: Policy) -> str:
+    """Why a sample has its status: its own verdicts, or else those on its candidate as a whole,
+    which it follows."""
+    own = reviews.get(target)
+    if own is not None and own.own != "pending":
+        return f"{own.own}: {evidence(own.current)} ({policy.name})"
+    whole = reviews.get(Target(target.candidate_id))
+    on_candidate = evidence(whole.current) if whole is not None else ""
+    if whole is not None and whole.own != "pending":
+        return f"{whole.own}: follows its candidate, {on_candidate} ({policy.name})"
+    said = "; ".join(p for p in (evidence(own.current) if own else "",
+                                 on_candidate and f"on its candidate {on_candidate}") if p)
     if not said:
         return "pending: no verdict on it or on its candidate as a whole"
     return f"pending: {said}, which is not {rule_text(policy)} ({policy.name})"
 
 
+def readings(candidate_id: int, sample_indices: Iterable[int], history: Sequence[VerdictRow],
+             policy: Policy) -> dict[Target, str]:
+    """The reading of the candidate and of each of its samples, from its verdict log."""
+    reviews = judged(history, policy)
+    out = {Target(candidate_id): candidate_reading(candidate_id, reviews, policy)}
+    for index in sample_indices:
+        out[Target(candidate_id, index)] = sample_reading(Target(candidate_id, index), reviews,
+                                                          policy)
+    return out
+
+
 def reading(detail: CandidateDetail, sample_index: int | None, policy: Policy) -> str:
-    """The reading of the candidate (``sample_index`` None) or of one of its samples."""
-    if sample_index is None:
-        return candidate_reading(detail, policy)
-    return sample_reading(detail, sample_index, policy)
+    """The reading of one candidate (``sample_index`` None) or of one of its samples."""
+    found = readings(detail.row.id, [s.index for s in detail.samples], detail.history, policy)
+    return found[Target(detail.row.id, sample_index)]

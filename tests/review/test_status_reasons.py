@@ -42,6 +42,10 @@ def test_readings_word_for_word(store: Store) -> None:
     assert read(1, None, two) == ("pending: sample 1 rejected by bob (at-least-2)")
     assert read(1, 1, two) == ("pending: approved by anna, which is not at least 2 approvals "
                                "(at-least-2)")
+    for policy in (majority, unanimous, two):  # each reading starts with the store's status
+        for target, status in store.statuses(policy=policy).items():
+            word = read(target.candidate_id, target.sample_index, policy)
+            assert word.split(":")[0] == status.status, (target, word)
 
 
 def test_an_identical_request_is_refused_and_named(store: Store, lexicon, library) -> None:

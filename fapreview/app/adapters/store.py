@@ -6,6 +6,7 @@ with Qt absent; this module only converts the store's typed rows into the model'
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -16,10 +17,10 @@ from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
 from ...review.comments import comments_of
 from ...review.errors import DuplicateRequestError
-from ...review.status_reasons import reading
-from ..model.ports import (AlreadyStoredError, CandidateItem, CommentItem, ExportSummary,
-                           LineageStep, RenderKey, SampleItem, Target, TargetStatus, Undone,
-                           Verdict)
+from ...review.status_reasons import readings
+from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, CommentItem,
+                           ExportSummary, LineageStep, RenderKey, SampleItem, Target, TargetStatus,
+                           Undone, Verdict)
 
 #: Said when the store of this build has no revisions yet (they come with the store's next step).
 NO_REVISIONS = "saving revisions needs the store's revisions (not in this build)"
@@ -99,13 +100,14 @@ class StoreAdapter:
         return Undone((row.target.candidate_id, row.target.sample_index),
                       None if before is None else before.comment)
 
-    def comments(self, candidate_id: Any) -> list[CommentItem]:
-        return [CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created)
-                for c in comments_of(self.store.history(int(candidate_id)))]
-
-    def status_reason(self, target: Target) -> str:
-        detail = self.store.candidate(int(target[0]))
-        return reading(detail, None if target[1] is None else int(target[1]), parse_policy(None))
+    def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
+        cid = int(candidate_id)
+        history = self.store.history(cid)
+        reasons = readings(cid, [int(s) for s in samples], history, parse_policy(None))
+        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created)
+                         for c in comments_of(history))
+        return CandidateNotes({(t.candidate_id, t.sample_index): r for t, r in reasons.items()},
+                              comments)
 
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":

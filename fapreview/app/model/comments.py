@@ -4,24 +4,22 @@ verdict gives its comment back, and past comments are shown again.
 Without this, a comment typed (C) on sample 1 was stored on whichever sample was judged next, an
 undo lost what had been typed, and nobody saw a comment once it was stored. Qt-free: the window
 puts :meth:`CommentBook.draft` into its comment field and the field's edits into
-:meth:`CommentBook.set_draft`.
+:meth:`CommentBook.set_draft`; the stored comments come with the candidate's notes
+(:meth:`StorePort.candidate_notes`), worded here.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
 
-from .ports import CommentItem, StorePort, Target
+from .ports import CommentItem, Target
 
 
 class CommentBook:
-    """The drafts of one window (target -> text not stored yet) and the stored comments of the
-    candidates shown, read once per candidate until :meth:`forget` (after a verdict, an undo or a
-    reload)."""
+    """The drafts of one window: target -> the text typed on it and not stored yet."""
 
     def __init__(self) -> None:
         self._drafts: dict[Target, str] = {}
-        self._stored: dict[Any, list[CommentItem]] = {}
 
     # -- drafts ----------------------------------------------------------------------------------
 
@@ -53,21 +51,17 @@ class CommentBook:
 
     # -- stored comments -------------------------------------------------------------------------
 
-    def stored(self, store: StorePort | None, candidate_id: Any) -> list[CommentItem]:
-        """Every stored comment on the candidate and its samples, oldest first."""
-        if store is None or candidate_id is None:
-            return []
-        if candidate_id not in self._stored:
-            self._stored[candidate_id] = store.comments(candidate_id)
-        return self._stored[candidate_id]
 
-    def forget(self) -> None:
-        """The store changed: read stored comments again when next asked."""
-        self._stored.clear()
+def history_text(comments: Sequence[CommentItem]) -> str:
+    """The stored comments, one a line, for the header's tooltip ("" when there are none)."""
+    if not comments:
+        return ""
+    return "Comments (oldest first):\n" + "\n".join(f"{c.time[:16]}  {c}" for c in comments)
 
-    def history_text(self, store: StorePort | None, candidate_id: Any) -> str:
-        """The stored comments, one a line, for the header's tooltip ("" when there are none)."""
-        items = self.stored(store, candidate_id)
-        if not items:
-            return ""
-        return "Comments (oldest first):\n" + "\n".join(f"{c.time[:16]}  {c}" for c in items)
+
+def latest_line(comments: Sequence[CommentItem]) -> str:
+    """The header's line about the comments: the latest, and how many more the tooltip holds."""
+    if not comments:
+        return ""
+    more = f" (and {len(comments) - 1} more: hover here)" if len(comments) > 1 else ""
+    return f"Latest comment: {comments[-1]}{more}"

@@ -19,10 +19,10 @@ from ...core.lexicon import Lexicon
 from ...core.library import Library
 from ...core.players import PLAYERS, Player, filled_by_xface, shown_by
 from ...core.profile import centre_value
-from .comments import CommentBook
+from .comments import CommentBook, history_text, latest_line
 from .fap_rows import FapRow, fap_rows
-from .ports import (VIEWS, AlreadyStoredError, CandidateItem, RenderKey, SampleItem, StorePort,
-                    Target, TargetStatus, Verdict, View, sample_keys)
+from .ports import (VIEWS, AlreadyStoredError, CandidateItem, CandidateNotes, RenderKey,
+                    SampleItem, StorePort, Target, TargetStatus, Verdict, View, sample_keys)
 
 #: List filters: label -> predicate on (my verdict, overall status).
 FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
@@ -78,7 +78,7 @@ class ReviewController:
         #: Whose showing the faces are drawn as: "xface" applies Xface's lip partner rule.
         self.player: Player = "generic"
         self.comments = CommentBook()
-        self._reasons: dict[Target, str] = {}
+        self._notes: dict[Any, CandidateNotes] = {}  # read once per candidate shown
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateItem] = {}
@@ -171,8 +171,7 @@ class ReviewController:
         return self._by_id.get(candidate_id)
 
     def _refresh_statuses_quiet(self) -> None:
-        self._reasons.clear()
-        self.comments.forget()
+        self._notes.clear()
         if self.store is None or self.reviewer is None:
             self.statuses = {}
         else:
@@ -419,13 +418,19 @@ class ReviewController:
         return (f"{cand.label} — {which} — yours: {mine} — {self.status_reason(target)} "
                 f"({n}/{len(self.targets)})")
 
+    def notes(self, candidate_id: Any) -> CandidateNotes:
+        """Why the candidate and its samples have their status, and their comments: read from the
+        store once per candidate until the statuses change (a verdict, an undo, a reload)."""
+        if candidate_id not in self._notes:
+            cand = self._by_id.get(candidate_id)
+            self._notes[candidate_id] = CandidateNotes() if self.store is None or cand is None \
+                else self.store.candidate_notes(candidate_id, [s.id for s in cand.samples])
+        return self._notes[candidate_id]
+
     def status_reason(self, target: Target) -> str:
         """The policy's reading of the target's status ("approved: sample 2 approved by anna
-        (majority)"), read once per target until the statuses change."""
-        if target not in self._reasons:
-            reason = self.store.status_reason(target) if self.store is not None else ""
-            self._reasons[target] = reason or f"status: {self.status(target).status}"
-        return self._reasons[target]
+        (majority)")."""
+        return self.notes(target[0]).reasons.get(target) or f"status: {self.status(target).status}"
 
     def describe(self, target: Target) -> str:
         """A target as people name it: "depressed · fear0+sadness0, sample 2" (samples counted
@@ -439,7 +444,7 @@ class ReviewController:
     def header_tooltip(self) -> str:
         """The header's tooltip: every comment stored on the current candidate and its samples."""
         cand = self.current_candidate
-        return "" if cand is None else self.comments.history_text(self.store, cand.id)
+        return "" if cand is None else history_text(self.notes(cand.id).comments)
 
     def header(self) -> str:
         """The text above the render: :meth:`describe_current`, and the FAPs of the current
@@ -456,8 +461,5 @@ class ReviewController:
             text += "\nAs Xface shows it: " + (", ".join(
                 f"FAP {f} from {p}" for f, p in filled.items()) or "no lip FAP filled") + \
                 " (Xface fills a lip FAP that is 0 from its partner)"
-        stored = self.comments.stored(self.store, cand.id if cand is not None else None)
-        if stored:
-            more = f" (and {len(stored) - 1} more: hover here)" if len(stored) > 1 else ""
-            text += f"\nLatest comment: {stored[-1]}{more}"
-        return text
+        latest = latest_line(self.notes(cand.id).comments) if cand is not None else ""
+        return text + (f"\n{latest}" if latest else "")

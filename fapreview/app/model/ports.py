@@ -84,6 +84,16 @@ class CommentItem:
 
 
 @dataclass(frozen=True)
+class CandidateNotes:
+    """Why the candidate and each of its samples have their status (target -> the policy's
+    reading, "approved: sample 2 approved by anna (majority)"), and every comment on them by
+    every reviewer, oldest first."""
+
+    reasons: Mapping[Target, str] = field(default_factory=dict)
+    comments: tuple[CommentItem, ...] = ()
+
+
+@dataclass(frozen=True)
 class Undone:
     """An undone verdict: the target it was on and the comment it carried (put back into the
     comment field, so that undoing never loses what was typed)."""
@@ -188,12 +198,9 @@ class StorePort(PngCache, Protocol):
     def undo_last(self, reviewer: str) -> Undone | None:
         """:meth:`undo`, also giving the undone verdict's comment."""
 
-    def comments(self, candidate_id: Any) -> list[CommentItem]:
-        """Every comment on the candidate and its samples, by every reviewer, oldest first."""
-
-    def status_reason(self, target: Target) -> str:
-        """Why the target has its status: the policy's reading ("approved: sample 2 approved by
-        anna (majority)")."""
+    def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
+        """What the review says about one candidate and its ``samples`` (their ids), from one read
+        of its verdict log: why each has its status, and every comment on them."""
 
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:

@@ -8,7 +8,7 @@ cannot show, come from :mod:`fapreview.app.model.fap_rows`.
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QBrush, QColor
+from PySide6.QtGui import QBrush, QColor, QResizeEvent
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from ..model.fap_rows import FapRow
@@ -29,14 +29,18 @@ class FapTable(QTableWidget):
         self.setMinimumWidth(340)
         # Fit the pane's width (no sideways scrolling at 1280 px): the numbers and names take what
         # they need, the rule takes the rest and wraps within its row.
+        # Columns are fitted on a rebuild only (a mode that fits them on every cell written would
+        # measure the whole column at each of the review's "next").
         header = self.horizontalHeader()
-        for col in range(len(COLUMNS) - 1):
-            header.setSectionResizeMode(col, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         header.setSectionResizeMode(len(COLUMNS) - 1, QHeaderView.ResizeMode.Stretch)
-        self.setWordWrap(True)
-        self.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        self.setWordWrap(True)  # rows are fitted to their rule on a rebuild and a resize only:
+        # fitting them on every value written costs a millisecond a cell, on every "next"
         self._shown: tuple[tuple[int, int, int, str, str], ...] = ()
 
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        super().resizeEvent(event)
+        self.resizeRowsToContents()  # the rule column's width changed: its wrapping too
     def set_rows(self, rows: list[FapRow]) -> None:
         """Show ``rows``; FAPs the head cannot show are marked, never hidden. Moving between
         samples of one candidate changes only the values, so only that column is rewritten (the
@@ -61,5 +65,8 @@ class FapTable(QTableWidget):
                 if j in (0, 3):
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 self.setItem(i, j, item)
+        for col in range(len(COLUMNS) - 1):
+            self.resizeColumnToContents(col)
+        self.resizeRowsToContents()
         self.setUpdatesEnabled(True)
         self._shown = shape

@@ -25,7 +25,10 @@ def test_the_marker_lands_where_the_wheel_was_clicked(qtbot, make_window, store)
     settle(window)
     wheel = window.form.wheel
     assert window.form.chosen.text() == "Nothing chosen yet"
-    for a, e in ((1.5, 2.5), (-1.9, -0.6), (0.3, -2.9)):
+    for word, (a, e) in (("depressed", (1.5, 2.5)), ("guilty", (-1.9, -0.6)), (None, (0.3, -2.9))):
+        if word:  # a word's caption is long (two or three lines), a point's short
+            window.form.set_term(word)
+            settle(window)
         click = wheel.to_screen(a, e).toPoint()
         before = wheel.mapTo(window, click)
         qtbot.mouseClick(wheel, Qt.MouseButton.LeftButton, pos=click)
