@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
-SHOW = ("player", "editor", "context", "compare")
+SHOW = ("player", "editor", "context", "compare", "xface")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -47,7 +47,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "quit (exit status 1 if no render came within --timeout)")
     p.add_argument("--show", choices=SHOW, metavar="|".join(SHOW),
                    help="with --screenshot: open this first (the player mid-clip, the editor with "
-                        "a correction side by side, the context faces, the compare grid)")
+                        "a correction side by side, the context faces, the compare grid, the "
+                        "faces as Xface shows them)")
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
                    help="with --screenshot: how long to wait for the first render (60)")
     p.add_argument("--no-render", action="store_true",
@@ -181,6 +182,8 @@ def show(window: MainWindow, what: str) -> None:
         window.toggle_compare()
     elif what == "context":
         window.toggle_context()
+    elif what == "xface":
+        window.toggle_xface()
     elif what == "player":
         window.play()
         window.play()  # paused at once: the frames render, then the scrubber goes mid-onset

@@ -55,3 +55,11 @@ def test_fap_validate_reads_as_the_player_does(tmp_path: Path) -> None:
     assert "--player xface" in proc.stderr
     out = run("fap", "validate", "--player", "xface", fap).stdout
     assert "valid .fap" in out and "52=1e-30" in out
+
+
+def test_the_command_line_adds_its_flags_to_the_cores_neutral_messages() -> None:
+    proc = run("generate", "depressed", "--pair", "joy,surprise", check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert "name another pair, or clamp the point to the arc's nearer end (--pair A1,A2 or " \
+           "--clamp)" in proc.stderr
+    assert run("generate", "depressed", "--pair", "joy,surprise", "--clamp").returncode == 0

@@ -135,3 +135,33 @@ def test_frames_past_16_bits_are_refused(store: Store, tmp_path: Path) -> None:
     assert not (tmp_path / "long").exists()
     assert parse_fap(build_export(store, parse_policy(None)).contents[
         "depressed_fear0+sadness0_sample1.fap"].decode()).fps == 25
+
+
+def test_the_command_line_adds_judges_and_exports_a_word_that_is_not_ascii(tmp_path: Path,
+                                                                           capsys) -> None:
+    from fapreview.cli.main import main
+
+    lexicon = tmp_path / "lexicon.json"
+    lexicon.write_text(json.dumps(LEXICON, ensure_ascii=False), "utf-8")
+    db, out = str(tmp_path / "r.sqlite3"), tmp_path / "out"
+    add = ["review", "add", "très inquiet", "--lexicon", str(lexicon), "--samples", "1",
+           "--db", db, "--reviewer", "anna"]
+    assert main(add) == 0
+    assert "request 1: très inquiet, 4 candidates" in capsys.readouterr().out
+    assert main(add) == 2  # the same request again: refused, nothing stored
+    err = capsys.readouterr().err
+    assert "already stored as request 1" in err and err.rstrip().endswith("(--seed N)")
+    assert main(["review", "approve", "1/0", "--db", db, "--reviewer", "anna",
+                 "-m", "très bien"]) == 0
+    assert main(["export", "-o", str(out), "--db", db, "--player", "xface"]) == 0
+    assert "for Xface" in capsys.readouterr().out
+    (fap,) = out.glob("*.fap")
+    assert fap.name == "tres_inquiet_anger0+disgust0_sample1.fap"
+    assert fap.read_bytes().split(b"\n", 1)[0] == b"2.1 tres_inquiet_anger0+disgust0_sample1 25 1"
+    rows = list(csv.DictReader((out / "summary.csv").open(encoding="utf-8")))
+    assert rows[0]["label"] == "très inquiet"
+    assert rows[0]["comments"] == "anna (approve, sample 1): très bien"
+    assert main(["export", "-o", str(tmp_path / "g"), "--db", db, "--player", "greta",
+                 "--fps", "30"]) == 2
+    err = capsys.readouterr().err
+    assert "Greta plays every .fap file at 25 fps" in err and "(--fps 25 or --player generic)" in err
