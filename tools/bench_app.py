@@ -222,7 +222,8 @@ class _NextKey:
         pb.bar.phases["apex"].setValue(seconds - 1.0)
         window.play()
         _wait(self.app, lambda: pb.player.all_ready, 120)
-        window.play()  # pause
+        if pb.player.playing:  # pause (on a loaded machine the clip may have ended already)
+            window.play()
         pb.seek(0)
         pb.shown.clear()
         t = pb.player.timing
@@ -367,7 +368,7 @@ if __name__ == "__main__":
     code = main()
     sys.stdout.flush()
     sys.stderr.flush()
-    # Since figures 3 and 4 (the editor's superqt sliders, the player), the interpreter's final
-    # garbage collection after all figures sometimes aborts in PySide ("none_dealloc"); not
-    # root-caused yet (the app itself exits cleanly). Leave without that collection.
+    # The aborts in PySide ("none_dealloc") that this once avoided were PySide6 6.12 taking a
+    # reference from None at every void Qt call on CPython 3.11 (fapreview/app/widgets/none_refs.py
+    # now guards against it); leaving without the final collection stays harmless.
     os._exit(code)
