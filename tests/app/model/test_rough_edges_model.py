@@ -47,7 +47,7 @@ def test_undo_gives_the_comment_back_and_past_comments_are_shown(controller):
     one = c.targets[0]
     c.comments.set_draft(one, "convincing")
     c.judge("approve")
-    assert "Latest comment: rev (approve, sample 1): convincing" in c.header() or c.position == 1
+    assert c.position == 1 and "Latest comment: rev (approve, sample 1): convincing" in c.header()
     c.go_to(one)
     assert "Latest comment: rev (approve, sample 1): convincing" in c.header()
     assert "rev (approve, sample 1): convincing" in c.header_tooltip()

@@ -64,7 +64,8 @@ def test_a_comment_stays_with_its_sample_and_undo_gives_it_back(qtbot, make_wind
         comments = {(r.target.candidate_id, r.target.sample_index): r.comment
                     for r in other.history(reviewer="bo")}
     assert comments == {one: "brows too high", two: None}
-    assert "Latest comment" in window.header.text() or c.current_target == two
+    assert c.current_target == two  # moved on: the same candidate, so its comment is shown
+    assert "Latest comment: bo (approve, sample 1): brows too high" in window.header.text()
     key(qtbot, window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
     assert c.current_target == one and window.comment.text() == "brows too high"
     assert "bo (approve, sample 1): brows too high" in window.header.toolTip()
