@@ -75,7 +75,7 @@ class ReviewController:
         self.heatmap = False
         self.neutral = False
         self.cannot_show: Mapping[int, str] = {}
-        #: Whose showing the faces are drawn as: "xface" applies Xface's lip partner rule.
+        #: The faces are drawn as this player shows them ("xface": its lip partner rule applied).
         self.player: Player = "generic"
         self.comments = CommentBook()
         self._notes: dict[Any, CandidateNotes] = {}  # read once per candidate shown
