@@ -25,7 +25,8 @@ if TYPE_CHECKING:
     from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
-SHOW = ("player", "editor", "context", "compare", "compare-difference", "difference", "revision")
+SHOW = ("player", "editor", "context", "compare", "compare-difference", "difference", "revision",
+        "xface")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -49,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="with --screenshot: open this first (the player mid-clip, the editor with "
                         "a correction side by side, the context faces, the compare grid (its first "
                         "two samples against their range centres), the editor's difference map, "
-                        "the review of the revision it saves)")
+                        "the review of the revision it saves, the faces as Xface shows them)")
     p.add_argument("--timeout", type=float, default=60.0, metavar="S",
                    help="with --screenshot: how long to wait for the first render (60)")
     p.add_argument("--no-render", action="store_true",
@@ -191,6 +192,8 @@ def show(window: MainWindow, what: str) -> None:
                 cell.diff.click()
     elif what == "context":
         window.toggle_context()
+    elif what == "xface":
+        window.toggle_xface()
     elif what == "player":
         window.play()
         window.play()  # paused at once: the frames render, then the scrubber goes mid-onset

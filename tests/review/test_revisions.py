@@ -121,7 +121,7 @@ def test_revisions_are_judged_counted_and_exported_with_their_chain(store: Store
         "bob", first.id, store.lineage(second.id)[2].created)
     rows = list(csv.DictReader((tmp_path / "out" / "summary.csv").open()))
     assert [(r["candidate"], r["sample"], r["revision_of"]) for r in rows] == [
-        (str(second.id), "0", str(first.id))]  # a revision of the whole candidate: one fresh sample
+        (str(second.id), "1", str(first.id))]  # a revision of the whole candidate: one fresh sample (1: counted as people count)
 
 
 def test_the_same_revision_sent_again_is_stored_once(store: Store) -> None:

@@ -6,6 +6,7 @@ with Qt absent; this module only converts the store's typed rows into the model'
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -14,8 +15,12 @@ from ...core.generate import Result
 from ...core.profile import Profile
 from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
-from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
-                           Target, TargetStatus, Verdict)
+from ...review.comments import comments_of
+from ...review.errors import DuplicateRequestError
+from ...review.status_reasons import readings
+from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, CommentItem,
+                           ExportSummary, LineageStep, RenderKey, SampleItem, Target, TargetStatus,
+                           Undone, Verdict)
 
 def _store_target(target: Target) -> StoreTarget:
     return StoreTarget(int(target[0]), None if target[1] is None else int(target[1]))
@@ -49,7 +54,11 @@ class StoreAdapter:
         self.store.ensure_reviewer(name)
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
-        request_id = self.store.add_result(result, reviewer)
+        try:
+            request_id = self.store.add_result_once(result, reviewer)
+        except DuplicateRequestError as err:
+            stored = [row.id for row in self.store.candidates(request_id=err.request_id)]
+            raise AlreadyStoredError(str(err), stored) from None
         return [row.id for row in self.store.candidates(request_id=request_id)]
 
     def candidates(self) -> list[CandidateItem]:
@@ -75,8 +84,26 @@ class StoreAdapter:
         self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)
 
     def undo(self, reviewer: str) -> Target | None:
+        undone = self.undo_last(reviewer)
+        return None if undone is None else undone.target
+
+    def undo_last(self, reviewer: str) -> Undone | None:
         row = self.store.undo(reviewer)
-        return None if row is None else (row.target.candidate_id, row.target.sample_index)
+        if row is None:
+            return None
+        before = next((v for v in self.store.history(row.target, reviewer) if v.id == row.undoes),
+                      None)
+        return Undone((row.target.candidate_id, row.target.sample_index),
+                      None if before is None else before.comment)
+
+    def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
+        cid = int(candidate_id)
+        history = self.store.history(cid)
+        reasons = readings(cid, [int(s) for s in samples], history, parse_policy(None))
+        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created)
+                         for c in comments_of(history))
+        return CandidateNotes({(t.candidate_id, t.sample_index): r for t, r in reasons.items()},
+                              comments)
 
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":
@@ -106,9 +133,11 @@ class StoreAdapter:
     def corrected_profiles(self) -> list[Profile]:
         return [row.profile for row in self.store.corrected_profiles()]
 
-    def export_preview(self, policy: str, animated: bool) -> ExportSummary:
+    def export_preview(self, policy: str, animated: bool,
+                       player: str = "generic") -> ExportSummary:
         try:
-            report = build_export(self.store, parse_policy(policy), animated)
+            report = build_export(self.store, parse_policy(policy), animated,
+                                  player=player)  # type: ignore[arg-type]
         except ExportError as err:
             return ExportSummary((), str(err))
         names = tuple(sorted(report.contents))
@@ -116,11 +145,13 @@ class StoreAdapter:
         return ExportSummary(names,
                              f"{profiles} approved profile(s) and {len(faps)} approved sample(s): "
                              f"{len(faps)} .fap file(s) "
-                             f"({'animated' if animated else 'static'}), profiles.json "
-                             f"(loads back with --library) and summary.csv")
+                             f"({'animated' if animated else 'static'}, for {player}), "
+                             "profiles.json (loads back as a profile library) and summary.csv")
 
-    def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary:
-        report = export(self.store, out_dir, policy, animated)
+    def export(self, out_dir: Path, policy: str, animated: bool,
+               player: str = "generic") -> ExportSummary:
+        report = export(self.store, out_dir, policy, animated,
+                        player=player)  # type: ignore[arg-type]
         return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")

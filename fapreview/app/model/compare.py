@@ -7,6 +7,7 @@ are wanted) is decided and tested without Qt; the grid only draws :meth:`Compare
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -38,6 +39,11 @@ class ComparePages:
         self.cols = cols
         self.page = 0
         self.differences: set[Target] = set()  # the cells toggled to their difference map
+        #: Whether a render is at hand (the window's render queue, memory or the store's cache):
+        #: a cell then shows the review's render of its sample, scaled, rather than wait for one
+        #: of its own size (after a generation the background has rendered every sample at the
+        #: review's size, and the grid's first page would otherwise be "Rendering..." for seconds).
+        self.is_cached: Callable[[RenderKey], bool] | None = None
 
     @property
     def cell_count(self) -> int:
@@ -105,13 +111,6 @@ class ComparePages:
         self.differences.add(target)
         return True
 
-    def _key(self, target: Target) -> RenderKey:
-        if target in self.differences:
-            key = self.difference_from_centres_key(target)
-            if key is not None:
-                return key
-        return self.controller.key_for(target, size=self.cell_size)
-
     def targets(self) -> list[Target]:
         """The targets of the page on screen."""
         cand = self.controller.current_candidate
@@ -122,9 +121,23 @@ class ComparePages:
         start = self.page * self.cell_count
         return all_targets[start:start + self.cell_count]
 
+    def key(self, target: Target) -> RenderKey:
+        """A cell's render: its difference map when toggled; else of the cell's size, unless
+        only the review's is at hand."""
+        if target in self.differences:
+            key = self.difference_from_centres_key(target)
+            if key is not None:
+                return key
+        own = self.controller.key_for(target, size=self.cell_size)
+        if self.is_cached is not None and not self.is_cached(own):
+            review = self.controller.key_for(target)
+            if self.is_cached(review):
+                return review
+        return own
+
     def keys(self) -> list[RenderKey]:
         """The renders the page on screen needs."""
-        return [self._key(t) for t in self.targets()]
+        return [self.key(t) for t in self.targets()]
 
     def title(self) -> str:
         cand = self.controller.current_candidate
@@ -148,6 +161,6 @@ class ComparePages:
             mine = c.status(t).mine
             caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
                        else f"centre · {mine or 'not judged'}")
-            out.append(CompareCell(t, caption, mine, t == current, self._key(t),
+            out.append(CompareCell(t, caption, mine, t == current, self.key(t),
                                    t in self.differences))
         return out

@@ -16,6 +16,7 @@ from typing import Any, Literal, Protocol
 
 from ...core.animation import Timing
 from ...core.correction import Correction, FapChange
+from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...core.profile import Profile
 from ...core.rules import TraceEntry
@@ -66,6 +67,50 @@ class TargetStatus:
 
     mine: Verdict | None = None
     status: str = "pending"
+
+
+@dataclass(frozen=True)
+class CommentItem:
+    """A reviewer's comment as the app shows it: who, on what (``candidate`` or ``sample 2``),
+    with which verdict, when."""
+
+    reviewer: str
+    on: str
+    verdict: str | None
+    text: str
+    time: str
+
+    def __str__(self) -> str:
+        return f"{self.reviewer} ({self.verdict or 'undone'}, {self.on}): {self.text}"
+
+
+@dataclass(frozen=True)
+class CandidateNotes:
+    """Why the candidate and each of its samples have their status (target -> the policy's
+    reading, "approved: sample 2 approved by anna (majority)"), and every comment on them by
+    every reviewer, oldest first."""
+
+    reasons: Mapping[Target, str] = field(default_factory=dict)
+    comments: tuple[CommentItem, ...] = ()
+
+
+@dataclass(frozen=True)
+class Undone:
+    """An undone verdict: the target it was on and the comment it carried (put back into the
+    comment field, so that undoing never loses what was typed)."""
+
+    target: Target
+    comment: str | None = None
+
+
+class AlreadyStoredError(FapreviewError):
+    """A request identical to one already stored; ``candidate_ids`` are the stored one's, so the
+    window can offer to go there, and ``target`` (set by the controller) is its first sample."""
+
+    def __init__(self, message: str, candidate_ids: Sequence[Any]) -> None:
+        super().__init__(message)
+        self.candidate_ids = tuple(candidate_ids)
+        self.target: Target | None = None
 
 
 @dataclass(frozen=True)
@@ -137,7 +182,8 @@ class StorePort(PngCache, Protocol):
     def ensure_reviewer(self, name: str) -> None: ...
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
-        """Store a generated result; the ids of its candidates, in order."""
+        """Store a generated result; the ids of its candidates, in order. An identical request
+        stored already raises :class:`AlreadyStoredError` and stores nothing."""
 
     def candidates(self) -> list[CandidateItem]: ...
 
@@ -152,6 +198,13 @@ class StorePort(PngCache, Protocol):
 
     def undo(self, reviewer: str) -> Target | None:
         """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
+
+    def undo_last(self, reviewer: str) -> Undone | None:
+        """:meth:`undo`, also giving the undone verdict's comment."""
+
+    def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
+        """What the review says about one candidate and its ``samples`` (their ids), from one read
+        of its verdict log: why each has its status, and every comment on them."""
 
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:
@@ -171,9 +224,11 @@ class StorePort(PngCache, Protocol):
         """The library profiles corrected in this database, oldest first: what the app adds to
         the library it loaded (the request form's pairs, generate, the editor's list)."""
 
-    def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
+    def export_preview(self, policy: str, animated: bool,
+                       player: str = "generic") -> ExportSummary: ...
 
-    def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary: ...
+    def export(self, out_dir: Path, policy: str, animated: bool,
+               player: str = "generic") -> ExportSummary: ...
 
     def close(self) -> None: ...
 

@@ -11,6 +11,13 @@ read through a migrated file changes (checked: putting back 3 gives the hashes m
 schema 5 (revisions) they are those of ``"schema": 5``, and ``summary.csv`` has a last column
 ``revision_of``, empty on every row of this review (checked: putting back 4 and dropping that
 column gives the hashes before).
+Since the export names its files by what they hold (``depressed_fear0+sadness0_sample1.fap``, not
+``depressed_c1_s0.fap``), counts samples from 1 in ``summary.csv``, adds its ``comments`` column and
+records the player target in ``profiles.json``, both exports' hashes are those of the same
+database exported by that code (checked: every ``.fap`` body is byte-identical to the one made
+then, paired by content; only the header's name token differs). With both changes, the hashes are
+those of ``"schema": 5`` and of ``summary.csv`` with ``revision_of`` (empty) before ``comments``
+(checked: putting back 4 and dropping that column gives the hashes of the file names' change).
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path
