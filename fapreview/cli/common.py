@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 from ..core.errors import FapreviewError
 from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Result, generate
 from ..core.lexicon import Lexicon, load_lexicon
 from ..core.library import Library, load_library
+from ..core.values import range_warnings
 
 
 def add_source_options(p: argparse.ArgumentParser) -> None:
@@ -104,3 +106,11 @@ def result_from_args(args: argparse.Namespace) -> Result:
     """Generate what the arguments ask for."""
     lexicon, library = sources_from_args(args)
     return generate(request_from_args(args), lexicon, library)
+
+
+def print_range_warnings(result: Result) -> None:
+    """On stderr, each candidate's ranges far outside their FAP's practical range: legal, but the
+    face will look broken (``generate`` and ``review add`` alike)."""
+    for c in result.candidates:
+        for warning in range_warnings(c.faps):
+            print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)

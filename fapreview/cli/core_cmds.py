@@ -19,9 +19,8 @@ from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
 from ..core.reproduce import table2_report
-from ..core.values import range_warnings
 from .common import (add_animation_options, add_request_options, add_source_options,
-                     result_from_args, sources_from_args)
+                     print_range_warnings, result_from_args, sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -131,9 +130,7 @@ def write_outputs(files: dict[str, str], out: Path) -> None:
 def cmd_generate(args: argparse.Namespace) -> int:
     result = result_from_args(args)
     files = output_files(result, args) if args.out else {}
-    for c in result.candidates:
-        for warning in range_warnings(c.faps):
-            print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)
+    print_range_warnings(result)
     if args.json:
         print(dumps(jsonio.result_to_dict(result)), end="")
     else:

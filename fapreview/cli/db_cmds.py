@@ -8,7 +8,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..core.errors import FapreviewError
 from ..review.db import default_target
+from ..review.engine.sqlite_check import advice, file_damage
+from ..review.errors import DamagedStoreError
 from ..review.store import Store
 
 
@@ -33,6 +36,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("source", metavar="SRC", help="an SQLite file or a postgresql:// URL")
     p.add_argument("dest", metavar="DST", help="a new SQLite file, or an empty database that "
                                                "`db init-server` prepared")
+    p.add_argument("--salvage", action="store_true",
+                   help="SRC is a damaged SQLite file: copy every row that can still be read")
     p.set_defaults(func=cmd_copy)
     p = dsub.add_parser("init-server", help="make an empty PostgreSQL database a review store "
                                             "(schema, roles, row-level security; idempotent)")
@@ -45,18 +50,39 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    with Store.open(db_target(args), readonly=True) as store:
-        report = store.check()
+    target = db_target(args)
+    try:
+        with Store.open(target, readonly=True) as store:
+            report = store.check()
+    except DamagedStoreError:  # SQLite cannot even read its schema: look at the file alone
+        return _damaged(Path(target), *file_damage(Path(target)))
     counts = ", ".join(f"{v} {k}" for k, v in report.counts.items())
     print(f"{report.location}: schema version {report.schema_version} "
           f"(this fapreview: {report.latest_version})")
+    for note in report.notes:
+        print(f"note: {note}")
     if report.problems:
         print(f"integrity: {len(report.problems)} problems")
         for problem in report.problems[:20]:
             print(f"  {problem}")
+        if len(report.problems) > 20:
+            print(f"  ... and {len(report.problems) - 20} more")
+        if store.engine == "sqlite":
+            print(f"what to do: {advice(report.location)}")
         return 1
     print(f"integrity: ok; {counts}")
     return 0
+
+
+def _damaged(path: Path, problems: list[str], tables: list[str]) -> int:
+    print(f"{path}: damaged: SQLite cannot read its schema")
+    print(f"integrity: {len(problems)} problems")
+    for problem in problems[:20]:
+        print(f"  {problem}")
+    if tables:
+        print(f"  tables that cannot be read whole: {', '.join(tables)}")
+    print(f"what to do: {advice(str(path))}")
+    return 1
 
 
 def cmd_backup(args: argparse.Namespace) -> int:
@@ -73,11 +99,28 @@ def cmd_path(args: argparse.Namespace) -> int:
 
 def cmd_copy(args: argparse.Namespace) -> int:
     from ..review.copy import copy_review
+    if args.salvage:
+        return _salvage(args)
     with Store.open(args.source, readonly=True) as source:
         report = copy_review(source, args.dest)
     counts = ", ".join(f"{n} {t}" for t, n in report.counts.items())
     print(f"copied {report.source} to {report.target}: {counts}; both read the same "
           f"(digest {report.digest[:16]})")
+    return 0
+
+
+def _salvage(args: argparse.Namespace) -> int:
+    from ..review.engine.location import is_url
+    from ..review.salvage import salvage_review
+    if is_url(args.source):
+        raise FapreviewError("--salvage reads a damaged SQLite file; a server is not damaged "
+                             "that way: copy it without --salvage")
+    report = salvage_review(Path(args.source), args.dest)
+    counts = ", ".join(f"{n} {t}" for t, n in report.copy.counts.items())
+    lost = ", ".join(f"{n} {t}" for t, n in report.lost.items() if n) or "nothing"
+    print(f"salvaged {args.source} into {report.copy.target}: {counts}; lost: {lost}"
+          + (f"; {report.unlinked} verdicts no longer name the verdict they replaced"
+             if report.unlinked else ""))
     return 0
 
 

@@ -31,7 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
 #: read such a value as an option and answer with its usage instead of the command's own check.
 VALUE_OPTIONS = ("--ae", "--length-factor", "--sigma-divisor", "--seed", "--samples", "--fps",
                  "--onset", "--apex", "--offset", "--heat-max", "--size", "--frame", "--sample",
-                 "--candidate", "--values")
+                 "--candidate", "--values", "--seconds", "--request")
 
 
 def join_negative_values(argv: Sequence[str]) -> list[str]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import getpass
 import os
+import sys
 
 from ..core.errors import FapreviewError
 from ..core.faps import FAPS
@@ -20,7 +21,8 @@ from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
 from . import db_cmds
-from .common import add_animation_options, add_request_options, result_from_args
+from .common import (add_animation_options, add_request_options, print_range_warnings,
+                     result_from_args)
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
@@ -101,8 +103,12 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
 
 
 def reviewer(args: argparse.Namespace) -> str:
-    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name."""
-    name = getattr(args, "reviewer", None) or os.environ.get(REVIEWER_ENV)
+    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name. An empty
+    ``--reviewer`` is refused: it would record the login name without a word."""
+    given = getattr(args, "reviewer", None)
+    if given is not None and not given.strip():
+        raise FapreviewError("--reviewer is empty: give the name every verdict is recorded under")
+    name = given or os.environ.get(REVIEWER_ENV)
     if not name:
         try:
             name = getpass.getuser()
@@ -113,6 +119,16 @@ def reviewer(args: argparse.Namespace) -> str:
 
 def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
     return Store.open(db_cmds.db_target(args), readonly=readonly)
+
+
+def _as_stored(store: Store, name: str) -> str:
+    """The reviewer as the store records them, saying so when that differs from ``name`` by case
+    (names are compared without case: "alice" is the stored "Alice")."""
+    stored = store.reviewer_name(name)
+    if stored != name.strip():
+        print(f"fapreview: note: the reviewer {name.strip()!r} is the stored reviewer {stored!r} "
+              "(names are compared without case); recorded as " + stored, file=sys.stderr)
+    return stored
 
 
 def _status_text(row: CandidateRow) -> str:
@@ -137,8 +153,9 @@ def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
 
 def cmd_add(args: argparse.Namespace) -> int:
     result = result_from_args(args)  # carries the lexicon's and library's digests
+    print_range_warnings(result)
     with _open(args) as store:
-        request_id = store.add_result(result, reviewer(args))
+        request_id = store.add_result(result, _as_stored(store, reviewer(args)))
         rows = store.candidates(request_id=request_id)
         where = store.location
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
@@ -176,6 +193,7 @@ def _show(detail: CandidateDetail) -> list[str]:
         f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_digest)[:12]}, "
         f"library {str(req.library_digest)[:12]}; options "
         + ", ".join(f"{k}={v}" for k, v in sorted(options.items())),
+        *(f"note: {note}" for note in (*req.notes, *detail.notes)),
         "",
         f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
         + "".join(f" {'s' + str(s.index):>6}" for s in detail.samples),
@@ -217,8 +235,8 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_verdict(args: argparse.Namespace) -> int:
-    name = reviewer(args)
     with _open(args) as store:
+        name = _as_stored(store, reviewer(args))
         row = store.record_verdict(name, args.id, args.verdict, args.comment, args.seconds)
         status = store.status(row.target)
     print(f"recorded #{row.id}: {name} {row.verdict}s {row.target}"
@@ -227,8 +245,8 @@ def cmd_verdict(args: argparse.Namespace) -> int:
 
 
 def cmd_undo(args: argparse.Namespace) -> int:
-    name = reviewer(args)
     with _open(args) as store:
+        name = _as_stored(store, reviewer(args))
         row = store.undo(name)
         status = store.status(row.target) if row else None
     if row is None:
@@ -254,6 +272,8 @@ def cmd_export(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
                         args.apex, args.offset)
+    for warning in report.warnings:
+        print(f"fapreview: warning: {warning}", file=sys.stderr)
     print(f"exported {report.profiles} approved profiles and {len(report.fap_files)} "
           f"{'animated' if args.animated else 'static'} .fap files to {report.out_dir} "
           f"({report.policy} policy)")

@@ -8,16 +8,16 @@ candidate and a candidates file cannot drift apart, and what the earlier store w
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from types import MappingProxyType
 from typing import Any
 
-from ..core.datafile import dumps
+from ..core.datafile import dumps, loads
 from ..core.errors import FapreviewError
 from ..core.generate import Candidate, Result, Sample
-from ..core.jsonio import request_from_dict, trace_from_dict, trace_to_dict, values_from_dict
-from ..core.profile import Profile, ranges_to_dict
+from ..core.jsonio import trace_from_dict, trace_to_dict
+from ..core.profile import ranges_to_dict
+from ..core.stored import read_profile, read_request, read_values
 from .engine.base import Tx
 from .errors import StoreError
 from .records import RequestRow
@@ -89,31 +89,56 @@ def _number(value: Any) -> float | None:
 
 
 # ------------------------------------------------------------------------------------ reading
+#
+# Rows are read leniently (fapreview.core.stored): what an earlier fapreview stored beyond
+# today's input bounds stays readable, with notes that say so; only data of the wrong shape is
+# refused, with a message that names the row.
+
+
+def column(text: Any, what: str) -> Any:
+    """A JSON column's value, read by the core's parser (no duplicate keys, NaN or runaway
+    nesting gets in unnoticed); ``what`` names the row in the message."""
+    if not isinstance(text, str):
+        raise StoreError(f"{what} holds {type(text).__name__} where JSON text was written")
+    return loads(text, what, StoreError)
 
 
 def request_row(r: Sequence[Any]) -> RequestRow:
-    """A row of :data:`REQUEST_COLUMNS` as the typed request it stores."""
+    """A row of :data:`REQUEST_COLUMNS` as the typed request it stores, with notes when it is
+    outside today's bounds."""
     rid = r[0]
     try:
-        request = request_from_dict(json.loads(r[7]), f"request {rid}")
-        context = MappingProxyType(json.loads(r[8]))
+        request, notes = read_request(column(r[7], f"request {rid}"), f"request {rid}")
+        context = column(r[8], f"the context of request {rid}")
+        if not isinstance(context, dict):
+            raise StoreError(f"its context is {type(context).__name__}, not an object")
     except (FapreviewError, ValueError) as err:
         raise StoreError(f"the stored request {rid} cannot be read: {err}") from None
-    return RequestRow(rid, r[1], r[2], request, r[3], r[4], context, r[5], r[6])
+    return RequestRow(rid, r[1], r[2], request, r[3], r[4], MappingProxyType(context), r[5], r[6],
+                      notes)
 
 
-def sample_of(seed: int, values: str) -> Sample:
-    """A stored sample (its seed and its ``fap_values`` column) as the core's sample."""
-    return Sample(seed, values_from_dict(json.loads(values)))
+def sample_of(seed: int, values: str, what: str) -> tuple[Sample, tuple[str, ...]]:
+    """A stored sample (its seed and its ``fap_values`` column) as the core's sample, and notes
+    on values beyond today's bound (kept as stored); ``what`` names it (``sample 12/0``)."""
+    try:
+        found, notes = read_values(column(values, what), what)
+    except FapreviewError as err:
+        raise StoreError(f"the stored {what} cannot be read: {err}") from None
+    return Sample(seed, found), notes
 
 
 def candidate_of(cid: int, key: str, name: str | None, pair: tuple[str, ...],
                  profiles: tuple[int, ...], faps: str, trace: str, provenance: str,
-                 samples: tuple[Sample, ...]) -> Candidate:
-    """A stored candidate (its identity and JSON columns) as the core's candidate; the profile is
-    checked again by the core, as when it was first built."""
+                 samples: tuple[Sample, ...]) -> tuple[Candidate, tuple[str, ...]]:
+    """A stored candidate (its identity and JSON columns) as the core's candidate, and the notes
+    on what of it is outside today's bounds; the profile is checked again by the core, as when it
+    was first built, and read as stored when only today's bounds refuse it."""
+    what = f"the stored candidate {cid} ({key})"
     try:
-        profile = Profile.create(name or key, json.loads(faps), None, None, json.loads(provenance))
-        return Candidate(key, pair, profiles, profile, trace_from_dict(json.loads(trace)), samples)
+        profile, notes = read_profile(name or key, column(faps, what), column(provenance, what),
+                                      f"candidate {cid} ({key})")
+        return Candidate(key, pair, profiles, profile, trace_from_dict(column(trace, what)),
+                         samples), notes
     except (FapreviewError, KeyError, TypeError, ValueError, IndexError) as err:
-        raise StoreError(f"the stored candidate {cid} ({key}) cannot be read: {err}") from None
+        raise StoreError(f"{what} cannot be read: {err}") from None

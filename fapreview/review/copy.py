@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 import os
 import secrets
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -24,7 +24,7 @@ from ..core.datafile import dumps
 from ..core.jsonio import result_to_dict
 from .engine.base import Tx
 from .engine.location import parse
-from .engine.sqlite_file import place, remove_leftovers
+from .engine.sqlite_file import check_new_file, place, remove_leftovers
 from .errors import ExportError, StoreError
 from .export import build_export
 from .policy import parse_policy
@@ -74,14 +74,24 @@ def copy_review(source: Store, target: str | os.PathLike[str]) -> CopyReport:
     """Copy everything in ``source`` into the empty ``target`` (a new SQLite path or a prepared
     server URL) and verify it; a :class:`StoreError` says why not, leaving no new file behind."""
     rows = source.db.read(_read_all, doing="copying")
+    return copy_rows(rows, target, lambda dest, counts: _verified(source, dest, counts))
+
+
+Verify = Callable[[Store, dict[str, int]], CopyReport]
+
+
+def copy_rows(rows: Mapping[str, list[Any]], target: str | os.PathLike[str],
+              verify: Verify) -> CopyReport:
+    """Write the rows of every table (:data:`COLUMNS`) into the empty ``target``, then
+    ``verify(dest, counts)``; a new file is linked into place only once verified."""
     counts = {table: len(found) for table, found in rows.items()}
     where = parse(target)
     if isinstance(where, Path):
-        return _copy_to_file(source, rows, counts, where)
+        return _copy_to_file(rows, counts, where, verify)
     with Store.open(str(where)) as dest:
         _require_empty(dest)
         dest.db.write(lambda tx: _write_all(tx, rows), doing="copying into")
-        return _verified(source, dest, counts)
+        return verify(dest, counts)
 
 
 def _read_all(tx: Tx) -> dict[str, list[Any]]:
@@ -99,15 +109,16 @@ def _write_all(tx: Tx, rows: Mapping[str, list[Any]]) -> None:
                 tx.execute(follow)
 
 
-def _copy_to_file(source: Store, rows: Mapping[str, list[Any]], counts: dict[str, int],
-                  path: Path) -> CopyReport:
+def _copy_to_file(rows: Mapping[str, list[Any]], counts: dict[str, int], path: Path,
+                  verify: Verify) -> CopyReport:
     if path.exists():
         raise StoreError(f"{path} already exists; choose a new name for the copy")
+    check_new_file(path, "the copy")
     tmp = path.with_name(f".{path.name}.copy-{secrets.token_hex(4)}")
     try:
         with Store.open(tmp) as dest:
             dest.db.write(lambda tx: _write_all(tx, rows), doing="copying into")
-            report = _verified(source, dest, counts)
+            report = verify(dest, counts)
         try:
             place(tmp, path)
         except FileExistsError:

@@ -15,6 +15,11 @@ class NotAStoreError(StoreError):
     empty, or cut short. The file is left exactly as it was."""
 
 
+class DamagedStoreError(StoreError):
+    """SQLite found the file damaged (a page it cannot read); ``fapreview db check`` says what
+    is damaged and what to do."""
+
+
 class SchemaTooNewError(StoreError):
     """The database was written by a newer fapreview; reading it with older code could lose data."""
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import csv
 import errno
 import io
-import json
 import os
 import re
 import secrets
@@ -24,7 +23,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from ..core.datafile import dumps
+from ..core.datafile import dumps, loads, read_text
 from ..core.errors import FapreviewError
 from ..core.fapfile import DEFAULT_FPS, file_token, format_expression
 from ..core.jsonio import trace_to_dict
@@ -32,6 +31,8 @@ from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
 from ..core.profile import ranges_to_dict
 from .errors import ExportError
+from .export_checks import exportable
+from .export_in_place import PART, fsync_dir, write_file, write_in_place
 from .policy import Policy, parse_policy
 from .records import CandidateDetail, SampleRow, VerdictRow
 from .store import Store
@@ -41,6 +42,8 @@ SUMMARY_FILE = "summary.csv"
 #: What an earlier export may hold; a destination holding anything else is not ours to replace.
 _OURS = re.compile(r"^[A-Za-z0-9_.+-]+\.fap$|^profiles\.json$|^summary\.csv$")
 _NO_SPACE = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
+#: Why a folder cannot be renamed where it is (a mount point, a read-only parent).
+_NOT_HERE = {errno.EBUSY, errno.EACCES, errno.EPERM, errno.EROFS, errno.EXDEV}
 
 CSV_COLUMNS = (
     "file", "label", "activation", "evaluation", "pair", "profiles", "candidate", "candidate_key",
@@ -60,6 +63,9 @@ class ExportReport:
     profiles: int
     fap_files: tuple[str, ...]
     out_dir: Path | None = None
+    #: What was left out or changed, each naming its candidate or verdict (a row stored by an
+    #: earlier fapreview beyond today's bounds, or unreadable): the rest is exported all the same.
+    warnings: tuple[str, ...] = ()
 
     @property
     def files(self) -> tuple[str, ...]:
@@ -72,19 +78,27 @@ def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str |
     """Write the approved profiles and samples of ``store`` under ``policy`` into ``out_dir``.
 
     ``out_dir`` must be new, empty, or an earlier export (which is then replaced as a whole).
+    An empty folder is filled in place (:mod:`.export_in_place`: it may be a mount point).
     ``animated`` writes onset-apex-offset sequences instead of single frames.
     """
     out = Path(out_dir)
     report = build_export(store, parse_policy(policy), animated, fps, onset, apex, offset)
     _check_destination(out)
-    _write_all(out, report.contents)
+    if out.is_dir() and not any(p for p in out.iterdir() if not PART.match(p.name)):
+        try:
+            write_in_place(out, report.contents, PROFILES_FILE)
+        except OSError as err:
+            raise _failure(out, err) from None
+    else:
+        _write_all(out, report.contents)
     return replace(report, out_dir=out)
 
 
 def build_export(store: Store, policy: Policy, animated: bool = False, fps: int = DEFAULT_FPS,
                  onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> ExportReport:
-    """The export of what ``store`` approves under ``policy``, in memory, not written yet."""
-    details = store.candidate_details(policy=policy)
+    """The export of what ``store`` approves under ``policy``, in memory, not written yet; what
+    it had to leave out is in its ``warnings``."""
+    details, warnings = exportable(store, policy)
     motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -95,7 +109,13 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
         if detail.row.status != "approved" and not approved_samples:
             continue
         label = detail.request.request.label.token
-        sample_files = _fap_files(detail, approved_samples, label, motion, files)
+        try:
+            own_files: dict[str, bytes] = {}
+            sample_files = _fap_files(detail, approved_samples, label, motion, own_files)
+        except ExportError as err:
+            warnings.append(f"{err}; it is not exported")
+            continue
+        files.update(own_files)
         profile_id = ""
         if detail.row.status == "approved":
             index = next_index.get(label, 0)
@@ -113,7 +133,8 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
     # last: the largest, and the marker of a whole export
     files[PROFILES_FILE] = _library_text(store, policy, motion, profiles).encode("utf-8")
-    return ExportReport(MappingProxyType(files), policy.name, len(profiles), tuple(fap_names))
+    return ExportReport(MappingProxyType(files), policy.name, len(profiles), tuple(fap_names),
+                        warnings=tuple(warnings))
 
 
 # --------------------------------------------------------------------------------- contents
@@ -242,13 +263,15 @@ def _check_destination(out: Path) -> None:
         return
     if not out.is_dir():
         raise ExportError(f"{out} exists and is not a folder; choose another -o")
-    foreign = sorted(p.name for p in out.iterdir() if not (p.is_file() and _OURS.match(p.name)))
+    foreign = sorted(p.name for p in out.iterdir()
+                     if not (p.is_file() and (_OURS.match(p.name) or PART.match(p.name))))
     marker = out / PROFILES_FILE
-    if not foreign and any(out.iterdir()):
+    if not foreign and any(p for p in out.iterdir() if not PART.match(p.name)):
         try:
-            data = json.loads(marker.read_text("utf-8"))
-            ours = isinstance(data, dict) and data.get("export", {}).get("tool") == "fapreview"
-        except (OSError, ValueError, AttributeError):
+            data = loads(read_text(marker, "export marker", ExportError), str(marker), ExportError)
+            ours = isinstance(data, dict) and isinstance(data.get("export"), dict) \
+                and data["export"].get("tool") == "fapreview"
+        except ExportError:
             ours = False
         if not ours:
             foreign = [PROFILES_FILE if marker.exists() else "(no profiles.json from fapreview)"]
@@ -270,8 +293,8 @@ def _write_all(out: Path, files: Mapping[str, bytes]) -> None:
     try:
         os.mkdir(tmp)
         for name in sorted(files):
-            _write_file(tmp / name, files[name])
-        _fsync_dir(tmp)
+            write_file(tmp / name, files[name])
+        fsync_dir(tmp)
         if out.exists():
             old = parent / f".{out.name}.old-{os.getpid()}-{secrets.token_hex(4)}"
             os.rename(out, old)
@@ -282,7 +305,7 @@ def _write_all(out: Path, files: Mapping[str, bytes]) -> None:
                 os.rename(old, out)
                 old = None
             raise
-        _fsync_dir(parent)
+        fsync_dir(parent)
     except OSError as err:
         shutil.rmtree(tmp, ignore_errors=True)
         raise _failure(out, err) from None
@@ -293,26 +316,19 @@ def _write_all(out: Path, files: Mapping[str, bytes]) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _write_file(path: Path, data: bytes) -> None:
-    with open(path, "xb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-
-
-def _fsync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
 def _failure(out: Path, err: OSError) -> ExportError:
     if err.errno in _NO_SPACE:
         return ExportError(
             f"export to {out} failed: no space left for it ({err.strerror}); "
             "nothing was written, free some space and export again"
         )
-    where = f" ({err.filename})" if err.filename else ""
+    name = Path(err.filename) if err.filename else None
+    if name is not None and name.name.startswith("."):  # one of ours, hidden: name its folder
+        name = name.parent
+    where = f" ({name})" if name is not None else ""
+    if err.errno in _NOT_HERE and out.is_dir():
+        return ExportError(f"export to {out} failed: {err.strerror or err}{where}: the earlier "
+                           "export there cannot be replaced as a whole (a mount point, or a "
+                           "folder in a read-only one); empty the folder and export again (an "
+                           "empty folder is filled in place); nothing was written")
     return ExportError(f"export to {out} failed: {err.strerror or err}{where}; nothing was written")

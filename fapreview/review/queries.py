@@ -9,6 +9,7 @@ from typing import Any
 
 from ..core.generate import Sample, request_label
 from .engine.base import Tx
+from .errors import StoreError
 from .columns import REQUEST_COLUMNS, candidate_of, request_row, sample_of
 from .policy import Decisions, Policy, Status, Tally, candidate_status, effective_sample_status
 from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
@@ -90,47 +91,87 @@ def _labels(conn: Tx, request_id: int | None) -> dict[int, str]:
         "SELECT id, term, activation, evaluation FROM requests" + where, args)}
 
 
-def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDetail]:
-    """Everything about the candidates ``ids`` (all for None), typed, in id order."""
+def details(conn: Tx, policy: Policy, ids: list[int] | None,
+            unreadable: list[str] | None = None) -> list[CandidateDetail]:
+    """Everything about the candidates ``ids`` (all for None), typed, in id order. A row that
+    cannot be read raises its :class:`StoreError`; with ``unreadable`` (a list) it is left out
+    instead and its message appended there, so that one damaged row never blocks the rest."""
     rows = candidate_rows(conn, policy, ids=ids)
     if not rows:
         return []
     c_where, args = conn.in_ids("id", ids)
-    requests = {r.id: r for r in map(request_row, conn.rows(
-        REQUEST_SQL + f" WHERE q.id IN (SELECT request_id FROM candidates WHERE 1 = 1{c_where})", args))}
+    requests = _requests(conn, c_where, args, unreadable)
     payload = {r[0]: r[1:] for r in conn.rows(
         f"SELECT id, name, faps, trace, provenance FROM candidates WHERE 1 = 1{c_where}", args)}
-    samples = _samples(conn, ids)
+    samples = _samples(conn, ids, unreadable)
     history = _history_by_candidate(conn, ids)
     tallies = sample_tallies(conn, ids)
     decide = Decisions(policy)
     empty = Tally()
     out = []
     for row in rows:
-        stored = samples.get(row.id, ())
-        core_samples = tuple(sample for _, _, sample in stored)
-        name, faps, trace, provenance = payload[row.id]
-        candidate = candidate_of(row.id, row.key, name, row.pair, row.profiles, faps, trace,
-                                 provenance, core_samples)
+        try:
+            request = requests[row.request_id]
+            if isinstance(request, StoreError):
+                raise request
+            stored = samples.get(row.id, ())
+            if isinstance(stored, StoreError):
+                raise stored
+            name, faps, trace, provenance = payload[row.id]
+            candidate, notes = candidate_of(row.id, row.key, name, row.pair, row.profiles, faps,
+                                            trace, provenance, tuple(s for _, _, s, _ in stored))
+        except StoreError as err:
+            if unreadable is None:
+                raise
+            unreadable.append(f"candidate {row.id} ({row.key}): {err}")
+            continue
         sample_rows = []
-        for sid, idx, sample in stored:
+        for sid, idx, sample, sample_notes in stored:
             tally = tallies.get(sid, empty)
             own = decide[tally]
             sample_rows.append(SampleRow(sid, row.id, idx, sample, tally, own,
                                          effective_sample_status(own, row.own_status)))
-        out.append(CandidateDetail(row, requests[row.request_id], candidate, tuple(sample_rows),
-                                   tuple(history.get(row.id, ()))))
+            notes += sample_notes
+        out.append(CandidateDetail(row, request, candidate, tuple(sample_rows),
+                                   tuple(history.get(row.id, ())), notes))
     return out
 
 
-def _samples(conn: Tx, ids: Sequence[int] | None) -> dict[int, list[tuple[int, int, Sample]]]:
-    """Candidate id -> its samples in index order, as (row id, index, core sample)."""
+def _requests(conn: Tx, c_where: str, args: tuple[Any, ...],
+              unreadable: list[str] | None) -> dict[int, RequestRow | StoreError]:
+    """Request id -> the request of the candidates selected, or why it cannot be read (raised
+    at once unless ``unreadable`` collects it)."""
+    out: dict[int, RequestRow | StoreError] = {}
+    for r in conn.rows(REQUEST_SQL + " WHERE q.id IN (SELECT request_id FROM candidates"
+                       f" WHERE 1 = 1{c_where})", args):
+        try:
+            out[r[0]] = request_row(r)
+        except StoreError as err:
+            if unreadable is None:
+                raise
+            out[r[0]] = err
+    return out
+
+
+def _samples(conn: Tx, ids: Sequence[int] | None, unreadable: list[str] | None = None
+             ) -> dict[int, list[tuple[int, int, Sample, tuple[str, ...]]] | StoreError]:
+    """Candidate id -> its samples in index order, as (row id, index, core sample, notes), or
+    why one of them cannot be read (raised at once unless ``unreadable`` collects it)."""
     where, args = conn.in_ids("candidate_id", ids)
-    out: dict[int, list[tuple[int, int, Sample]]] = {}
+    out: dict[int, Any] = {}
     for sid, cid, idx, seed, values in conn.rows(
             f"SELECT id, candidate_id, idx, seed, fap_values FROM samples WHERE 1 = 1{where}"
             " ORDER BY candidate_id, idx", args):
-        out.setdefault(cid, []).append((sid, idx, sample_of(seed, values)))
+        if isinstance(out.get(cid), StoreError):
+            continue
+        try:
+            sample, notes = sample_of(seed, values, f"sample {cid}/{idx}")
+        except StoreError as err:
+            if unreadable is None:
+                raise
+            out[cid] = err
+            continue
+        out.setdefault(cid, []).append((sid, idx, sample, notes))
     return out
 
 
@@ -174,21 +215,36 @@ def judged_by(conn: Tx, reviewer: str) -> set[int]:
     return {r[0] for r in rows}
 
 
-def statuses(conn: Tx, policy: Policy,
-             reviewer: str | None) -> dict[Target, TargetStatus]:
-    """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``)."""
+def statuses(conn: Tx, policy: Policy, reviewer: str | None, ids: Sequence[int] | None = None,
+             rows: Sequence[CandidateRow] | None = None) -> dict[Target, TargetStatus]:
+    """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``):
+    of all candidates, or only of ``ids`` (whose ``rows`` the caller may have read already)."""
     mine: dict[tuple[int, int], Verdict] = {}
     if reviewer is not None:
+        where, args = conn.in_ids("v.candidate_id", ids)
         mine = {(c, s): v for c, s, v in conn.rows(
             "SELECT v.candidate_id, v.sample_id, v.verdict FROM current_verdicts v"
-            " JOIN reviewers p ON p.id = v.reviewer_id WHERE p.name = ? AND v.verdict IS NOT NULL",
-            (reviewer,))}
-    rows = candidate_rows(conn, policy)
+            " JOIN reviewers p ON p.id = v.reviewer_id WHERE p.name = ? AND v.verdict IS NOT NULL"
+            + where, (reviewer, *args))}
+    if rows is None:
+        rows = candidate_rows(conn, policy, ids=ids)
     own = {r.id: r.own_status for r in rows}
     out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
     decide = Decisions(policy)
-    decided = {sid: decide[t] for sid, t in sample_tallies(conn).items()}
-    for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
+    decided = {sid: decide[t] for sid, t in sample_tallies(conn, ids).items()}
+    where, args = conn.in_ids("candidate_id", ids)
+    for sid, cid, idx in conn.rows(
+            f"SELECT id, candidate_id, idx FROM samples WHERE 1 = 1{where} ORDER BY id", args):
         st = effective_sample_status(decided.get(sid, "pending"), own[cid])
         out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
     return out
+
+
+def target_status(conn: Tx, policy: Policy, target: Target, sample_id: int | None) -> Status:
+    """The status of one candidate or of its sample (row ``sample_id``), from the tallies alone:
+    a candidate whose stored JSON cannot be read still has a status."""
+    row = candidate_rows(conn, policy, ids=[target.candidate_id])[0]
+    if sample_id is None:
+        return row.status
+    tally = sample_tallies(conn, [target.candidate_id]).get(sample_id, Tally())
+    return effective_sample_status(Decisions(policy)[tally], row.own_status)

@@ -17,9 +17,22 @@ from ..core.generate import Candidate, Request, Sample
 from .errors import UnknownTargetError
 from .policy import Status, Tally
 
+#: The largest row id either engine holds (a signed 64-bit integer).
+MAX_ID = 2**63 - 1
+
 Verdict = Literal["approve", "reject", "skip"]
 VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
 Action = Literal["verdict", "undo"]
+
+
+def check_id(value: int, what: str = "candidate") -> int:
+    """``value`` as a row id (or sample index) the tables can hold: a whole number from 0 to
+    :data:`MAX_ID`; a larger one names no row, and the engines would refuse it with a
+    traceback, so it is refused here with one line (``what``: "candidate", "request")."""
+    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_ID:
+        raise UnknownTargetError(
+            f"there is no {what} {value}: ids are whole numbers from 0 to {MAX_ID} (2^63 - 1)")
+    return value
 
 
 class Target(NamedTuple):
@@ -33,18 +46,27 @@ class Target(NamedTuple):
     def parse(cls, text: str | int | tuple[int, int | None]) -> Target:
         """``"12"`` or ``12`` (a candidate), ``"12/1"`` or ``(12, 1)`` (its sample of index 1)."""
         if isinstance(text, Target):
-            return text
+            return cls._checked(*text)
         if isinstance(text, tuple) and len(text) == 2:  # (candidate id, sample index or None)
-            return cls(int(text[0]), None if text[1] is None else int(text[1]))
+            return cls._checked(int(text[0]), None if text[1] is None else int(text[1]))
         if isinstance(text, int) and not isinstance(text, bool):
-            return cls(text)
+            return cls._checked(text)
         match = re.fullmatch(r"\s*c?(\d+)\s*(?:[/:]\s*s?(\d+)\s*)?", str(text))
         if not match:
             raise UnknownTargetError(
                 f"{text!r} is not a candidate or sample id: write 12 for candidate 12, "
                 "12/0 for its first sample"
             )
-        return cls(int(match[1]), None if match[2] is None else int(match[2]))
+        return cls._checked(int(match[1]), None if match[2] is None else int(match[2]))
+
+    @classmethod
+    def _checked(cls, candidate_id: int, sample_index: int | None = None) -> Target:
+        check_id(candidate_id)
+        if sample_index is not None and not 0 <= sample_index <= MAX_ID:
+            raise UnknownTargetError(
+                f"candidate {candidate_id} has no sample {sample_index}: sample indexes are whole "
+                f"numbers from 0 to {MAX_ID} (2^63 - 1)")
+        return cls(candidate_id, sample_index)
 
     @property
     def is_sample(self) -> bool:
@@ -69,6 +91,9 @@ class RequestRow:
     context: Mapping[str, Any]
     lexicon_digest: str | None
     library_digest: str | None
+    #: What of it is outside today's input bounds (stored by an earlier fapreview); empty for a
+    #: request made today. Such a request reads, shows and exports as stored.
+    notes: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
@@ -155,6 +180,9 @@ class CandidateDetail:
     candidate: Candidate
     samples: tuple[SampleRow, ...]
     history: tuple[VerdictRow, ...]
+    #: What of the candidate or its samples is outside today's bounds (a range or value past the
+    #: FAP's bound, stored by an earlier fapreview): readable, shown, never exported.
+    notes: tuple[str, ...] = ()
 
     @property
     def current(self) -> tuple[VerdictRow, ...]:
@@ -174,6 +202,8 @@ class CheckReport:
     latest_version: int
     problems: tuple[str, ...]
     counts: Mapping[str, int] = field(default_factory=dict)
+    #: What is odd but not wrong (kept as stored): reviewers whose names differ only by case.
+    notes: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:

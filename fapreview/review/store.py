@@ -15,18 +15,17 @@ import os
 import uuid as uuids
 from collections.abc import Iterable
 from pathlib import Path
-from types import MappingProxyType
 
 from ..core.generate import Result
-from . import columns, queries, render_cache, verdicts
+from . import checking, columns, queries, render_cache, verdicts
 from .db import default_target, utc_now
 from .engine import open_database
 from .engine.base import Engine, Tx
+from .engine.sqlite_file import check_new_file
 from .errors import StoreError, UnknownTargetError
 from .policy import STATUSES, Policy, Status, parse_policy
 from .records import (CandidateDetail, CandidateRow, CheckReport, RequestRow, Target,
-                      TargetStatus, Verdict, VerdictRow)
-from .schema import LATEST_VERSION
+                      TargetStatus, Verdict, VerdictRow, check_id)
 
 #: The tables of the record, in the order their rows may be copied (each refers only to earlier ones).
 TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders")
@@ -37,6 +36,7 @@ class Store:
 
     def __init__(self, db: Engine) -> None:
         self._db = db
+        self._names: dict[str, str] = {}  # a reviewer's name as given -> as stored
 
     @classmethod
     def open(cls, target: str | os.PathLike[str] | None = None, *, readonly: bool = False,
@@ -99,10 +99,24 @@ class Store:
 
     def ensure_reviewer(self, name: str) -> str:
         """Register a reviewer before their first verdict (the app's reviewer dialog); returns the
-        name as stored (trimmed). Recording a verdict registers its reviewer anyway."""
-        clean = verdicts.check_name(name)
+        name as stored (trimmed; a stored reviewer's spelling when it differs only by case).
+        Recording a verdict registers its reviewer anyway."""
+        clean = self.reviewer_name(name)
         self._db.write(lambda c: verdicts.reviewer_id(c, clean), doing="adding a reviewer to")
         return clean
+
+    def reviewer_name(self, name: str) -> str:
+        """``name`` as the store records it: trimmed, and compared without case, so that "alice"
+        is the stored reviewer "Alice" (callers say so when the two differ); a new name as
+        given. Every method that takes a reviewer's name goes through this."""
+        clean = verdicts.check_name(name)
+        known = self._names.get(clean)
+        if known is None:
+            known = self._db.read(lambda tx: verdicts.stored_name(tx, clean))
+            if known is None:
+                return clean  # a new reviewer: registered by its first write
+            self._names[clean] = known
+        return known
 
     # -- requests and candidates --------------------------------------------------------------
 
@@ -110,7 +124,7 @@ class Store:
         """Store a generation result with all its candidates and samples in one transaction;
         return the new request id. A result the tables cannot hold is refused whole."""
         columns.check_result(result)
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
 
         def write(tx: Tx) -> int:
             return columns.insert_result(tx, result, verdicts.reviewer_id(tx, name), utc_now())
@@ -120,6 +134,8 @@ class Store:
     def result(self, request_id: int) -> Result:
         """A stored request and its candidates back as the core's ``Result`` (to render or
         re-export), read in one snapshot."""
+        check_id(request_id, "request")
+
         def read(tx: Tx) -> tuple[RequestRow, list[CandidateDetail]]:
             request = queries.request(tx, request_id)
             if request is None:
@@ -141,6 +157,9 @@ class Store:
         if status is not None and status not in STATUSES:
             raise StoreError(f"unknown status {status!r}; use one of {', '.join(STATUSES)}")
         rule = parse_policy(policy)
+        if request_id is not None:
+            check_id(request_id, "request")
+        unjudged_by = None if unjudged_by is None else self.reviewer_name(unjudged_by)
 
         def read(tx: Tx) -> list[CandidateRow]:
             rows = queries.candidate_rows(tx, rule, request_id=request_id)
@@ -154,20 +173,27 @@ class Store:
 
     def candidate(self, candidate_id: int | str | Target,
                   policy: Policy | str | None = None) -> CandidateDetail:
-        """Everything about one candidate (a sample target names its candidate)."""
+        """Everything about one candidate (a sample target names its candidate, and must be one
+        of its samples)."""
         target = Target.parse(candidate_id)
         details = self.candidate_details([target.candidate_id], policy)
         if not details:
             raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {self.location}")
-        return details[0]
+        detail = details[0]
+        if target.is_sample and all(s.index != target.sample_index for s in detail.samples):
+            raise verdicts.no_sample(target, len(detail.samples))
+        return detail
 
     def candidate_details(self, ids: Iterable[int] | None = None,
-                          policy: Policy | str | None = None) -> list[CandidateDetail]:
+                          policy: Policy | str | None = None, *,
+                          unreadable: list[str] | None = None) -> list[CandidateDetail]:
         """Details of many candidates (all when ``ids`` is None) in one snapshot: the export's and
-        the app's list."""
+        the app's. A row that cannot be read raises its one-line :class:`StoreError`; given a
+        list ``unreadable``, such candidates are left out instead and why is appended to it
+        (the export skips them with a warning and writes the rest)."""
         rule = parse_policy(policy)
-        wanted = None if ids is None else sorted(set(ids))
-        return self._db.read(lambda tx: queries.details(tx, rule, wanted))
+        wanted = None if ids is None else sorted({check_id(i) for i in ids})
+        return self._db.read(lambda tx: queries.details(tx, rule, wanted, unreadable))
 
     # -- verdicts -------------------------------------------------------------------------------
 
@@ -183,7 +209,7 @@ class Store:
         did store. None: the store makes one (fine when nobody will retry)."""
         verdicts.check_verdict(verdict, seconds, comment)
         where = Target.parse(target)
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
         args = verdicts.record_args(name, where, verdict, comment or None, seconds,
                                     verdicts.check_uuid(uuid))
         doing = "recording a verdict in"
@@ -196,16 +222,24 @@ class Store:
         """Undo ``reviewer``'s latest verdict that is not undone yet, by appending a row that
         restores what it replaced; repeated undos walk back further. None if nothing is left.
         ``uuid`` as for :meth:`record_verdict`: an undo sent again with it undoes once."""
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
         uid = verdicts.check_uuid(uuid)
         return self._db.write(lambda tx: verdicts.undo(tx, name, uid), doing="undoing a verdict in")
 
     def history(self, target: Target | str | int | None = None,
                 reviewer: str | None = None) -> list[VerdictRow]:
         """The verdict log, oldest first, optionally of one target (a candidate target includes
-        its samples' verdicts) and/or one reviewer."""
+        its samples' verdicts) and/or one reviewer. A target the store does not hold is refused
+        as :meth:`record_verdict` refuses it."""
         where = None if target is None else Target.parse(target)
-        return self._db.read(lambda tx: queries.history(tx, where, reviewer))
+        name = None if reviewer is None else self.reviewer_name(reviewer)
+
+        def read(tx: Tx) -> list[VerdictRow]:
+            if where is not None:
+                verdicts.resolve(tx, where)
+            return queries.history(tx, where, name)
+
+        return self._db.read(read)
 
     def data_version(self) -> int:
         """A number that changes whenever another connection (another window, process or machine)
@@ -225,18 +259,14 @@ class Store:
         """Every candidate and sample -> (``reviewer``'s current verdict, status under ``policy``),
         in two queries: what a review window needs to colour its whole list."""
         rule = parse_policy(policy)
-        return self._db.read(lambda tx: queries.statuses(tx, rule, reviewer))
+        name = None if reviewer is None else self.reviewer_name(reviewer)
+        return self._db.read(lambda tx: queries.statuses(tx, rule, name))
 
     def status(self, target: Target | str | int, policy: Policy | str | None = None) -> Status:
         """The review status of a candidate (as in :class:`CandidateRow`) or of a sample."""
         t = Target.parse(target)
-        detail = self.candidate(t.candidate_id, policy)
-        if not t.is_sample:
-            return detail.row.status
-        for sample in detail.samples:
-            if sample.index == t.sample_index:
-                return sample.status
-        raise UnknownTargetError(f"candidate {t.candidate_id} has no sample {t.sample_index}")
+        rule = parse_policy(policy)
+        return self._db.read(lambda tx: queries.target_status(tx, rule, t, verdicts.resolve(tx, t)))
 
     # -- render cache ---------------------------------------------------------------------------
 
@@ -265,12 +295,7 @@ class Store:
     def check(self) -> CheckReport:
         """Integrity (SQLite: the file; a server: the append-only triggers and row-level security),
         foreign keys, the derived tallies against the log, schema version and row counts."""
-        problems = self._db.integrity_problems() + self._db.read(verdicts.derived_problems,
-                                                                 doing="checking")
-        counts = self._db.read(lambda tx: {
-            t: int(tx.execute(f"SELECT count(*) FROM {t}").fetchone()[0]) for t in TABLES})
-        return CheckReport(self.location, self._db.schema_version, LATEST_VERSION, tuple(problems),
-                           MappingProxyType(counts))
+        return checking.report(self._db, TABLES)
 
     def backup(self, out: str | os.PathLike[str]) -> Path:
         """An online copy of the review as a new SQLite file at ``out``, whole or absent: SQLite's
@@ -279,4 +304,7 @@ class Store:
         if self.engine == "sqlite":
             return self._db.backup(out)  # type: ignore[attr-defined]
         from .copy import copy_review
+        if Path(out).exists():
+            raise StoreError(f"{out} already exists; choose a new name for the backup")
+        check_new_file(Path(out), "the backup")
         return Path(copy_review(self, out).target)

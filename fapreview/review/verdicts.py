@@ -30,11 +30,44 @@ def check_name(name: str) -> str:
     return clean
 
 
+def stored_name(tx: Tx, name: str) -> str | None:
+    """The reviewer ``name`` (checked) as the database holds it, None for a new name: names are
+    compared without case, so a name that differs only by case from a stored one is that
+    reviewer. A database of an earlier fapreview may hold two names that differ only by case (both
+    stay readable, and ``db check`` notes them): each is then reached by its exact spelling
+    only."""
+    if tx.execute("SELECT 1 FROM reviewers WHERE name = ?", (name,)).fetchone():
+        return name
+    folded = name.casefold()
+    same = sorted(n for (n,) in tx.rows("SELECT name FROM reviewers") if n.casefold() == folded)
+    if len(same) > 1:
+        raise StoreError(f"the reviewer name {name!r} matches {len(same)} stored reviewers that "
+                         f"differ only by case ({', '.join(same)}); give one of them exactly")
+    return same[0] if same else None
+
+
+def case_notes(tx: Tx) -> list[str]:
+    """Reviewers whose names differ only by case (stored by an earlier fapreview)."""
+    groups: dict[str, list[str]] = {}
+    for (n,) in tx.rows("SELECT name FROM reviewers"):
+        groups.setdefault(n.casefold(), []).append(n)
+    return [f"the reviewers {' and '.join(sorted(names))} differ only by case (stored before "
+            "names were compared without case): both stay as they are, each reached by its exact "
+            "spelling only" for names in sorted(groups.values()) if len(names) > 1]
+
+
+#: The most time spent on one verdict that the log takes (a day): more is a clock or a typing
+#: error, and a number that is not finite could not be exported at all.
+MAX_SECONDS = 86_400.0
+
+
 def check_verdict(verdict: str, seconds: float | None, comment: str | None = None) -> None:
     if verdict not in VERDICTS:
         raise StoreError(f"unknown verdict {verdict!r}; use approve, reject or skip")
-    if seconds is not None and not (seconds >= 0):
-        raise StoreError(f"time spent must be 0 seconds or more, not {seconds}")
+    if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, (int, float))
+                                or not 0 <= seconds <= MAX_SECONDS):
+        raise StoreError(f"the time spent must be 0 seconds or more and at most a day "
+                         f"({MAX_SECONDS:g} s), not {seconds!r}")
     if comment is not None and "\x00" in comment:
         raise StoreError("a comment cannot hold a NUL character")
 
@@ -70,12 +103,17 @@ def resolve(tx: Tx, target: Target) -> int | None:
     if row is None:
         count = tx.execute("SELECT count(*) FROM samples WHERE candidate_id = ?",
                            (target.candidate_id,)).fetchone()[0]
-        raise UnknownTargetError(
-            f"candidate {target.candidate_id} has no sample {target.sample_index} "
-            f"(it has {count}: {target.candidate_id}/0..{target.candidate_id}/{max(count - 1, 0)})"
-            if count else f"candidate {target.candidate_id} has no samples"
-        )
+        raise no_sample(target, int(count))
     return int(row[0])
+
+
+def no_sample(target: Target, count: int) -> UnknownTargetError:
+    """The one message for a sample target its candidate does not have (of ``count``)."""
+    cid = target.candidate_id
+    return UnknownTargetError(
+        f"candidate {cid} has no sample {target.sample_index} "
+        f"(it has {count}: {cid}/0..{cid}/{max(count - 1, 0)})"
+        if count else f"candidate {cid} has no samples")
 
 
 def _latest(tx: Tx, reviewer: int, candidate_id: int,

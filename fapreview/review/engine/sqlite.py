@@ -26,9 +26,10 @@ from ..errors import NotAStoreError, ReadOnlyStoreError, StoreError
 from ..schema import MIGRATIONS, Migration, record_step, too_new
 from .base import Engine, Tx
 from .dialect import SQLITE
+from .sqlite_check import damage
 from .sqlite_errors import is_busy, translate
-from .sqlite_file import (APPLICATION_ID, inspect_file, place, remove_leftovers, require_writable,
-                          writable_reason)
+from .sqlite_file import (APPLICATION_ID, check_new_file, inspect_file, place, remove_leftovers,
+                          require_writable, writable_reason)
 
 #: How long one statement waits for a lock inside SQLite before we retry ourselves (milliseconds).
 BUSY_TIMEOUT_MS = 2000
@@ -168,16 +169,14 @@ class Database(Engine):
         return self.read(lambda tx: int(tx.execute("PRAGMA data_version").fetchone()[0]))
 
     def integrity_problems(self) -> list[str]:
-        """``PRAGMA integrity_check`` and ``foreign_key_check``: an empty list means healthy."""
-
-        def run(tx: Tx) -> list[str]:
-            rows = [str(r[0]) for r in tx.execute("PRAGMA integrity_check")]
-            problems = [] if rows == ["ok"] else rows
-            for table, rowid, parent, _ in tx.execute("PRAGMA foreign_key_check"):
-                problems.append(f"{table} row {rowid} points to a missing {parent} row")
-            return problems
-
-        return self.read(run, doing="checking")
+        """``PRAGMA integrity_check`` and ``foreign_key_check``, kept up to where SQLite gives up
+        on a damaged page, and the tables that can no longer be read whole: an empty list means
+        healthy."""
+        with self._lock:
+            problems, damaged = damage(self._conn)
+        if damaged:
+            problems.append(f"tables that cannot be read whole: {', '.join(damaged)}")
+        return problems
 
     def backup(self, out: str | os.PathLike[str]) -> Path:
         """Copy the live database to ``out`` with SQLite's online backup API (safe while others
@@ -185,8 +184,12 @@ class Database(Engine):
         target = Path(out)
         if target.exists():
             raise StoreError(f"{target} already exists; choose a new name for the backup")
+        check_new_file(target, "the backup")
         folder = target.parent if str(target.parent) else Path(".")
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+        try:
+            fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+        except OSError as err:
+            raise StoreError(f"cannot write the backup {target}: {err.strerror or err}") from None
         os.close(fd)
         tmp = Path(tmp_name)
         try:

@@ -6,7 +6,8 @@ import sqlite3
 from pathlib import Path
 
 from ..db import PATIENCE
-from ..errors import NotAStoreError, ReadOnlyStoreError, StoreBusyError, StoreError
+from ..errors import (DamagedStoreError, NotAStoreError, ReadOnlyStoreError, StoreBusyError,
+                      StoreError)
 
 _BUSY = {5, 6}  # SQLITE_BUSY, SQLITE_LOCKED
 _READONLY = 8
@@ -38,8 +39,9 @@ def translate(err: sqlite3.Error, path: Path, doing: str = "using",
     if code == _NOTADB or "not a database" in text:
         return NotAStoreError(f"{path} is not a fapreview database ({text})")
     if code == _CORRUPT or "malformed" in text:
-        return StoreError(
-            f"{path} is damaged ({text}); run `fapreview db check` and restore a backup"
+        return DamagedStoreError(
+            f"{path} is damaged ({text}); `fapreview db check --db {path}` lists what is "
+            "damaged and what to do"
         )
     if code == _FULL or "full" in text:
         return StoreError(f"{path}: the disk is full; nothing was recorded ({text})")

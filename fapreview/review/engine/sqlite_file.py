@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import NotAStoreError, ReadOnlyStoreError
+from ..errors import NotAStoreError, ReadOnlyStoreError, StoreError
 from ..schema import LATEST_VERSION, too_new
 
 #: ``PRAGMA application_id`` of every fapreview database ("FAPR"), so that another program's SQLite
@@ -108,6 +108,21 @@ def require_writable(path: Path) -> None:
             f"{reason}: fapreview needs to write to {path.name} for this; reading commands "
             "(review list, review show, export, db check) still work, or copy it somewhere writable"
         )
+
+
+def check_new_file(target: Path, what: str) -> None:
+    """Refuse, naming ``target`` itself, a new file (``what``: "the backup") that cannot be
+    made where asked: its folder is missing, not a folder, or read-only. (It is written under a
+    hidden temporary name beside the target, which no message should make anyone look for.)"""
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.exists():
+        raise StoreError(f"cannot write {what} {target}: the folder {folder} does not exist; "
+                         "create it, or choose another place")
+    if not folder.is_dir():
+        raise StoreError(f"cannot write {what} {target}: {folder} is not a folder")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ReadOnlyStoreError(f"cannot write {what} {target}: the folder {folder} is "
+                                 "read-only; choose a folder you may write")
 
 
 def place(tmp: Path, target: Path) -> None:

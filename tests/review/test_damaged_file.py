@@ -1,0 +1,92 @@
+"""Issue #13: a damaged SQLite file. ``db check`` lists what is damaged (SQLite's integrity_check,
+the tables that cannot be read whole) and says what to do, instead of sending the reader back to
+itself; every other command points to ``db check``; ``db copy --salvage`` copies what can still be
+read into a new file that passes its check. The damaged file itself is never written."""
+
+from __future__ import annotations
+
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from review_helpers import make_result, sha256
+from fapreview.cli.main import main
+from fapreview.review.store import Store
+
+ON_A_FILE = pytest.mark.parametrize("engine", ["sqlite"], indirect=True)  # about files
+
+
+def _damaged(store: Store) -> Path:
+    """The store's file with one leaf page of ``candidates`` overwritten, as by a bad disk."""
+    store.add_result(make_result(candidates=40, samples=2), "anna")
+    for cid in (1, 2, 40):
+        store.record_verdict("anna", str(cid), "approve")
+    store.record_verdict("anna", "40", "reject")  # supersedes the approval of 40
+    path = store.path
+    store.close()
+    conn = sqlite3.connect(path)
+    conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    leaves = [p for (p,) in conn.execute(
+        "SELECT pageno FROM dbstat WHERE name = 'candidates' AND pagetype = 'leaf' ORDER BY pageno")]
+    page_size = conn.execute("PRAGMA page_size").fetchone()[0]
+    conn.close()
+    assert len(leaves) >= 3
+    with open(path, "r+b") as fh:  # the second leaf: some candidates before and after survive
+        fh.seek((leaves[1] - 1) * page_size)
+        fh.write(b"\x0d\xff\xff\xff\xff\xff\xff\xff")
+    return path
+
+
+@ON_A_FILE
+def test_db_check_lists_the_damage_and_what_to_do(store, capsys) -> None:
+    path = _damaged(store)
+    before = sha256(path)
+    assert main(["db", "check", "--db", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "integrity:" in out and "problems" in out
+    assert "damaged page: database disk image is malformed" in out
+    assert "tables that cannot be read whole: candidates" in out
+    assert f"what to do: restore {path} from a backup" in out
+    assert f"`fapreview db copy --salvage {path} NEW.sqlite3`" in out
+    assert "run `fapreview db check`" not in out  # not circular
+    unreadable = _unreadable(path, capsys)
+    assert 0 < len(unreadable) < 38 and not {1, 2, 40} & set(unreadable)
+    assert sha256(path) == before
+
+
+def _unreadable(path: Path, capsys) -> list[int]:
+    """The candidates that `review show` cannot read, each refused with one line pointing to
+    `db check`."""
+    out = []
+    for cid in range(1, 41):
+        if main(["review", "show", str(cid), "--db", str(path)]) != 0:
+            err = capsys.readouterr().err
+            assert err.count("\n") == 1
+            assert f"`fapreview db check --db {path}` lists what is damaged" in err
+            out.append(cid)
+    capsys.readouterr()
+    return out
+
+
+@ON_A_FILE
+def test_salvage_copies_what_can_still_be_read(store, capsys, tmp_path) -> None:
+    path = _damaged(store)
+    unreadable = _unreadable(path, capsys)
+    new = tmp_path / "saved.sqlite3"
+    assert main(["db", "copy", "--salvage", str(path), str(new)]) == 0
+    out = capsys.readouterr().out
+    with Store.open(new, readonly=True) as saved:
+        assert saved.check().ok
+        ids = [r.id for r in saved.candidates()]
+        assert ids == [i for i in range(1, 41) if i not in unreadable]
+        lost = len(unreadable)
+        assert f"lost: {lost} candidates, {2 * lost} samples" in out
+        expected = {"1": "approve", "40": "reject", **({"2": "approve"} if 2 in ids else {})}
+        assert {str(v.target): v.verdict for v in saved.history()} == expected
+        assert saved.candidate(40).row.status == "rejected"
+
+
+def test_salvage_refuses_a_server(capsys) -> None:
+    assert main(["db", "copy", "--salvage", "postgresql://a@/b?host=/nowhere", "x.sqlite3"]) == 2
+    assert "--salvage reads a damaged SQLite file" in capsys.readouterr().err
