@@ -7,6 +7,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -80,9 +81,18 @@ class _JsonProblem(ValueError):
     """What the JSON hooks find wrong (raised inside json.loads, turned into the caller's error)."""
 
 
-def _check_tree(data: Any) -> None:
+#: A JSON escape of a UTF-16 surrogate (``\ud800``): the only way a parsed text can hold one.
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")
+
+
+def _check_tree(data: Any, text: str) -> None:
     """Refuse nesting deeper than :data:`MAX_DEPTH` and text that is not Unicode (a lone
-    surrogate such as ``"\\ud800"``, which no UTF-8 file can hold), without recursion."""
+    surrogate such as ``"\ud800"``, which no UTF-8 file can hold), without recursion. The walk
+    is skipped when ``text`` shows it cannot find either (no surrogate escape, and too few
+    brackets to nest that deep): the store reads thousands of small columns."""
+    strings = _SURROGATE_ESCAPE.search(text) is not None or not _encodes(text)
+    if not strings and text.count("[") + text.count("{") <= MAX_DEPTH:
+        return
     stack = [(data, 1)]
     while stack:
         node, depth = stack.pop()
@@ -91,11 +101,20 @@ def _check_tree(data: Any) -> None:
                 raise _JsonProblem(f"arrays and objects nested more than {MAX_DEPTH} deep")
             items = list(node.items()) if isinstance(node, dict) else [(None, v) for v in node]
             for key, value in items:
-                if key is not None:
+                if key is not None and strings:
                     _check_text(key)
-                stack.append((value, depth + 1))
+                if strings or isinstance(value, (dict, list)):
+                    stack.append((value, depth + 1))
         elif isinstance(node, str):
             _check_text(node)
+
+
+def _encodes(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 def _check_text(text: str) -> None:
@@ -112,7 +131,7 @@ def loads(text: str, origin: str, error: type[FapreviewError]) -> Any:
     try:
         data = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=_finite_float,
                           parse_constant=_no_constant)
-        _check_tree(data)
+        _check_tree(data, text)
         return data
     except json.JSONDecodeError as err:
         raise error(f"{origin}:{err.lineno}: not valid JSON ({err.msg})") from None
