@@ -17,7 +17,8 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from ..core.generate import Result
-from . import checking, columns, queries, render_cache, verdicts
+from . import changes, checking, columns, queries, render_cache, verdicts
+from .changes import ChangeMark, StatusChanges
 from .db import default_target, utc_now
 from .engine import open_database
 from .engine.base import Engine, Tx
@@ -253,6 +254,17 @@ class Store:
         """Block up to ``timeout`` seconds until :meth:`data_version` differs from ``since``
         (default: its value now); True if it did. For a worker thread, not the GUI's."""
         return self._db.wait_for_change(timeout, self.data_version() if since is None else since)
+
+    def statuses_since(self, mark: ChangeMark | None, reviewer: str | None = None,
+                       policy: Policy | str | None = None) -> StatusChanges:
+        """What changed since ``mark`` (the ``mark`` of the previous answer; None: everything),
+        in one snapshot: the candidates added or judged since, with their rows and the status of
+        each of their targets for ``reviewer``, the sample seeds of those added, and the mark
+        to pass next time. A window refreshes only what one verdict touched
+        (:mod:`~fapreview.review.changes`)."""
+        rule = parse_policy(policy)
+        name = None if reviewer is None else self.reviewer_name(reviewer)
+        return self._db.read(lambda tx: changes.since(tx, mark, rule, name))
 
     def statuses(self, reviewer: str | None = None, policy: Policy | str | None = None
                  ) -> dict[Target, TargetStatus]:
