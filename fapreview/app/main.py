@@ -32,8 +32,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="fapreview-app",
         description="Review candidate facial expressions: generate, judge, compare, export.")
-    p.add_argument("--db", metavar="PATH",
-                   help="the review database (default: $FAPREVIEW_DB or db/fapreview.sqlite3)")
+    p.add_argument("--db", metavar="PATH|URL",
+                   help="the review: an SQLite file or a postgresql://USER@HOST:PORT/DATABASE "
+                        "server (default: $FAPREVIEW_DB or db/fapreview.sqlite3)")
     p.add_argument("--reviewer", metavar="NAME", help="record verdicts under NAME (else asked)")
     p.add_argument("--library", metavar="FILE", help="an archetype profile library to use instead")
     p.add_argument("--add-library", metavar="FILE", action="append", default=[],
@@ -121,15 +122,20 @@ def _make_window(args: argparse.Namespace, data: tuple[Lexicon, Library],
     from .model.controller import ReviewController
     from .widgets.window import MainWindow
 
-    store = _open_store(args.db, errors)
+    target = str(args.db or StoreAdapter.default_target())
+    server = StoreAdapter.is_server(target)  # opened in the background: it may take seconds
+    store = None if server else _open_store(args.db, errors)
     reviewer = args.reviewer or ("demo" if args.generate and args.screenshot else None)
     controller = ReviewController(*data, store)
-    window = MainWindow(controller, render, errors, open_store=StoreAdapter.open)
+    window = MainWindow(controller, render, errors, open_store=StoreAdapter.open,
+                        is_server=StoreAdapter.is_server)
     if reviewer:
         with errors.reporting():
             window.set_reviewer(reviewer)
     window.show()
-    if not reviewer and store is not None and not args.screenshot:
+    if server:
+        window.open_database(target)  # "connecting to ..."; the reviewer is its role by default
+    elif not reviewer and store is not None and not args.screenshot:
         window.choose_reviewer()
     return window
 

@@ -12,10 +12,12 @@ from typing import Any
 from ...core.correction import Correction
 from ...core.errors import FapreviewError
 from ...core.generate import Result
-from ...review import ExportError, Store, build_export, export, parse_policy
+from ...review import (ExportError, Store, build_export, default_target, export, is_url,
+                       parse_policy)
 from ...review import Target as StoreTarget
-from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
-                           Target, TargetStatus, Verdict)
+from ..model.ports import (CandidateItem, CandidateSummary, ExportSummary, LineageStep, RenderKey,
+                           StatusDelta, Target, TargetStatus, Verdict)
+from .store_rows import delta, item, reaches, reaching, summary
 
 #: Said when the store of this build has no revisions yet (they come with the store's next step).
 NO_REVISIONS = "saving revisions needs the store's revisions (not in this build)"
@@ -40,54 +42,91 @@ class StoreAdapter:
     @classmethod
     def open(cls, path: str | os.PathLike[str] | None,
              patience: float = INTERACTIVE_PATIENCE) -> StoreAdapter:
-        return cls(Store.open(path, patience=patience))
+        """Open a file or a server (a ``postgresql://`` URL); a server out of reach raises
+        :class:`~..model.ports.StoreOffline`."""
+        with reaching():
+            return cls(Store.open(path, patience=patience))
+
+    @staticmethod
+    def default_target() -> str | Path:
+        """What opens without ``--db``: ``$FAPREVIEW_DB`` (a path or a URL), else the file."""
+        return default_target()
+
+    @staticmethod
+    def is_server(target: str) -> bool:
+        """Whether ``target`` names a server (opening one may wait for the network)."""
+        return is_url(target)
 
     @property
-    def path(self) -> Path:
+    def path(self) -> Path | None:
         return self.store.path
 
+    @property
+    def location(self) -> str:
+        return self.store.location
+
+    @property
+    def role(self) -> str | None:
+        return self.store.role
+
+    @reaches
     def reviewers(self) -> list[str]:
         return self.store.reviewers()
 
-    def ensure_reviewer(self, name: str) -> None:
-        self.store.ensure_reviewer(name)
+    @reaches
+    def ensure_reviewer(self, name: str) -> str:
+        return self.store.ensure_reviewer(name)
 
+    @reaches
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
         request_id = self.store.add_result(result, reviewer)
         return [row.id for row in self.store.candidates(request_id=request_id)]
 
-    def candidates(self) -> list[CandidateItem]:
-        items = []
-        for d in self.store.candidate_details(policy=None):
-            samples = tuple(SampleItem(s.index, s.index, s.sample.seed, s.sample.values)
-                            for s in d.samples)
-            parents = d.candidate.profile.provenance.get("from") or ()
-            items.append(CandidateItem(d.row.id, d.row.label, d.row.key, d.candidate.faps,
-                                       d.candidate.trace, samples, tuple(d.candidate.pair),
-                                       tuple(str(p) for p in parents)))
-        return items
+    @reaches
+    def candidates(self) -> list[CandidateSummary]:
+        found = self.store.statuses_since(None)
+        return [summary(r, found.seeds.get(r.id, ())) for r in found.rows]
 
+    @reaches
+    def candidate_items(self, ids: Any) -> list[CandidateItem]:
+        return [item(d) for d in self.store.candidate_details([int(i) for i in ids])]
+
+    @reaches
+    def changes(self, reviewer: str | None, mark: Any) -> StatusDelta:
+        return delta(self.store.statuses_since(mark, reviewer))
+
+    @reaches
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:
         return {(t.candidate_id, t.sample_index): TargetStatus(st.mine, st.status)
                 for t, st in self.store.statuses(reviewer).items()}
 
+    @reaches
     def data_version(self) -> int:
         return self.store.data_version()
 
-    def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
-               seconds: float | None) -> None:
-        self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)
+    @reaches
+    def ping(self) -> None:
+        self.store.reviewers()
 
-    def undo(self, reviewer: str) -> Target | None:
-        row = self.store.undo(reviewer)
+    @reaches
+    def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
+               seconds: float | None, uuid: str | None = None) -> None:
+        self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds,
+                                  uuid=uuid)
+
+    @reaches
+    def undo(self, reviewer: str, uuid: str | None = None) -> Target | None:
+        row = self.store.undo(reviewer, uuid=uuid)
         return None if row is None else (row.target.candidate_id, row.target.sample_index)
 
+    @reaches
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":
             return None
         return self.store.cached_render(_store_target(key.sample_id), key.view,
                                         (key.size, key.size), head)
 
+    @reaches
     def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
         if key.sample_id is None or key.mode != "plain":
             return
@@ -120,6 +159,7 @@ class StoreAdapter:
                           correction: Correction) -> str:
         return str(self._revisions("correct_archetype")(reviewer, profile_name, correction))
 
+    @reaches
     def export_preview(self, policy: str, animated: bool) -> ExportSummary:
         try:
             report = build_export(self.store, parse_policy(policy), animated)
@@ -133,6 +173,7 @@ class StoreAdapter:
                              f"({'animated' if animated else 'static'}), profiles.json "
                              f"(loads back with --library) and summary.csv")
 
+    @reaches
     def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary:
         report = export(self.store, out_dir, policy, animated)
         return ExportSummary(report.files,

@@ -18,9 +18,13 @@ from ...core.errors import FapreviewError, RuleError
 from ...core.lexicon import Lexicon
 from ...core.library import Library
 from ...core.profile import centre_value
+from .catalog import Catalog, CandidateEntry
 from .fap_rows import FapRow, fap_rows
-from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
-                    Verdict, View, sample_keys)
+from .link import Link
+from .outbox import Act, Outbox
+from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StoreOffline, StorePort, Target,
+                    TargetStatus, Verdict, View, sample_keys)
+from .syncing import Syncing
 
 #: List filters: label -> predicate on (my verdict, overall status).
 FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
@@ -35,6 +39,8 @@ FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
 
 #: Size in pixels of the review's large render (the compare grid asks for its own sizes).
 MAIN_SIZE = 512
+#: Time on one sample beyond which it is not recorded as time spent (the store takes up to a day).
+MAX_SECONDS = 86_400.0
 
 
 class NoStoreError(FapreviewError):
@@ -45,7 +51,7 @@ class NoStoreError(FapreviewError):
                          "(or start with --db PATH)")
 
 
-class ReviewController:
+class ReviewController(Syncing):
     """One reviewer's review session over one store.
 
     The controller owns the store it is given: switching databases closes the one it replaces and
@@ -53,7 +59,8 @@ class ReviewController:
     controller (:meth:`cached_png`), so that one call switches everything.
 
     Listeners get a set of what changed: ``items``, ``statuses``, ``position``, ``display``
-    (view, heat map, neutral), ``head`` (what the head cannot show), ``library``."""
+    (view, heat map, neutral), ``head`` (what the head cannot show), ``library``, ``connection``
+    (the store went out of reach, or came back: :meth:`connection_text`)."""
 
     def __init__(self, lexicon: Lexicon, library: Library, store: StorePort | None = None,
                  reviewer: str | None = None, *, clock: Callable[[], float] = time.monotonic,
@@ -66,7 +73,8 @@ class ReviewController:
         self.clock = clock
         self.main_size = MAIN_SIZE
         self.ahead = ahead
-        self.items: list[CandidateItem] = []
+        self.catalog = Catalog()
+        self.items: list[CandidateEntry] = self.catalog.entries
         self.targets: list[Target] = []
         self.statuses: dict[Target, TargetStatus] = {}
         self.position: int | None = None
@@ -76,8 +84,14 @@ class ReviewController:
         self.cannot_show: Mapping[int, str] = {}
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
-        self._by_id: dict[Any, CandidateItem] = {}
+        self._by_id: dict[Any, CandidateEntry] = self.catalog.by_id
         self._seen_version: int | None = None  # the store's data_version when last synced
+        self._mark: Any = None  # the store's mark of what the statuses were read up to
+        #: The targets whose status the latest "statuses" change touched (None: any of them).
+        self.touched: set[Target] | None = None
+        self.outbox = Outbox()  # acts not acknowledged by the store yet
+        self.link = Link()
+        self.notices: list[tuple[str, str]] = []  # what the window says once (take_notices)
         if store is not None:
             self.reload()
 
@@ -100,12 +114,17 @@ class ReviewController:
     def set_store(self, store: StorePort | None) -> None:
         """Switch databases: review and render cache move to ``store`` at once, and the store it
         replaces is closed (the controller owns what it is given)."""
+        if self.outbox and store is not self.store:
+            raise FapreviewError(f"{len(self.outbox)} verdict(s) have not reached the open "
+                                 "review yet (its store is out of reach): open another once they "
+                                 "are sent")
         old = self.store
         self.store = store
         self.position = None
         self._seen_version = None
+        self.link.up()
         if store is not None and self.reviewer is not None:
-            store.ensure_reviewer(self.reviewer)
+            self.reviewer = store.ensure_reviewer(self.reviewer) or self.reviewer
         self.reload()
         if old is not None and old is not store:
             old.close()
@@ -120,7 +139,7 @@ class ReviewController:
         if not name:
             raise FapreviewError("a reviewer needs a name: every verdict is recorded under it")
         if self.store is not None:
-            self.store.ensure_reviewer(name)
+            name = self.store.ensure_reviewer(name) or name
         self.reviewer = name
         self._refresh_statuses_quiet()
         if self.targets:  # a reviewer starts at their queue: the first target they have not judged
@@ -129,31 +148,25 @@ class ReviewController:
         self._changed("statuses", "position")
 
     def reload(self) -> None:
-        """Read every candidate and this reviewer's statuses again."""
+        """Read every candidate (as the list shows it) and this reviewer's statuses again."""
         current = self.current_target
         # Read the version first: a write that lands while we read is noticed next time.
         self._seen_version = self.store.data_version() if self.store is not None else None
-        self.items = self.store.candidates() if self.store is not None else []
-        self._by_id = {c.id: c for c in self.items}
+        delta = self.store.changes(self.reviewer, None) if self.store is not None else None
+        self.catalog.replace(delta.added if delta else (),
+                             self.store.candidate_items if self.store is not None else None)
+        self.items, self._by_id = self.catalog.entries, self.catalog.by_id
         self.targets = sample_keys(self.items)
         self.position = None
-        self._refresh_statuses_quiet()
+        self._mark = delta.mark if delta else None
+        self.statuses = dict(delta.statuses) if delta else {}
+        self.touched = None
         if current in self.targets:
             self.position = self.targets.index(current)
         elif self.targets:
             self.position = self._first_unjudged_from(0)
         self._shown_since = self.clock()
         self._changed("items", "statuses", "position")
-
-    def sync(self) -> bool:
-        """Reload when another window or process has written to the database since we last
-        looked (new candidates, colleagues' verdicts); True when it did."""
-        if self.store is None:
-            return False
-        if self.store.data_version() == self._seen_version:
-            return False
-        self.reload()
-        return True
 
     def reload_library(self) -> None:
         """Read the archetype library again (after a profile of it was corrected, the corrected
@@ -163,13 +176,18 @@ class ReviewController:
         self._changed("library")
 
     def candidate(self, candidate_id: Any) -> CandidateItem | None:
-        return self._by_id.get(candidate_id)
+        """The candidate's details (fetched from the store the first time); None when the
+        store does not hold it, or cannot be reached to say."""
+        if candidate_id not in self._by_id:
+            return None
+        try:
+            return self.catalog.detail(candidate_id)
+        except StoreOffline as err:
+            self.link.lost(err)
+            return None
 
     def _refresh_statuses_quiet(self) -> None:
-        if self.store is None or self.reviewer is None:
-            self.statuses = {}
-        else:
-            self.statuses = self.store.statuses(self.reviewer)
+        self._apply_changes()
 
     def status(self, target: Target) -> TargetStatus:
         return self.statuses.get(target, TargetStatus())
@@ -189,6 +207,7 @@ class ReviewController:
             raise RuleError("the request gave no candidate (the library holds no profile for it)")
         ids = store.add_result(result, self.reviewer)
         self.reload()
+        self.catalog.prefetch([i for i in ids if i in self._by_id])
         new = [self._by_id[i] for i in ids if i in self._by_id]
         if new:
             first = sample_keys(new[:1])[0]
@@ -206,18 +225,20 @@ class ReviewController:
     @property
     def current_candidate(self) -> CandidateItem | None:
         t = self.current_target
-        return None if t is None else self._by_id[t[0]]
+        return None if t is None else self.candidate(t[0])
 
     @property
     def current_sample(self) -> SampleItem | None:
         t = self.current_target
-        if t is None or t[1] is None:
+        cand = self.current_candidate
+        if t is None or t[1] is None or cand is None:
             return None
-        return next(s for s in self._by_id[t[0]].samples if s.id == t[1])
+        return next(s for s in cand.samples if s.id == t[1])
 
     def go_to(self, target: Target | None) -> None:
         if target is None or target not in self.targets:
             return
+        self.require_loaded(target[0])
         index = self.targets.index(target)
         if index != self.position:
             self.position = index
@@ -261,13 +282,14 @@ class ReviewController:
         if target is None:
             raise FapreviewError("nothing to judge yet: generate candidates for a word first")
         seconds = max(0.0, self.clock() - self._shown_since) if target == current else None
-        if seconds is not None and not math.isfinite(seconds):
-            seconds = None
-        store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
-        self._refresh_statuses_quiet()
-        what = {"statuses"}
+        if seconds is not None and not (math.isfinite(seconds) and seconds <= MAX_SECONDS):
+            seconds = None  # a clock jump, or a reviewer away for a day: not time spent judging
+        act = Act("verdict", self.reviewer, target, verdict, (comment or "").strip() or None,
+                  seconds)
+        what = self.send(store, act)
         if target == current and self.position is not None \
-                and self.position + 1 < len(self.targets):
+                and self.position + 1 < len(self.targets) \
+                and self.loaded(self.targets[self.position + 1][0]):
             self.position += 1
             self._shown_since = self.clock()
             what.add("position")
@@ -279,9 +301,8 @@ class ReviewController:
         store = self.require_store()
         if self.reviewer is None:
             return None
-        target = store.undo(self.reviewer)
-        self._refresh_statuses_quiet()
-        self._changed("statuses")
+        target, what = self.send_undo(store)
+        self._changed(*what)
         if target is not None:
             if target not in self.targets and (target[0], None) in self.targets:
                 target = (target[0], None)
@@ -311,7 +332,7 @@ class ReviewController:
     def sample_values(self, target: Target) -> Mapping[int, int]:
         """What a target looks like: its sample's values, or the range centres of a candidate
         without samples."""
-        cand = self._by_id[target[0]]
+        cand = self.catalog.detail(target[0])
         if target[1] is not None:
             return next(s for s in cand.samples if s.id == target[1]).values
         return {f: centre_value(r) for f, r in cand.faps.items()}
@@ -342,18 +363,20 @@ class ReviewController:
             keys.append(self.key_for(target))
             keys.append(self.neutral_key())
             assert self.position is not None
-            for i in range(self.position + 1, min(self.position + 1 + self.ahead,
-                                                   len(self.targets))):
-                keys.append(self.key_for(self.targets[i]))
+            ahead = self.targets[self.position + 1:self.position + 1 + self.ahead]
             if self.position > 0:
-                keys.append(self.key_for(self.targets[self.position - 1]))
+                ahead.append(self.targets[self.position - 1])
+            self.prefetch({t[0] for t in ahead})
+            keys.extend(self.key_for(t) for t in ahead if self.catalog.cached(t[0]))
         return list(dict.fromkeys(keys))
 
     def batch_keys(self, candidate_ids: list[Any]) -> list[RenderKey]:
         """Every sample of these candidates at the review size and view: the background batch
         after a generation."""
         items = [self._by_id[i] for i in candidate_ids if i in self._by_id]
-        return [self.key_for(t, heatmap=False) for t in sample_keys(items)]
+        self.prefetch([c.id for c in items])
+        return [self.key_for(t, heatmap=False) for t in sample_keys(items)
+                if self.catalog.cached(t[0])]
 
     def fap_rows(self) -> list[FapRow]:
         cand = self.current_candidate
@@ -368,11 +391,20 @@ class ReviewController:
         self._changed("head")
 
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
-        return None if self.store is None else self.store.cached_png(key, head)
+        if self.store is None or self.link.down is not None:
+            return None
+        try:
+            return self.store.cached_png(key, head)
+        except StoreOffline as err:
+            self.link.lost(err)
+            return None
 
     def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
-        if self.store is not None:
-            self.store.cache_png(key, head, png)
+        if self.store is not None and self.link.down is None:
+            try:
+                self.store.cache_png(key, head, png)
+            except StoreOffline as err:
+                self.link.lost(err)
 
     def describe_current(self) -> str:
         """A line above the render: which candidate and sample, and its status."""

@@ -16,6 +16,7 @@ from typing import Any, Literal, Protocol
 
 from ...core.animation import Timing
 from ...core.correction import Correction, FapChange
+from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...core.rules import TraceEntry
 
@@ -59,12 +60,54 @@ Target = tuple[Any, Any]  # (candidate id, sample id or None for the candidate i
 
 
 @dataclass(frozen=True)
+class SampleRef:
+    """A sample as the candidate list shows it; its values come with the candidate's details."""
+
+    id: Any
+    index: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class CandidateSummary:
+    """A candidate as the list needs it: what the store gives for 10,000 candidates at once,
+    without profiles, traces and sample values (a :class:`CandidateItem`, fetched on demand)."""
+
+    id: Any
+    request_label: str
+    key: str
+    samples: tuple[SampleRef, ...] = ()
+
+    @property
+    def label(self) -> str:
+        return f"{self.request_label} · {self.key}"
+
+
+class StoreOffline(FapreviewError):
+    """The store cannot be reached now (a server restarted, or out of reach). What was
+    acknowledged is stored; a verdict or undo given meanwhile is kept and sent again with its
+    UUID, so it is stored once."""
+
+
+@dataclass(frozen=True)
 class TargetStatus:
     """``mine``: this reviewer's latest verdict (None: none); ``status``: approved / rejected /
     pending under the store's approval policy, over every reviewer."""
 
     mine: Verdict | None = None
     status: str = "pending"
+
+
+@dataclass(frozen=True)
+class StatusDelta:
+    """What changed in the store since a mark (the ``mark`` of the previous delta, opaque; None:
+    everything): the statuses of every target of the candidates added or judged since, and the
+    candidates added. ``everything``: replace what is held instead of updating it."""
+
+    mark: Any
+    statuses: Mapping[Target, TargetStatus]
+    added: tuple[CandidateSummary, ...] = ()
+    everything: bool = False
 
 
 @dataclass(frozen=True)
@@ -123,31 +166,55 @@ class LineageStep:
 
 
 class StorePort(PngCache, Protocol):
-    """The review store as the app uses it; every call is quick and synchronous (SQLite)."""
+    """The review store as the app uses it; every call is synchronous, and quick on a file or a
+    server in reach. A call that cannot reach a server raises :class:`StoreOffline`."""
 
     @property
-    def path(self) -> Path: ...
+    def path(self) -> Path | None:
+        """The SQLite file (None on a server: see :attr:`location`)."""
+
+    @property
+    def location(self) -> str:
+        """Where the review is, to show: a file's path or a server's URL (never a password)."""
+
+    @property
+    def role(self) -> str | None:
+        """The server role the store connects as (None for a file): the reviewer by default."""
 
     def reviewers(self) -> list[str]: ...
 
-    def ensure_reviewer(self, name: str) -> None: ...
+    def ensure_reviewer(self, name: str) -> str:
+        """Register ``name``; the name as stored (a stored reviewer's spelling when it differs
+        only by case)."""
 
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
         """Store a generated result; the ids of its candidates, in order."""
 
-    def candidates(self) -> list[CandidateItem]: ...
+    def candidates(self) -> list[CandidateSummary]:
+        """Every candidate as the list shows it, in id order (no details: :meth:`candidate_items`)."""
+
+    def candidate_items(self, ids: Sequence[Any]) -> list[CandidateItem]:
+        """The details of the candidates ``ids`` (profile, trace, sample values), in one call."""
+
+    def changes(self, reviewer: str | None, mark: Any) -> StatusDelta:
+        """What changed since ``mark`` (None: everything), for ``reviewer``'s "mine"."""
 
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]: ...
 
     def data_version(self) -> int:
         """Changes when another window or process has committed (not on this one's own writes)."""
 
-    def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
-               seconds: float | None) -> None:
-        """Stored (committed) when this returns."""
+    def ping(self) -> None:
+        """Reach the store once (a tiny read); raises :class:`StoreOffline` while it cannot."""
 
-    def undo(self, reviewer: str) -> Target | None:
-        """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo)."""
+    def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
+               seconds: float | None, uuid: str | None = None) -> None:
+        """Stored (committed) when this returns. ``uuid``, made once per act and sent again
+        with it after :class:`StoreOffline`, stores the verdict once."""
+
+    def undo(self, reviewer: str, uuid: str | None = None) -> Target | None:
+        """Undo this reviewer's latest verdict; the target it was on (None: nothing to undo).
+        ``uuid`` as for :meth:`record`."""
 
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:

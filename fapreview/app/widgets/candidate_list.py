@@ -85,6 +85,30 @@ class CandidateList(QWidget):
         self.tree.setUpdatesEnabled(True)
         self.follow()
 
+    def refresh_targets(self, targets: set[Target]) -> None:
+        """Show the new status of these targets (and of their candidates) in their rows only,
+        as long as the filter still shows just the same rows; otherwise rebuild."""
+        c = self.controller
+        name = self.filter.currentText()
+        tops: dict[Any, QTreeWidgetItem] = {}
+        for i in range(self.tree.topLevelItemCount()) if targets else ():
+            top = self.tree.topLevelItem(i)
+            tops[top.data(0, Qt.ItemDataRole.UserRole)[0]] = top
+        for cid, sid in targets:
+            entry = c.catalog.by_id.get(cid)
+            is_row = entry is not None and (sid is not None or not entry.samples)
+            if entry is None or is_row and ((cid, sid) in self._items) != c.visible((cid, sid), name):
+                self.refresh()  # a row appears or goes: the filter's rows change
+                return
+        for target in targets:
+            st = c.status(target)
+            item = self._items.get(target) if target[1] is not None else tops.get(target[0])
+            if item is not None:
+                item.setText(1, st.mine or "")
+                item.setText(2, st.status)
+                self._paint(item, st.status)
+        self.follow()
+
     def _cand_status(self, cid: Any) -> str:
         """A candidate's status as the store gives it for the candidate target."""
         return self.controller.status((cid, None)).status

@@ -15,11 +15,10 @@ from typing import Any
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
-from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QFileDialog, QLabel,
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QLabel,
                                QLineEdit, QMainWindow, QSplitter, QTabWidget, QTextEdit,
                                QVBoxLayout, QWidget)
 
-from ...core.errors import FapreviewError
 from ...core.lexicon import ARCHETYPES
 from ..model.compare import ComparePages
 from ..model.context import context_faces
@@ -38,14 +37,16 @@ from .export_dialog import ExportDialog
 from .face_view import FaceView
 from .fap_table import FapTable
 from .help_dialog import HelpDialog
+from .open_dialog import OpenDialog
 from .player import Playback
 from .poster import Poster
 from .request_form import RequestForm
 from .review_tab import ReviewTab
 from .reviewer_dialog import ReviewerDialog
+from .store_status import StoreStatus
 
-#: How often a window looks for what other windows or processes stored (a cheap PRAGMA).
-SYNC_INTERVAL_MS = 2000
+#: How often a window looks for others' changes (a cheap look; then only what changed is read).
+SYNC_INTERVAL_MS = 250
 #: The compare grid's arrow keys: action name -> (rows, columns) the selection moves.
 GRID_MOVES = {"next": (0, 1), "previous": (0, -1), "next_candidate": (1, 0),
               "previous_candidate": (-1, 0)}
@@ -59,7 +60,8 @@ class MainWindow(QMainWindow):
 
     def __init__(self, controller: ReviewController, render: RenderPort | None,
                  errors: ErrorChannel, *,
-                 open_store: Callable[[str], StorePort] | None = None) -> None:
+                 open_store: Callable[[str], StorePort] | None = None,
+                 is_server: Callable[[str], bool] | None = None) -> None:
         super().__init__()
         self.controller = controller
         self.render = render
@@ -76,16 +78,18 @@ class MainWindow(QMainWindow):
         errors.show_in(self)
 
         self._build()
+        self.store_status = StoreStatus(self, open_store, is_server)
+        controller.link.post = self.poster.post  # probes of a store out of reach answer here
         self._make_actions()
         controller.subscribe(self._on_changed)
         QApplication.instance().installEventFilter(self)
         self._filter_installed = True
         self._on_changed({"items", "statuses", "position", "display"})
-        self._update_title()
+        self.update_title()
         # Another window or process on the same database: notice its candidates and verdicts.
         self.sync_timer = QTimer(self)
         self.sync_timer.setInterval(SYNC_INTERVAL_MS)
-        self.sync_timer.timeout.connect(self._sync)
+        self.sync_timer.timeout.connect(self.store_status.tick)
         self.sync_timer.start()
 
     # -- building ------------------------------------------------------------------------------
@@ -187,8 +191,10 @@ class MainWindow(QMainWindow):
 
     def _on_changed(self, what: set[str]) -> None:
         c = self.controller
-        if what & {"items", "statuses"}:
+        if "items" in what or ("statuses" in what and c.touched is None):
             self.list.refresh()
+        elif "statuses" in what:
+            self.list.refresh_targets(c.touched or set())
         elif "position" in what:
             self.list.follow()
         if what & {"items", "position", "head"}:
@@ -275,9 +281,11 @@ class MainWindow(QMainWindow):
             self.controller.set_cannot_show(self.render.cannot_show() if self.render else {})
         self.status.showMessage("Renderer ready", 3000)
 
-    def _update_title(self) -> None:
+    def update_title(self) -> None:
         c = self.controller
-        db = str(c.store.path) if c.store is not None else "no database"
+        db = c.store.location if c.store is not None else "no database"
+        if self.store_status.connecting:
+            db = f"connecting to {self.store_status.connecting}..."
         who = c.reviewer or "no reviewer"
         self.setWindowTitle(f"fapreview review — {who} — {db}")
 
@@ -298,13 +306,6 @@ class MainWindow(QMainWindow):
             self.controller.go_to(target)  # the grid stays on its candidate
         self.status.showMessage(f"{verdict} stored for {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
-
-    def _sync(self) -> None:
-        try:
-            if self.controller.sync():
-                self.status.showMessage("updated with what another window or process stored", 4000)
-        except FapreviewError as err:  # a busy database now is no reason for a dialog every 2 s
-            self.status.showMessage(f"could not look for other windows' changes: {err}", 4000)
 
     def reload(self) -> None:
         self.controller.reload()
@@ -387,22 +388,20 @@ class MainWindow(QMainWindow):
         dialog.open()
 
     def open_database(self, path: str | None = None) -> None:
+        """Open a file at once, or a server (a ``postgresql://`` URL) in the background."""
         if self.open_store is None:
             return
         if path is None:
-            path, _ = QFileDialog.getSaveFileName(
-                self, "Open or create a review database", "", "SQLite (*.sqlite3 *.db);;All (*)",
-                options=QFileDialog.Option.DontConfirmOverwrite)
-            if not path:
-                return
-        new = self.open_store(path)  # a foreign or locked file raises here; the old one stays
-        self.controller.set_store(new)  # the review and the render cache move; the old one closes
-        self._update_title()
-        self.status.showMessage(f"opened {new.path}", 4000)
+            dialog = OpenDialog("", self)
+            dialog.accepted.connect(self.errors.guard(lambda: self.open_database(dialog.chosen())))
+            self.dialogs["open"] = dialog
+            dialog.open()
+            return
+        self.store_status.open(path)  # a foreign or locked file raises here; the old one stays
 
     def choose_reviewer(self) -> ReviewerDialog:
         names = self.controller.store.reviewers() if self.controller.store is not None else []
-        db = str(self.controller.store.path) if self.controller.store is not None else "none"
+        db = self.controller.store.location if self.controller.store is not None else "none"
         dialog = ReviewerDialog(names, db, self.controller.reviewer, self)
         dialog.accepted.connect(self.errors.guard(lambda: self.set_reviewer(dialog.chosen())))
         self.dialogs["reviewer"] = dialog
@@ -412,7 +411,7 @@ class MainWindow(QMainWindow):
     def set_reviewer(self, name: str) -> None:
         """Record every verdict under ``name`` from now on (the reviewer dialog, or --reviewer)."""
         self.controller.set_reviewer(name)
-        self._update_title()
+        self.update_title()
         self.activateWindow()  # the keyboard belongs to the review again
         self.face.setFocus()
 
@@ -472,7 +471,10 @@ class MainWindow(QMainWindow):
                    if f.isVisible())
 
     def closeEvent(self, event: QCloseEvent) -> None:
-        # Verdicts are committed as they are given; nothing to save here.
+        # Verdicts are committed as they are given, unless kept while the store is out of reach.
+        if not self.store_status.may_close():
+            event.ignore()
+            return
         self.sync_timer.stop()
         self.queue.close()
         if self._filter_installed:

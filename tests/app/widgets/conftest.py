@@ -52,7 +52,8 @@ def make_window(qtbot, lexicon, library, errors):
 
     def make(store, render, reviewer: str | None = None, library_=None) -> MainWindow:
         controller = ReviewController(lexicon, library_ or library, store, reviewer)
-        window = MainWindow(controller, render, errors, open_store=StoreAdapter.open)
+        window = MainWindow(controller, render, errors, open_store=StoreAdapter.open,
+                            is_server=StoreAdapter.is_server)
         qtbot.addWidget(window)
         with qtbot.waitActive(window):  # window shortcuts need the active window, offscreen too
             window.show()
