@@ -1,6 +1,8 @@
 """Shared test set-up: Qt offscreen unless a test starts its own display, and fresh data."""
 
 import os
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -20,3 +22,23 @@ def lexicon():
 def library():
     """The packaged archetype library, read once (it is immutable)."""
     return load_library()
+
+
+# pg_server lives beside the store's tests; the app's tests start windows on the same server.
+sys.path.insert(0, str(Path(__file__).resolve().parent / "review"))
+
+
+@pytest.fixture(scope="session")
+def pg():
+    """A real PostgreSQL server for the session, shared by the store's and the app's tests
+    (never skipped: a missing server is an error)."""
+    from pg_server import PASSWORD_ROLE, TEMPLATE, Panel, Server
+
+    from fapreview.review.rights import init_server
+    server = Server(password_roles=(PASSWORD_ROLE,))
+    try:
+        server.start()
+        init_server(server.create_database(TEMPLATE))
+        yield Panel(server)
+    finally:
+        server.remove()

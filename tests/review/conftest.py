@@ -2,7 +2,8 @@
 
 ``store`` (and ``target``, ``new_target``) run every test that takes them twice: on a new SQLite
 file and on a new database of a real PostgreSQL server. The server is a throwaway cluster started
-once per session (``pg_server.py``); each test's database is a copy of a template that
+once per session (``pg_server.py``, the ``pg`` fixture of ``tests/conftest.py``, which the app's
+tests share); each test's database is a copy of a template that
 ``fapreview db init-server`` prepared, dropped when the test ends. A test about files alone pins
 the engine: ``@pytest.mark.parametrize("engine", ["sqlite"], indirect=True)``.
 """
@@ -15,23 +16,10 @@ from pathlib import Path
 
 import pytest
 
-from pg_server import PASSWORD_ROLE, TEMPLATE, Panel, Server
+from pg_server import Panel
 from fapreview.review.store import Store
 
 ENGINES = ("sqlite", "postgresql")
-
-
-@pytest.fixture(scope="session")
-def pg() -> Iterator[Panel]:
-    """A real PostgreSQL server for the session (never skipped: a missing server is an error)."""
-    from fapreview.review.rights import init_server
-    server = Server(password_roles=(PASSWORD_ROLE,))
-    try:
-        server.start()
-        init_server(server.create_database(TEMPLATE))
-        yield Panel(server)
-    finally:
-        server.remove()
 
 
 @pytest.fixture(params=ENGINES)

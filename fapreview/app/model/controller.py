@@ -101,6 +101,8 @@ class ReviewController(Syncing):
         self._listeners.append(fn)
 
     def _changed(self, *what: str) -> None:
+        if "position" in what:
+            self.prefetch_around()  # so that a store going away leaves the next ones at hand
         for fn in list(self._listeners):
             fn(set(what))
 

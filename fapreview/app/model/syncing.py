@@ -168,6 +168,16 @@ class Syncing:
             except StoreOffline as err:
                 self._went_away(err)
 
+    def prefetch_around(self) -> None:
+        """The details of the candidates of the current target, of those rendered ahead and
+        behind, and of the next candidate, in one call."""
+        if self.position is None or not self.targets:
+            return
+        around = self.targets[max(0, self.position - 1):self.position + 2 + self.ahead]
+        ids = [t[0] for t in around]
+        later = [t[0] for t in self.targets[self.position:] if t[0] != ids[-1]][:1]
+        self.prefetch(ids + later)
+
     def loaded(self, candidate_id: Any) -> bool:
         """Whether the candidate can be shown now (its details kept, or the store in reach)."""
         return self.catalog.cached(candidate_id) or self.link.down is None

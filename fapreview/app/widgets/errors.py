@@ -62,7 +62,7 @@ class ErrorChannel(QObject):
                           self._parent_widget)
         box.setWindowModality(Qt.WindowModality.NonModal)
         box.setObjectName("errorBox")
-        box.open()
+        box.show()  # not open(): that makes it window-modal, and the window must stay usable
         self.box = box
 
     @contextmanager

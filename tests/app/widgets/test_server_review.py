@@ -1,0 +1,137 @@
+"""The review window on a PostgreSQL server (issue #11), on the tests' real throwaway cluster: it
+opens the server's URL in the background ("connecting to ..."), reviews as the role it connects
+as, shows a verdict given in another process within a second, and, when the server stops under
+it, says so, stays usable, keeps the verdicts given meanwhile and stores each exactly once when
+the server is back. A verdict the server's rights refuse is shown and not sent again."""
+
+from __future__ import annotations
+
+import subprocess
+import time
+
+import pytest
+from PySide6.QtCore import Qt
+
+from review_helpers import PYTHON, make_result
+from fapreview.app.adapters.store import StoreAdapter
+from fapreview.review.rights import grant
+from fapreview.review.store import Store
+
+
+@pytest.fixture
+def panel(pg):
+    """A server database with 3 candidates x 2 samples, reviewers anna and bob: (admin URL,
+    role -> URL)."""
+    name = pg.new_database()
+    admin = pg.url(name)
+    with Store.open(admin) as store:
+        store.add_result(make_result(candidates=3, samples=2), "lead")
+    for role in ("anna", "bob"):
+        grant(admin, role)
+    yield admin, {role: pg.url(name, role) for role in ("anna", "bob")}
+    pg.server.drop_database(name)
+
+
+def _history(admin: str) -> list[tuple[str, str, str | None, str | None]]:
+    with Store.open(admin) as store:
+        return [(v.reviewer, str(v.target), v.verdict, v.uuid) for v in store.history()]
+
+
+def test_a_server_opens_in_the_background_as_its_role(qtbot, make_window, panel, errors):
+    admin, urls = panel
+    window = make_window(None, None)
+    window.open_database(urls["anna"])
+    assert window.store_status.connecting == urls["anna"]
+    assert f"connecting to {urls['anna']}..." in window.windowTitle()
+    assert window.store_status.label.text() == f"connecting to {urls['anna']}..."
+    qtbot.waitUntil(lambda: window.controller.store is not None, timeout=10000)
+    assert window.windowTitle() == f"fapreview review — anna — {urls['anna']}"
+    assert window.controller.reviewer == "anna" and window.store_status.label.text() == ""
+    assert len(window.controller.items) == 3 and errors.messages == []
+    window.approve()
+    assert _history(admin)[0][:3] == ("anna", "1/0", "approve")
+
+
+def test_an_unreachable_server_is_a_message_and_the_window_stays(qtbot, make_window, pg, errors):
+    window = make_window(None, None, reviewer="anna")
+    window.open_database(pg.url("no_such_database"))
+    qtbot.waitUntil(lambda: bool(errors.messages), timeout=10000)
+    assert "there is no database no_such_database on the review server" in errors.messages[0]
+    assert window.controller.store is None and window.store_status.connecting is None
+    assert "no database" in window.windowTitle()
+
+
+_WRITER = r"""
+import sys, time
+from fapreview.review.store import Store
+with Store.open(sys.argv[1]) as store:
+    store.record_verdict("bob", "2", "reject")
+    print(time.monotonic(), flush=True)
+"""
+
+
+def test_a_verdict_from_another_process_shows_within_a_second(qtbot, make_window, panel):
+    admin, urls = panel
+    window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
+    c = window.controller
+    assert c.status((2, None)).status == "pending"
+    done = subprocess.run([PYTHON, "-c", _WRITER, urls["bob"]], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    committed = float(done.stdout)
+    qtbot.waitUntil(lambda: c.status((2, None)).status == "rejected", timeout=1000)
+    assert time.monotonic() - committed < 1.5  # the wait above began after the commit
+    item = window.list.tree.topLevelItem(1)
+    assert item.text(2) == "rejected" and c.status((2, None)).mine is None
+    window.controller.store.close()
+
+
+def test_the_server_going_away_loses_and_duplicates_nothing(qtbot, make_window, panel, pg,
+                                                            errors):
+    admin, urls = panel
+    window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
+    c = window.controller
+    window.approve()  # 1/0, stored at once
+    pg.server.stop("immediate")
+    try:
+        window.reject()  # 1/1: the server is gone
+        assert c.link.down is not None and len(c.outbox) == 1
+        window.store_status.show()
+        qtbot.waitUntil(lambda: bool(errors.messages))
+        assert "cannot reach the review server" in errors.messages[0]
+        assert "kept and sent when it is back" in errors.messages[0]
+        assert errors.box is not None and not errors.box.isModal()  # a message, not a halt
+        label = window.store_status.label.text()
+        assert "out of reach since" in label and "1 verdict kept" in label
+        qtbot.keyClick(window.face, Qt.Key.Key_Right)  # still usable: moving, judging
+        window.skip()
+        assert len(c.outbox) == 2 and c.status((2, 0)).mine == "skip"
+        window.close()  # refused once: verdicts are waiting
+        assert window.isVisible()
+        qtbot.waitUntil(lambda: "have not reached the review store yet" in errors.messages[-1])
+    finally:
+        pg.server.start()
+    qtbot.waitUntil(lambda: c.link.down is None and not c.outbox, timeout=10000)
+    qtbot.waitUntil(lambda: window.store_status.label.text() == "", timeout=2000)
+    history = _history(admin)
+    assert [h[:3] for h in history] == [("anna", "1/0", "approve"), ("anna", "1/1", "reject"),
+                                        ("anna", "2/0", "skip")]
+    assert len({h[3] for h in history}) == 3  # one UUID per act, each stored once
+    assert (c.status((1, 1)).mine, c.status((1, 1)).status) == ("reject", "rejected")
+    assert (c.status((2, 0)).mine, c.status((2, 0)).status) == ("skip", "pending")
+    window.controller.store.close()
+
+
+def test_a_verdict_the_servers_rights_refuse_is_shown_not_retried(qtbot, make_window, panel,
+                                                                  errors):
+    admin, urls = panel
+    window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
+    window.controller.reviewer = "bob"  # as if anna typed another reviewer's name
+    with errors.reporting():
+        window.approve()
+    qtbot.waitUntil(lambda: bool(errors.messages))
+    assert "a reviewer may record verdicts only under their own name (anna)" in errors.messages[0]
+    assert not window.controller.outbox and window.controller.link.down is None
+    window.store_status.tick()
+    assert _history(admin) == []
+    window.controller.store.close()
