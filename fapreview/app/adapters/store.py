@@ -57,17 +57,9 @@ class StoreAdapter:
         """Whether ``target`` names a server (opening one may wait for the network)."""
         return is_url(target)
 
-    @property
-    def path(self) -> Path | None:
-        return self.store.path
-
-    @property
-    def location(self) -> str:
-        return self.store.location
-
-    @property
-    def role(self) -> str | None:
-        return self.store.role
+    path = property(lambda self: self.store.path, doc="The SQLite file (None on a server).")
+    location = property(lambda self: self.store.location, doc="A file's path or a server's URL.")
+    role = property(lambda self: self.store.role, doc="The server role (None for a file).")
 
     @reaches
     def reviewers(self) -> list[str]:

@@ -10,16 +10,18 @@ from __future__ import annotations
 
 from bisect import insort
 from collections import OrderedDict
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
-from ...core.rules import TraceEntry
-from .ports import CandidateItem, CandidateSummary, SampleRef
+from .ports import CandidateItem, CandidateSummary
 
 #: How many candidates' details stay in memory (a compare grid's worth many times over).
 CAPACITY = 512
 
 Fetch = Callable[[Sequence[Any]], list[CandidateItem]]
+#: What an entry answers from its summary, and what from its details.
+_SUMMARY = frozenset(("id", "request_label", "key", "label", "samples"))
+_DETAIL = frozenset(("faps", "trace", "pair", "parents"))
 
 
 class CandidateEntry:
@@ -38,46 +40,19 @@ class CandidateEntry:
     def __lt__(self, other: CandidateEntry) -> bool:  # id order, for insort
         return self.summary.id < other.summary.id
 
-    @property
-    def id(self) -> Any:
-        return self.summary.id
-
-    @property
-    def request_label(self) -> str:
-        return self.summary.request_label
-
-    @property
-    def key(self) -> str:
-        return self.summary.key
-
-    @property
-    def label(self) -> str:
-        return self.summary.label
-
-    @property
-    def samples(self) -> tuple[SampleRef, ...]:
-        return self.summary.samples
+    def __getattr__(self, name: str) -> Any:
+        """``id``, ``request_label``, ``key``, ``label``, ``samples`` from the summary;
+        ``faps``, ``trace``, ``pair``, ``parents`` from the details (:attr:`detail`)."""
+        if name in _SUMMARY:
+            return getattr(self.summary, name)
+        if name in _DETAIL:
+            return getattr(self.detail, name)
+        raise AttributeError(f"a candidate entry has no {name!r}")
 
     @property
     def detail(self) -> CandidateItem:
         """Profile, trace and sample values, from the store the first time."""
         return self._catalog.detail(self.summary.id)
-
-    @property
-    def faps(self) -> Mapping[int, tuple[int, int]]:
-        return self.detail.faps
-
-    @property
-    def trace(self) -> Mapping[int, TraceEntry]:
-        return self.detail.trace
-
-    @property
-    def pair(self) -> tuple[str, ...]:
-        return self.detail.pair
-
-    @property
-    def parents(self) -> tuple[str, ...]:
-        return self.detail.parents
 
 
 class Catalog:

@@ -304,7 +304,8 @@ class MainWindow(QMainWindow):
         now = self.controller.current_target
         if in_grid and now is not None and now[0] != target[0]:
             self.controller.go_to(target)  # the grid stays on its candidate
-        self.status.showMessage(f"{verdict} stored for {target[0]}"
+        done = "kept, for when the store is back," if self.controller.outbox else "stored"
+        self.status.showMessage(f"{verdict} {done} for {target[0]}"
                                 + (f"/{target[1]}" if target[1] is not None else ""), 4000)
 
     def reload(self) -> None:
