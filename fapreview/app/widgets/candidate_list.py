@@ -54,7 +54,7 @@ class CandidateList(QWidget):
         c = self.controller
         name = self.filter.currentText()
         self.tree.setUpdatesEnabled(False)
-        self.tree.clear()
+        self.tree.invisibleRootItem().takeChildren()  # clear() takes seconds on 50,000 rows
         self._items = {}
         shown = 0
         for cand in c.items:

@@ -135,3 +135,26 @@ def test_a_verdict_the_servers_rights_refuse_is_shown_not_retried(qtbot, make_wi
     window.store_status.tick()
     assert _history(admin) == []
     window.controller.store.close()
+
+
+@pytest.mark.parametrize("how", ["--db", "FAPREVIEW_DB"])
+def test_the_app_starts_on_a_server_url(qtbot, panel, errors, lexicon, library, monkeypatch, how):
+    """fapreview-app --db URL (or $FAPREVIEW_DB=URL): the window is up at once, connecting; the
+    reviewer is the role, with no dialog."""
+    from fapreview.app.main import _make_window, build_parser
+
+    admin, urls = panel
+    argv = ["--no-render"]
+    if how == "--db":
+        argv += ["--db", urls["bob"]]
+    else:
+        monkeypatch.setenv("FAPREVIEW_DB", urls["bob"])
+    window = _make_window(build_parser().parse_args(argv), (lexicon, library), None, errors)
+    try:
+        assert window.isVisible() and window.store_status.connecting == urls["bob"]
+        qtbot.waitUntil(lambda: window.controller.store is not None, timeout=10000)
+        assert window.controller.reviewer == "bob" and "reviewer" not in window.dialogs
+        assert window.windowTitle() == f"fapreview review — bob — {urls['bob']}"
+    finally:
+        window.close()
+        window.controller.close()
