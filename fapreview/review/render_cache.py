@@ -7,7 +7,7 @@ from __future__ import annotations
 from .db import utc_now
 from .engine.base import Tx
 from .errors import StoreError, UnknownTargetError
-from .records import Target
+from .records import MAX_ID, Target, check_id
 from .verdicts import resolve
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -16,6 +16,7 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 def sample_id(tx: Tx, sample: Target | str | int) -> int:
     """The row id of a sample named by its row id (an int) or as a target (``12/0``)."""
     if isinstance(sample, int) and not isinstance(sample, bool):
+        check_id(sample, "sample with id")
         if tx.execute("SELECT 1 FROM samples WHERE id = ?", (sample,)).fetchone() is None:
             raise UnknownTargetError(f"there is no sample with id {sample} in {tx.location}")
         return sample
@@ -31,7 +32,7 @@ def store(tx: Tx, sample: int, view: str, size: tuple[int, int], head: str,
           png: bytes) -> None:
     if not png.startswith(PNG_MAGIC):
         raise StoreError("the render cache holds PNG images only")
-    width, height = (int(v) for v in size)
+    width, height = _size(size)
     tx.execute(
         "INSERT INTO renders (sample_id, view, width, height, head, png, created)"
         " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (sample_id, view, width, height, head)"
@@ -42,13 +43,22 @@ def store(tx: Tx, sample: int, view: str, size: tuple[int, int], head: str,
 
 def load(tx: Tx, sample: int, view: str, size: tuple[int, int],
          head: str) -> bytes | None:
-    width, height = (int(v) for v in size)
+    width, height = _size(size)
     row = tx.execute(
         "SELECT png FROM renders WHERE sample_id = ? AND view = ? AND width = ?"
         " AND height = ? AND head = ?",
         (sample, view, width, height, head),
     ).fetchone()
     return None if row is None else bytes(row[0])
+
+
+def _size(size: tuple[int, int]) -> tuple[int, int]:
+    """A render's (width, height) in pixels, as the table can hold them."""
+    width, height = (int(v) for v in size)
+    if not (0 < width <= MAX_ID and 0 < height <= MAX_ID):
+        raise StoreError(f"a render size is whole numbers of pixels from 1 to {MAX_ID}, not "
+                         f"{width} x {height}")
+    return width, height
 
 
 def clear(tx: Tx) -> int:

@@ -292,3 +292,17 @@ def test_a_backup_names_its_target_not_a_hidden_file(capsys, db, tmp_path) -> No
     finally:
         subprocess.run(["umount", str(ro)], check=False)
     assert not (tmp_path / "missing").exists() and list(ro.iterdir()) == []
+
+
+def test_a_render_cache_key_past_64_bits_is_one_refusal(store) -> None:
+    """The same class through the API: a sample row id or a size no table can hold."""
+    from fapreview.review.errors import StoreError, UnknownTargetError
+    store.add_result(make_result(candidates=1, samples=1), "anna")
+    png = b"\x89PNG\r\n\x1a\n" + b"0" * 8
+    for sample, size, error, message in (
+            (2**64, (16, 16), UnknownTargetError, "ids are whole numbers from 0 to"),
+            ("1/0", (2**64, 16), StoreError, "a render size is whole numbers of pixels from 1")):
+        with pytest.raises(error, match=message):
+            store.cache_render(sample, "front", size, "head", png)
+        with pytest.raises(error, match=message):
+            store.cached_render(sample, "front", size, "head")
