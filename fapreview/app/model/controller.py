@@ -22,8 +22,8 @@ from .catalog import Catalog, CandidateEntry
 from .fap_rows import FapRow, fap_rows
 from .link import Link
 from .outbox import Act, Outbox
-from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StoreOffline, StorePort, Target,
-                    TargetStatus, Verdict, View, sample_keys)
+from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
+                    Verdict, View, sample_keys)
 from .syncing import Syncing
 
 #: List filters: label -> predicate on (my verdict, overall status).
@@ -177,17 +177,6 @@ class ReviewController(Syncing):
             self.library = self.load_library()
         self._changed("library")
 
-    def candidate(self, candidate_id: Any) -> CandidateItem | None:
-        """The candidate's details (fetched from the store the first time); None when the
-        store does not hold it, or cannot be reached to say."""
-        if candidate_id not in self._by_id:
-            return None
-        try:
-            return self.catalog.detail(candidate_id)
-        except StoreOffline as err:
-            self.link.lost(err)
-            return None
-
     def _refresh_statuses_quiet(self) -> None:
         self._apply_changes()
 
@@ -274,8 +263,9 @@ class ReviewController(Syncing):
 
     def judge(self, verdict: Verdict, comment: str | None = None,
               target: Target | None = None) -> Target:
-        """Record a verdict (committed before this returns) on ``target`` or the current one;
-        when it was the current one, move on to the next."""
+        """Record a verdict on ``target`` or the current one: committed before this returns, or,
+        while the store is out of reach, kept with its UUID and sent once it is back (see
+        :mod:`.syncing`); when it was the current one, move on to the next."""
         store = self.require_store()
         if self.reviewer is None:
             raise FapreviewError("choose a reviewer first (File > Reviewer...)")
@@ -391,22 +381,6 @@ class ReviewController(Syncing):
         FAP table marks those FAPs and the header names the current candidate's."""
         self.cannot_show = dict(cannot_show)
         self._changed("head")
-
-    def cached_png(self, key: RenderKey, head: str) -> bytes | None:
-        if self.store is None or self.link.down is not None:
-            return None
-        try:
-            return self.store.cached_png(key, head)
-        except StoreOffline as err:
-            self.link.lost(err)
-            return None
-
-    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
-        if self.store is not None and self.link.down is None:
-            try:
-                self.store.cache_png(key, head, png)
-            except StoreOffline as err:
-                self.link.lost(err)
 
     def describe_current(self) -> str:
         """A line above the render: which candidate and sample, and its status."""

@@ -14,7 +14,8 @@ from typing import Any
 
 from ...core.errors import FapreviewError
 from .outbox import Act
-from .ports import StoreOffline, StorePort, Target, TargetStatus, sample_keys
+from .ports import (CandidateItem, RenderKey, StoreOffline, StorePort, Target, TargetStatus,
+                    sample_keys)
 
 class Syncing:
     """Refreshing, sending and reconnecting (see the module's docstring)."""
@@ -158,7 +159,34 @@ class Syncing:
         out, self.notices = self.notices, []
         return out
 
-    # -- details on demand ----------------------------------------------------------------------
+    # -- details on demand, and the render cache ------------------------------------------------
+
+    def candidate(self, candidate_id: Any) -> CandidateItem | None:
+        """The candidate's details (fetched from the store the first time); None when the
+        store does not hold it, or cannot be reached to say."""
+        if candidate_id not in self._by_id:
+            return None
+        try:
+            return self.catalog.detail(candidate_id)
+        except StoreOffline as err:
+            self.link.lost(err)
+            return None
+
+    def cached_png(self, key: RenderKey, head: str) -> bytes | None:
+        if self.store is None or self.link.down is not None:
+            return None
+        try:
+            return self.store.cached_png(key, head)
+        except StoreOffline as err:
+            self.link.lost(err)
+            return None
+
+    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
+        if self.store is not None and self.link.down is None:
+            try:
+                self.store.cache_png(key, head, png)
+            except StoreOffline as err:
+                self.link.lost(err)
 
     def prefetch(self, ids: Iterable[Any]) -> None:
         """Fetch the details of these candidates in one call while the store answers."""
