@@ -11,6 +11,8 @@ import time
 
 import pytest
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QDialogButtonBox
 
 from review_helpers import PYTHON, make_result
 from fapreview.app.adapters.store import StoreAdapter
@@ -40,7 +42,11 @@ def _history(admin: str) -> list[tuple[str, str, str | None, str | None]]:
 def test_a_server_opens_in_the_background_as_its_role(qtbot, make_window, panel, errors):
     admin, urls = panel
     window = make_window(None, None)
-    window.open_database(urls["anna"])
+    window.findChild(QAction, "action_open_database").trigger()  # File > Open database...
+    dialog = window.dialogs["open"]
+    assert not dialog.buttons.button(QDialogButtonBox.StandardButton.Open).isEnabled()
+    dialog.target.setText(f"  {urls['anna']} ")
+    dialog.accept()
     assert window.store_status.connecting == urls["anna"]
     assert f"connecting to {urls['anna']}..." in window.windowTitle()
     assert window.store_status.label.text() == f"connecting to {urls['anna']}..."
