@@ -67,7 +67,7 @@ def cmd_check(args: argparse.Namespace) -> int:
             print(f"  {problem}")
         if len(report.problems) > 20:
             print(f"  ... and {len(report.problems) - 20} more")
-        if store.engine == "sqlite":
+        if report.damaged and store.engine == "sqlite":
             print(f"what to do: {advice(report.location)}")
         return 1
     print(f"integrity: ok; {counts}")

@@ -25,6 +25,7 @@ def report(db: Engine, tables: tuple[str, ...]) -> CheckReport:
     foreign keys, the derived tallies against the log, schema version, row counts, and notes on
     what is odd but kept (reviewers whose names differ only by case)."""
     problems = db.integrity_problems()
+    damaged = bool(problems)
     derived = _part(lambda: db.read(verdicts.derived_problems, doing="checking"),
                     "the tallies cannot be compared with the verdict log", problems)
     problems += derived or []
@@ -39,7 +40,8 @@ def report(db: Engine, tables: tuple[str, ...]) -> CheckReport:
                   "the reviewers cannot be read", problems) or []
     version = _part(lambda: db.schema_version, "the schema version cannot be read", problems)
     return CheckReport(db.location, -1 if version is None else version, LATEST_VERSION,
-                       tuple(problems), MappingProxyType(counts), tuple(notes))
+                       tuple(problems), MappingProxyType(counts), tuple(notes),
+                       damaged or len(problems) > len(derived or []))
 
 
 def _part(run: Callable[[], T], what: str, problems: list[str]) -> T | None:

@@ -204,6 +204,9 @@ class CheckReport:
     counts: Mapping[str, int] = field(default_factory=dict)
     #: What is odd but not wrong (kept as stored): reviewers whose names differ only by case.
     notes: tuple[str, ...] = ()
+    #: Whether the engine found the database itself damaged (SQLite's integrity or foreign key
+    #: check), rather than only the tallies out of step with the log.
+    damaged: bool = False
 
     @property
     def ok(self) -> bool:
