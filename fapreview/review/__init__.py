@@ -12,9 +12,11 @@ The app and the command line use only this API (no SQL outside the package)::
         rows = store.candidates(status="approved", policy="majority")
         detail = store.candidate(12)                 # detail.candidate is the core's Candidate
         version = store.data_version()               # changes when another machine commits
+        changed = store.statuses_since(mark, "anna") # only what changed since the last look
         export(store, "out", policy="majority", animated=False)
 """
 
+from .changes import ChangeMark, StatusChanges
 from .db import default_db_path, default_target
 from .engine.location import is_url
 from .errors import (ExportError, NotAStoreError, ReadOnlyStoreError, SchemaTooNewError, StoreError,
@@ -26,7 +28,8 @@ from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Targ
 from .store import Store
 
 __all__ = [
-    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "Majority",
+    "AtLeast", "CandidateDetail", "CandidateRow", "ChangeMark", "ExportError", "ExportReport",
+    "Majority", "StatusChanges",
     "NotAStoreError", "Policy", "ReadOnlyStoreError", "RequestRow", "SampleRow", "SchemaTooNewError",
     "Store", "StoreError", "StoreRightsError", "StoreUnavailableError", "Tally", "Target",
     "TargetStatus", "Unanimous", "VerdictRow", "build_export", "default_db_path", "default_target",

@@ -9,8 +9,7 @@ from contextlib import contextmanager
 from functools import wraps
 from typing import Any, TypeVar
 
-from ...review import CandidateDetail, CandidateRow, StoreUnavailableError
-from ...review.changes import StatusChanges
+from ...review import CandidateDetail, CandidateRow, StatusChanges, StoreUnavailableError
 from ..model.ports import (CandidateItem, CandidateSummary, SampleItem, SampleRef, StatusDelta,
                            StoreOffline, TargetStatus)
 

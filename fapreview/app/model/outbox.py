@@ -12,7 +12,6 @@ rights, a target that does not exist) is not retried: it is dropped and its refu
 from __future__ import annotations
 
 import uuid as uuids
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -87,7 +86,7 @@ class Outbox:
                 return None
         return None
 
-    def flush(self, store: StorePort, on_stored: Callable[[Act, Any], None] | None = None) -> Sent:
+    def flush(self, store: StorePort) -> Sent:
         """Send the kept acts in order until one cannot reach the store."""
         done = Sent()
         while self.acts:
@@ -101,7 +100,5 @@ class Outbox:
                 done.refused.append((act, str(err)))
             else:
                 done.stored.append((act, answer))
-                if on_stored is not None:
-                    on_stored(act, answer)
             self.acts.pop(0)
         return done
