@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 from ..core.errors import FapreviewError
 from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Result, generate
 from ..core.lexicon import Lexicon, load_lexicon
 from ..core.library import Library, load_library
 from ..core.players import PLAYERS, TARGETS
+from ..core.values import range_warnings
 
 #: The flags that give each remedy a core error names (``FapreviewError.remedies``): the core's
 #: messages name no flag, since the app shows them too.
@@ -127,3 +129,11 @@ def result_from_args(args: argparse.Namespace) -> Result:
     """Generate what the arguments ask for."""
     lexicon, library = sources_from_args(args)
     return generate(request_from_args(args), lexicon, library)
+
+
+def print_range_warnings(result: Result) -> None:
+    """On stderr, each candidate's ranges far outside their FAP's practical range: legal, but the
+    face will look broken (``generate`` and ``review add`` alike)."""
+    for c in result.candidates:
+        for warning in range_warnings(c.faps):
+            print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)

@@ -21,9 +21,8 @@ from ..core.library import load_library
 from ..core.names import ascii_token, sample_stem
 from ..core.players import PLAYERS, filled_by_xface
 from ..core.reproduce import table2_report
-from ..core.values import range_warnings
 from .common import (add_animation_options, add_player_option, add_request_options,
-                     add_source_options, result_from_args, sources_from_args)
+                     add_source_options, print_range_warnings, result_from_args, sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -140,9 +139,7 @@ def write_outputs(files: dict[str, str], out: Path) -> None:
 def cmd_generate(args: argparse.Namespace) -> int:
     result = result_from_args(args)
     files = output_files(result, args) if args.out else {}
-    for c in result.candidates:
-        for warning in range_warnings(c.faps):
-            print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)
+    print_range_warnings(result)
     if args.json:
         print(dumps(jsonio.result_to_dict(result)), end="")
     else:

@@ -14,9 +14,11 @@ The app and the command line use only this API (no SQL outside the package)::
         row = store.add_revision("anna", "12/1", correction, samples=4)  # a new candidate
         chain = store.lineage(row.id)                # the rules' candidate, then each revision
         version = store.data_version()               # changes when another machine commits
+        changed = store.statuses_since(mark, "anna") # only what changed since the last look
         export(store, "out", policy="majority", animated=False)
 """
 
+from .changes import ChangeMark, StatusChanges
 from .db import default_db_path, default_target
 from .engine.location import is_url
 from .errors import (ExportError, NotAStoreError, ReadOnlyStoreError, SchemaTooNewError, StoreError,
@@ -28,8 +30,8 @@ from .records import (CandidateDetail, CandidateRow, LineageRow, ProfileRevision
 from .store import Store
 
 __all__ = [
-    "AtLeast", "CandidateDetail", "CandidateRow", "ExportError", "ExportReport", "LineageRow",
-    "Majority", "ProfileRevisionRow",
+    "AtLeast", "CandidateDetail", "CandidateRow", "ChangeMark", "ExportError", "ExportReport",
+    "LineageRow", "Majority", "ProfileRevisionRow", "StatusChanges",
     "NotAStoreError", "Policy", "ReadOnlyStoreError", "RequestRow", "SampleRow", "SchemaTooNewError",
     "Store", "StoreError", "StoreRightsError", "StoreUnavailableError", "Tally", "Target",
     "TargetStatus", "Unanimous", "VerdictRow", "build_export", "default_db_path", "default_target",

@@ -13,14 +13,16 @@ from typing import Any
 from ...core.correction import Correction
 from ...core.generate import Result
 from ...core.profile import Profile
-from ...review import ExportError, Store, build_export, export, parse_policy
+from ...review import (ExportError, Store, build_export, default_target, export, is_url,
+                       parse_policy)
 from ...review import Target as StoreTarget
 from ...review.comments import comments_of
 from ...review.errors import DuplicateRequestError
 from ...review.status_reasons import readings
-from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, CommentItem,
-                           ExportSummary, LineageStep, RenderKey, SampleItem, Target, TargetStatus,
-                           Undone, Verdict)
+from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, CandidateSummary,
+                           CommentItem, ExportSummary, LineageStep, RenderKey, StatusDelta, Target,
+                           TargetStatus, Undone, Verdict)
+from .store_rows import delta, item, reaches, reaching, summary
 
 def _store_target(target: Target) -> StoreTarget:
     return StoreTarget(int(target[0]), None if target[1] is None else int(target[1]))
@@ -41,18 +43,34 @@ class StoreAdapter:
     @classmethod
     def open(cls, path: str | os.PathLike[str] | None,
              patience: float = INTERACTIVE_PATIENCE) -> StoreAdapter:
-        return cls(Store.open(path, patience=patience))
+        """Open a file or a server (a ``postgresql://`` URL); a server out of reach raises
+        :class:`~..model.ports.StoreOffline`."""
+        with reaching():
+            return cls(Store.open(path, patience=patience))
 
-    @property
-    def path(self) -> Path:
-        return self.store.path
+    @staticmethod
+    def default_target() -> str | Path:
+        """What opens without ``--db``: ``$FAPREVIEW_DB`` (a path or a URL), else the file."""
+        return default_target()
 
+    @staticmethod
+    def is_server(target: str) -> bool:
+        """Whether ``target`` names a server (opening one may wait for the network)."""
+        return is_url(target)
+
+    path = property(lambda self: self.store.path, doc="The SQLite file (None on a server).")
+    location = property(lambda self: self.store.location, doc="A file's path or a server's URL.")
+    role = property(lambda self: self.store.role, doc="The server role (None for a file).")
+
+    @reaches
     def reviewers(self) -> list[str]:
         return self.store.reviewers()
 
-    def ensure_reviewer(self, name: str) -> None:
-        self.store.ensure_reviewer(name)
+    @reaches
+    def ensure_reviewer(self, name: str) -> str:
+        return self.store.ensure_reviewer(name)
 
+    @reaches
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
         try:
             request_id = self.store.add_result_once(result, reviewer)
@@ -61,34 +79,41 @@ class StoreAdapter:
             raise AlreadyStoredError(str(err), stored) from None
         return [row.id for row in self.store.candidates(request_id=request_id)]
 
-    def candidates(self) -> list[CandidateItem]:
-        items = []
-        for d in self.store.candidate_details(policy=None):
-            samples = tuple(SampleItem(s.index, s.index, s.sample.seed, s.sample.values)
-                            for s in d.samples)
-            parents = d.candidate.profile.provenance.get("from") or ()
-            items.append(CandidateItem(d.row.id, d.row.label, d.row.key, d.candidate.faps,
-                                       d.candidate.trace, samples, tuple(d.candidate.pair),
-                                       tuple(str(p) for p in parents)))
-        return items
+    @reaches
+    def candidates(self) -> list[CandidateSummary]:
+        found = self.store.statuses_since(None)
+        return [summary(r, found.seeds.get(r.id, ())) for r in found.rows]
 
+    @reaches
+    def candidate_items(self, ids: Any) -> list[CandidateItem]:
+        return [item(d) for d in self.store.candidate_details([int(i) for i in ids])]
+
+    @reaches
+    def changes(self, reviewer: str | None, mark: Any) -> StatusDelta:
+        return delta(self.store.statuses_since(mark, reviewer))
+
+    @reaches
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:
         return {(t.candidate_id, t.sample_index): TargetStatus(st.mine, st.status)
                 for t, st in self.store.statuses(reviewer).items()}
 
+    @reaches
     def data_version(self) -> int:
         return self.store.data_version()
 
+    @reaches
+    def ping(self) -> None:
+        self.store.reviewers()
+
+    @reaches
     def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
-               seconds: float | None) -> None:
-        self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds)
+               seconds: float | None, uuid: str | None = None) -> None:
+        self.store.record_verdict(reviewer, _store_target(target), verdict, comment, seconds,
+                                  uuid=uuid)
 
-    def undo(self, reviewer: str) -> Target | None:
-        undone = self.undo_last(reviewer)
-        return None if undone is None else undone.target
-
-    def undo_last(self, reviewer: str) -> Undone | None:
-        row = self.store.undo(reviewer)
+    @reaches
+    def undo_last(self, reviewer: str, uuid: str | None = None) -> Undone | None:
+        row = self.store.undo(reviewer, uuid=uuid)
         if row is None:
             return None
         before = next((v for v in self.store.history(row.target, reviewer) if v.id == row.undoes),
@@ -96,6 +121,7 @@ class StoreAdapter:
         return Undone((row.target.candidate_id, row.target.sample_index),
                       None if before is None else before.comment)
 
+    @reaches
     def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
         cid = int(candidate_id)
         history = self.store.history(cid)
@@ -105,34 +131,41 @@ class StoreAdapter:
         return CandidateNotes({(t.candidate_id, t.sample_index): r for t, r in reasons.items()},
                               comments)
 
+    @reaches
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":
             return None
         return self.store.cached_render(_store_target(key.sample_id), key.view,
                                         (key.size, key.size), head)
 
+    @reaches
     def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
         if key.sample_id is None or key.mode != "plain":
             return
         self.store.cache_render(_store_target(key.sample_id), key.view, (key.size, key.size),
                                 head, png)
 
+    @reaches
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:
         return self.store.add_revision(reviewer, _store_target(target), correction,
                                        samples=samples, seed=seed, sigma_divisor=sigma_divisor).id
 
+    @reaches
     def lineage(self, candidate_id: Any) -> list[LineageStep]:
         return [LineageStep(s.candidate_id, s.parent_id, s.reviewer,
                             s.created if s.is_revision else None, s.reason, s.changes)
                 for s in self.store.lineage(int(candidate_id))]
 
+    @reaches
     def correct_archetype(self, reviewer: str, profile: Profile, correction: Correction) -> str:
         return self.store.correct_archetype(reviewer, profile, correction).name
 
+    @reaches
     def corrected_profiles(self) -> list[Profile]:
         return [row.profile for row in self.store.corrected_profiles()]
 
+    @reaches
     def export_preview(self, policy: str, animated: bool,
                        player: str = "generic") -> ExportSummary:
         try:
@@ -148,6 +181,7 @@ class StoreAdapter:
                              f"({'animated' if animated else 'static'}, for {player}), "
                              "profiles.json (loads back as a profile library) and summary.csv")
 
+    @reaches
     def export(self, out_dir: Path, policy: str, animated: bool,
                player: str = "generic") -> ExportSummary:
         report = export(self.store, out_dir, policy, animated,

@@ -19,10 +19,15 @@ from ...core.lexicon import Lexicon
 from ...core.library import Library
 from ...core.players import PLAYERS, Player, filled_by_xface, shown_by
 from ...core.profile import centre_value
+from .catalog import Catalog, CandidateEntry
 from .comments import CommentBook, history_text, latest_line
 from .fap_rows import FapRow, fap_rows
+from .link import Link
+from .outbox import Act, Outbox
 from .ports import (VIEWS, AlreadyStoredError, CandidateItem, CandidateNotes, RenderKey,
-                    SampleItem, StorePort, Target, TargetStatus, Verdict, View, sample_keys)
+                    SampleItem, StoreOffline, StorePort, Target, TargetStatus, Verdict, View,
+                    sample_keys)
+from .syncing import Syncing
 
 #: List filters: label -> predicate on (my verdict, overall status).
 FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
@@ -37,6 +42,8 @@ FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
 
 #: Size in pixels of the review's large render (the compare grid asks for its own sizes).
 MAIN_SIZE = 512
+#: Time on one sample beyond which it is not recorded as time spent (the store takes up to a day).
+MAX_SECONDS = 86_400.0
 
 
 class NoStoreError(FapreviewError):
@@ -46,7 +53,7 @@ class NoStoreError(FapreviewError):
         super().__init__("no review database is open: use File > Open database...")
 
 
-class ReviewController:
+class ReviewController(Syncing):
     """One reviewer's review session over one store.
 
     The controller owns the store it is given: switching databases closes the one it replaces and
@@ -54,7 +61,8 @@ class ReviewController:
     controller (:meth:`cached_png`), so that one call switches everything.
 
     Listeners get a set of what changed: ``items``, ``statuses``, ``position``, ``display``
-    (view, heat map, neutral), ``head`` (what the head cannot show), ``library``."""
+    (view, heat map, neutral), ``head`` (what the head cannot show), ``library``, ``connection``
+    (the store went out of reach, or came back: :meth:`connection_text`)."""
 
     def __init__(self, lexicon: Lexicon, library: Library, store: StorePort | None = None,
                  reviewer: str | None = None, *, clock: Callable[[], float] = time.monotonic,
@@ -67,7 +75,8 @@ class ReviewController:
         self.clock = clock
         self.main_size = MAIN_SIZE
         self.ahead = ahead
-        self.items: list[CandidateItem] = []
+        self.catalog = Catalog()
+        self.items: list[CandidateEntry] = self.catalog.entries
         self.targets: list[Target] = []
         self.statuses: dict[Target, TargetStatus] = {}
         self.position: int | None = None
@@ -81,8 +90,14 @@ class ReviewController:
         self._notes: dict[Any, CandidateNotes] = {}  # read once per candidate shown
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
-        self._by_id: dict[Any, CandidateItem] = {}
+        self._by_id: dict[Any, CandidateEntry] = self.catalog.by_id
         self._seen_version: int | None = None  # the store's data_version when last synced
+        self._mark: Any = None  # the store's mark of what the statuses were read up to
+        #: The targets whose status the latest "statuses" change touched (None: any of them).
+        self.touched: set[Target] | None = None
+        self.outbox = Outbox()  # acts not acknowledged by the store yet
+        self.link = Link()
+        self.notices: list[tuple[str, str]] = []  # what the window says once (take_notices)
         if store is not None:
             self.reload()
 
@@ -92,6 +107,8 @@ class ReviewController:
         self._listeners.append(fn)
 
     def _changed(self, *what: str) -> None:
+        if "position" in what:
+            self.prefetch_around()  # so that a store going away leaves the next ones at hand
         for fn in list(self._listeners):
             fn(set(what))
 
@@ -105,12 +122,17 @@ class ReviewController:
     def set_store(self, store: StorePort | None) -> None:
         """Switch databases: review and render cache move to ``store`` at once, and the store it
         replaces is closed (the controller owns what it is given)."""
+        if self.outbox and store is not self.store:
+            raise FapreviewError(f"{len(self.outbox)} verdict(s) have not reached the open "
+                                 "review yet (its store is out of reach): open another once they "
+                                 "are sent")
         old = self.store
         self.store = store
         self.position = None
         self._seen_version = None
+        self.link.up()
         if store is not None and self.reviewer is not None:
-            store.ensure_reviewer(self.reviewer)
+            self.reviewer = store.ensure_reviewer(self.reviewer) or self.reviewer
         self.reload()
         if self.load_library is not None:  # the corrected profiles of the database now open
             self.reload_library()
@@ -127,7 +149,7 @@ class ReviewController:
         if not name:
             raise FapreviewError("a reviewer needs a name: every verdict is recorded under it")
         if self.store is not None:
-            self.store.ensure_reviewer(name)
+            name = self.store.ensure_reviewer(name) or name
         self.reviewer = name
         self._refresh_statuses_quiet()
         if self.targets:  # a reviewer starts at their queue: the first target they have not judged
@@ -136,15 +158,19 @@ class ReviewController:
         self._changed("statuses", "position")
 
     def reload(self) -> None:
-        """Read every candidate and this reviewer's statuses again."""
+        """Read every candidate (as the list shows it) and this reviewer's statuses again."""
         current = self.current_target
         # Read the version first: a write that lands while we read is noticed next time.
         self._seen_version = self.store.data_version() if self.store is not None else None
-        self.items = self.store.candidates() if self.store is not None else []
-        self._by_id = {c.id: c for c in self.items}
+        delta = self.store.changes(self.reviewer, None) if self.store is not None else None
+        self.catalog.replace(delta.added if delta else (),
+                             self.store.candidate_items if self.store is not None else None)
+        self.items, self._by_id = self.catalog.entries, self.catalog.by_id
         self.targets = sample_keys(self.items)
         self.position = None
-        self._refresh_statuses_quiet()
+        self._mark = delta.mark if delta else None
+        self.statuses = dict(delta.statuses) if delta else {}
+        self.touched = None
         if current in self.targets:
             self.position = self.targets.index(current)
         elif self.targets:
@@ -152,34 +178,19 @@ class ReviewController:
         self._shown_since = self.clock()
         self._changed("items", "statuses", "position")
 
-    def sync(self) -> bool:
-        """Reload when another window or process has written to the database since we last
-        looked (new candidates, colleagues' verdicts); True when it did."""
-        if self.store is None:
-            return False
-        if self.store.data_version() == self._seen_version:
-            return False
-        self.reload()
-        if self.load_library is not None:  # a colleague may have corrected a library profile
-            self.reload_library()
-        return True
-
-    def reload_library(self) -> None:
+    def reload_library(self, *, only_if_changed: bool = False) -> None:
         """Read the archetype library again (after a profile of it was corrected, the corrected
         one is there too), when the controller was given a way to load it."""
         if self.load_library is not None:
-            self.library = self.load_library()
+            library = self.load_library()
+            if only_if_changed and library.digest == self.library.digest:
+                return  # the same profiles: nothing for the form and the editor to redo
+            self.library = library
         self._changed("library")
-
-    def candidate(self, candidate_id: Any) -> CandidateItem | None:
-        return self._by_id.get(candidate_id)
 
     def _refresh_statuses_quiet(self) -> None:
         self._notes.clear()
-        if self.store is None or self.reviewer is None:
-            self.statuses = {}
-        else:
-            self.statuses = self.store.statuses(self.reviewer)
+        self._apply_changes()
 
     def status(self, target: Target) -> TargetStatus:
         return self.statuses.get(target, TargetStatus())
@@ -204,6 +215,7 @@ class ReviewController:
             err.target = sample_keys(stored[:1])[0] if stored else None
             raise
         self.reload()
+        self.catalog.prefetch([i for i in ids if i in self._by_id])
         new = [self._by_id[i] for i in ids if i in self._by_id]
         if new:
             first = sample_keys(new[:1])[0]
@@ -221,18 +233,20 @@ class ReviewController:
     @property
     def current_candidate(self) -> CandidateItem | None:
         t = self.current_target
-        return None if t is None else self._by_id[t[0]]
+        return None if t is None else self.candidate(t[0])
 
     @property
     def current_sample(self) -> SampleItem | None:
         t = self.current_target
-        if t is None or t[1] is None:
+        cand = self.current_candidate
+        if t is None or t[1] is None or cand is None:
             return None
-        return next(s for s in self._by_id[t[0]].samples if s.id == t[1])
+        return next(s for s in cand.samples if s.id == t[1])
 
     def go_to(self, target: Target | None) -> None:
         if target is None or target not in self.targets:
             return
+        self.require_loaded(target[0])
         index = self.targets.index(target)
         if index != self.position:
             self.position = index
@@ -266,8 +280,9 @@ class ReviewController:
 
     def judge(self, verdict: Verdict, comment: str | None = None,
               target: Target | None = None) -> Target:
-        """Record a verdict (committed before this returns) on ``target`` or the current one;
-        when it was the current one, move on to the next."""
+        """Record a verdict on ``target`` or the current one: committed before this returns, or,
+        while the store is out of reach, kept with its UUID and sent once it is back (see
+        :mod:`.syncing`); when it was the current one, move on to the next."""
         store = self.require_store()
         if self.reviewer is None:
             raise FapreviewError("choose a reviewer first (File > Reviewer...)")
@@ -276,19 +291,20 @@ class ReviewController:
         if target is None:
             raise FapreviewError("nothing to judge yet: generate candidates for a word first")
         seconds = max(0.0, self.clock() - self._shown_since) if target == current else None
-        if seconds is not None and not math.isfinite(seconds):
-            seconds = None
+        if seconds is not None and not (math.isfinite(seconds) and seconds <= MAX_SECONDS):
+            seconds = None  # a clock jump, or a reviewer away for a day: not time spent judging
         typed = self.comments.take(target)  # the comment typed on this target, and no other
         comment = typed if comment is None else comment
+        act = Act("verdict", self.reviewer, target, verdict, (comment or "").strip() or None,
+                  seconds)
         try:
-            store.record(self.reviewer, target, verdict, (comment or "").strip() or None, seconds)
+            what = self.send(store, act)
         except BaseException:
             self.comments.give_back(target, typed)
             raise
-        self._refresh_statuses_quiet()
-        what = {"statuses"}
         if target == current and self.position is not None \
-                and self.position + 1 < len(self.targets):
+                and self.position + 1 < len(self.targets) \
+                and self.loaded(self.targets[self.position + 1][0]):
             self.position += 1
             self._shown_since = self.clock()
             what.add("position")
@@ -300,12 +316,11 @@ class ReviewController:
         store = self.require_store()
         if self.reviewer is None:
             return None
-        undone = store.undo_last(self.reviewer)
+        undone, what = self.send_undo(store)
         target = None if undone is None else undone.target
         if undone is not None:
             self.comments.give_back(undone.target, undone.comment)
-        self._refresh_statuses_quiet()
-        self._changed("statuses")
+        self._changed(*what)
         if target is not None:
             if target not in self.targets and (target[0], None) in self.targets:
                 target = (target[0], None)
@@ -346,7 +361,7 @@ class ReviewController:
     def sample_values(self, target: Target) -> Mapping[int, int]:
         """What a target looks like: its sample's values, or the range centres of a candidate
         without samples."""
-        cand = self._by_id[target[0]]
+        cand = self.catalog.detail(target[0])
         if target[1] is not None:
             return next(s for s in cand.samples if s.id == target[1]).values
         return {f: centre_value(r) for f, r in cand.faps.items()}
@@ -377,18 +392,20 @@ class ReviewController:
             keys.append(self.key_for(target))
             keys.append(self.neutral_key())
             assert self.position is not None
-            for i in range(self.position + 1, min(self.position + 1 + self.ahead,
-                                                   len(self.targets))):
-                keys.append(self.key_for(self.targets[i]))
+            ahead = self.targets[self.position + 1:self.position + 1 + self.ahead]
             if self.position > 0:
-                keys.append(self.key_for(self.targets[self.position - 1]))
+                ahead.append(self.targets[self.position - 1])
+            self.prefetch({t[0] for t in ahead})
+            keys.extend(self.key_for(t) for t in ahead if self.catalog.cached(t[0]))
         return list(dict.fromkeys(keys))
 
     def batch_keys(self, candidate_ids: list[Any]) -> list[RenderKey]:
         """Every sample of these candidates at the review size and view: the background batch
         after a generation."""
         items = [self._by_id[i] for i in candidate_ids if i in self._by_id]
-        return [self.key_for(t, heatmap=False) for t in sample_keys(items)]
+        self.prefetch([c.id for c in items])
+        return [self.key_for(t, heatmap=False) for t in sample_keys(items)
+                if self.catalog.cached(t[0])]
 
     def fap_rows(self) -> list[FapRow]:
         cand = self.current_candidate
@@ -401,13 +418,6 @@ class ReviewController:
         FAP table marks those FAPs and the header names the current candidate's."""
         self.cannot_show = dict(cannot_show)
         self._changed("head")
-
-    def cached_png(self, key: RenderKey, head: str) -> bytes | None:
-        return None if self.store is None else self.store.cached_png(key, head)
-
-    def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
-        if self.store is not None:
-            self.store.cache_png(key, head, png)
 
     def describe_current(self) -> str:
         """A line above the render: which candidate and sample, and its status."""
@@ -427,8 +437,14 @@ class ReviewController:
         store once per candidate until the statuses change (a verdict, an undo, a reload)."""
         if candidate_id not in self._notes:
             cand = self._by_id.get(candidate_id)
-            self._notes[candidate_id] = CandidateNotes() if self.store is None or cand is None \
-                else self.store.candidate_notes(candidate_id, [s.id for s in cand.samples])
+            if self.store is None or cand is None or self.link.down is not None:
+                return CandidateNotes()  # nothing to read them from now: read when it is back
+            try:
+                notes = self.store.candidate_notes(candidate_id, [s.id for s in cand.samples])
+            except StoreOffline as err:
+                self._went_away(err)
+                return CandidateNotes()
+            self._notes[candidate_id] = notes
         return self._notes[candidate_id]
 
     def status_reason(self, target: Target) -> str:

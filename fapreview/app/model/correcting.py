@@ -100,7 +100,7 @@ class Corrections:
     def lineage(self, candidate_id: Any) -> list[LineageStep]:
         """The chain from the rules' candidate to this one; empty when the store cannot say."""
         store = self.controller.store
-        if store is None:
+        if store is None or self.controller.link.down is not None:
             return []
         try:
             return list(store.lineage(candidate_id))

@@ -74,7 +74,7 @@ class CandidateList(QWidget):
         c = self.controller
         name = self.filter.currentText()
         self.tree.setUpdatesEnabled(False)
-        self.tree.clear()
+        self.tree.invisibleRootItem().takeChildren()  # clear() takes seconds on 50,000 rows
         self._items = {}
         shown = 0
         for cand in c.items:
@@ -103,6 +103,30 @@ class CandidateList(QWidget):
                 shown += kids or 1
         self.count.setText(f"{shown} shown")
         self.tree.setUpdatesEnabled(True)
+        self.follow()
+
+    def refresh_targets(self, targets: set[Target]) -> None:
+        """Show the new status of these targets (and of their candidates) in their rows only,
+        as long as the filter still shows just the same rows; otherwise rebuild."""
+        c = self.controller
+        name = self.filter.currentText()
+        tops: dict[Any, QTreeWidgetItem] = {}
+        for i in range(self.tree.topLevelItemCount()) if targets else ():
+            top = self.tree.topLevelItem(i)
+            tops[top.data(0, Qt.ItemDataRole.UserRole)[0]] = top
+        for cid, sid in targets:
+            entry = c.catalog.by_id.get(cid)
+            is_row = entry is not None and (sid is not None or not entry.samples)
+            if entry is None or is_row and ((cid, sid) in self._items) != c.visible((cid, sid), name):
+                self.refresh()  # a row appears or goes: the filter's rows change
+                return
+        for target in targets:
+            st = c.status(target)
+            item = self._items.get(target) if target[1] is not None else tops.get(target[0])
+            if item is not None:
+                item.setText(1, st.mine or "")
+                item.setText(2, st.status)
+                self._paint(item, st.status)
         self.follow()
 
     def _cand_status(self, cid: Any) -> str:
