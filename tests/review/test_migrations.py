@@ -63,8 +63,9 @@ def test_the_dialects_render_what_differs() -> None:
     assert POSTGRESQL.sql("a = ? AND b LIKE '5%'") == "a = %s AND b LIKE '5%%'"
     with pytest.raises(ValueError, match="append-only TABLE by COLUMN"):
         SQLITE.render("-- @append-only verdicts")
-    assert append_only_tables() == ("verdicts",)
-    assert append_only_tables(MIGRATIONS + (REVISIONS,)) == ("verdicts", "revisions")
+    # the first four migrations: later ones add append-only tables of their own (studies: 0006)
+    assert append_only_tables(MIGRATIONS[:4]) == ("verdicts",)
+    assert append_only_tables(MIGRATIONS[:4] + (REVISIONS,)) == ("verdicts", "revisions")
 
 
 def _add_revisions(target: str | Path) -> None:

@@ -6,8 +6,9 @@ dumped as SQL, and what list, show, history, the results and both exports gave f
     PYTHONPATH=/tmp/old python tests/review/data/schema3/make_fixture.py tests/review/data/schema3
 
 Not a test; ``test_stored_data.py`` reads what it wrote. Since schema 4 (verdict UUIDs) the two
-``profiles.json`` hashes are those of the same export with ``"schema": 4``, the one line an export
-read through a migrated file changes (checked: putting back 3 gives the hashes made then).
+``profiles.json`` hashes are those of the same export with the latest schema (``"schema": 6``
+since the studies), the one line an export read through a migrated file changes (checked:
+putting back 3, or 4, gives the hashes made then).
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path

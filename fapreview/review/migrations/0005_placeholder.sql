@@ -1,0 +1,3 @@
+-- Schema 5 is the revisions engineer's 0005_revisions.sql, on another branch. This placeholder
+-- only keeps the numbers without a gap in the branch that adds 0006_studies.sql: delete it when
+-- 0005_revisions.sql is merged (it changes nothing).
