@@ -11,9 +11,9 @@ import sys
 from collections.abc import Sequence
 
 from ..core.errors import FapreviewError
-from . import core_cmds, face_cmds, review_cmds
+from . import core_cmds, face_cmds, review_cmds, study_cmds
 
-MODULES = (core_cmds, face_cmds, review_cmds)
+MODULES = (core_cmds, face_cmds, review_cmds, study_cmds)
 
 
 def build_parser() -> argparse.ArgumentParser:

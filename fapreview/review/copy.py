@@ -28,7 +28,8 @@ from .engine.sqlite_file import place, remove_leftovers
 from .errors import ExportError, StoreError
 from .export import build_export
 from .policy import parse_policy
-from .store import TABLES, Store
+from .store import STUDY_COLUMNS, TABLES, Store
+from .study import rows as study_rows
 
 #: The columns of each table a copy carries (the derived tables are rebuilt by triggers).
 COLUMNS: Mapping[str, str] = MappingProxyType({
@@ -40,6 +41,7 @@ COLUMNS: Mapping[str, str] = MappingProxyType({
     "verdicts": "id, reviewer_id, candidate_id, sample_id, action, verdict, comment, seconds, created,"
                 " supersedes, undoes, uuid",
     "renders": "id, sample_id, view, width, height, head, png, created",
+    **STUDY_COLUMNS,
 })
 assert tuple(COLUMNS) == TABLES
 
@@ -55,12 +57,14 @@ class CopyReport:
 
 
 def review_digest(store: Store) -> str:
-    """SHA-256 of what the review says: every request's result, the verdict log and the export
-    under the default policy (or that nothing is approved), in canonical JSON and bytes."""
+    """SHA-256 of what the review says: every request's result, the verdict log, the studies
+    with their answers, and the export under the default policy (or that nothing is approved),
+    in canonical JSON and bytes."""
     digest = hashlib.sha256()
     for request_id in sorted({row.request_id for row in store.candidates()}):
         digest.update(dumps(result_to_dict(store.result(request_id)), None).encode())
     digest.update(dumps([asdict(v) for v in store.history()], None).encode())
+    digest.update(dumps(store.db.read(study_rows.everything), None).encode())  # studies, answers
     try:
         files = build_export(store, parse_policy(None)).contents
     except ExportError:
@@ -85,7 +89,8 @@ def copy_review(source: Store, target: str | os.PathLike[str]) -> CopyReport:
 
 
 def _read_all(tx: Tx) -> dict[str, list[Any]]:
-    return {table: tx.execute(f"SELECT {columns} FROM {table} ORDER BY id").fetchall()
+    # by id (study_panel, which has none, by its first column)
+    return {table: tx.execute(f"SELECT {columns} FROM {table} ORDER BY {columns.split(',')[0]}").fetchall()
             for table, columns in COLUMNS.items()}
 
 
@@ -94,7 +99,7 @@ def _write_all(tx: Tx, rows: Mapping[str, list[Any]]) -> None:
         if rows[table]:
             marks = ", ".join("?" * len(columns.split(",")))
             tx.executemany(f"INSERT INTO {table} ({columns}) VALUES ({marks})", rows[table])
-            follow = tx.dialect.follow_ids(table)
+            follow = tx.dialect.follow_ids(table) if columns.startswith("id,") else None
             if follow:
                 tx.execute(follow)
 

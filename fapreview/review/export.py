@@ -35,6 +35,7 @@ from .errors import ExportError
 from .policy import Policy, parse_policy
 from .records import CandidateDetail, SampleRow, VerdictRow
 from .store import Store
+from .study.provenance import study_provenance
 
 PROFILES_FILE = "profiles.json"
 SUMMARY_FILE = "summary.csv"
@@ -85,6 +86,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
                  onset: float = 0.5, apex: float = 1.0, offset: float = 0.5) -> ExportReport:
     """The export of what ``store`` approves under ``policy``, in memory, not written yet."""
     details = store.candidate_details(policy=policy)
+    figures = store.studies.figures()  # what recognition studies found, for the provenance
     motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -102,6 +104,9 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             next_index[label] = index + 1
             profile_id = f"{label}-{index}"
             profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files))
+            tested = study_provenance(detail, figures)
+            if tested is not None:
+                profiles[-1]["provenance"]["study"] = tested
         rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id) for s in approved_samples]
     fap_names = list(files)
     if not profiles and not fap_names:

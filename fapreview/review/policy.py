@@ -93,18 +93,25 @@ class AtLeast(Policy):
 
 
 DEFAULT_POLICY: Policy = Majority()
-POLICY_HELP = "majority (default: >=1 approval and more approvals than rejections), unanimous, at-least-K"
+POLICY_HELP = ("majority (default: >=1 approval and more approvals than rejections), unanimous, "
+               "at-least-K; a study's recognised>=R or similarity>=S, alone or joined with + "
+               "(majority+recognised>=0.6)")
 
 _AT_LEAST = re.compile(r"^(?:at-?least|min)[-:=]?(\d+)$")
 
 
 def parse_policy(text: str | Policy | None) -> Policy:
-    """``majority``, ``unanimous`` or ``at-least-K`` (also ``at-least:K``); None gives the default."""
+    """``majority``, ``unanimous`` or ``at-least-K`` (also ``at-least:K``), or a study's thresholds
+    alone or joined to one of those with ``+`` (:mod:`fapreview.review.study.approval`); None gives
+    the default."""
     if text is None:
         return DEFAULT_POLICY
     if isinstance(text, Policy):
         return text
     word = text.strip().lower()
+    if "+" in word or ">=" in word:  # a policy that uses a recognition study
+        from .study.approval import parse_study_policy
+        return parse_study_policy(word, parse_policy)
     if word in ("majority", "default"):
         return Majority()
     if word in ("unanimous", "unanimity"):

@@ -13,6 +13,7 @@ from .columns import REQUEST_COLUMNS, candidate_of, request_row, sample_of
 from .policy import Decisions, Policy, Status, Tally, candidate_status, effective_sample_status
 from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
                       Verdict, VerdictRow)
+from .study.approval import StudyDecider, decider
 
 REQUEST_SQL = f"SELECT {REQUEST_COLUMNS} FROM requests q JOIN reviewers p ON p.id = q.created_by"
 
@@ -80,7 +81,27 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
             approved, status = candidate_status(own, n, judged)
         append(CandidateRow(cid, rid, key, labels[rid], (p1,) if p2 is None else (p1, p2),
                             (k,) if p2 is None else (k, l), n, tally, own, approved, status))
-    return rows
+    study = decider(conn, policy, None if request_id is not None else ids)
+    return rows if study is None else _with_study(conn, study, decide, rows, sample_where, args)
+
+
+def _with_study(conn: Tx, study: StudyDecider, decide: Decisions, rows: list[CandidateRow],
+                where: str, args: tuple[Any, ...]) -> list[CandidateRow]:
+    """The rows' statuses under a policy that uses a study: each candidate and sample decided by
+    its verdict policy's status and its study figures, the candidate then by its samples."""
+    tallies = {sid: (a, r, k) for sid, a, r, k in conn.rows(
+        "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
+    samples: dict[int, list[tuple[int, int]]] = {}
+    for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples WHERE 1 = 1" + where, args):
+        samples.setdefault(cid, []).append((sid, idx))
+    out = []
+    for r in rows:
+        own = study(r.own_status, r.target)
+        judged = [study(decide[tallies.get(sid, (0, 0, 0))], Target(r.id, idx))
+                  for sid, idx in samples.get(r.id, ())]
+        approved, status = candidate_status(own, r.n_samples, judged or None)
+        out.append(r._replace(own_status=own, approved_samples=approved, status=status))
+    return out
 
 
 def _labels(conn: Tx, request_id: int | None) -> dict[int, str]:
@@ -104,6 +125,7 @@ def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDe
     history = _history_by_candidate(conn, ids)
     tallies = sample_tallies(conn, ids)
     decide = Decisions(policy)
+    study = decider(conn, policy, ids)
     empty = Tally()
     out = []
     for row in rows:
@@ -115,7 +137,7 @@ def details(conn: Tx, policy: Policy, ids: list[int] | None) -> list[CandidateDe
         sample_rows = []
         for sid, idx, sample in stored:
             tally = tallies.get(sid, empty)
-            own = decide[tally]
+            own = decide[tally] if study is None else study(decide[tally], Target(row.id, idx))
             sample_rows.append(SampleRow(sid, row.id, idx, sample, tally, own,
                                          effective_sample_status(own, row.own_status)))
         out.append(CandidateDetail(row, requests[row.request_id], candidate, tuple(sample_rows),
@@ -188,7 +210,9 @@ def statuses(conn: Tx, policy: Policy,
     out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
     decide = Decisions(policy)
     decided = {sid: decide[t] for sid, t in sample_tallies(conn).items()}
+    study = decider(conn, policy, None)
     for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples ORDER BY id"):
-        st = effective_sample_status(decided.get(sid, "pending"), own[cid])
+        base = decided.get(sid, "pending")
+        st = effective_sample_status(base if study is None else study(base, Target(cid, idx)), own[cid])
         out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
     return out

@@ -27,9 +27,11 @@ from .policy import STATUSES, Policy, Status, parse_policy
 from .records import (CandidateDetail, CandidateRow, CheckReport, RequestRow, Target,
                       TargetStatus, Verdict, VerdictRow)
 from .schema import LATEST_VERSION
+from .study.api import Studies
+from .study.rows import COPIED_COLUMNS as STUDY_COLUMNS
 
 #: The tables of the record, in the order their rows may be copied (each refers only to earlier ones).
-TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders")
+TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders", *STUDY_COLUMNS)
 
 
 class Store:
@@ -90,6 +92,11 @@ class Store:
 
     def __repr__(self) -> str:
         return f"<fapreview Store {self.engine} {self.location}>"
+
+    @property
+    def studies(self) -> Studies:
+        """The recognition studies of this review (:class:`~fapreview.review.study.api.Studies`)."""
+        return Studies(self._db)
 
     # -- reviewers ------------------------------------------------------------------------------
 

@@ -1,0 +1,286 @@
+"""Recognition studies in the review store: what :attr:`Store.studies` gives the command line and
+the app. Every method is one transaction, as the store's are.
+
+* the lead creates a study from stored candidates' samples (pending or approved), with the
+  archetypes' profiles and the neutral face as controls if asked, a panel and a seed;
+* each reviewer starts it (their order is drawn from the seed and recorded), answers the blind
+  phase (label, intensity, confidence) and then the informed phase (similarity to the intended
+  word), every answer an append-only row committed before the next trial is shown;
+* the figures of each tested target feed the approval policies and the export's provenance.
+"""
+
+from __future__ import annotations
+
+import uuid as uuids
+from collections.abc import Iterable, Sequence
+
+from ...core.animation import Timing
+from ...core.datafile import dumps
+from ...core.profile import centre_value
+from ..db import utc_now
+from ..engine.base import Engine, Tx
+from ..errors import UnknownTargetError
+from ..policy import parse_policy
+from ..queries import details
+from ..records import Target
+from ..verdicts import check_name, check_uuid, reviewer_id
+from . import rows
+from .protocol import (StudyError, TrialSpec, check_label, check_rating, check_seconds,
+                       check_seed, check_study_name, choice_list, current_answers, draw_session,
+                       next_step, numbering, phase_of)
+from .records import (Answer, Figures, Mode, Phase, Progress, Session, Settings, Study, StudyRow,
+                      Trial)
+
+
+class Studies:
+    """The studies of one review database (``store.studies``)."""
+
+    def __init__(self, db: Engine) -> None:
+        self._db = db
+
+    # -- the lead -------------------------------------------------------------------------------
+
+    def create(self, name: str, lead: str, items: Iterable[Target | str | int], *,
+               controls: Sequence[TrialSpec] = (), panel: Iterable[str] = (),
+               mode: Mode = "still", seed: int = 0, timing: Timing | None = None,
+               library_digest: str | None = None) -> int:
+        """Store a study and return its id (the first of a database is 1). ``items`` are targets:
+        ``12`` takes every sample of candidate 12 (its range centres when it has none), ``12/0``
+        one sample; each must be pending or approved and come from a word. ``controls``: the
+        catch trials (:func:`~fapreview.review.study.protocol.control_specs`). Refused whole,
+        with one line that says why, when anything is wrong."""
+        title = check_study_name(name)
+        who = check_name(lead)
+        members = sorted({check_name(n) for n in panel})
+        if mode not in ("still", "clip"):
+            raise StudyError(f"a study shows a still or a clip, not {mode!r}")
+        check_seed(seed)
+        targets = [Target.parse(t) for t in items]
+        if not targets:
+            raise StudyError("a study needs at least one item: --items ID[/S] ...")
+
+        def write(tx: Tx) -> int:
+            specs = _item_specs(tx, targets) + list(controls)
+            settings = Settings(mode, choice_list({s.intended for s in specs if s.kind == "item"},
+                                                  bool(controls)),
+                                bool(controls), timing or Timing(), library_digest)
+            sid = tx.insert("INSERT INTO studies (name, created, created_by, seed, settings)"
+                            " VALUES (?, ?, ?, ?, ?)",
+                            (title, utc_now(), reviewer_id(tx, who), seed, dumps(settings.as_dict(), None)))
+            tx.executemany(
+                "INSERT INTO study_trials (study_id, number, kind, candidate_id, sample_id, intended,"
+                " fap_values, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                [(sid, number, s.kind, None if s.target is None else s.target.candidate_id,
+                  s.sample_row, s.intended, dumps({str(f): v for f, v in s.values.items()}, None),
+                  dumps(dict(s.source), None))
+                 for s, number in zip(specs, numbering(len(specs), seed))])
+            tx.executemany("INSERT INTO study_panel (study_id, name) VALUES (?, ?)",
+                           [(sid, m) for m in members])
+            return sid
+
+        return self._db.write(write, doing="storing a study in")
+
+    # -- reading --------------------------------------------------------------------------------
+
+    def list(self) -> list[StudyRow]:
+        return self._db.read(rows.listing)
+
+    def get(self, study_id: int) -> Study:
+        return self._db.read(lambda tx: rows.study(tx, study_id))
+
+    def answers(self, study_id: int) -> tuple[Study, list[Answer], dict[str, Session]]:
+        """The study, its whole answer log (oldest first) and every reviewer's session, in one
+        snapshot: what the report reads."""
+        def read(tx: Tx) -> tuple[Study, list[Answer], dict[str, Session]]:
+            return rows.study(tx, study_id), rows.answers(tx, study_id), rows.sessions(tx, study_id)
+        return self._db.read(read)
+
+    def progress(self, study_id: int, reviewer: str) -> Progress:
+        """Where ``reviewer`` stands, without starting them (their order is shown as it will be
+        drawn)."""
+        name = check_name(reviewer)
+        return self._db.read(lambda tx: _progress(tx, rows.study(tx, study_id), name, None))
+
+    def status(self, study_id: int) -> list[Progress]:
+        """Every panel member's (and any other reviewer's who started) progress, by name."""
+        def read(tx: Tx) -> list[Progress]:
+            found = rows.study(tx, study_id)
+            names = sorted(set(found.panel) | set(rows.sessions(tx, study_id)))
+            return [_progress(tx, found, n, None) for n in names]
+        return self._db.read(read)
+
+    def figures(self, candidate_ids: Sequence[int] | None = None) -> dict[Target, Figures]:
+        """Each tested target's figures from the latest study that tested it."""
+        return self._db.read(lambda tx: rows.figures(tx, candidate_ids))
+
+    # -- a reviewer -----------------------------------------------------------------------------
+
+    def start(self, study_id: int, reviewer: str) -> Progress:
+        """Start ``reviewer`` on the study (draw and record their order, once) and say where they
+        stand: the next trial, or done."""
+        name = check_name(reviewer)
+
+        def write(tx: Tx) -> Progress:
+            found = rows.study(tx, study_id)
+            _admit(found, name)
+            return _progress(tx, found, name, _session(tx, found, name))
+
+        return self._db.write(write, doing="starting a study in")
+
+    def answer(self, study_id: int, number: int, reviewer: str, *, label: str | None = None,
+               intensity: int | None = None, confidence: int | None = None,
+               similarity: int | None = None, seconds: float | None = None,
+               correct: bool = False, uuid: str | uuids.UUID | None = None) -> list[Answer]:
+        """Append ``reviewer``'s answer to trial ``number``: the blind one (label, intensity,
+        confidence), the informed one (similarity), or both in that order. A second answer to a
+        trial and phase is refused unless ``correct`` (then it supersedes the first); a blind
+        answer is final once the reviewer's informed phase has begun, and the informed phase
+        begins once every blind answer is in. ``uuid`` makes a call sent again store once. The
+        rows stored, committed when this returns."""
+        name = check_name(reviewer)
+        blind, informed = phase_of(label, intensity, confidence, similarity)
+        check_seconds(seconds)
+        uid = check_uuid(uuid)
+
+        def write(tx: Tx) -> list[Answer]:
+            again = rows.answer_by_uuid(tx, uid)
+            if again is not None:
+                return [again]
+            found = rows.study(tx, study_id)
+            _admit(found, name)
+            trial = _trial(found, number)
+            _session(tx, found, name)  # answering starts the reviewer, as `study next` does
+            current = {(n, p): a for (r, n, p), a in
+                       current_answers(rows.answers(tx, study_id, name)).items()}
+            who = reviewer_id(tx, name)
+            stored = []
+            if blind:
+                values = (check_label(found, str(label)), check_rating("intensity", intensity),
+                          check_rating("confidence", confidence), None)
+                _may_answer(found, trial.number, "blind", current, correct)
+                stored.append(_insert(tx, found, trial.id, trial.number, name, who, "blind", values,
+                                      seconds, current, uid))
+                current[(trial.number, "blind")] = stored[-1]
+            if informed:
+                values = (None, None, None, check_rating("similarity", similarity))
+                _may_answer(found, trial.number, "informed", current, correct)
+                stored.append(_insert(tx, found, trial.id, trial.number, name, who, "informed",
+                                      values, None if blind else seconds, current,
+                                      str(uuids.uuid5(uuids.UUID(uid), "informed")) if blind else uid))
+            return stored
+
+        return self._db.write(write, doing="recording an answer in")
+
+
+# --------------------------------------------------------------------------------- inside
+
+
+def _item_specs(tx: Tx, targets: list[Target]) -> list[TrialSpec]:
+    """The items ``targets`` name, checked: each exists, comes from a word, is pending or
+    approved, and is named once."""
+    wanted = sorted({t.candidate_id for t in targets})
+    found = {d.row.id: d for d in details(tx, parse_policy(None), wanted)}
+    specs: list[TrialSpec] = []
+    seen: set[Target] = set()
+    for target in targets:
+        detail = found.get(target.candidate_id)
+        if detail is None:
+            raise UnknownTargetError(f"there is no candidate {target.candidate_id} in {tx.location}")
+        word = detail.request.request.term
+        if not word:
+            raise StudyError(f"candidate {target.candidate_id} was made for the point "
+                             f"{detail.row.label}, not a word: a study needs the word it shows")
+        samples = [s for s in detail.samples
+                   if target.sample_index is None or s.index == target.sample_index]
+        if target.is_sample and not samples:
+            raise UnknownTargetError(f"candidate {target.candidate_id} has no sample "
+                                     f"{target.sample_index}")
+        shown = [(s.target, s.id, s.sample.values, s.status, s.sample.seed) for s in samples] or [
+            (detail.row.target, None, {f: centre_value(r) for f, r in detail.candidate.faps.items()},
+             detail.row.status, None)]
+        for where, sample_row, values, status, seed in shown:
+            if where in seen:
+                raise StudyError(f"item {where} is given twice")
+            if status == "rejected":
+                raise StudyError(f"item {where} is rejected (majority policy); a study tests "
+                                 "pending or approved faces")
+            seen.add(where)
+            specs.append(TrialSpec("item", word, dict(values), {
+                "kind": "item", "target": str(where), "candidate": detail.row.id,
+                "key": detail.row.key, "request": detail.request.id, "word": word,
+                "sample_seed": seed, "status_when_chosen": status,
+                "values": "the sample" if sample_row is not None else "range centres"},
+                where, sample_row))
+    return specs
+
+
+def _admit(study: Study, name: str) -> None:
+    if not study.admits(name):
+        raise StudyError(f"{name} is not on the panel of study {study.id} "
+                         f"({', '.join(study.panel)})")
+
+
+def _trial(study: Study, number: int) -> Trial:
+    try:
+        return study.trial(int(number))
+    except (KeyError, ValueError):
+        raise StudyError(f"study {study.id} has no item {number} (its items are numbered "
+                         f"1-{len(study.trials)})") from None
+
+
+def _session(tx: Tx, study: Study, name: str) -> Session:
+    """The reviewer's recorded order, drawn and stored on their first call."""
+    found = rows.sessions(tx, study.id, name).get(name)
+    if found is not None:
+        return found
+    drawn = draw_session(study, name, utc_now())
+    tx.execute("INSERT INTO study_sessions (study_id, reviewer_id, seed, blind_order, informed_order,"
+               " created) VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (study_id, reviewer_id) DO NOTHING",
+               (study.id, reviewer_id(tx, name), drawn.seed, dumps(list(drawn.blind), None),
+                dumps(list(drawn.informed), None), drawn.created))
+    return rows.sessions(tx, study.id, name)[name]
+
+
+def _progress(tx: Tx, study: Study, name: str, session: Session | None) -> Progress:
+    session = session or rows.sessions(tx, study.id, name).get(name)
+    current = {(n, p): a for (_, n, p), a in current_answers(rows.answers(tx, study.id, name)).items()}
+    plan = session or draw_session(study, name, "")
+    return Progress(study, name, session, current, next_step(study, plan, current))
+
+
+def _may_answer(study: Study, number: int, phase: Phase, current: dict[tuple[int, Phase], Answer],
+                correct: bool) -> None:
+    """Refuse an answer the protocol does not allow (see :meth:`Studies.answer`)."""
+    trial = study.trial(number)
+    earlier = current.get((number, phase))
+    if phase == "informed":
+        left = sum(1 for t in study.trials if (t.number, "blind") not in current)
+        if left:  # checked first: before it, what a number shows stays unsaid
+            raise StudyError(f"similarity is the informed phase's rating: give it once all your "
+                             f"blind answers are in ({left} of {len(study.trials)} left)")
+        if not trial.is_item:
+            raise StudyError(f"item {number} of study {study.id} is a control: it has no informed "
+                             "phase (no similarity to give)")
+    elif any(p == "informed" for (_, p) in current):
+        raise StudyError(f"your blind answers to study {study.id} are final: the informed phase, "
+                         "which shows the intended words, has begun")
+    if earlier is not None and not correct:
+        raise StudyError(f"you have answered item {number} of study {study.id} in the {phase} phase "
+                         f"already (answer #{earlier.id}); a correction is an answer marked as one "
+                         "(`study answer --correct`; Backspace in the study mode)")
+    if earlier is None and correct:
+        raise StudyError(f"there is no {phase} answer of yours to item {number} to correct")
+
+
+def _insert(tx: Tx, study: Study, trial_id: int, number: int, name: str, who: int, phase: Phase,
+            values: tuple[str | None, int | None, int | None, int | None], seconds: float | None,
+            current: dict[tuple[int, Phase], Answer], uid: str) -> Answer:
+    earlier = current.get((number, phase))
+    created = utc_now()
+    supersedes = None if earlier is None else earlier.id
+    new_id = tx.insert(
+        "INSERT INTO study_answers (study_id, trial_id, reviewer_id, phase, label, intensity,"
+        " confidence, similarity, seconds, created, supersedes, uuid)"
+        " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        (study.id, trial_id, who, phase, *values, seconds, created, supersedes, uid))
+    return Answer(new_id, study.id, number, name, phase, *values, seconds, created, supersedes, uid)

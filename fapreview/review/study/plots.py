@@ -1,0 +1,148 @@
+"""The report's figures as PNG bytes (matplotlib, the Agg canvas, no pyplot, so no GUI backend is
+ever touched): recognition rates with Wilson intervals, the confusion matrices, the agreement
+coefficients with bootstrap intervals and each reviewer's agreement with the rest, the time per
+judgement.
+
+Reproducible to the byte: matplotlib's own defaults (whatever a user's ``matplotlibrc`` says), a
+fixed size and resolution, and no metadata that changes between runs (the PNG's "Software" entry
+names matplotlib's version; it is left out).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable
+
+import numpy as np
+
+from .results import Results, TrialResult
+
+DPI = 100
+#: (file name, title) of every figure, in the order the report shows them.
+FIGURES: tuple[tuple[str, str], ...] = (
+    ("recognition.png", "Recognition rate per face (Wilson 95 % interval)"),
+    ("confusion.png", "Intended against chosen (blind phase)"),
+    ("agreement.png", "Agreement (bootstrap 95 % intervals) and each reviewer against the rest"),
+    ("times.png", "Seconds per judgement"),
+)
+
+
+def render_all(results: Results) -> dict[str, bytes]:
+    """File name -> PNG bytes of every figure."""
+    makers: dict[str, Callable[[object, Results], None]] = {
+        "recognition.png": _recognition, "confusion.png": _confusion,
+        "agreement.png": _agreement, "times.png": _times}
+    return {name: _png(makers[name], results, title) for name, title in FIGURES}
+
+
+def _png(draw: Callable[[object, Results], None], results: Results, title: str) -> bytes:
+    import matplotlib.style
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    with matplotlib.style.context("default"):
+        figure = Figure(figsize=(10, 5.5), dpi=DPI)
+        FigureCanvasAgg(figure)
+        draw(figure, results)
+        figure.suptitle(f"{results.study.name} (study {results.study.id}): {title}", fontsize=11)
+        buf = io.BytesIO()
+        figure.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def _label(t: TrialResult) -> str:
+    where = f" {t.trial.target}" if t.trial.target is not None else \
+        f" {t.trial.source.get('profile', '')}"
+    return f"#{t.trial.number}{where}: {t.trial.intended}"
+
+
+def _rate_panel(ax, trials: tuple[TrialResult, ...], title: str, chance: float) -> None:
+    shown = [t for t in trials if t.rate is not None]
+    y = np.arange(len(shown))
+    rates = [t.rate for t in shown]
+    low = [t.rate - t.ci95[0] for t in shown]  # type: ignore[index]
+    high = [t.ci95[1] - t.rate for t in shown]  # type: ignore[index]
+    ax.barh(y, rates, xerr=[low, high], color="#4c72b0", ecolor="#222222", capsize=3)
+    ax.axvline(chance, color="#c44e52", linestyle="--", linewidth=1, label=f"chance ({chance:.2f})")
+    ax.set_yticks(y, [_label(t) for t in shown], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("share of the panel that chose the intended word")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+
+
+def _recognition(figure, results: Results) -> None:
+    chance = 1 / len(results.study.choices)
+    axes = figure.subplots(1, 2 if results.controls else 1, squeeze=False)[0]
+    _rate_panel(axes[0], results.items, "items", chance)
+    if results.controls:
+        _rate_panel(axes[1], results.controls, "controls (catch trials)", chance)
+    figure.subplots_adjust(left=0.2, right=0.97, wspace=0.6, top=0.88)
+
+
+def _matrix(ax, rows: tuple[str, ...], columns: tuple[str, ...], counts: np.ndarray,
+            title: str) -> None:
+    totals = counts.sum(axis=1, keepdims=True)
+    shares = np.divide(counts, totals, out=np.zeros(counts.shape, float), where=totals > 0)
+    ax.imshow(shares, cmap="Blues", vmin=0, vmax=1, aspect="auto")
+    for (i, j), n in np.ndenumerate(counts):
+        if n:
+            ax.text(j, i, str(n), ha="center", va="center", fontsize=7,
+                    color="white" if shares[i, j] > 0.6 else "black")
+    ax.set_xticks(range(len(columns)), columns, rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(range(len(rows)), rows, fontsize=7)
+    ax.set_xlabel("chosen")
+    ax.set_ylabel("intended")
+    ax.set_title(title, fontsize=9)
+
+
+def _confusion(figure, results: Results) -> None:
+    axes = figure.subplots(1, 2 if results.controls else 1, squeeze=False)[0]
+    _matrix(axes[0], *results.confusion_items, "items")
+    if results.controls:
+        _matrix(axes[1], *results.confusion_controls, "controls (catch trials)")
+    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.25, wspace=0.45, top=0.88)
+
+
+def _agreement(figure, results: Results) -> None:
+    left, right = figure.subplots(1, 2)
+    shown = [c for c in results.coefficients if c.estimate is not None]
+    y = np.arange(len(shown))
+    for i, c in zip(y, shown):
+        est = c.estimate
+        assert est is not None
+        left.plot([est.value], [i], "o", color="#4c72b0")
+        if est.low is not None and est.high is not None:
+            left.plot([est.low, est.high], [i, i], "-", color="#4c72b0")
+    left.axvline(0, color="#888888", linewidth=0.8)
+    left.set_yticks(y, [c.name.replace("krippendorff_", "").replace("_", " ") for c in shown],
+                    fontsize=7)
+    left.invert_yaxis()
+    left.set_xlim(-1, 1)
+    left.set_title("coefficients", fontsize=9)
+    people = [r for r in results.reviewers if r.agreement is not None]
+    right.barh(np.arange(len(people)), [r.agreement for r in people], color="#55a868")
+    right.set_yticks(np.arange(len(people)), [r.name for r in people], fontsize=7)
+    right.invert_yaxis()
+    right.set_xlim(0, 1)
+    right.set_xlabel("share of items where they chose what most others chose")
+    right.set_title("each reviewer against the rest", fontsize=9)
+    figure.subplots_adjust(left=0.17, right=0.97, wspace=0.5, top=0.88)
+
+
+def _times(figure, results: Results) -> None:
+    ax = figure.subplots()
+    names = sorted({who for who, *_ in results.times})
+    data, labels = [], []
+    for name in names:
+        for phase in ("blind", "informed"):
+            values = [s for who, _, p, s in results.times if who == name and p == phase]
+            if values:
+                data.append(values)
+                labels.append(f"{name}\n{phase}")
+    if data:
+        ax.boxplot(data)
+        ax.set_xticks(range(1, len(labels) + 1), labels, fontsize=7)
+    ax.set_ylabel("seconds")
+    figure.subplots_adjust(top=0.88, bottom=0.15)

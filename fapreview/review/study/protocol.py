@@ -1,0 +1,168 @@
+"""The protocol of a recognition study, as perception experiments run one (PsychoPy, jsPsych): the
+choice list, trial numbers that say nothing of what a trial shows, each reviewer's order drawn
+from a recorded seed, the controls mixed in as catch trials, the checks of an answer, and what
+comes next for a reviewer.
+
+Pure functions over the study's records: the store calls them inside its transactions, and the
+tests check them without a database.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...core.lexicon import ARCHETYPES
+from ...core.library import Library
+from ...core.profile import centre_value
+from ..errors import StoreError
+from ..records import Target
+from .records import NEUTRAL, NONE_OF_THESE, RATINGS, Answer, Phase, Session, Study, Trial
+
+#: Keys 1-9 and 0 pick a label in the study mode: no more choices than that.
+MAX_CHOICES = 10
+MAX_SEED = 2**63 - 1
+_NAME = re.compile(r"^[^\x00-\x1f\x7f]{1,100}$")
+
+
+class StudyError(StoreError):
+    """A study, or an answer to one, that cannot be stored as asked; the message says why and
+    nothing was stored."""
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """A trial before it is stored: an item (a stored target) or a control, what it is meant to
+    be recognised as, the values shown and their provenance."""
+
+    kind: str
+    intended: str
+    values: Mapping[int, int]
+    source: Mapping[str, Any]
+    target: Target | None = None
+    sample_row: int | None = None
+
+
+def check_study_name(name: str) -> str:
+    clean = (name or "").strip()
+    if not _NAME.match(clean):
+        raise StudyError(f"a study's name must be 1-100 printable characters, not {name!r}")
+    return clean
+
+
+def check_seed(seed: object) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise StudyError(f"a study's seed is a whole number 0 to 2^63 - 1, not {seed!r}")
+    return seed
+
+
+def choice_list(words: Iterable[str], controls: bool) -> tuple[str, ...]:
+    """The study's words (its items' words, and the six archetypes' when controls are mixed in),
+    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0."""
+    chosen = set(words) | (set(ARCHETYPES) if controls else set())
+    choices = tuple(sorted(chosen)) + (NONE_OF_THESE,)
+    if len(choices) > MAX_CHOICES:
+        raise StudyError(f"a study offers at most {MAX_CHOICES} choices (keys 1-9 and 0); these "
+                         f"items and controls would make {len(choices)}: {', '.join(choices)}")
+    return choices
+
+
+def control_specs(library: Library) -> list[TrialSpec]:
+    """The catch trials: every profile of each of the six archetypes at its range centres, and
+    the neutral face, which shows none of the study's words (its right answer: "none of these")."""
+    specs = []
+    for archetype in ARCHETYPES:
+        for profile in library.profiles_of(archetype):
+            values = {f: centre_value(r) for f, r in profile.faps.items()}
+            specs.append(TrialSpec("control", archetype, values, {
+                "kind": "control", "profile": profile.name, "archetype": archetype,
+                "values": "range centres", "library_digest": library.digest,
+                "provenance": dict(profile.provenance)}))
+    specs.append(TrialSpec("control", NONE_OF_THESE, {}, {
+        "kind": "control", "profile": NEUTRAL, "values": "none: the neutral face"}))
+    return specs
+
+
+def numbering(count: int, seed: int) -> list[int]:
+    """Trial numbers 1..count in an order shuffled by the study's seed: trial i gets number
+    ``numbering[i]``, so that neither items nor controls sit in a block of numbers."""
+    rng = np.random.default_rng([seed, 0x57D1])
+    return [int(n) + 1 for n in rng.permutation(count)]
+
+
+def session_seed(study_seed: int, reviewer: str) -> int:
+    """A reviewer's own seed, drawn from the study's seed and their name (recorded in their
+    session): the same reviewer gets the same order again, each reviewer a different one."""
+    digest = hashlib.sha256(f"{study_seed}\0{reviewer}".encode()).digest()
+    return int.from_bytes(digest[:8], "big") >> 1
+
+
+def draw_session(study: Study, reviewer: str, created: str) -> Session:
+    """The reviewer's order: every trial once for the blind phase (controls mixed in), then every
+    item once for the informed phase, each a permutation drawn from their seed."""
+    seed = session_seed(study.seed, reviewer)
+    rng = np.random.default_rng(seed)
+    blind = tuple(int(n) for n in rng.permutation([t.number for t in study.trials]))
+    informed = tuple(int(n) for n in rng.permutation([t.number for t in study.items]))
+    return Session(reviewer, seed, blind, informed, created)
+
+
+def next_step(study: Study, session: Session,
+              current: Mapping[tuple[int, Phase], Answer]) -> tuple[Phase, Trial] | None:
+    """What the reviewer sees next: the first trial of their blind order without a blind answer,
+    then the first item of their informed order without a similarity; None when done."""
+    for number in session.blind:
+        if (number, "blind") not in current:
+            return "blind", study.trial(number)
+    for number in session.informed:
+        if (number, "informed") not in current:
+            return "informed", study.trial(number)
+    return None
+
+
+def current_answers(rows: Sequence[Answer]) -> dict[tuple[str, int, Phase], Answer]:
+    """(reviewer, trial number, phase) -> the latest answer (a correction replaces what it
+    corrects), from rows in id order."""
+    return {(a.reviewer, a.number, a.phase): a for a in rows}
+
+
+def check_rating(name: str, value: object) -> int:
+    """A rating as stored, or a refusal that says its range."""
+    lo, hi = RATINGS[name]
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise StudyError(f"{name} is a whole number {lo}-{hi}, not {value!r}")
+    return value
+
+
+def check_label(study: Study, label: str) -> str:
+    """The choice ``label`` names (letter case and spaces aside), or a refusal that lists them."""
+    wanted = " ".join(str(label).split()).lower()
+    for choice in study.choices:
+        if choice.lower() == wanted:
+            return choice
+    raise StudyError(f"label {label!r} is not in study {study.id}'s choice list "
+                     f"({', '.join(study.choices)})")
+
+
+def check_seconds(seconds: float | None) -> float | None:
+    if seconds is not None and not (0 <= seconds < float("inf")):
+        raise StudyError(f"the time taken must be 0 seconds or more, not {seconds}")
+    return seconds
+
+
+def phase_of(label: str | None, intensity: int | None, confidence: int | None,
+             similarity: int | None) -> tuple[bool, bool]:
+    """Which phases an answer holds: (blind, informed). The blind one needs all three of label,
+    intensity and confidence; the informed one a similarity."""
+    blind_parts = [v is not None for v in (label, intensity, confidence)]
+    if any(blind_parts) and not all(blind_parts):
+        raise StudyError("a blind answer gives --label, --intensity and --confidence together")
+    if not any(blind_parts) and similarity is None:
+        raise StudyError("an answer gives --label, --intensity and --confidence (the blind phase), "
+                         "or --similarity (the informed phase)")
+    return all(blind_parts), similarity is not None

@@ -1,0 +1,205 @@
+"""What the store hands out about recognition studies: the study with its protocol and trials, a
+reviewer's session (their recorded trial order), answers, and where a reviewer stands.
+
+Plain frozen objects, as :mod:`fapreview.review.records` has for the review: the command line,
+the report and the app's adapter read these and never a row.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from ...core.animation import Timing
+from ..records import Target
+
+Phase = Literal["blind", "informed"]
+PHASES: tuple[Phase, ...] = ("blind", "informed")
+Kind = Literal["item", "control"]
+Mode = Literal["still", "clip"]
+#: The last choice of every study: what a face that shows none of the words gets.
+NONE_OF_THESE = "none of these"
+#: What the neutral control is meant to be recognised as.
+NEUTRAL = "neutral"
+#: Ratings and their ranges: intensity and confidence in the blind phase, similarity in the
+#: informed one (the paper's 1-7).
+RATINGS: Mapping[str, tuple[int, int]] = {"intensity": (1, 5), "confidence": (1, 5),
+                                          "similarity": (1, 7)}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """A study's protocol: a still render or the animated clip (with its timing), the choice list
+    (the study's words, then "none of these"), whether controls are mixed in, and the digest of the
+    library the controls were taken from."""
+
+    mode: Mode = "still"
+    choices: tuple[str, ...] = ()
+    controls: bool = False
+    timing: Timing = field(default_factory=Timing)
+    library_digest: str | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        t = self.timing
+        return {"mode": self.mode, "choices": list(self.choices), "controls": self.controls,
+                "timing": {"fps": t.fps, "onset": t.onset, "apex": t.apex, "offset": t.offset},
+                "library_digest": self.library_digest}
+
+    @classmethod
+    def from_dict(cls, raw: Mapping[str, Any]) -> Settings:
+        t = raw.get("timing") or {}
+        return cls(raw.get("mode", "still"), tuple(raw.get("choices", ())),
+                   bool(raw.get("controls")), Timing(int(t.get("fps", 25)), float(t.get("onset", 0.5)),
+                                                     float(t.get("apex", 1.0)), float(t.get("offset", 0.5))),
+                   raw.get("library_digest"))
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One face of a study: its number in the study (shuffled by the seed, so it tells nothing),
+    whether it is an item or a control, the stored target an item shows, the word it is meant to
+    be recognised as, the FAP values shown and where they came from."""
+
+    id: int
+    number: int
+    kind: Kind
+    target: Target | None
+    intended: str
+    values: Mapping[int, int]
+    source: Mapping[str, Any]
+
+    @property
+    def is_item(self) -> bool:
+        return self.kind == "item"
+
+
+@dataclass(frozen=True)
+class Study:
+    """A stored study: its protocol, its trials in number order and its panel (empty: open to
+    every reviewer)."""
+
+    id: int
+    name: str
+    created: str
+    created_by: str
+    seed: int
+    settings: Settings
+    trials: tuple[Trial, ...]
+    panel: tuple[str, ...]
+
+    @property
+    def items(self) -> tuple[Trial, ...]:
+        return tuple(t for t in self.trials if t.is_item)
+
+    @property
+    def controls(self) -> tuple[Trial, ...]:
+        return tuple(t for t in self.trials if not t.is_item)
+
+    @property
+    def choices(self) -> tuple[str, ...]:
+        return self.settings.choices
+
+    def trial(self, number: int) -> Trial:
+        for t in self.trials:
+            if t.number == number:
+                return t
+        raise KeyError(number)
+
+    def admits(self, reviewer: str) -> bool:
+        return not self.panel or reviewer in self.panel
+
+
+@dataclass(frozen=True)
+class Session:
+    """A reviewer's recorded order: the seed drawn from the study's seed and their name, every
+    trial once for the blind phase, every item once for the informed phase (trial numbers)."""
+
+    reviewer: str
+    seed: int
+    blind: tuple[int, ...]
+    informed: tuple[int, ...]
+    created: str
+
+
+@dataclass(frozen=True)
+class Answer:
+    """One row of the append-only answer log. ``supersedes`` names the answer it corrects."""
+
+    id: int
+    study_id: int
+    number: int
+    reviewer: str
+    phase: Phase
+    label: str | None
+    intensity: int | None
+    confidence: int | None
+    similarity: int | None
+    seconds: float | None
+    created: str
+    supersedes: int | None
+    uuid: str | None
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where one reviewer stands in a study: their session (None before they start), their current
+    answers by (trial number, phase), and what comes next (None when they are done)."""
+
+    study: Study
+    reviewer: str
+    session: Session | None
+    current: Mapping[tuple[int, Phase], Answer]
+    next: tuple[Phase, Trial] | None
+
+    def done(self, phase: Phase) -> int:
+        return sum(1 for (_, p) in self.current if p == phase)
+
+    def total(self, phase: Phase) -> int:
+        return len(self.study.trials) if phase == "blind" else len(self.study.items)
+
+    @property
+    def finished(self) -> bool:
+        return self.next is None
+
+    @property
+    def phase(self) -> Phase | None:
+        return None if self.next is None else self.next[0]
+
+
+@dataclass(frozen=True)
+class StudyRow:
+    """A study as ``study list`` shows it."""
+
+    id: int
+    name: str
+    created: str
+    mode: Mode
+    items: int
+    controls: int
+    panel: tuple[str, ...]
+    answers: int
+    reviewers: int
+
+
+@dataclass(frozen=True)
+class Figures:
+    """A study's figures for one stored target, for approval policies and the export's provenance:
+    the share of the panel who recognised it (chose the intended word in the blind phase), the
+    median similarity (informed phase), and how many answers each rests on."""
+
+    study_id: int
+    study: str
+    number: int
+    intended: str
+    recognised: float | None
+    blind_answers: int
+    similarity: float | None
+    informed_answers: int
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"study_id": self.study_id, "study": self.study, "item": self.number,
+                "intended": self.intended,
+                "recognition_rate": None if self.recognised is None else round(self.recognised, 6),
+                "blind_answers": self.blind_answers, "similarity_median": self.similarity,
+                "informed_answers": self.informed_answers}
