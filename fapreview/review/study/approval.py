@@ -78,6 +78,8 @@ def parse_study_policy(text: str, parse_base: object) -> StudyPolicy:
     base: Policy | None = None
     rules: list[StudyRule] = []
     for part in (p.strip() for p in text.split("+")):
+        if not part:
+            raise PolicyError(f"the policy {text!r} has an empty part around a + sign")
         match = _RULE.match(part)
         if match:
             figure = "recognised" if match[1].startswith("recogni") else "similarity"
