@@ -20,6 +20,7 @@ from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
 from . import db_cmds
+from .blind_view import HIDDEN_TEXT, View, hidden_note, viewer
 from .common import add_animation_options, add_request_options, result_from_args
 
 REVIEWER_ENV = "FAPREVIEW_REVIEWER"
@@ -44,6 +45,12 @@ def _shown_default() -> str:
 
 def _policy_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--policy", default="majority", metavar="POLICY", help=POLICY_HELP)
+
+
+def _all_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--all", action="store_true",
+                   help="the lead's view: every verdict and status, also of what the reviewer "
+                        "named by --reviewer or $FAPREVIEW_REVIEWER has not judged yet")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -72,11 +79,13 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p.add_argument("--request", type=int, metavar="ID", help="only the candidates of one request")
     p.add_argument("--todo", action="store_true", help="only those the reviewer has not judged yet")
     _policy_arg(p)
+    _all_arg(p)
     p.set_defaults(func=cmd_list)
 
     p = rsub.add_parser("show", parents=[common], help="one candidate: ranges, trace, samples, verdicts")
     p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/0)")
     _policy_arg(p)
+    _all_arg(p)
     p.set_defaults(func=cmd_show)
 
     for verdict, help_text in (("approve", "approve a candidate or a sample"),
@@ -94,6 +103,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p = rsub.add_parser("history", parents=[common], help="the verdict log, oldest first")
     p.add_argument("id", nargs="?", metavar="ID", help="only this candidate (12) or sample (12/0)")
     p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
+    _all_arg(p)
     p.set_defaults(func=cmd_history)
 
 
@@ -152,27 +162,33 @@ def cmd_add(args: argparse.Namespace) -> int:
 def cmd_list(args: argparse.Namespace) -> int:
     policy = parse_policy(args.policy)
     with _open(args, readonly=True) as store:
-        rows = store.candidates(status=args.status, request_id=args.request, policy=policy,
+        view = View.of(store, viewer(args, reviewer(args) if args.todo else None), policy)
+        rows = store.candidates(status=args.status if view.shown is None else None,
+                                request_id=args.request, policy=policy,
                                 unjudged_by=reviewer(args) if args.todo else None)
+    if view.shown is not None:  # a status filter must not show what the status of the rest is
+        rows = [r for r in rows if args.status is None or (view.sees(r.target) and r.status == args.status)]
     if not rows:
         print("no candidates" + (f" with status {args.status}" if args.status else ""))
         return 0
     print(f"{'id':>5}  {'request':>7}  {'label':<14} {'candidate':<22} {'samples':>7}  "
           f"{'+':>3} {'-':>3} {'=':>3}  status ({policy.name})")
     for r in rows:
-        print(f"{r.id:>5}  {r.request_id:>7}  {r.label:<14} {r.key:<22} {r.n_samples:>7}  "
-              f"{r.tally.approvals:>3} {r.tally.rejections:>3} {r.tally.skips:>3}  {_status_text(r)}")
+        counts = (f"{r.tally.approvals:>3} {r.tally.rejections:>3} {r.tally.skips:>3}  {_status_text(r)}"
+                  if view.sees(r.target) else f"{'-':>3} {'-':>3} {'-':>3}  {HIDDEN_TEXT}")
+        print(f"{r.id:>5}  {r.request_id:>7}  {r.label:<14} {r.key:<22} {r.n_samples:>7}  {counts}")
     return 0
 
 
-def _show(detail: CandidateDetail) -> list[str]:
+def _show(detail: CandidateDetail, view: View = View(None, None)) -> list[str]:
     row, req, cand = detail.row, detail.request, detail.candidate
     sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
     options = req.request.options.as_dict()
     lines = [
         f"candidate {row.id} ({row.key}) of request {req.id}: {row.label}, {sources}",
         f"status: {_status_text(row)}; on the candidate itself {row.own_status} "
-        f"({row.tally.approvals} approve, {row.tally.rejections} reject, {row.tally.skips} skip)",
+        f"({row.tally.approvals} approve, {row.tally.rejections} reject, {row.tally.skips} skip)"
+        if view.sees(row.target) else f"status: {HIDDEN_TEXT}",
         f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_digest)[:12]}, "
         f"library {str(req.library_digest)[:12]}; options "
         + ", ".join(f"{k}={v}" for k, v in sorted(options.items())),
@@ -188,31 +204,36 @@ def _show(detail: CandidateDetail) -> list[str]:
         line = f"{fap:>4} {name:<22} {entry.rule if entry else '':<13} {text:>14}"
         line += "".join(f" {s.sample.values.get(fap, ''):>6}" for s in detail.samples)
         lines.append(line)
-    return lines + _samples_and_verdicts(detail)
+    return lines + _samples_and_verdicts(detail, view)
 
 
-def _samples_and_verdicts(detail: CandidateDetail) -> list[str]:
+def _samples_and_verdicts(detail: CandidateDetail, view: View) -> list[str]:
     lines = []
     if detail.samples:
         lines.append("")
         for s in detail.samples:
-            lines.append(f"sample {s.target}: seed {s.sample.seed}, {s.status}"
-                         + (f" (own verdicts: {s.tally.approvals} approve, {s.tally.rejections} reject)"
-                            if s.tally.reviewers else ""))
+            lines.append(f"sample {s.target}: seed {s.sample.seed}, " + (
+                s.status + (f" (own verdicts: {s.tally.approvals} approve, {s.tally.rejections} reject)"
+                            if s.tally.reviewers else "") if view.sees(s.target) else HIDDEN_TEXT))
     lines.append("")
-    if detail.history:
-        superseded = {v.supersedes for v in detail.history if v.supersedes is not None}
+    history = view.history(detail.history)
+    if history:
+        superseded = {v.supersedes for v in history if v.supersedes is not None}
         lines.append("verdicts (oldest first):")
-        lines += [_verdict_line(v, superseded) for v in detail.history]
+        lines += [_verdict_line(v, superseded) for v in history]
     else:
-        lines.append("no verdicts yet")
+        lines.append("no verdicts yet" if history == list(detail.history) else "no verdicts of yours yet")
+    if len(history) < len(detail.history):
+        lines.append(hidden_note(len(detail.history) - len(history), "verdicts of others"))
     return lines
 
 
 def cmd_show(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
-        detail = store.candidate(args.id, parse_policy(args.policy))
-    print("\n".join(_show(detail)))
+        policy = parse_policy(args.policy)
+        detail = store.candidate(args.id, policy)
+        view = View.of(store, viewer(args), policy)
+    print("\n".join(_show(detail, view)))
     return 0
 
 
@@ -231,6 +252,8 @@ def cmd_undo(args: argparse.Namespace) -> int:
     with _open(args) as store:
         row = store.undo(name)
         status = store.status(row.target) if row else None
+        if row is not None and not View.of(store, name).sees(row.target):
+            status = HIDDEN_TEXT
     if row is None:
         print(f"{name} has nothing left to undo")
         return 1
@@ -242,6 +265,7 @@ def cmd_undo(args: argparse.Namespace) -> int:
 def cmd_history(args: argparse.Namespace) -> int:
     with _open(args, readonly=True) as store:
         rows = store.history(args.id, reviewer(args) if args.mine else None)
+        rows = View.of(store, viewer(args)).history(rows)
     if not rows:
         print("no verdicts")
         return 0

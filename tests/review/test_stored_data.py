@@ -58,7 +58,9 @@ def _sha(text: str) -> str:
 @pytest.mark.parametrize(("name", "argv"), [
     ("list", ("review", "list")),
     ("list unanimous", ("review", "list", "--policy", "unanimous")),
-    ("list todo anna", ("review", "list", "--todo", "--reviewer", "anna")),
+    # --all: the lead's view, which the recorded listing is (a named reviewer sees no status of
+    # what they have not judged: test_blind_review.py)
+    ("list todo anna", ("review", "list", "--todo", "--reviewer", "anna", "--all")),
     ("list approved", ("review", "list", "--status", "approved")),
     ("history", ("review", "history")),
     ("show policy", ("review", "show", "1", "--policy", "at-least-2")),
