@@ -25,6 +25,8 @@ class CompareCell:
     mine: Verdict | None
     current: bool
     key: RenderKey
+    #: the sample's review status, or "hidden" until this reviewer has judged it (no peeking)
+    status: str = ""
 
 
 class ComparePages:
@@ -127,5 +129,5 @@ class ComparePages:
             caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
                        else f"centre · {mine or 'not judged'}")
             out.append(CompareCell(t, caption, mine, t == current,
-                                   c.key_for(t, size=self.cell_size)))
+                                   c.key_for(t, size=self.cell_size), c.status(t).status))
         return out

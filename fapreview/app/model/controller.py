@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import Any
 
 from ...core import generate as gen
@@ -18,6 +19,7 @@ from ...core.errors import FapreviewError, RuleError
 from ...core.lexicon import Lexicon
 from ...core.library import Library
 from ...core.profile import centre_value
+from .blinding import blinded, status_text
 from .fap_rows import FapRow, fap_rows
 from .ports import (VIEWS, CandidateItem, RenderKey, SampleItem, StorePort, Target, TargetStatus,
                     Verdict, View, sample_keys)
@@ -74,6 +76,9 @@ class ReviewController:
         self.heatmap = False
         self.neutral = False
         self.cannot_show: Mapping[int, str] = {}
+        #: the lead's view: every status, also of what this reviewer has not judged (no peeking
+        #: otherwise: model/blinding.py)
+        self.lead_view = False
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateItem] = {}
@@ -169,7 +174,13 @@ class ReviewController:
         if self.store is None or self.reviewer is None:
             self.statuses = {}
         else:
-            self.statuses = self.store.statuses(self.reviewer)
+            self.statuses = blinded(self.store.statuses(self.reviewer), self.lead_view)
+
+    def set_lead_view(self, on: bool) -> None:
+        """Show every status and verdict (the lead), or only what this reviewer has judged."""
+        self.lead_view = bool(on)
+        self._refresh_statuses_quiet()
+        self._changed("statuses", "position")
 
     def status(self, target: Target) -> TargetStatus:
         return self.statuses.get(target, TargetStatus())
@@ -356,8 +367,12 @@ class ReviewController:
         return [self.key_for(t, heatmap=False) for t in sample_keys(items)]
 
     def fap_rows(self) -> list[FapRow]:
-        cand = self.current_candidate
-        return [] if cand is None else fap_rows(cand, self.current_sample, self.cannot_show)
+        cand, target = self.current_candidate, self.current_target
+        if cand is None or target is None:
+            return []
+        review = f"\n\nReview status: {status_text(self.status(target).status)}"
+        return [replace(r, detail=r.detail + review)
+                for r in fap_rows(cand, self.current_sample, self.cannot_show)]
 
     # -- the head and its render cache -----------------------------------------------------------
 
@@ -384,7 +399,7 @@ class ReviewController:
         which = f"sample {sample.index + 1} of {len(cand.samples)}" if sample else "centre of ranges"
         st = self.status(target)
         mine = st.mine or "not judged"
-        return (f"{cand.label} — {which} — yours: {mine}; status: {st.status} "
+        return (f"{cand.label} — {which} — yours: {mine}; status: {status_text(st.status)} "
                 f"({n}/{len(self.targets)})")
 
     def header(self) -> str:

@@ -34,6 +34,8 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("toggle_context", ("K",), "Neutral face and the two parent profiles beside the "
              "candidate (the paper's Fig. 3) on / off", "View"),
     Shortcut("correct", ("E",), "Correct the candidate on screen (the Correct tab)", "Review"),
+    Shortcut("toggle_lead_view", ("Ctrl+Shift+L",), "Lead view on / off: every status and "
+             "verdict, also of what you have not judged (off: hidden until you judge it)", "View"),
     Shortcut("toggle_flicker", ("T",), "In the Correct tab: flick between the generated and the "
              "corrected face", "View"),
     Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",

@@ -13,10 +13,11 @@ from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel, QTreeWidget,
                                QTreeWidgetItem, QVBoxLayout, QWidget)
 
+from ..model.blinding import HIDDEN, HIDDEN_TEXT
 from ..model.controller import FILTERS, ReviewController
 from ..model.ports import Target
 
-COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96"}
+COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96", "hidden": "#adb5bd"}
 
 
 class CandidateList(QWidget):
@@ -92,6 +93,8 @@ class CandidateList(QWidget):
     @staticmethod
     def _paint(item: QTreeWidgetItem, status: str) -> None:
         item.setForeground(2, QBrush(QColor(COLOURS.get(status, "#000000"))))
+        if status == HIDDEN:
+            item.setToolTip(2, f"{HIDDEN_TEXT} (View > Lead view shows every status)")
 
     def follow(self) -> None:
         """Select the controller's current target (signals blocked: display only)."""

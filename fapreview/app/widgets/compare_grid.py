@@ -13,6 +13,7 @@ from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
                                QSpinBox, QVBoxLayout, QWidget)
 
+from ..model.blinding import status_text
 from ..model.compare import CompareCell, ComparePages
 from ..model.ports import RenderKey, Target
 from .face_view import FaceView
@@ -59,6 +60,8 @@ class Cell(QWidget):
         self.setVisible(cell is not None)
         self.caption.setText("" if cell is None else cell.caption)
         self.face.want(None if cell is None else cell.key)
+        self.face.setToolTip("Click to enlarge" if cell is None else
+                             f"Click to enlarge\nReview status: {status_text(cell.status)}")
         mine = None if cell is None else cell.mine
         colour = STATUS_COLOURS.get(mine or "")
         self.face.set_border(QColor("#4dabf7") if cell is not None and cell.current else colour)

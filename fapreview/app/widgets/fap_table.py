@@ -40,6 +40,10 @@ class FapTable(QTableWidget):
         if shape == self._shown:
             for i, row in enumerate(rows):
                 self.item(i, 3).setText("" if row.value is None else str(row.value))
+                tip = self._tip(row)
+                if self.item(i, 0).toolTip() != tip:  # the sample's review status changed
+                    for j in range(len(COLUMNS)):
+                        self.item(i, j).setToolTip(tip)
             return
         self.setUpdatesEnabled(False)
         self.setRowCount(len(rows))
@@ -50,7 +54,7 @@ class FapTable(QTableWidget):
                      "" if row.value is None else str(row.value), rule)
             for j, text in enumerate(cells):
                 item = QTableWidgetItem(text)
-                item.setToolTip(row.detail + (f"\nThis head cannot show it: {why}" if why else ""))
+                item.setToolTip(self._tip(row))
                 if why:
                     item.setForeground(QBrush(QColor("#c92a2a")))
                 if j in (0, 3):
@@ -59,3 +63,7 @@ class FapTable(QTableWidget):
         self.resizeColumnsToContents()
         self.setUpdatesEnabled(True)
         self._shown = shape
+
+    @staticmethod
+    def _tip(row: FapRow) -> str:
+        return row.detail + (f"\nThis head cannot show it: {row.not_shown}" if row.not_shown else "")

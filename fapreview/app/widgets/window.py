@@ -182,6 +182,7 @@ class MainWindow(QMainWindow):
             action.triggered.connect(self.errors.guard(getattr(self, sc.name)))
             menus[sc.menu].addAction(action)
             self.addAction(action)
+        self.findChild(QAction, "action_toggle_lead_view").setCheckable(True)
 
     # -- state to widgets ----------------------------------------------------------------------
 
@@ -191,7 +192,7 @@ class MainWindow(QMainWindow):
             self.list.refresh()
         elif "position" in what:
             self.list.follow()
-        if what & {"items", "position", "head"}:
+        if what & {"items", "position", "head", "statuses"}:
             self.table.set_rows(c.fap_rows())
         if what & {"items", "position"}:
             cand = c.current_candidate
@@ -353,6 +354,16 @@ class MainWindow(QMainWindow):
         if self.tabs.currentWidget() is not self.review:
             self.tabs.setCurrentWidget(self.review)
         self.playback.toggle()
+
+    def toggle_lead_view(self, on: bool | None = None) -> None:
+        """View > Lead view: every status and verdict, or (off) none of what this reviewer has
+        not judged yet."""
+        action = self.findChild(QAction, "action_toggle_lead_view")
+        on = (not self.controller.lead_view) if on is None else bool(on)
+        action.setChecked(on)
+        self.controller.set_lead_view(on)
+        self.status.showMessage("lead view: every status shown" if on else
+                                "statuses hidden until you judge them", 4000)
 
     def toggle_context(self) -> None:
         self.review.context_box.toggle()

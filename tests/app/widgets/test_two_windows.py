@@ -18,6 +18,9 @@ def test_two_windows_share_one_database(qtbot, make_window, db_path, render, err
     first, second = StoreAdapter.open(db_path), StoreAdapter.open(db_path)
     try:
         ann = make_window(first, render, reviewer="ann")
+        # the lead's view, in which Bob's verdict shows before Ann judges (otherwise it stays
+        # hidden until she has: test_blind_window.py)
+        ann.toggle_lead_view(True)
         bob = make_window(second, render, reviewer="bob")
         assert bob.controller.items == []
 

@@ -1,0 +1,33 @@
+"""No peeking in the review's model (Qt absent, a real store): another reviewer's verdict shows in
+no status, filter, header or FAP tooltip until this reviewer has judged the sample; the lead
+view shows everything."""
+
+from __future__ import annotations
+
+from fapreview.app.model.compare import ComparePages
+from fapreview.app.model.controller import FILTERS
+
+
+def test_a_colleagues_verdict_stays_hidden_until_this_reviewer_judges(controller, store):
+    c = controller
+    first, second = c.targets[0], c.targets[1]
+    store.store.record_verdict("bob", first, "approve")
+    store.store.record_verdict("bob", second, "reject")
+    c.reload()
+    assert c.status(first).status == "hidden" and c.status(second).status == "hidden"
+    assert [name for name in FILTERS if c.visible(first, name)] == ["all", "not judged by me"]
+    assert "status: hidden until you judge it" in c.header()
+    assert all(r.detail.endswith("Review status: hidden until you judge it") for r in c.fap_rows())
+    assert [cell.status for cell in ComparePages(c).cells()][:2] == ["hidden", "hidden"]
+    c.judge("skip")  # a skip is a verdict: the sample is revealed
+    assert c.status(first).status == "approved" and c.visible(first, "approved")
+    assert c.status(second).status == "hidden" and c.current_target == second
+    assert c.status((first[0], None)).status == "hidden"  # its candidate: not every sample judged
+    c.set_lead_view(True)
+    assert c.status(second).status == "rejected" and "status: rejected" in c.header()
+    assert c.fap_rows()[0].detail.endswith("Review status: rejected")
+    c.set_lead_view(False)
+    assert c.status(second).status == "hidden"
+    for target in c.targets[1:3]:  # every sample of the first candidate judged: it shows too
+        c.judge("approve", target=target)
+    assert c.status((first[0], None)).status != "hidden"
