@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from .widgets.window import MainWindow
 
 T0 = time.perf_counter()
-SHOW = ("player", "editor", "context", "compare")
+SHOW = ("player", "editor", "context", "compare", "results")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -52,6 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="with --screenshot: how long to wait for the first render (60)")
     p.add_argument("--no-render", action="store_true",
                    help="do not start the renderer (review without pictures)")
+    p.add_argument("--study", type=int, metavar="ID",
+                   help="take recognition study ID, full screen, and nothing else (a panel member)")
     return p
 
 
@@ -69,6 +71,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     app.setApplicationName("fapreview")
     errors = ErrorChannel()
     errors.install_hooks()
+    if args.study is not None:
+        from .study_main import run_study
+        try:
+            return run_study(args, app, render, errors)
+        finally:
+            if render is not None:
+                render.close()
     data = _load_data(args)
     if data is None:
         return 2
@@ -181,6 +190,8 @@ def show(window: MainWindow, what: str) -> None:
         window.toggle_compare()
     elif what == "context":
         window.toggle_context()
+    elif what == "results":
+        window.show_results()
     elif what == "player":
         window.play()
         window.play()  # paused at once: the frames render, then the scrubber goes mid-onset

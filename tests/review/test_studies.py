@@ -132,6 +132,8 @@ def test_the_protocols_order_of_phases_is_held(store: Store, study: int) -> None
     with pytest.raises(StudyError, match="give it once all your blind answers are in"):
         store.studies.answer(study, control, "anna", similarity=5)  # says nothing of what it is
     _blind_all_but(store, study, "anna", item)
+    with pytest.raises(StudyError, match="are final: they are all in"):  # no word shown yet, but
+        store.studies.answer(study, item, "anna", label="fear", intensity=3, confidence=3, correct=True)
     with pytest.raises(StudyError, match="is a control: it has no informed phase"):
         store.studies.answer(study, control, "anna", similarity=5)
     with pytest.raises(StudyError, match="similarity is a whole number 1-7, not 8"):

@@ -14,6 +14,7 @@ from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...review import ExportError, Store, build_export, export, parse_policy
 from ...review import Target as StoreTarget
+from .study_store import StudyAdapter
 from ..model.ports import (CandidateItem, ExportSummary, LineageStep, RenderKey, SampleItem,
                            Target, TargetStatus, Verdict)
 
@@ -138,6 +139,10 @@ class StoreAdapter:
         return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")
+
+    def studies(self) -> StudyAdapter:
+        """The recognition studies of this database (the study mode, the Results tab)."""
+        return StudyAdapter(self.store)
 
     def close(self) -> None:
         self.store.close()

@@ -18,6 +18,7 @@ from ...core.animation import Timing
 from ...core.correction import Correction, FapChange
 from ...core.generate import Result
 from ...core.rules import TraceEntry
+from .study_ports import StudyPort
 
 Verdict = Literal["approve", "reject", "skip"]
 View = Literal["front", "three-quarter"]
@@ -167,6 +168,9 @@ class StorePort(PngCache, Protocol):
     def export_preview(self, policy: str, animated: bool) -> ExportSummary: ...
 
     def export(self, out_dir: Path, policy: str, animated: bool) -> ExportSummary: ...
+
+    def studies(self) -> StudyPort:
+        """The recognition studies of this database (the study mode and the Results tab)."""
 
     def close(self) -> None: ...
 

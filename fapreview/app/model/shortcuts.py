@@ -46,6 +46,10 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("export", ("Ctrl+E",), "Export the approved profiles...", "File"),
     Shortcut("open_database", ("Ctrl+O",), "Open another database...", "File"),
     Shortcut("choose_reviewer", ("Ctrl+Shift+R",), "Change reviewer...", "File"),
+    Shortcut("take_study", ("Ctrl+Shift+T",), "Take a recognition study, full screen (number "
+             "keys answer, Backspace corrects, Esc leaves)...", "Study"),
+    Shortcut("show_results", ("Ctrl+Shift+U",), "A study's results: rates, confusion, agreement "
+             "(the Results tab)", "Study"),
     Shortcut("show_help", ("F1",), "This list of shortcuts", "Help"),
     Shortcut("close", ("Ctrl+Q",), "Quit (every verdict is already stored)", "File"),
 )

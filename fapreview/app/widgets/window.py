@@ -41,6 +41,7 @@ from .help_dialog import HelpDialog
 from .player import Playback
 from .poster import Poster
 from .request_form import RequestForm
+from .panel_actions import PANEL_ACTIONS, PanelActions
 from .review_tab import ReviewTab
 from .reviewer_dialog import ReviewerDialog
 
@@ -70,6 +71,7 @@ class MainWindow(QMainWindow):
         self.queue = RenderQueue(render, self.poster.post, cache=controller,
                                  on_started=self._render_started)
         self.corrections = Corrections(controller)
+        self.panel = PanelActions(self)  # no peeking's lead view, the study mode, the Results tab
         self._first_render_done = False
         self._reported: set[str] = set()
         self.dialogs: dict[str, QWidget] = {}
@@ -103,6 +105,7 @@ class MainWindow(QMainWindow):
         self.editor.saved.connect(lambda text: self.status.showMessage(text, 6000))
         self.editor.set_profiles(self.corrections.profile_names())
         self.tabs.addTab(self.editor, "Correct")
+        self.tabs.addTab(self.panel.results, "Results")
         self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
         self.table = FapTable()
         self.lineage = QLabel("")
@@ -172,7 +175,7 @@ class MainWindow(QMainWindow):
 
     def _make_actions(self) -> None:
         menus: dict[str, Any] = {}
-        for title in ("File", "Request", "Review", "View", "Help"):
+        for title in ("File", "Request", "Review", "View", "Study", "Help"):
             menus[title] = self.menuBar().addMenu(title)
         for sc in SHORTCUTS:  # each action is the window's child "action_<name>"
             action = QAction(sc.text, self)
@@ -182,7 +185,7 @@ class MainWindow(QMainWindow):
             action.triggered.connect(self.errors.guard(getattr(self, sc.name)))
             menus[sc.menu].addAction(action)
             self.addAction(action)
-        self.findChild(QAction, "action_toggle_lead_view").setCheckable(True)
+        self.panel.actions_made()
 
     # -- state to widgets ----------------------------------------------------------------------
 
@@ -355,16 +358,6 @@ class MainWindow(QMainWindow):
             self.tabs.setCurrentWidget(self.review)
         self.playback.toggle()
 
-    def toggle_lead_view(self, on: bool | None = None) -> None:
-        """View > Lead view: every status and verdict, or (off) none of what this reviewer has
-        not judged yet."""
-        action = self.findChild(QAction, "action_toggle_lead_view")
-        on = (not self.controller.lead_view) if on is None else bool(on)
-        action.setChecked(on)
-        self.controller.set_lead_view(on)
-        self.status.showMessage("lead view: every status shown" if on else
-                                "statuses hidden until you judge them", 4000)
-
     def toggle_context(self) -> None:
         self.review.context_box.toggle()
 
@@ -496,3 +489,5 @@ class MainWindow(QMainWindow):
 
 for _name in STEPS:  # the arrow keys' actions: MainWindow.next() etc.
     setattr(MainWindow, _name, lambda self, n=_name: self._step(n))
+for _name in PANEL_ACTIONS:  # MainWindow.toggle_lead_view(), take_study(), show_results()
+    setattr(MainWindow, _name, lambda self, *a, n=_name: getattr(self.panel, n)(*a))

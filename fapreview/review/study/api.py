@@ -133,9 +133,9 @@ class Studies:
                correct: bool = False, uuid: str | uuids.UUID | None = None) -> list[Answer]:
         """Append ``reviewer``'s answer to trial ``number``: the blind one (label, intensity,
         confidence), the informed one (similarity), or both in that order. A second answer to a
-        trial and phase is refused unless ``correct`` (then it supersedes the first); a blind
-        answer is final once the reviewer's informed phase has begun, and the informed phase
-        begins once every blind answer is in. ``uuid`` makes a call sent again store once. The
+        trial and phase is refused unless ``correct`` (then it supersedes the first); the
+        informed phase begins once every blind answer is in, and from then on (the intended words
+        may have been shown) the blind answers are final. ``uuid`` makes a call sent again store once. The
         rows stored, committed when this returns."""
         name = check_name(reviewer)
         blind, informed = phase_of(label, intensity, confidence, similarity)
@@ -261,9 +261,9 @@ def _may_answer(study: Study, number: int, phase: Phase, current: dict[tuple[int
         if not trial.is_item:
             raise StudyError(f"item {number} of study {study.id} is a control: it has no informed "
                              "phase (no similarity to give)")
-    elif any(p == "informed" for (_, p) in current):
-        raise StudyError(f"your blind answers to study {study.id} are final: the informed phase, "
-                         "which shows the intended words, has begun")
+    elif earlier is not None and all((t.number, "blind") in current for t in study.trials):
+        raise StudyError(f"your blind answers to study {study.id} are final: they are all in, and "
+                         "the informed phase that follows shows the intended words")
     if earlier is not None and not correct:
         raise StudyError(f"you have answered item {number} of study {study.id} in the {phase} phase "
                          f"already (answer #{earlier.id}); a correction is an answer marked as one "

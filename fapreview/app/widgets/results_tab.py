@@ -1,0 +1,90 @@
+"""The Results tab: a study's statistics and the report's figures (recognition rates, the
+confusion matrix, agreement, time per judgement), read from the database when asked. Display
+only: the numbers come from the store's study port, the words from
+:mod:`fapreview.app.model.results_view`."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QPixmap
+from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QPushButton, QScrollArea,
+                               QVBoxLayout, QWidget)
+
+from ...core.errors import FapreviewError
+from ..model.results_view import study_label, summary_lines
+from ..model.study_ports import StudyPort
+from .errors import ErrorChannel
+
+
+class ResultsTab(QWidget):
+    def __init__(self, studies: Callable[[], StudyPort | None], errors: ErrorChannel,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.studies = studies
+        self.errors = errors
+        self.chooser = QComboBox()
+        self.chooser.setObjectName("resultsStudy")
+        self.chooser.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.chooser.activated.connect(lambda _i: self.errors.guard(self.show_results)())
+        self.refresh_button = QPushButton("Refresh")
+        self.refresh_button.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.refresh_button.clicked.connect(self.errors.guard(self.refresh))
+        self.text = QLabel("No study yet: `fapreview study create` makes one.")
+        self.text.setObjectName("resultsText")
+        self.text.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.text.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        self.figures = QVBoxLayout()
+        inner = QWidget()
+        box = QVBoxLayout(inner)
+        box.addWidget(self.text)
+        box.addLayout(self.figures)
+        box.addStretch(1)
+        scroll = QScrollArea()
+        scroll.setWidgetResizable(True)
+        scroll.setWidget(inner)
+        top = QHBoxLayout()
+        top.addWidget(QLabel("Study"))
+        top.addWidget(self.chooser, 1)
+        top.addWidget(self.refresh_button)
+        layout = QVBoxLayout(self)
+        layout.addLayout(top)
+        layout.addWidget(scroll, 1)
+        self.images: list[QLabel] = []
+
+    def refresh(self) -> None:
+        """Read the list of studies again and show the chosen one's results."""
+        port = self.studies()
+        current = self.chooser.currentData()
+        self.chooser.clear()
+        for item in [] if port is None else port.studies():
+            self.chooser.addItem(study_label(item), item.id)
+        if current is not None and self.chooser.findData(current) >= 0:
+            self.chooser.setCurrentIndex(self.chooser.findData(current))
+        self.show_results()
+
+    def show_results(self) -> None:
+        for label in self.images:
+            self.figures.removeWidget(label)
+            label.deleteLater()
+        self.images = []
+        port, study_id = self.studies(), self.chooser.currentData()
+        if port is None or study_id is None:
+            self.text.setText("No study yet: `fapreview study create` makes one.")
+            return
+        try:
+            results = port.results(int(study_id))
+        except FapreviewError as err:  # no answers yet, say: a sentence, not a dialog
+            self.text.setText(str(err))
+            return
+        self.text.setText("\n".join(summary_lines(results)))
+        for title, png in results.figures:
+            picture = QPixmap()
+            picture.loadFromData(png, "PNG")
+            label = QLabel()
+            label.setObjectName("resultsFigure")
+            label.setToolTip(title)
+            label.setPixmap(picture)
+            self.figures.addWidget(label)
+            self.images.append(label)

@@ -1,0 +1,103 @@
+"""The study mode and the Results tab in real widgets: the face alone (rendered, checked by its
+pixels), number keys that store each answer before the next face, the word only in the informed
+phase, the study taken from the review window's Study menu, a clip that plays, and the results
+with the report's figures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QLabel, QTableWidget
+
+from fapreview.app.model.ports import RenderKey
+from fapreview.app.model.study_session import StudySession
+from fapreview.app.widgets.study_mode import StudyWindow
+from fapreview.core.generate import Options, Request, generate
+
+
+@pytest.fixture
+def study(store, lexicon, library) -> int:
+    store.store.add_result(generate(Request("depressed", options=Options(samples=2)), lexicon, library),
+                           "lena")
+    return store.store.studies.create("s", "lena", ["1"], seed=2)
+
+
+def _pixels(image) -> np.ndarray:
+    image = image.convertToFormat(image.Format.Format_RGB888)
+    raw = np.frombuffer(image.constBits(), np.uint8, count=image.bytesPerLine() * image.height())
+    return raw.reshape(image.height(), image.bytesPerLine())[:, :image.width() * 3].astype(int)
+
+
+def _window(qtbot, store, study, render, errors, name="kim") -> StudyWindow:
+    window = StudyWindow(StudySession(store.studies(), study, name), render, errors)
+    qtbot.addWidget(window)
+    window.show()
+    return window
+
+
+def test_the_face_alone_and_number_keys_that_store_each_answer(qtbot, store, study, render, errors):
+    window = _window(qtbot, store, study, render, errors)
+    s = window.session
+    qtbot.waitUntil(lambda: window.face.showing_wanted, timeout=30000)
+    wanted = render.submit(RenderKey.of(s.trial.values, "front", 512, "plain")).result(timeout=30)
+    neutral = render.submit(RenderKey.neutral("front", 512)).result(timeout=30)
+    shown = _pixels(window.face.image)
+    assert np.abs(shown - _pixels(wanted.image)).mean() < 0.5 < np.abs(shown - _pixels(neutral.image)).mean()
+    assert not window.findChildren(QTableWidget)  # no FAP table, no trace
+    words = [w.text() for w in window.findChildren(QLabel)] + [window.windowTitle()]
+    assert not any("depressed" in t for t in words)  # the word is only one of the choices
+    assert [b.text() for b in window.buttons] == ["1   depressed", "2   none of these"]
+    first = s.trial.number
+    with qtbot.waitSignal(window.answered):
+        for key in (Qt.Key.Key_1, Qt.Key.Key_4, Qt.Key.Key_2):
+            qtbot.keyClick(window, key)
+    answer, = store.store.studies.answers(study)[1]
+    assert (answer.number, answer.label, answer.intensity, answer.confidence) == (first, "depressed", 4, 2)
+    assert s.trial.number != first and window.face.wanted == s.still_key()
+    qtbot.mouseClick(window.buttons[1], Qt.MouseButton.LeftButton)  # a click is a key too
+    assert s.picked == {"label": "none of these"} and "label: none of these" in window.picked.text()
+    qtbot.keyClick(window, Qt.Key.Key_Backspace)
+    assert s.picked == {}
+    for key in (Qt.Key.Key_2, Qt.Key.Key_1, Qt.Key.Key_1):
+        qtbot.keyClick(window, key)
+    assert s.trial.phase == "informed" and "“depressed”" in window.prompt.text()
+    assert [b.text().split()[0] for b in window.buttons] == [str(n) for n in range(1, 8)]
+    assert errors.messages == []
+
+
+def test_a_clip_study_plays_frame_after_frame(qtbot, store, lexicon, library, render, errors):
+    store.store.add_result(generate(Request("worried", options=Options(samples=1)), lexicon, library), "lena")
+    sid = store.store.studies.create("clip", "lena", ["1"], mode="clip", seed=1)
+    window = _window(qtbot, store, sid, render, errors)
+    seen: set = set()
+
+    def several_frames() -> bool:
+        if window.face.showing_wanted:
+            seen.add(window.face.key)
+        return len(seen) >= 3
+
+    qtbot.waitUntil(several_frames, timeout=60000)
+    assert seen <= set(window.session.player.frames) and window.timer.isActive()
+
+
+def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_window, store, study,
+                                                                  render, errors):
+    main = make_window(store, render, reviewer="kim")
+    study_window = main.panel.take_study(study)
+    assert study_window is not None and not main.isVisible() and study_window.isFullScreen()
+    for _ in range(2):
+        for key in (Qt.Key.Key_1, Qt.Key.Key_3, Qt.Key.Key_3):
+            qtbot.keyClick(study_window, key)
+    qtbot.keyClick(study_window, Qt.Key.Key_Escape)
+    assert main.isVisible() and main.panel.study is None
+    for who, labels in (("amy", ("depressed", "depressed")), ("bo", ("depressed", "none of these"))):
+        for n, label in zip((1, 2), labels):
+            store.store.studies.answer(study, n, who, label=label, intensity=2, confidence=2, seconds=1.0)
+    main.show_results()
+    results = main.panel.results
+    assert main.tabs.currentWidget() is results and results.chooser.count() == 1
+    assert "s (study 1): 6 answers, 2 items" in results.text.text()
+    assert "fleiss kappa:" in results.text.text() and "recognised" in results.text.text()
+    assert [label.pixmap().size().toTuple() for label in results.images] == [(1000, 550)] * 4
+    assert errors.messages == []
