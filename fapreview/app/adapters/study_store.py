@@ -14,7 +14,7 @@ from ..model.study_ports import (Coefficient, ItemRate, StudyInfo, StudyListItem
 
 
 def _info(s: Study) -> StudyInfo:
-    return StudyInfo(s.id, s.name, s.settings.mode, s.choices, s.settings.timing, len(s.trials),
+    return StudyInfo(s.id, s.name, s.choices, s.settings.mode, s.settings.timing, len(s.trials),
                      len(s.items))
 
 

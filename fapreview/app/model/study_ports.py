@@ -15,13 +15,16 @@ Phase = Literal["blind", "informed"]
 
 @dataclass(frozen=True)
 class StudyInfo:
-    """A study as the study mode shows it: its choices (keys 1-9 and 0), still or clip."""
+    """A study as the study mode shows it: its choices (keys 1-9 and 0 pick them), a still or
+    the clip."""
 
     id: int
     name: str
-    mode: str
     choices: tuple[str, ...]
+    #: "still" or "clip" (played with ``timing``)
+    mode: str = "still"
     timing: Timing = field(default_factory=Timing)
+    #: how many faces, and how many of them are items (the rest are controls)
     trials: int = 0
     items: int = 0
 

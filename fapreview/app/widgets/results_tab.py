@@ -65,10 +65,8 @@ class ResultsTab(QWidget):
         self.show_results()
 
     def show_results(self) -> None:
-        for label in self.images:
-            self.figures.removeWidget(label)
-            label.deleteLater()
-        self.images = []
+        while self.images:  # the figures of the study shown before
+            self.images.pop().deleteLater()
         port, study_id = self.studies(), self.chooser.currentData()
         if port is None or study_id is None:
             self.text.setText("No study yet: `fapreview study create` makes one.")

@@ -48,11 +48,12 @@ CREATE TABLE study_sessions (
     study_id       INTEGER NOT NULL REFERENCES studies (id),
     reviewer_id    INTEGER NOT NULL REFERENCES reviewers (id),
     seed           INTEGER NOT NULL,
+    -- trial numbers in the order shown, as JSON lists
     blind_order    TEXT NOT NULL,
     informed_order TEXT NOT NULL,
-    created        TEXT NOT NULL,
-    UNIQUE (study_id, reviewer_id)
+    created        TEXT NOT NULL
 );
+CREATE UNIQUE INDEX study_sessions_once ON study_sessions (study_id, reviewer_id);
 -- @append-only study_sessions by reviewer_id
 
 -- One answer: blind (the label chosen, intensity 1-5, confidence 1-5) or informed (similarity to

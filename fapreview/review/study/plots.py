@@ -41,7 +41,7 @@ def _png(draw: Callable[[object, Results], None], results: Results, title: str) 
     from matplotlib.figure import Figure
 
     with matplotlib.style.context("default"):
-        figure = Figure(figsize=(10, 5.5), dpi=DPI)
+        figure = Figure(figsize=(10, 5.5), dpi=DPI, layout="constrained")
         FigureCanvasAgg(figure)
         draw(figure, results)
         figure.suptitle(f"{results.study.name} (study {results.study.id}): {title}", fontsize=11)
@@ -78,7 +78,6 @@ def _recognition(figure, results: Results) -> None:
     _rate_panel(axes[0], results.items, "items", chance)
     if results.controls:
         _rate_panel(axes[1], results.controls, "controls (catch trials)", chance)
-    figure.subplots_adjust(left=0.2, right=0.97, wspace=0.6, top=0.88)
 
 
 def _matrix(ax, rows: tuple[str, ...], columns: tuple[str, ...], counts: np.ndarray,
@@ -102,7 +101,6 @@ def _confusion(figure, results: Results) -> None:
     _matrix(axes[0], *results.confusion_items, "items")
     if results.controls:
         _matrix(axes[1], *results.confusion_controls, "controls (catch trials)")
-    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.25, wspace=0.45, top=0.88)
 
 
 def _agreement(figure, results: Results) -> None:
@@ -119,16 +117,17 @@ def _agreement(figure, results: Results) -> None:
     left.set_yticks(y, [c.name.replace("krippendorff_", "").replace("_", " ") for c in shown],
                     fontsize=7)
     left.invert_yaxis()
-    left.set_xlim(-1, 1)
+    left.set_xlim(-1.05, 1.05)
     left.set_title("coefficients", fontsize=9)
     people = [r for r in results.reviewers if r.agreement is not None]
     right.barh(np.arange(len(people)), [r.agreement for r in people], color="#55a868")
+    for i, r in enumerate(people):
+        right.text(r.agreement, i, f" {r.agreement:.2f}", va="center", fontsize=7)
     right.set_yticks(np.arange(len(people)), [r.name for r in people], fontsize=7)
     right.invert_yaxis()
     right.set_xlim(0, 1)
-    right.set_xlabel("share of items where they chose what most others chose")
+    right.set_xlabel("share of items: chose what most others chose")
     right.set_title("each reviewer against the rest", fontsize=9)
-    figure.subplots_adjust(left=0.17, right=0.97, wspace=0.5, top=0.88)
 
 
 def _times(figure, results: Results) -> None:
@@ -145,4 +144,3 @@ def _times(figure, results: Results) -> None:
         ax.boxplot(data)
         ax.set_xticks(range(1, len(labels) + 1), labels, fontsize=7)
     ax.set_ylabel("seconds")
-    figure.subplots_adjust(top=0.88, bottom=0.15)

@@ -83,10 +83,12 @@ class Study:
     name: str
     created: str
     created_by: str
+    #: the numbering's and every reviewer's order's seed
     seed: int
+    #: names; empty: open to every reviewer
+    panel: tuple[str, ...]
     settings: Settings
     trials: tuple[Trial, ...]
-    panel: tuple[str, ...]
 
     @property
     def items(self) -> tuple[Trial, ...]:

@@ -72,8 +72,8 @@ def study(tx: Tx, study_id: int) -> Study:
             " WHERE t.study_id = ? ORDER BY t.number", (sid,)))
     panel = tuple(sorted(r[0] for r in tx.rows("SELECT name FROM study_panel WHERE study_id = ?",
                                                 (sid,))))
-    return Study(int(sid), name, created, by, int(seed), Settings.from_dict(json.loads(settings)),
-                 trials, panel)
+    return Study(int(sid), name, created, by, int(seed), panel,
+                 Settings.from_dict(json.loads(settings)), trials)
 
 
 def sessions(tx: Tx, study_id: int, reviewer: str | None = None) -> dict[str, Session]:

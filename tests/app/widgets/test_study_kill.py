@@ -28,17 +28,17 @@ def test_sigkill_in_the_study_mode_loses_no_answer_and_resumes(tmp_path: Path, l
         store.studies.create("kill", "lena", ["1", "2"], panel=["kim"], seed=5)
         order = store.studies.start(1, "kim").session.blind
     proc = _run(db, "answer")
-    answered = []
+    answered: list[int] = []
     try:
-        assert proc.stdout is not None
-        while len(answered) < 3:
-            line = proc.stdout.readline()
-            assert line, proc.stderr.read() if proc.stderr else "the study ended early"
+        for line in iter(proc.stdout.readline, ""):  # "answered N", once N is stored
             answered.append(int(line.split()[1]))
-        proc.send_signal(signal.SIGKILL)  # no chance to clean up or flush anything
+            if len(answered) == 3:
+                proc.send_signal(signal.SIGKILL)  # no chance to clean up or flush anything
+                break
     finally:
         proc.wait(timeout=30)
-    assert proc.returncode == -signal.SIGKILL and answered == list(order[:3])
+    assert answered == list(order[:3]), proc.stderr.read()
+    assert proc.returncode == -signal.SIGKILL
     with Store.open(db) as store:
         assert store.check().ok
         _, log, _ = store.studies.answers(1)
