@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-SCRIPTS = ("tools.bench_face", "tools.bench_store", "tools.bench_app")
+SCRIPTS = ("tools.bench_face", "tools.bench_store", "tools.bench_study", "tools.bench_app")
 
 
 def main() -> int:

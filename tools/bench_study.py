@@ -2,9 +2,11 @@
 same run, since these machines are shared and noisy.
 
 * Storing one answer (durable, SQLite and PostgreSQL) against recording one verdict on the same
-  store, interleaved; and the study mode's last key -> the answer stored and the next face known
-  (``StudySession.press``: the answer and the reviewer's progress read back). Target: the answer
-  within 2x a verdict, the key under 20 ms on the file (a face then renders in ~100 ms).
+  store, interleaved (a verdict is one statement; an answer a transaction of a few, which checks
+  the protocol); and the study mode's last key -> the answer stored and the next face known
+  (``StudySession.press``: the answer and the reviewer's progress read back). Targets: an answer
+  under 5 ms on either engine (a verdict's target on the file), the key under 20 ms (a face then
+  renders in ~100 ms).
 * Listing 10,000 candidates with their status under ``recognised>=0.6+majority`` (1,000 samples
   tested by 5 reviewers) against the same listing under the verdict policy alone. Target: under
   100 ms, as the listing's.
@@ -32,7 +34,7 @@ from fapreview.review.store import Store
 from fapreview.review.study.report import build_report
 from tools.bench_store import ROOT, _ms, _result, _summary, fill
 
-ANSWER_RATIO = 2.0
+ANSWER_TARGET_MS = 5.0
 KEY_TARGET_MS = 20.0
 LIST_TARGET_MS = 100.0
 
@@ -44,7 +46,7 @@ def _study(store: Store, candidates: int = 30, samples: int = 2) -> int:
 
 
 def bench_answers(store: Store, n: int, engine: str) -> float:
-    """Answers and verdicts interleaved; the ratio of the p50s."""
+    """Answers and verdicts interleaved; the answer's p50."""
     sid = _study(store)
     numbers = [t.number for t in store.studies.get(sid).trials]
     answer_times, verdict_times = [], []
@@ -56,9 +58,9 @@ def bench_answers(store: Store, n: int, engine: str) -> float:
     a, v = statistics.median(answer_times), statistics.median(verdict_times)
     print(f"store one answer ({engine:<10})   answer   {_summary(answer_times)}")
     print(f"                                 baseline {_summary(verdict_times)}   (one verdict)")
-    print(f"                                 ratio {a / v:5.2f}x; target <= {ANSWER_RATIO:g}x: "
-          f"{'OK' if a / v <= ANSWER_RATIO else 'MISSED'}")
-    return a / v
+    print(f"                                 ratio {a / v:5.2f}x; target p50 < {ANSWER_TARGET_MS:g} ms: "
+          f"{'OK' if a < ANSWER_TARGET_MS else 'MISSED'}")
+    return a
 
 
 def bench_key(store: Store, n: int) -> float:
@@ -97,8 +99,10 @@ def _bulk_answers(store: Store, sid: int, reviewers: int) -> int:
 
 def bench_listing(folder: Path, runs: int, tested: int) -> float:
     with Store.open(folder / "listing.sqlite3") as store:
-        ids, _ = fill(store, 10_000, random.Random(1))
-        sid = store.studies.create("listing", "anna", [str(i) for i in ids[:tested // 4]], seed=2)
+        fill(store, 10_000, random.Random(1))
+        open_ = [str(t) for t, st in store.statuses().items()  # a study tests no rejected face
+                 if t.is_sample and st.status != "rejected"][:tested]
+        sid = store.studies.create("listing", "anna", open_, seed=2)
         answers = _bulk_answers(store, sid, 5)
     with Store.open(folder / "listing.sqlite3", readonly=True) as reader:
         policy = "majority+recognised>=0.6"
@@ -131,7 +135,7 @@ def bench_report(folder: Path, reviewers: int) -> float:
     return full
 
 
-def run_postgres(n: int) -> None:
+def run_postgres(n: int) -> float:
     spec = importlib.util.spec_from_file_location("pg_server", ROOT / "tests" / "review" / "pg_server.py")
     assert spec and spec.loader
     pg_server = importlib.util.module_from_spec(spec)
@@ -143,7 +147,7 @@ def run_postgres(n: int) -> None:
         url = server.create_database("answers")
         init_server(url)
         with Store.open(url) as store:
-            bench_answers(store, n, "postgresql")
+            return bench_answers(store, n, "postgresql")
     finally:
         server.remove()
 
@@ -154,13 +158,14 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="fapreview-bench-study-") as tmp:
         folder = Path(tmp)
         with Store.open(folder / "answers.sqlite3") as store:
-            ratio = bench_answers(store, n, "sqlite")
+            answer = bench_answers(store, n, "sqlite")
         with Store.open(folder / "key.sqlite3") as store:
             key = bench_key(store, n // 2)
         listing = bench_listing(folder, runs, 1000)
         bench_report(folder, 10 if quick else 20)
-    run_postgres(n)
-    return 0 if ratio <= ANSWER_RATIO and key < KEY_TARGET_MS and listing < LIST_TARGET_MS else 1
+    server = run_postgres(n)
+    ok = max(answer, server) < ANSWER_TARGET_MS and key < KEY_TARGET_MS and listing < LIST_TARGET_MS
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -13,6 +13,9 @@ The app and the command line use only this API (no SQL outside the package)::
         detail = store.candidate(12)                 # detail.candidate is the core's Candidate
         version = store.data_version()               # changes when another machine commits
         export(store, "out", policy="majority", animated=False)
+        sid = store.studies.create("pilot", "lena", ["12", "13/0"], panel=["anna", "bob"])
+        store.studies.answer(sid, 3, "anna", label="sadness", intensity=3, confidence=4)
+                                                     # recognition studies: review/study/
 """
 
 from .db import default_db_path, default_target

@@ -82,20 +82,29 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
         append(CandidateRow(cid, rid, key, labels[rid], (p1,) if p2 is None else (p1, p2),
                             (k,) if p2 is None else (k, l), n, tally, own, approved, status))
     study = decider(conn, policy, None if request_id is not None else ids)
-    return rows if study is None else _with_study(conn, study, decide, rows, sample_where, args)
+    return rows if study is None else _with_study(conn, study, decide, rows)
 
 
-def _with_study(conn: Tx, study: StudyDecider, decide: Decisions, rows: list[CandidateRow],
-                where: str, args: tuple[Any, ...]) -> list[CandidateRow]:
+def _with_study(conn: Tx, study: StudyDecider, decide: Decisions,
+                rows: list[CandidateRow]) -> list[CandidateRow]:
     """The rows' statuses under a policy that uses a study: each candidate and sample decided by
-    its verdict policy's status and its study figures, the candidate then by its samples."""
+    its verdict policy's status and its study figures, the candidate then by its samples. A
+    candidate that no study tested has no figure to pass: it stays pending (rejected if its
+    verdict policy rejects it), which needs none of its samples; only the tested are read."""
+    tested = sorted({t.candidate_id for t in study.figures})
+    where, args = conn.in_ids("candidate_id", tested)
     tallies = {sid: (a, r, k) for sid, a, r, k in conn.rows(
         "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
     samples: dict[int, list[tuple[int, int]]] = {}
     for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples WHERE 1 = 1" + where, args):
         samples.setdefault(cid, []).append((sid, idx))
     out = []
+    refuse = study.policy.base is not None  # a verdict policy's rejection stands untested
     for r in rows:
+        if r.id not in samples and r.target not in study.figures:
+            own = "rejected" if refuse and r.own_status == "rejected" else "pending"
+            out.append(CandidateRow(*r[:8], own, 0, own))  # not _replace: 10,000 of them
+            continue
         own = study(r.own_status, r.target)
         judged = [study(decide[tallies.get(sid, (0, 0, 0))], Target(r.id, idx))
                   for sid, idx in samples.get(r.id, ())]

@@ -18,6 +18,7 @@ from fapreview.core.profile import centre_value
 from fapreview.review.errors import PolicyError, UnknownTargetError
 from fapreview.review.export import build_export
 from fapreview.review.policy import parse_policy
+from fapreview.review.records import Target
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import StudyError, control_specs, draw_session, numbering
 from fapreview.review.study.records import NONE_OF_THESE
@@ -211,6 +212,15 @@ def test_study_policies_decide_from_the_panels_figures(store: Store) -> None:
     assert rows["1/1"] == "approved" and rows["2/1"] == "rejected" and rows["1/0"] == "pending"
     assert [r.status for r in store.candidates(policy="majority+recognised>=0.6")] == ["approved", "pending"]
     assert store.status("1/0", "similarity>=5") == "approved"
+    store.add_result(make_result("x", candidates=2, samples=2), "lena")  # 3 and 4: never tested
+    store.record_verdict("bob", "3", "reject")
+    store.record_verdict("bob", "4/1", "approve")
+    for policy, wanted in (("majority+recognised>=0.6", ["rejected", "pending"]),
+                           ("recognised>=0.6", ["pending", "pending"])):
+        rows = store.candidates(policy=policy)
+        assert [r.status for r in rows[2:]] == wanted
+        assert [(r.own_status, r.approved_samples) for r in rows[2:]] == [(w, 0) for w in wanted]
+        assert store.statuses(policy=policy)[Target(4, 1)].status == "pending"  # not tested
 
 
 @pytest.mark.parametrize("text, message", [("recognised>=1.5", "thresholds are 0-1"),

@@ -182,3 +182,36 @@ def test_each_bad_input_is_one_line_with_status_2_and_nothing_is_lost(tmp_path: 
     assert (tmp_path / "full" / "keep.txt").read_text() == "mine" and not (tmp_path / "r").exists()
     with Store.open(db) as store:
         assert len(store.studies.answers(1)[1]) == 1 and store.check().ok
+
+
+def test_a_clip_study_gives_the_animated_expression_to_watch(tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    from fapreview.core.animation import Timing
+    from fapreview.face.clip import read_frames
+    from fapreview.face.render import RenderRequest, RenderService
+
+    db = str(tmp_path / "r.sqlite3")
+    with Store.open(db) as store:
+        two_words(store)
+    assert run(capsys, "study", "create", "clip", "--items", "2/1", "--clip", "--seed", "1", "--db", db)[0] == 0
+    out = run(capsys, "study", "next", "1", "--reviewer", "ada", "--cache", str(tmp_path / "c"), "--db", db)[1]
+    number, path = out.split()
+    assert path.endswith(".mp4") and "suspicious" not in path
+    frames = read_frames(path)
+    timing = Timing()
+    assert len(frames) == timing.n_frames
+    with Store.open(db) as store:
+        values = store.studies.get(1).trial(int(number)).values
+    with RenderService() as service:
+        apex = service.render(RenderRequest(values=tuple(values.items()), size=512)).image
+        neutral = service.render(RenderRequest(size=512)).image
+    first, peak = (np.asarray(frames[i]).astype(int) for i in (0, timing.apex_frame))
+    apex, neutral = apex.astype(int), neutral.astype(int)
+    moved = np.abs(apex - neutral).max(axis=2) > 30  # where the expression changes the face
+
+    def off(a: np.ndarray, b: np.ndarray) -> float:
+        return float(np.abs(a - b)[moved].mean())
+
+    assert moved.sum() > 1000
+    assert off(peak, apex) < off(peak, neutral) / 3  # the apex frame shows the item (H.264: lossy)
+    assert off(first, neutral) < off(first, apex) / 3  # the clip starts from the neutral face

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QPixmap
+from PySide6.QtGui import QPixmap, QResizeEvent
 from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QPushButton, QScrollArea,
                                QVBoxLayout, QWidget)
 
@@ -41,7 +41,7 @@ class ResultsTab(QWidget):
         box.addWidget(self.text)
         box.addLayout(self.figures)
         box.addStretch(1)
-        scroll = QScrollArea()
+        self.scroll = scroll = QScrollArea()
         scroll.setWidgetResizable(True)
         scroll.setWidget(inner)
         top = QHBoxLayout()
@@ -52,6 +52,7 @@ class ResultsTab(QWidget):
         layout.addLayout(top)
         layout.addWidget(scroll, 1)
         self.images: list[QLabel] = []
+        self._pictures: list[QPixmap] = []  # the figures at full size (the labels show them fitted)
 
     def refresh(self) -> None:
         """Read the list of studies again and show the chosen one's results."""
@@ -67,6 +68,7 @@ class ResultsTab(QWidget):
     def show_results(self) -> None:
         while self.images:  # the figures of the study shown before
             self.images.pop().deleteLater()
+        self._pictures = []
         port, study_id = self.studies(), self.chooser.currentData()
         if port is None or study_id is None:
             self.text.setText("No study yet: `fapreview study create` makes one.")
@@ -83,6 +85,18 @@ class ResultsTab(QWidget):
             label = QLabel()
             label.setObjectName("resultsFigure")
             label.setToolTip(title)
-            label.setPixmap(picture)
             self.figures.addWidget(label)
             self.images.append(label)
+            self._pictures.append(picture)
+        self._fit()
+
+    def _fit(self) -> None:
+        """Each figure as wide as the tab (never wider than drawn), so a 1000-pixel plot fits."""
+        width = max(200, self.scroll.viewport().width() - 24)
+        for label, picture in zip(self.images, self._pictures):
+            label.setPixmap(picture if picture.width() <= width else picture.scaledToWidth(
+                width, Qt.TransformationMode.SmoothTransformation))
+
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        super().resizeEvent(event)
+        self._fit()

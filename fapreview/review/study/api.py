@@ -143,10 +143,10 @@ class Studies:
         uid = check_uuid(uuid)
 
         def write(tx: Tx) -> list[Answer]:
-            again = rows.answer_by_uuid(tx, uid)
+            again = None if uuid is None else rows.answer_by_uuid(tx, uid)  # a new one is new
             if again is not None:
                 return [again]
-            found = rows.study(tx, study_id)
+            found = rows.study(tx, study_id, shown=False)
             _admit(found, name)
             trial = _trial(found, number)
             _session(tx, found, name)  # answering starts the reviewer, as `study next` does

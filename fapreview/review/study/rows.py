@@ -53,8 +53,10 @@ def answer_of(r: Sequence[Any]) -> Answer:
                   r[10], r[11], r[12])
 
 
-def study(tx: Tx, study_id: int) -> Study:
-    """The study ``study_id`` with its trials (number order) and panel, or a clear refusal."""
+def study(tx: Tx, study_id: int, shown: bool = True) -> Study:
+    """The study ``study_id`` with its trials (number order) and panel, or a clear refusal.
+    ``shown`` False leaves each trial's values and source empty: what an answer needs, read
+    without parsing every face's FAPs (most of an answer's time otherwise)."""
     head = tx.rows("SELECT s.id, s.name, s.created, p.name, s.seed, s.settings FROM studies s"
                    " JOIN reviewers p ON p.id = s.created_by WHERE s.id = ?", (study_id,))
     if not head:
@@ -65,10 +67,12 @@ def study(tx: Tx, study_id: int) -> Study:
     sid, name, created, by, seed, settings = head[0]
     trials = tuple(
         Trial(int(tid), int(number), kind, None if cid is None else Target(int(cid), idx),
-              intended, values_from_dict(json.loads(values)), json.loads(source))
+              intended, values_from_dict(json.loads(values)) if shown else {},
+              json.loads(source) if shown else {})
         for tid, number, kind, cid, idx, intended, values, source in tx.rows(
-            "SELECT t.id, t.number, t.kind, t.candidate_id, sm.idx, t.intended, t.fap_values,"
-            " t.source FROM study_trials t LEFT JOIN samples sm ON sm.id = t.sample_id"
+            "SELECT t.id, t.number, t.kind, t.candidate_id, sm.idx, t.intended,"
+            + (" t.fap_values, t.source" if shown else " NULL, NULL")
+            + " FROM study_trials t LEFT JOIN samples sm ON sm.id = t.sample_id"
             " WHERE t.study_id = ? ORDER BY t.number", (sid,)))
     panel = tuple(sorted(r[0] for r in tx.rows("SELECT name FROM study_panel WHERE study_id = ?",
                                                 (sid,))))

@@ -99,5 +99,35 @@ def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_w
     assert main.tabs.currentWidget() is results and results.chooser.count() == 1
     assert "s (study 1): 6 answers, 2 items" in results.text.text()
     assert "fleiss kappa:" in results.text.text() and "recognised" in results.text.text()
-    assert [label.pixmap().size().toTuple() for label in results.images] == [(1000, 550)] * 4
+    assert [p.size().toTuple() for p in results._pictures] == [(1000, 550)] * 4  # as drawn...
+    width = results.scroll.viewport().width() - 24
+    assert all(label.pixmap().width() == min(1000, max(200, width)) for label in results.images)
     assert errors.messages == []
+
+
+def test_fapreview_app_study_shows_the_study_mode_alone(tmp_path, lexicon, library):
+    """``fapreview-app --study ID``, a real process: the study mode and nothing else, its face
+    rendered (the grab's centre is the head's skin, not the dark window)."""
+    import os
+    import subprocess
+    import sys
+
+    from PySide6.QtGui import QImage
+
+    from fapreview.review.store import Store
+
+    db, shot = tmp_path / "s.sqlite3", tmp_path / "study.png"
+    with Store.open(db) as store:
+        store.add_result(generate(Request("depressed", options=Options(samples=1)), lexicon, library), "lena")
+        store.studies.create("app", "lena", ["1"], panel=["ada"], seed=1)
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
+    done = subprocess.run([sys.executable, "-m", "fapreview.app", "--db", str(db), "--study", "1",
+                           "--reviewer", "ada", "--screenshot", str(shot), "--timeout", "60"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stderr
+    image = QImage(str(shot))
+    assert (image.width(), image.height()) == (1280, 1024)
+    centre = image.pixelColor(640, 450)
+    assert centre.red() > 150 and centre.red() > centre.blue()  # skin, under the prompt's question
+    with Store.open(db) as store:
+        assert store.studies.progress(1, "ada").session is not None  # started: the order is recorded
