@@ -56,11 +56,18 @@ def bench_answers(store: Store, n: int, engine: str) -> float:
             sid, number, who, label="term999", intensity=3, confidence=3, seconds=1.0)))
         verdict_times.append(_ms(lambda: store.record_verdict(who, f"{i % 30 + 1}", "approve")))
     a, v = statistics.median(answer_times), statistics.median(verdict_times)
-    print(f"store one answer ({engine:<10})   answer   {_summary(answer_times)}")
-    print(f"                                 baseline {_summary(verdict_times)}   (one verdict)")
-    print(f"                                 ratio {a / v:5.2f}x; target p50 < {ANSWER_TARGET_MS:g} ms: "
-          f"{'OK' if a < ANSWER_TARGET_MS else 'MISSED'}")
+    _report(f"store one answer ({engine:<10})   answer   {_summary(answer_times)}",
+            f"{_summary(verdict_times)}   (one verdict)", a / v,
+            f"p50 < {ANSWER_TARGET_MS:g} ms", a < ANSWER_TARGET_MS)
     return a
+
+
+def _report(first: str, baseline: str, ratio: float, target: str, ok: bool) -> None:
+    """A figure's three lines: it, its baseline, the ratio and the target met or missed."""
+    indent = " " * 33
+    print(first)
+    print(f"{indent}baseline {baseline}")
+    print(f"{indent}ratio {ratio:5.2f}x; target {target}: {'OK' if ok else 'MISSED'}")
 
 
 def bench_key(store: Store, n: int) -> float:
@@ -112,10 +119,8 @@ def bench_listing(folder: Path, runs: int, tested: int) -> float:
     s, p = statistics.median(study), statistics.median(plain)
     print(f"list 10000 + status, {policy} ({answers} answers on {tested} samples; "
           f"{approved} candidates recognised)")
-    print(f"                                 store    median {s:7.3f} ms")
-    print(f"                                 baseline median {p:7.3f} ms   (majority alone)")
-    print(f"                                 ratio {s / p:5.2f}x; target < {LIST_TARGET_MS:g} ms: "
-          f"{'OK' if s < LIST_TARGET_MS else 'MISSED'}")
+    _report(f"{'':33}store    median {s:7.3f} ms", f"median {p:7.3f} ms   (majority alone)", s / p,
+            f"< {LIST_TARGET_MS:g} ms", s < LIST_TARGET_MS)
     return s
 
 
