@@ -9,7 +9,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-SCRIPTS = ("tools.bench_face", "tools.bench_store", "tools.bench_app", "tools.bench_app_store")
+SCRIPTS = ("tools.bench_face", "tools.bench_store", "tools.bench_study", "tools.bench_app",
+           "tools.bench_app_store")
 
 
 def main() -> int:

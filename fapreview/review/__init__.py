@@ -16,6 +16,9 @@ The app and the command line use only this API (no SQL outside the package)::
         version = store.data_version()               # changes when another machine commits
         changed = store.statuses_since(mark, "anna") # only what changed since the last look
         export(store, "out", policy="majority", animated=False)
+        sid = store.studies.create("pilot", "lena", ["12", "13/0"], panel=["anna", "bob"])
+        store.studies.answer(sid, 3, "anna", label="sadness", intensity=3, confidence=4)
+                                                     # recognition studies: review/study/
 """
 
 from .changes import ChangeMark, StatusChanges

@@ -29,7 +29,8 @@ from .engine.sqlite_file import check_new_file, place, remove_leftovers
 from .errors import ExportError, StoreError
 from .export import build_export
 from .policy import parse_policy
-from .store import TABLES, Store
+from .store import STUDY_COLUMNS, TABLES, Store
+from .study import rows as study_rows
 
 #: The columns of each table a copy carries (the derived tables are rebuilt by triggers).
 COLUMNS: Mapping[str, str] = MappingProxyType({
@@ -47,6 +48,7 @@ COLUMNS: Mapping[str, str] = MappingProxyType({
                  " changes, faps, trace, provenance, seed, sigma_divisor, samples, uuid",
     "profile_revisions": "id, reviewer_id, created, parent_name, parent, faps, reason, correction,"
                          " changes, uuid",
+    **STUDY_COLUMNS,
 })
 assert tuple(COLUMNS) == TABLES
 
@@ -63,8 +65,8 @@ class CopyReport:
 
 def review_digest(store: Store) -> str:
     """SHA-256 of what the review says: every request's result, the verdict log, every
-    candidate's lineage, the corrected library profiles and the export under the default policy
-    (or that nothing is approved), in canonical JSON and bytes."""
+    candidate's lineage, the corrected library profiles, the studies with their answers and the
+    export under the default policy (or that nothing is approved), in canonical JSON and bytes."""
     digest = hashlib.sha256()
     for request_id in sorted({row.request_id for row in store.candidates()}):
         digest.update(dumps(result_to_dict(store.result(request_id)), None).encode())
@@ -73,6 +75,7 @@ def review_digest(store: Store) -> str:
     digest.update(dumps([[asdict(step) for step in chains[i]] for i in sorted(chains)], None).encode())
     digest.update(dumps([[r.id, r.reviewer, r.created, r.uuid, profile_to_dict(r.profile)]
                          for r in store.corrected_profiles()], None).encode())
+    digest.update(dumps(store.db.read(study_rows.everything), None).encode())  # studies, answers
     try:
         files = build_export(store, parse_policy(None)).contents
     except ExportError:
@@ -107,7 +110,8 @@ def copy_rows(rows: Mapping[str, list[Any]], target: str | os.PathLike[str],
 
 
 def _read_all(tx: Tx) -> dict[str, list[Any]]:
-    return {table: tx.execute(f"SELECT {columns} FROM {table} ORDER BY id").fetchall()
+    # by id (study_panel, which has none, by its first column)
+    return {table: tx.execute(f"SELECT {columns} FROM {table} ORDER BY {columns.split(',')[0]}").fetchall()
             for table, columns in COLUMNS.items()}
 
 
@@ -116,7 +120,7 @@ def _write_all(tx: Tx, rows: Mapping[str, list[Any]]) -> None:
         if rows[table]:
             marks = ", ".join("?" * len(columns.split(",")))
             tx.executemany(f"INSERT INTO {table} ({columns}) VALUES ({marks})", rows[table])
-            follow = tx.dialect.follow_ids(table)
+            follow = tx.dialect.follow_ids(table) if columns.startswith("id,") else None
             if follow:
                 tx.execute(follow)
 

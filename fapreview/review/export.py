@@ -41,6 +41,7 @@ from .policy import Policy, parse_policy
 from .records import CandidateDetail, LineageRow, SampleRow, VerdictRow
 from .revisions import lineage_dicts
 from .store import Store
+from .study.provenance import study_provenance
 
 PROFILES_FILE = "profiles.json"
 SUMMARY_FILE = "summary.csv"
@@ -118,6 +119,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     details, warnings = exportable(store, policy)
     chains = store.lineages(d.row.id for d in details)
     names = request_names(details)
+    figures = store.studies.figures()  # what recognition studies found, for the provenance
     motion: Motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -142,6 +144,9 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             profile_id = f"{label}-{index}"
             profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files,
                                            chains[detail.row.id]))
+            tested = study_provenance(detail, figures)
+            if tested is not None:
+                profiles[-1]["provenance"]["study"] = tested
         rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id, chains[detail.row.id])
                  for s in approved_samples]
     fap_names = list(files)

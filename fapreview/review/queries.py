@@ -14,6 +14,7 @@ from .columns import REQUEST_COLUMNS, candidate_of, request_row, sample_of
 from .policy import Decisions, Policy, Status, Tally, candidate_status, effective_sample_status
 from .records import (CandidateDetail, CandidateRow, RequestRow, SampleRow, Target, TargetStatus,
                       Verdict, VerdictRow)
+from .study.approval import StudyDecider, decider
 
 REQUEST_SQL = f"SELECT {REQUEST_COLUMNS} FROM requests q JOIN reviewers p ON p.id = q.created_by"
 
@@ -81,7 +82,36 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
             approved, status = candidate_status(own, n, judged)
         append(CandidateRow(cid, rid, key, labels[rid], (p1,) if p2 is None else (p1, p2),
                             (k,) if p2 is None else (k, l), n, tally, own, approved, status))
-    return rows
+    study = decider(conn, policy, None if request_id is not None else ids)
+    return rows if study is None else _with_study(conn, study, decide, rows)
+
+
+def _with_study(conn: Tx, study: StudyDecider, decide: Decisions,
+                rows: list[CandidateRow]) -> list[CandidateRow]:
+    """The rows' statuses under a policy that uses a study: each candidate and sample decided by
+    its verdict policy's status and its study figures, the candidate then by its samples. A
+    candidate that no study tested has no figure to pass: it stays pending (rejected if its
+    verdict policy rejects it), which needs none of its samples; only the tested are read."""
+    tested = sorted({t.candidate_id for t in study.figures})
+    where, args = conn.in_ids("candidate_id", tested)
+    tallies = {sid: (a, r, k) for sid, a, r, k in conn.rows(
+        "SELECT sample_id, approvals, rejections, skips FROM tallies WHERE sample_id != 0" + where, args)}
+    samples: dict[int, list[tuple[int, int]]] = {}
+    for sid, cid, idx in conn.rows("SELECT id, candidate_id, idx FROM samples WHERE 1 = 1" + where, args):
+        samples.setdefault(cid, []).append((sid, idx))
+    out = []
+    refuse = study.policy.base is not None  # a verdict policy's rejection stands untested
+    for r in rows:
+        if r.id not in samples and r.target not in study.figures:
+            own = "rejected" if refuse and r.own_status == "rejected" else "pending"
+            out.append(CandidateRow(*r[:8], own, 0, own))  # not _replace: 10,000 of them
+            continue
+        own = study(r.own_status, r.target)
+        judged = [study(decide[tallies.get(sid, (0, 0, 0))], Target(r.id, idx))
+                  for sid, idx in samples.get(r.id, ())]
+        approved, status = candidate_status(own, r.n_samples, judged or None)
+        out.append(r._replace(own_status=own, approved_samples=approved, status=status))
+    return out
 
 
 def _labels(conn: Tx, request_id: int | None) -> dict[int, str]:
@@ -107,6 +137,7 @@ def details(conn: Tx, policy: Policy, ids: list[int] | None,
     history = _history_by_candidate(conn, ids)
     tallies = sample_tallies(conn, ids)
     decide = Decisions(policy)
+    study = decider(conn, policy, ids)
     empty = Tally()
     out = []
     for row in rows:
@@ -128,7 +159,7 @@ def details(conn: Tx, policy: Policy, ids: list[int] | None,
         sample_rows = []
         for sid, idx, sample, sample_notes in stored:
             tally = tallies.get(sid, empty)
-            own = decide[tally]
+            own = decide[tally] if study is None else study(decide[tally], Target(row.id, idx))
             sample_rows.append(SampleRow(sid, row.id, idx, sample, tally, own,
                                          effective_sample_status(own, row.own_status)))
             notes += sample_notes
@@ -232,10 +263,12 @@ def statuses(conn: Tx, policy: Policy, reviewer: str | None, ids: Sequence[int] 
     out = {r.target: TargetStatus(mine.get((r.id, 0)), r.status) for r in rows}
     decide = Decisions(policy)
     decided = {sid: decide[t] for sid, t in sample_tallies(conn, ids).items()}
+    study = decider(conn, policy, ids)
     where, args = conn.in_ids("candidate_id", ids)
     for sid, cid, idx in conn.rows(
             f"SELECT id, candidate_id, idx FROM samples WHERE 1 = 1{where} ORDER BY id", args):
-        st = effective_sample_status(decided.get(sid, "pending"), own[cid])
+        base = decided.get(sid, "pending")
+        st = effective_sample_status(base if study is None else study(base, Target(cid, idx)), own[cid])
         out[Target(cid, idx)] = TargetStatus(mine.get((cid, sid)), st)
     return out
 
@@ -247,4 +280,6 @@ def target_status(conn: Tx, policy: Policy, target: Target, sample_id: int | Non
     if sample_id is None:
         return row.status
     tally = sample_tallies(conn, [target.candidate_id]).get(sample_id, Tally())
-    return effective_sample_status(Decisions(policy)[tally], row.own_status)
+    base = Decisions(policy)[tally]
+    study = decider(conn, policy, [target.candidate_id])
+    return effective_sample_status(base if study is None else study(base, target), row.own_status)

@@ -32,11 +32,13 @@ from .errors import StoreError, UnknownTargetError
 from .policy import STATUSES, Policy, Status, parse_policy
 from .records import (CandidateDetail, CandidateRow, CheckReport, LineageRow, ProfileRevisionRow,
                       RequestRow, Target, TargetStatus, Verdict, VerdictRow, check_id)
+from .study.api import Studies
+from .study.rows import COPIED_COLUMNS as STUDY_COLUMNS
 
 #: The tables of the record, in the order their rows may be copied (each refers only to earlier
 #: ones, but for the revision that made a candidate, which is checked at commit).
 TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders", "revisions",
-          "profile_revisions")
+          "profile_revisions", *STUDY_COLUMNS)
 
 
 class Store:
@@ -98,6 +100,11 @@ class Store:
 
     def __repr__(self) -> str:
         return f"<fapreview Store {self.engine} {self.location}>"
+
+    @property
+    def studies(self) -> Studies:
+        """The recognition studies of this review (:class:`~fapreview.review.study.api.Studies`)."""
+        return Studies(self._db)
 
     # -- reviewers ------------------------------------------------------------------------------
 

@@ -20,6 +20,7 @@ from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.face.pose import deform, feature_point_position
+from face_helpers import face_normals, visible_triangles
 
 WORDS = ("joy", "sadness", "anger", "fear", "disgust", "surprise", "depressed", "suspicious")
 
@@ -45,21 +46,10 @@ def all_settings(word):
         yield f"{word}[{i}] high ends", ends(c, 1)
 
 
-def face_normals(head, v):
-    f = head.faces
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-15)
-
-
 @pytest.fixture(scope="module")
 def visible(head, rig):
-    """Triangles an expert can see: not the mouth interior, not behind an eyeball."""
-    f = head.faces
-    hidden = np.asarray(head.maps["mouth_interior"])[f].max(1) > 0
-    centre = head.vertices[f].mean(1)
-    for side, eye in head.eyes.items():
-        hidden |= np.linalg.norm(centre - eye.centre, axis=1) < rig.eye_guard[side][2] + 0.0005
-    return ~hidden
+    """Triangles an expert can see (the module's fixture of the helper)."""
+    return visible_triangles(head, rig)
 
 
 def arc_pairs(head, key):
@@ -107,7 +97,7 @@ def test_surprise_brows_rise_as_a_smooth_arch_with_the_forehead(rig, head, visib
         pose = deform(rig, values, warn=False)
         brow = head.point("4.3")
         region = np.abs(head.vertices[head.faces].mean(1)[:, 1] - brow[1] - 0.02) < 0.04  # lid to hairline
-        dots = (face_normals(head, pose.skin) * face_normals(head, head.vertices)).sum(1)
+        dots = (face_normals(head.faces, pose.skin) * face_normals(head.faces, head.vertices)).sum(1)
         assert dots[region & visible].min() > 0.3, label
         # the forehead 25 mm above the brow's top follows a good part of the raise
         top = np.nonzero((np.abs(head.vertices[:, 0] - brow[0]) < 0.006) & (head.vertices[:, 2] > 0.1)
@@ -120,11 +110,11 @@ def test_surprise_brows_rise_as_a_smooth_arch_with_the_forehead(rig, head, visib
 @pytest.mark.parametrize("word", WORDS)
 def test_nothing_folds_above_the_mouth_at_range_centres(rig, head, visible, word):
     above = head.vertices[head.faces].mean(1)[:, 1] > head.point("9.15")[1]
-    n0 = face_normals(head, head.vertices)
+    n0 = face_normals(head.faces, head.vertices)
     # candidate 0 only: joy's second candidate lifts the cheeks by 510 ENS units (23 mm), more
     # than the 20 mm between 5.3 and the lower lid can take without folding (meshes/README.md)
     pose = deform(rig, centres(candidates(word)[0]), warn=False)
-    dots = (face_normals(head, pose.skin) * n0).sum(1)
+    dots = (face_normals(head.faces, pose.skin) * n0).sum(1)
     assert dots[above & visible].min() > 0.0, word
 
 
@@ -144,13 +134,13 @@ def test_upper_lip_stays_over_the_lower_lip_and_lids_do_not_cross(rig, head, wor
 def test_open_jaw_with_lower_lip_faps_keeps_the_lips_in_one_piece(rig, head, visible):
     """fear and surprise open the jaw and drop the lower lip: the lower lip's skin stretches but
     no visible triangle of the lips or chin turns over (a tear shows as one)."""
-    n0 = face_normals(head, head.vertices)
+    n0 = face_normals(head.faces, head.vertices)
     lips = np.asarray(head.maps["jaw"])[head.faces].mean(1) > 0.3
     for values in (centres(candidates("fear")[0]), {3: 500, 5: -400, 10: -400, 11: -400, 52: -300,
                                                      57: -300, 58: -300}):
         assert values[3] > 0 and values[5] < 0
         pose = deform(rig, values, warn=False)
-        dots = (face_normals(head, pose.skin) * n0).sum(1)
+        dots = (face_normals(head.faces, pose.skin) * n0).sum(1)
         assert dots[lips & visible].min() > 0.0
 
 

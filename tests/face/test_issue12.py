@@ -14,7 +14,7 @@ from fapreview.core.faps import FAPS
 from fapreview.core.fapfile import read_fap
 from fapreview.core.library import load_library
 from fapreview.face.pose import deform, teeth_vertices
-from face_helpers import project
+from face_helpers import face_normals, project, visible_triangles
 
 
 @functools.lru_cache(maxsize=None)
@@ -35,27 +35,12 @@ def arcs(head, key, sign):
     return idx[np.argsort(head.vertices[idx, 0])]
 
 
-def face_normals(faces, v):
-    n = np.cross(v[faces[:, 1]] - v[faces[:, 0]], v[faces[:, 2]] - v[faces[:, 0]])
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-15)
-
-
-def visible(head, rig):
-    """Triangles an expert can see: not the mouth's inside, not behind an eyeball."""
-    f = head.faces
-    hidden = np.asarray(head.maps["mouth_interior"])[f].max(1) > 0
-    centre = head.vertices[f].mean(1)
-    for side, eye in head.eyes.items():
-        hidden |= np.linalg.norm(centre - eye.centre, axis=1) < rig.eye_guard[side][2] + 0.0005
-    return ~hidden
-
-
 def flipped(head, rig, pose, region):
     """Visible triangles of ``region`` (a triangle mask) whose normal turned past 90 degrees,
     a millimetre square or more of them (smaller is under a pixel of a 512 px render)."""
     f = head.faces
     dots = (face_normals(f, pose.skin) * face_normals(f, head.vertices)).sum(1)
-    bad = np.nonzero((dots < 0) & visible(head, rig) & region)[0]
+    bad = np.nonzero((dots < 0) & visible_triangles(head, rig) & region)[0]
     v = head.vertices
     area = 0.5 * np.linalg.norm(np.cross(v[f[bad, 1]] - v[f[bad, 0]], v[f[bad, 2]] - v[f[bad, 0]]), axis=1)
     return bad if area.sum() >= 1e-6 else bad[:0]

@@ -64,9 +64,11 @@ def test_the_dialects_render_what_differs() -> None:
     assert POSTGRESQL.sql("a = ? AND b LIKE '5%'") == "a = %s AND b LIKE '5%%'"
     with pytest.raises(ValueError, match="append-only TABLE by COLUMN"):
         SQLITE.render("-- @append-only verdicts")
-    assert append_only_tables() == ("verdicts", "revisions", "profile_revisions")
-    assert append_only_tables(MIGRATIONS + (REVISIONS,)) == ("verdicts", "revisions",
-                                                             "profile_revisions", "annotations")
+    # the first five migrations: the studies (0006) add append-only tables of their own
+    assert append_only_tables(MIGRATIONS[:5]) == ("verdicts", "revisions", "profile_revisions")
+    assert append_only_tables() == ("verdicts", "revisions", "profile_revisions",
+                                    "study_sessions", "study_answers")
+    assert append_only_tables(MIGRATIONS + (REVISIONS,))[-1] == "annotations"
 
 
 def _add_revisions(target: str | Path) -> None:

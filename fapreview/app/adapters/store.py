@@ -23,6 +23,7 @@ from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, Ca
                            CommentItem, ExportSummary, LineageStep, RenderKey, StatusDelta, Target,
                            TargetStatus, Undone, Verdict)
 from .store_rows import delta, item, reaches, reaching, summary
+from .study_store import StudyAdapter
 
 def _store_target(target: Target) -> StoreTarget:
     return StoreTarget(int(target[0]), None if target[1] is None else int(target[1]))
@@ -126,7 +127,8 @@ class StoreAdapter:
         cid = int(candidate_id)
         history = self.store.history(cid)
         reasons = readings(cid, [int(s) for s in samples], history, parse_policy(None))
-        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created)
+        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created,
+                                     (c.target.candidate_id, c.target.sample_index))
                          for c in comments_of(history))
         return CandidateNotes({(t.candidate_id, t.sample_index): r for t, r in reasons.items()},
                               comments)
@@ -189,6 +191,10 @@ class StoreAdapter:
         return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")
+
+    def studies(self) -> StudyAdapter:
+        """The recognition studies of this database (the study mode, the Results tab)."""
+        return StudyAdapter(self.store)
 
     def close(self) -> None:
         self.store.close()

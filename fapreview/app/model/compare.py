@@ -28,6 +28,8 @@ class CompareCell:
     key: RenderKey
     #: the cell shows its sample's difference from the range centres (a heat map), not the face
     difference: bool = False
+    #: the sample's review status, or "hidden" until this reviewer has judged it (no peeking)
+    status: str = ""
 
 
 class ComparePages:
@@ -162,5 +164,5 @@ class ComparePages:
             caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
                        else f"centre · {mine or 'not judged'}")
             out.append(CompareCell(t, caption, mine, t == current, self.key(t),
-                                   t in self.differences))
+                                   t in self.differences, c.status(t).status))
         return out

@@ -11,22 +11,24 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import Any
 
 from ...core import generate as gen
 from ...core.errors import FapreviewError, RuleError
 from ...core.lexicon import Lexicon
 from ...core.library import Library
-from ...core.players import PLAYERS, Player, filled_by_xface, shown_by
+from ...core.players import PLAYERS, Player, shown_by
 from ...core.profile import centre_value
 from .catalog import Catalog, CandidateEntry
-from .comments import CommentBook, history_text, latest_line
+from .blinding import status_text
+from .comments import CommentBook
+from .describing import Describing
 from .fap_rows import FapRow, fap_rows
 from .link import Link
 from .outbox import Act, Outbox
 from .ports import (VIEWS, AlreadyStoredError, CandidateItem, CandidateNotes, RenderKey,
-                    SampleItem, StoreOffline, StorePort, Target, TargetStatus, Verdict, View,
-                    sample_keys)
+                    SampleItem, StorePort, Target, TargetStatus, Verdict, View, sample_keys)
 from .syncing import Syncing
 
 #: List filters: label -> predicate on (my verdict, overall status).
@@ -53,7 +55,7 @@ class NoStoreError(FapreviewError):
         super().__init__("no review database is open: use File > Open database...")
 
 
-class ReviewController(Syncing):
+class ReviewController(Describing, Syncing):
     """One reviewer's review session over one store.
 
     The controller owns the store it is given: switching databases closes the one it replaces and
@@ -88,6 +90,9 @@ class ReviewController(Syncing):
         self.player: Player = "generic"
         self.comments = CommentBook()
         self._notes: dict[Any, CandidateNotes] = {}  # read once per candidate shown
+        #: the lead's view: every status, also of what this reviewer has not judged (no peeking
+        #: otherwise: model/blinding.py)
+        self.lead_view = False
         self._shown_since = clock()
         self._listeners: list[Callable[[set[str]], None]] = []
         self._by_id: dict[Any, CandidateEntry] = self.catalog.by_id
@@ -171,6 +176,7 @@ class ReviewController(Syncing):
         self._mark = delta.mark if delta else None
         self.statuses = dict(delta.statuses) if delta else {}
         self.touched = None
+        self._notes.clear()  # their readings and comments too: read again when shown
         if current in self.targets:
             self.position = self.targets.index(current)
         elif self.targets:
@@ -191,9 +197,6 @@ class ReviewController(Syncing):
     def _refresh_statuses_quiet(self) -> None:
         self._notes.clear()
         self._apply_changes()
-
-    def status(self, target: Target) -> TargetStatus:
-        return self.statuses.get(target, TargetStatus())
 
     def visible(self, target: Target, filter_name: str) -> bool:
         return FILTERS[filter_name](self.status(target))
@@ -408,8 +411,12 @@ class ReviewController(Syncing):
                 if self.catalog.cached(t[0])]
 
     def fap_rows(self) -> list[FapRow]:
-        cand = self.current_candidate
-        return [] if cand is None else fap_rows(cand, self.current_sample, self.cannot_show)
+        cand, target = self.current_candidate, self.current_target
+        if cand is None or target is None:
+            return []
+        review = f"\n\nReview status: {status_text(self.status(target).status)}"
+        return [replace(r, detail=r.detail + review)
+                for r in fap_rows(cand, self.current_sample, self.cannot_show)]
 
     # -- the head and its render cache -----------------------------------------------------------
 
@@ -418,68 +425,3 @@ class ReviewController(Syncing):
         FAP table marks those FAPs and the header names the current candidate's."""
         self.cannot_show = dict(cannot_show)
         self._changed("head")
-
-    def describe_current(self) -> str:
-        """A line above the render: which candidate and sample, and its status."""
-        cand, target = self.current_candidate, self.current_target
-        if cand is None or target is None:
-            return "No candidate yet: pick a word or a point on the wheel and press Generate."
-        n = self.targets.index(target) + 1
-        sample = self.current_sample
-        which = f"sample {sample.index + 1} of {len(cand.samples)}" if sample else "centre of ranges"
-        st = self.status(target)
-        mine = st.mine or "not judged"
-        return (f"{cand.label} — {which} — yours: {mine} — {self.status_reason(target)} "
-                f"({n}/{len(self.targets)})")
-
-    def notes(self, candidate_id: Any) -> CandidateNotes:
-        """Why the candidate and its samples have their status, and their comments: read from the
-        store once per candidate until the statuses change (a verdict, an undo, a reload)."""
-        if candidate_id not in self._notes:
-            cand = self._by_id.get(candidate_id)
-            if self.store is None or cand is None or self.link.down is not None:
-                return CandidateNotes()  # nothing to read them from now: read when it is back
-            try:
-                notes = self.store.candidate_notes(candidate_id, [s.id for s in cand.samples])
-            except StoreOffline as err:
-                self._went_away(err)
-                return CandidateNotes()
-            self._notes[candidate_id] = notes
-        return self._notes[candidate_id]
-
-    def status_reason(self, target: Target) -> str:
-        """The policy's reading of the target's status ("approved: sample 2 approved by anna
-        (majority)")."""
-        return self.notes(target[0]).reasons.get(target) or f"status: {self.status(target).status}"
-
-    def describe(self, target: Target) -> str:
-        """A target as people name it: "depressed · fear0+sadness0, sample 2" (samples counted
-        from 1, the candidate by its label, never by a database id)."""
-        cand = self._by_id.get(target[0])
-        if cand is None:
-            return "a candidate no longer listed"
-        sample = next((s for s in cand.samples if s.id == target[1]), None)
-        return f"{cand.label}, " + (f"sample {sample.index + 1}" if sample else "the candidate")
-
-    def header_tooltip(self) -> str:
-        """The header's tooltip: every comment stored on the current candidate and its samples."""
-        cand = self.current_candidate
-        return "" if cand is None else history_text(self.notes(cand.id).comments)
-
-    def header(self) -> str:
-        """The text above the render: :meth:`describe_current`, and the FAPs of the current
-        candidate that this head cannot show (they are marked in the table, never dropped)."""
-        text = self.describe_current()
-        cand = self.current_candidate
-        hidden = sorted(f for f in (cand.faps if cand else ()) if f in self.cannot_show)
-        if hidden:
-            text += ("\nThis head cannot show FAP " + ", ".join(map(str, hidden))
-                     + " (marked in the table)")
-        target = self.current_target
-        if self.player == "xface" and target is not None:
-            filled = filled_by_xface(self.sample_values(target))
-            text += "\nAs Xface shows it: " + (", ".join(
-                f"FAP {f} from {p}" for f, p in filled.items()) or "no lip FAP filled") + \
-                " (Xface fills a lip FAP that is 0 from its partner)"
-        latest = latest_line(self.notes(cand.id).comments) if cand is not None else ""
-        return text + (f"\n{latest}" if latest else "")

@@ -20,6 +20,7 @@ from ...core.errors import FapreviewError
 from ...core.generate import Result
 from ...core.profile import Profile
 from ...core.rules import TraceEntry
+from .study_ports import StudyPort
 
 Verdict = Literal["approve", "reject", "skip"]
 View = Literal["front", "three-quarter"]
@@ -121,6 +122,8 @@ class CommentItem:
     verdict: str | None
     text: str
     time: str
+    #: what it is on, as the app's targets are keyed (None: not known)
+    target: Target | None = None
 
     def __str__(self) -> str:
         return f"{self.reviewer} ({self.verdict or 'undone'}, {self.on}): {self.text}"
@@ -292,6 +295,9 @@ class StorePort(PngCache, Protocol):
 
     def export(self, out_dir: Path, policy: str, animated: bool,
                player: str = "generic") -> ExportSummary: ...
+
+    def studies(self) -> StudyPort:
+        """The recognition studies of this database (the study mode and the Results tab)."""
 
     def close(self) -> None: ...
 

@@ -36,6 +36,8 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("toggle_context", ("K",), "Neutral face and the two parent profiles beside the "
              "candidate (the paper's Fig. 3) on / off", "View"),
     Shortcut("correct", ("E",), "Correct the candidate on screen (the Correct tab)", "Review"),
+    Shortcut("toggle_lead_view", ("Ctrl+Shift+L",), "Lead view on / off: every status and "
+             "verdict, also of what you have not judged (off: hidden until you judge it)", "View"),
     Shortcut("toggle_flicker", ("T",), "In the Correct tab: flick between the generated and the "
              "corrected face", "View"),
     Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",
@@ -46,6 +48,10 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("export", ("Ctrl+E",), "Export the approved profiles...", "File"),
     Shortcut("open_database", ("Ctrl+O",), "Open another database...", "File"),
     Shortcut("choose_reviewer", ("Ctrl+Shift+R",), "Change reviewer...", "File"),
+    Shortcut("take_study", ("Ctrl+Shift+T",), "Take a recognition study, full screen (number "
+             "keys answer, Backspace corrects, Esc leaves)...", "Study"),
+    Shortcut("show_results", ("Ctrl+Shift+U",), "A study's results: rates, confusion, agreement "
+             "(the Results tab)", "Study"),
     Shortcut("show_help", ("F1",), "This list of shortcuts", "Help"),
     Shortcut("close", ("Ctrl+Q",), "Quit (every verdict is already stored)", "File"),
 )

@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QComboBox, QHBoxLayout, QLabel
 from ..model.controller import FILTERS, ReviewController
 from ..model.ports import Target
 
-COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96"}
+COLOURS = {"approved": "#2b8a3e", "rejected": "#c92a2a", "pending": "#868e96", "hidden": "#adb5bd"}
 STATUS_COLUMN = 2
 
 

@@ -23,8 +23,7 @@ from ..model.compare import ComparePages
 from ..model.context import context_faces
 from ..model.controller import ReviewController
 from ..model.correcting import Corrections
-from ..model.messages import message_for
-from ..model.ports import VIEWS, AlreadyStoredError, RenderKey, Rendered, RenderPort, StorePort, Target
+from ..model.ports import VIEWS, AlreadyStoredError, RenderPort, StorePort, Target
 from ..model.render_queue import RenderQueue
 from ..model.request_choices import wheel_pair
 from ..model.shortcuts import SHORTCUTS
@@ -42,8 +41,10 @@ from .open_dialog import OpenDialog
 from .player import Playback
 from .poster import Poster
 from .request_form import RequestForm
+from .panel_actions import PANEL_ACTIONS, PanelActions
 from .review_tab import ReviewTab
 from .reviewer_dialog import ReviewerDialog
+from .window_renders import Renders
 from .store_status import StoreStatus
 
 #: How often a window looks for others' changes (a cheap look; then only what changed is read).
@@ -70,11 +71,11 @@ class MainWindow(QMainWindow):
         self.open_store = open_store
         self.setObjectName("mainWindow")
         self.poster = Poster(self)
+        self.renders = Renders(self)  # the traffic with the queue: what to render, what came
         self.queue = RenderQueue(render, self.poster.post, cache=controller,
-                                 on_started=self._render_started)
+                                 on_started=self.renders.started)
         self.corrections = Corrections(controller)
-        self._first_render_done = self._service_up = False
-        self._reported: set[str] = set()
+        self.panel = PanelActions(self)  # no peeking's lead view, the study mode, the Results tab
         self.dialogs: dict[str, QWidget] = {}
         errors.show_in(self)
 
@@ -104,10 +105,11 @@ class MainWindow(QMainWindow):
         self.tabs.addTab(self._build_compare_tab(), "Compare")
         self.editor = EditorPanel(self.corrections)
         self.editor.setObjectName("editorPanel")
-        self.editor.keysChanged.connect(self._request_renders)
+        self.editor.keysChanged.connect(self.renders.request)
         self.editor.saved.connect(lambda text: self.status.showMessage(text, 6000))
         self.editor.set_profiles(self.corrections.profile_names())
         self.tabs.addTab(self.editor, "Correct")
+        self.tabs.addTab(self.panel.results, "Results")
         self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
         self.table = FapTable()
         self.lineage = QLabel("")
@@ -156,7 +158,7 @@ class MainWindow(QMainWindow):
         self.comment_binding = CommentBinding(self.controller, self.comment)
         review.xface.toggled.connect(self.errors.guard(
             lambda on: self.controller.set_player("xface" if on else "generic")))
-        self.face.painted.connect(self._painted)
+        self.face.painted.connect(self.renders.painted)
         review.action.connect(lambda name: self.errors.guard(getattr(self, name))())
         self.view_group.idClicked.connect(
             self.errors.guard(lambda i: self.controller.set_view(VIEWS[i])))
@@ -164,7 +166,7 @@ class MainWindow(QMainWindow):
         review.context_box.toggled.connect(lambda _on: self._on_changed({"context"}))
         self.playback = Playback(self.controller, self.queue, self.face, self.render, self.errors,
                                  self.poster.post, parent=self)
-        self.playback.changed.connect(self._request_renders)
+        self.playback.changed.connect(self.renders.request)
         self.playback.clipSaved.connect(
             lambda path: self.status.showMessage(f"clip written to {path}", 8000))
         review.add_player(self.playback.bar)
@@ -176,12 +178,12 @@ class MainWindow(QMainWindow):
         self.grid.setObjectName("compareGrid")
         self.grid.verdictGiven.connect(self.errors.guard(self._grid_verdict))
         self.grid.enlarge.connect(self.errors.guard(self._enlarge))
-        self.grid.keysChanged.connect(self._request_renders)
+        self.grid.keysChanged.connect(self.renders.request)
         return self.grid
 
     def _make_actions(self) -> None:
         menus: dict[str, Any] = {}
-        for title in ("File", "Request", "Review", "View", "Help"):
+        for title in ("File", "Request", "Review", "View", "Study", "Help"):
             menus[title] = self.menuBar().addMenu(title)
         for sc in SHORTCUTS:  # each action is the window's child "action_<name>"
             action = QAction(sc.text, self)
@@ -191,18 +193,19 @@ class MainWindow(QMainWindow):
             action.triggered.connect(self.errors.guard(getattr(self, sc.name)))
             menus[sc.menu].addAction(action)
             self.addAction(action)
+        self.panel.actions_made()
 
     # -- state to widgets ----------------------------------------------------------------------
 
     def _on_changed(self, what: set[str]) -> None:
         c = self.controller
-        if "items" in what or ("statuses" in what and c.touched is None):
+        if "items" in what or ("statuses" in what and c.shown_touched() is None):
             self.list.refresh()
         elif "statuses" in what:
-            self.list.refresh_targets(c.touched or set())
+            self.list.refresh_targets(c.shown_touched() or set())
         elif "position" in what:
             self.list.follow()
-        if what & {"items", "position", "head"}:
+        if what & {"items", "position", "head", "statuses"}:
             self.table.set_rows(c.fap_rows())
         if what & {"items", "position"}:
             cand = c.current_candidate
@@ -230,72 +233,7 @@ class MainWindow(QMainWindow):
             box.setChecked(on)
             box.blockSignals(False)
         if what & {"items", "position", "display", "context", "library"}:
-            self._request_renders()
-
-    def _face_key(self) -> RenderKey:
-        """The large face: the player's frame once it plays this sample, else the still (the
-        neutral head while Space is held, or until something is generated)."""
-        return self.playback.face_key() or self.controller.shown_key()
-
-    def _request_renders(self) -> None:
-        c = self.controller
-        key = self._face_key()
-        if key != self.face.wanted:
-            self.face.want(key)
-        if self.queue.unavailable is not None:
-            # no renderer: said once; the review goes on without pictures
-            self.face.set_message("Rendering is unavailable: " + self.queue.unavailable
-                                  + "\nVerdicts, the FAP table and export still work.")
-            return
-        keys: list[RenderKey] = []
-        tab = self.tabs.currentWidget()
-        if tab is self.grid:
-            keys.extend(self.grid.keys())
-        elif tab is self.editor:
-            keys.extend(self.editor.keys())
-        else:
-            keys.extend(self.review.context_keys())
-        keys.extend(c.main_keys())
-        if tab is self.review:
-            keys[1:1] = self.playback.keys()  # after the face on screen, before the rest
-        self.queue.want(keys, self._on_render, self._on_render_error)
-
-    def _on_render(self, key: RenderKey, rendered: Rendered) -> None:
-        self.face.offer(key, rendered.image)
-        self.grid.offer(key, rendered.image)
-        self.review.offer(key, rendered.image)
-        self.editor.offer(key, rendered.image)
-        self.playback.offer(key, rendered.image)
-
-    def _painted(self, _key: RenderKey) -> None:
-        if not self._first_render_done:
-            self._first_render_done = True
-            self.firstRender.emit()
-            self._ask_cannot_show()
-
-    def _on_render_error(self, key: RenderKey, err: BaseException) -> None:
-        text = message_for(err)
-        if key == self.face.wanted:
-            self.face.set_message(f"This face could not be rendered:\n{text}")
-        if text not in self._reported:
-            self._reported.add(text)
-            self.errors.report(err, "Rendering failed")
-
-    def _render_started(self, error: BaseException | None) -> None:
-        if error is not None:
-            self._request_renders()  # says that rendering is unavailable, and why
-            self.errors.report(error, "No renderer")
-            return
-        self._service_up = True
-        self._ask_cannot_show()
-        self.status.showMessage("Renderer ready", 3000)
-
-    def _ask_cannot_show(self) -> None:
-        """What the head cannot show, once the service is up and the first face painted: asking
-        builds the head's rig on this thread, which the first render needs first."""
-        if self._service_up and self._first_render_done and self.render is not None:
-            with self.errors.reporting():
-                self.controller.set_cannot_show(self.render.cannot_show())
+            self.renders.request()
 
     def update_title(self) -> None:
         c = self.controller
@@ -499,3 +437,5 @@ class MainWindow(QMainWindow):
 
 for _name in STEPS:  # the arrow keys' actions: MainWindow.next() etc.
     setattr(MainWindow, _name, lambda self, n=_name: self._step(n))
+for _name in PANEL_ACTIONS:  # MainWindow.toggle_lead_view(), take_study(), show_results()
+    setattr(MainWindow, _name, lambda self, *a, n=_name: getattr(self.panel, n)(*a))

@@ -70,6 +70,7 @@ def test_people_count_samples_from_one_and_never_see_database_ids(controller):
 
 def test_the_status_says_why(controller):
     c = controller
+    c.set_lead_view(True)  # the candidate's status shows before its third sample is judged
     cand = c.items[0]
     c.judge("reject", target=(cand.id, 0))
     c.judge("approve", target=(cand.id, 1))

@@ -75,6 +75,7 @@ def _reach_controller(db_path, lexicon, library, clock) -> tuple[ReviewControlle
 
 def test_another_windows_verdict_refreshes_its_candidate_only(db_path, lexicon, library, clock):
     c, port = _reach_controller(db_path, lexicon, library, clock)
+    c.set_lead_view(True)  # bob's verdict shows before rev has judged (no peeking otherwise)
     other = StoreAdapter.open(db_path)
     try:
         target = c.targets[7]

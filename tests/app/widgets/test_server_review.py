@@ -80,6 +80,7 @@ def test_a_verdict_from_another_process_shows_within_a_second(qtbot, make_window
     admin, urls = panel
     window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
     c = window.controller
+    c.set_lead_view(True)  # bob's verdict shows before anna has judged (no peeking otherwise)
     assert c.status((2, None)).status == "pending"
     done = subprocess.run([PYTHON, "-c", _WRITER, urls["bob"]], capture_output=True, text=True,
                           timeout=60)

@@ -18,6 +18,8 @@ database exported by that code (checked: every ``.fap`` body is byte-identical t
 then, paired by content; only the header's name token differs). With both changes, the hashes are
 those of ``"schema": 5`` and of ``summary.csv`` with ``revision_of`` (empty) before ``comments``
 (checked: putting back 4 and dropping that column gives the hashes of the file names' change).
+Since schema 6 (studies) the ``profiles.json`` hashes are those of ``"schema": 6`` (checked:
+putting back 5 gives the hashes before).
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path
