@@ -206,7 +206,9 @@ def _library_text(store: Store, policy: Policy, target: tuple[Motion, Player],
 
 
 def _verdict_dict(v: VerdictRow) -> dict[str, Any]:
-    return {"reviewer": v.reviewer, "target": str(v.target), "verdict": v.verdict,
+    # the machine form (12/0, the index), as in every profiles.json made before people's
+    # numbering reached the command line: the file's bytes and meaning are kept
+    return {"reviewer": v.reviewer, "target": v.target.key, "verdict": v.verdict,
             "comment": v.comment, "seconds": v.seconds, "at": v.created}
 
 

@@ -53,13 +53,22 @@ class Target(NamedTuple):
             return cls._checked(int(text[0]), None if text[1] is None else int(text[1]))
         if isinstance(text, int) and not isinstance(text, bool):
             return cls._checked(text)
+        candidate_id, index = cls._split(text, "write 12 for candidate 12, 12/0 for its first "
+                                               "sample")
+        return cls._checked(candidate_id, index)
+
+    @classmethod
+    def parse_key(cls, text: str) -> Target:
+        """The target a stored :attr:`key` names (``"12/0"``: candidate 12's first sample)."""
+        candidate_id, index = cls._split(text, "a stored target is 12 or 12/0 (the index)")
+        return cls._checked(candidate_id, index)
+
+    @staticmethod
+    def _split(text: object, hint: str) -> tuple[int, int | None]:
         match = re.fullmatch(r"\s*c?(\d+)\s*(?:[/:]\s*s?(\d+)\s*)?", str(text))
         if not match:
-            raise UnknownTargetError(
-                f"{text!r} is not a candidate or sample id: write 12 for candidate 12, "
-                "12/0 for its first sample"
-            )
-        return cls._checked(int(match[1]), None if match[2] is None else int(match[2]))
+            raise UnknownTargetError(f"{text!r} is not a candidate or sample id: {hint}")
+        return int(match[1]), None if match[2] is None else int(match[2])
 
     @classmethod
     def _checked(cls, candidate_id: int, sample_index: int | None = None) -> Target:
@@ -73,6 +82,15 @@ class Target(NamedTuple):
     @property
     def is_sample(self) -> bool:
         return self.sample_index is not None
+
+    @property
+    def key(self) -> str:
+        """The machine form the store writes into its JSON columns (a revision's
+        ``edited_sample``, a study trial's ``target``) and the export into ``profiles.json``:
+        ``12`` or ``12/0`` (the index), read back by :meth:`parse_key`. It is today's text form;
+        named, so that the text people type and read can change without changing what stored
+        rows and exported files mean."""
+        return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.sample_index}"
 
     def __str__(self) -> str:
         return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.sample_index}"

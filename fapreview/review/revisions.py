@@ -93,7 +93,8 @@ def _row(tx: Tx, parent: Any, parent_id: int, sample: SampleRow | None, correcti
         "kind": KIND, "source": note, "from": list(parent.profile.provenance.get("from", [])),
         "parent": {"store_id": parent_id, "key": parent.id, "name": parent.profile.name},
         "reviewer": name, "at": created, "reason": correction.reason,
-        "edited_sample": None if revised.sample is None or sample is None else str(sample.target),
+        # the machine form (12/0), as rows stored before people's numbering hold it
+        "edited_sample": None if revised.sample is None or sample is None else sample.target.key,
         "seed": seed, "sigma_divisor": sigma,
     }
     return (parent_id, _root(tx, parent_id), None if sample is None else sample.id, created,
@@ -211,7 +212,8 @@ def lineage_dicts(chain: Sequence[LineageRow]) -> list[dict[str, Any]]:
                 "made_by": "a correction", "revision": step.revision_id, "parent": step.parent_id,
                 "reviewer": step.reviewer, "reason": step.reason,
                 "changes": changes_to_list(step.changes), "correction": dict(step.correction),
-                "on_sample": None if step.on_sample is None else str(step.on_sample),
+                # the machine form (12/0), as exports made before people's numbering hold it
+                "on_sample": None if step.on_sample is None else step.on_sample.key,
                 "seed": step.seed, "sigma_divisor": step.sigma_divisor})
         out.append(entry)
     return out

@@ -205,8 +205,10 @@ def _item_specs(tx: Tx, targets: list[Target]) -> list[TrialSpec]:
                 raise StudyError(f"item {where} is rejected (majority policy); a study tests "
                                  "pending or approved faces")
             seen.add(where)
+            # the stored source names the item in the machine form (12/0, Target.key), as
+            # study rows stored before people's numbering do
             specs.append(TrialSpec("item", word, dict(values), {
-                "kind": "item", "target": str(where), "candidate": detail.row.id,
+                "kind": "item", "target": where.key, "candidate": detail.row.id,
                 "key": detail.row.key, "request": detail.request.id, "word": word,
                 "sample_seed": seed, "status_when_chosen": status,
                 "values": "the sample" if sample_row is not None else "range centres"},
