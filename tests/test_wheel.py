@@ -126,7 +126,7 @@ def test_review_and_export_from_the_wheel(installed):
     added = run(["fapreview", "review", "add", "depressed", "--samples", "2", *db], cwd=work, env=env).stdout
     assert "4 candidates stored" in added
     run(["fapreview", "review", "approve", "1", "-m", "convincing", *db], cwd=work, env=env)
-    run(["fapreview", "review", "approve", "1/0", *db], cwd=work, env=env)
+    run(["fapreview", "review", "approve", "1/1", *db], cwd=work, env=env)
     run(["fapreview", "export", "-o", str(work / "approved"), *db], cwd=work, env=env)
     written = sorted(p.name for p in (work / "approved").iterdir())
     assert "profiles.json" in written and "summary.csv" in written

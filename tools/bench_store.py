@@ -77,7 +77,7 @@ def bench_verdicts(store: Store, baseline: Callable[[], object], n: int, engine:
     verdicts = ("approve", "reject", "skip")
     store_times, base_times, floor_times = [], [], []
     for i in range(n):
-        target = f"{i % 50 + 1}" if i % 2 else f"{i % 50 + 1}/{i % 2}"
+        target = f"{i % 50 + 1}" if i % 2 else f"{i % 50 + 1}/{i % 2 + 1}"  # samples from 1
         store_times.append(_ms(lambda: store.record_verdict(f"r{i % 3}", target, verdicts[i % 3], "c", 1.0)))
         base_times.append(_ms(baseline))
         if floor is not None:

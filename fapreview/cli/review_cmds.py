@@ -87,7 +87,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p.set_defaults(func=cmd_list)
 
     p = rsub.add_parser("show", parents=[common], help="one candidate: ranges, trace, samples, verdicts")
-    p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/0)")
+    p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/1: its first)")
     _policy_arg(p)
     _all_arg(p)
     p.set_defaults(func=cmd_show)
@@ -96,7 +96,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
                                ("reject", "reject a candidate or a sample"),
                                ("skip", "pass on a candidate or a sample (counts neither way)")):
         p = rsub.add_parser(verdict, parents=[common], help=help_text)
-        p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/0)")
+        p.add_argument("id", metavar="ID", help="a candidate id (12) or a sample (12/1: its first)")
         p.add_argument("--comment", "-m", help="why (kept with the verdict)")
         p.add_argument("--seconds", type=float, help="time spent judging, in seconds")
         p.set_defaults(func=cmd_verdict, verdict=verdict)
@@ -105,7 +105,7 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
     p.set_defaults(func=cmd_undo)
 
     p = rsub.add_parser("history", parents=[common], help="the verdict log, oldest first")
-    p.add_argument("id", nargs="?", metavar="ID", help="only this candidate (12) or sample (12/0)")
+    p.add_argument("id", nargs="?", metavar="ID", help="only this candidate (12) or sample (12/1: its first)")
     p.add_argument("--mine", action="store_true", help="only the reviewer's own verdicts")
     _all_arg(p)
     p.set_defaults(func=cmd_history)
@@ -215,7 +215,7 @@ def _show(detail: CandidateDetail, view: View = View(None, None)) -> list[str]:
         *(f"note: {note}" for note in (*req.notes, *detail.notes)),
         "",
         f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
-        + "".join(f" {'s' + str(s.index):>6}" for s in detail.samples),
+        + "".join(f" {'s' + str(s.index + 1):>6}" for s in detail.samples),  # from 1
     ]
     for fap in sorted(set(cand.faps) | set(cand.trace)):
         entry = cand.trace.get(fap)

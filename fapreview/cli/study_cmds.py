@@ -41,7 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = ssub.add_parser("create", parents=[common], help="a study of stored samples (the lead)")
     p.add_argument("name", metavar="NAME")
     p.add_argument("--items", nargs="+", required=True, metavar="ID[/S]",
-                   help="candidates (every sample) or samples, pending or approved")
+                   help="candidates (every sample) or samples (12/1: its first), pending or "
+                        "approved")
     p.add_argument("--controls", action="store_true",
                    help="mix in the archetypes' profiles and the neutral face as catch trials")
     p.add_argument("--panel", metavar="NAME,...", help="who answers (default: any reviewer)")

@@ -7,7 +7,7 @@ The app and the command line use only this API (no SQL outside the package)::
     from fapreview.review import Store, export
     with Store.open() as store:                      # db/fapreview.sqlite3, $FAPREVIEW_DB, a path
         request_id = store.add_result(result, "anna")   # or postgresql://anna@host:5432/panel
-        store.record_verdict("anna", "12/0", "approve", "convincing", seconds=8.5,
+        store.record_verdict("anna", "12/1", "approve", "convincing", seconds=8.5,
                              uuid=uuid.uuid4())      # the same UUID again on a retry: stored once
         rows = store.candidates(status="approved", policy="majority")
         detail = store.candidate(12)                 # detail.candidate is the core's Candidate
@@ -16,7 +16,7 @@ The app and the command line use only this API (no SQL outside the package)::
         version = store.data_version()               # changes when another machine commits
         changed = store.statuses_since(mark, "anna") # only what changed since the last look
         export(store, "out", policy="majority", animated=False)
-        sid = store.studies.create("pilot", "lena", ["12", "13/0"], panel=["anna", "bob"])
+        sid = store.studies.create("pilot", "lena", ["12", "13/1"], panel=["anna", "bob"])
         store.studies.answer(sid, 3, "anna", label="sadness", intensity=3, confidence=4)
                                                      # recognition studies: review/study/
 """

@@ -120,7 +120,7 @@ def request_row(r: Sequence[Any]) -> RequestRow:
 
 def sample_of(seed: int, values: str, what: str) -> tuple[Sample, tuple[str, ...]]:
     """A stored sample (its seed and its ``fap_values`` column) as the core's sample, and notes
-    on values beyond today's bound (kept as stored); ``what`` names it (``sample 12/0``)."""
+    on values beyond today's bound (kept as stored); ``what`` names it (``sample 12/1``, from 1)."""
     try:
         found, notes = read_values(column(values, what), what)
     except FapreviewError as err:

@@ -196,7 +196,7 @@ def _samples(conn: Tx, ids: Sequence[int] | None, unreadable: list[str] | None =
         if isinstance(out.get(cid), StoreError):
             continue
         try:
-            sample, notes = sample_of(seed, values, f"sample {cid}/{idx}")
+            sample, notes = sample_of(seed, values, f"sample {Target(cid, idx)}")  # from 1
         except StoreError as err:
             if unreadable is None:
                 raise

@@ -38,24 +38,48 @@ def check_id(value: int, what: str = "candidate") -> int:
 
 
 class Target(NamedTuple):
-    """What a verdict judges: candidate ``12`` as a whole, or its sample ``12/1``. A named tuple,
-    so ``(12, 1)`` names the same target and a window can key its list by either."""
+    """What a verdict judges: candidate ``12`` as a whole, or one of its samples. A named tuple,
+    so ``(12, 0)`` names the same target and a window can key its list by either.
+
+    ``sample_index`` is the store's index, from 0 (the ``samples.idx`` column). A target has two
+    textual forms, because people and files count differently and stored text must keep its
+    meaning:
+
+    * ``str(target)`` and :meth:`parse` are people's numbering, samples counted from 1 as the app,
+      ``summary.csv`` and the export's file names count them: ``12/1`` is candidate 12's first
+      sample. The command line, listings and messages use it.
+    * :attr:`key` and :meth:`parse_key` are the machine form, the index itself: ``12/0`` is the
+      first sample. It is what the store writes into its own JSON columns (a revision's
+      ``edited_sample``, a study trial's ``target``) and what the export writes into
+      ``profiles.json``, which were all written so before people's numbering reached the command
+      line; rows stored then keep their meaning, and exports keep their bytes.
+    """
 
     candidate_id: int
     sample_index: int | None = None
 
     @classmethod
     def parse(cls, text: str | int | tuple[int, int | None]) -> Target:
-        """``"12"`` or ``12`` (a candidate), ``"12/1"`` or ``(12, 1)`` (its sample of index 1)."""
+        """``"12"`` or ``12`` (a candidate), ``"12/1"`` (its first sample: text counts samples
+        from 1) or ``(12, 0)`` (the same sample: a tuple or a Target holds the index)."""
         if isinstance(text, Target):
             return cls._checked(*text)
         if isinstance(text, tuple) and len(text) == 2:  # (candidate id, sample index or None)
             return cls._checked(int(text[0]), None if text[1] is None else int(text[1]))
         if isinstance(text, int) and not isinstance(text, bool):
             return cls._checked(text)
-        candidate_id, index = cls._split(text, "write 12 for candidate 12, 12/0 for its first "
-                                               "sample")
-        return cls._checked(candidate_id, index)
+        candidate_id, number = cls._split(text, "write 12 for candidate 12, 12/1 for its first "
+                                                "sample")
+        if number == 0:
+            raise UnknownTargetError(
+                f"{str(text).strip()!r}: samples are counted from 1 ({candidate_id}/1 is "
+                f"candidate {candidate_id}'s first sample)")
+        if number is not None and number > MAX_ID + 1:
+            check_id(candidate_id)
+            raise UnknownTargetError(
+                f"candidate {candidate_id} has no sample {number}: samples are counted from 1 "
+                f"to {MAX_ID + 1} (2^63)")
+        return cls._checked(candidate_id, None if number is None else number - 1)
 
     @classmethod
     def parse_key(cls, text: str) -> Target:
@@ -75,8 +99,8 @@ class Target(NamedTuple):
         check_id(candidate_id)
         if sample_index is not None and not 0 <= sample_index <= MAX_ID:
             raise UnknownTargetError(
-                f"candidate {candidate_id} has no sample {sample_index}: sample indexes are whole "
-                f"numbers from 0 to {MAX_ID} (2^63 - 1)")
+                f"candidate {candidate_id} has no sample index {sample_index}: sample indexes are "
+                f"whole numbers from 0 to {MAX_ID} (2^63 - 1)")
         return cls(candidate_id, sample_index)
 
     @property
@@ -85,15 +109,18 @@ class Target(NamedTuple):
 
     @property
     def key(self) -> str:
-        """The machine form the store writes into its JSON columns (a revision's
-        ``edited_sample``, a study trial's ``target``) and the export into ``profiles.json``:
-        ``12`` or ``12/0`` (the index), read back by :meth:`parse_key`. It is today's text form;
-        named, so that the text people type and read can change without changing what stored
-        rows and exported files mean."""
+        """The machine form stored in JSON columns and exported files: ``12`` or ``12/0`` (the
+        index), read back by :meth:`parse_key`."""
         return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.sample_index}"
 
+    @property
+    def number(self) -> int | None:
+        """The sample as people count it, from 1 (None for a candidate)."""
+        return None if self.sample_index is None else self.sample_index + 1
+
     def __str__(self) -> str:
-        return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.sample_index}"
+        """People's form: ``12`` or ``12/1`` (its first sample)."""
+        return str(self.candidate_id) if self.sample_index is None else f"{self.candidate_id}/{self.number}"
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 def sample_id(tx: Tx, sample: Target | str | int) -> int:
-    """The row id of a sample named by its row id (an int) or as a target (``12/0``)."""
+    """The row id of a sample named by its row id (an int) or as a target (``12/1``, its first
+    sample, or ``(12, 0)``)."""
     if isinstance(sample, int) and not isinstance(sample, bool):
         check_id(sample, "sample with id")
         if tx.execute("SELECT 1 FROM samples WHERE id = ?", (sample,)).fetchone() is None:
@@ -22,7 +23,8 @@ def sample_id(tx: Tx, sample: Target | str | int) -> int:
         return sample
     target = Target.parse(sample)
     if not target.is_sample:
-        raise UnknownTargetError(f"{target} is a candidate; renders belong to samples such as {target}/0")
+        raise UnknownTargetError(f"{target} is a candidate; renders belong to samples such as "
+                                 f"{Target(target.candidate_id, 0)}")
     found = resolve(tx, target)
     assert found is not None
     return found

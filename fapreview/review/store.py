@@ -356,7 +356,7 @@ class Store:
     def cache_render(self, sample: Target | str | int, view: str, size: tuple[int, int],
                      head: str, png: bytes) -> None:
         """Keep a rendered PNG of a sample for (view, size, head), replacing an older one. An int
-        is a sample's database id (``SampleRow.id``); a target names it as ``12/0``."""
+        is a sample's database id (``SampleRow.id``); a target names it as ``12/1`` (its first)."""
         if not png.startswith(render_cache.PNG_MAGIC):
             raise StoreError("the render cache holds PNG images only")
         self._db.write(

@@ -108,11 +108,12 @@ def resolve(tx: Tx, target: Target) -> int | None:
 
 
 def no_sample(target: Target, count: int) -> UnknownTargetError:
-    """The one message for a sample target its candidate does not have (of ``count``)."""
+    """The one message for a sample target its candidate does not have (of ``count``), in
+    people's numbering (samples from 1), as the command line takes them."""
     cid = target.candidate_id
     return UnknownTargetError(
-        f"candidate {cid} has no sample {target.sample_index} "
-        f"(it has {count}: {cid}/0..{cid}/{max(count - 1, 0)})"
+        f"candidate {cid} has no sample {target.number} "
+        f"(it has {count}: {Target(cid, 0)}..{Target(cid, count - 1)})"
         if count else f"candidate {cid} has no samples")
 
 

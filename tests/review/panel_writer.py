@@ -24,7 +24,7 @@ def judge(url: str, count: int, candidates: int, go: int) -> int:
             name = store.role or "?"
             os.read(go, 1)  # everyone connected: begin together
             for i in range(count):
-                target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2}"
+                target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2 + 1}"
                 store.record_verdict(name, target, VERDICTS[i % 3], comment=f"{name} #{i}")
         say(f"done {name} {count}")
         return 0

@@ -22,7 +22,7 @@ def main() -> int:
     with Store.open(db) as store:
         print("ready", flush=True)
         for i in range(count):
-            target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2}"
+            target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2 + 1}"
             made = uuid.uuid4()  # once per verdict, whatever happens to the server
             while True:
                 try:

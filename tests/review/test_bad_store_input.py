@@ -60,7 +60,7 @@ def db(store: Store) -> str:
 def test_ids_beyond_64_bits_are_one_line(capsys, db, argv) -> None:
     line = refused(capsys, *argv, "--db", db, "--reviewer", "anna")
     assert "ids are whole numbers from 0 to 9223372036854775807" in line \
-        or "sample indexes are whole numbers" in line, line
+        or "samples are counted from 1 to 9223372036854775808 (2^63)" in line, line
 
 
 def test_the_largest_id_is_no_candidate_but_no_error(capsys, db) -> None:
@@ -138,7 +138,7 @@ def test_a_database_holding_both_spellings_stays_readable(capsys, db, store, tmp
 def test_a_sample_the_candidate_does_not_have_is_the_same_refusal_everywhere(capsys, db) -> None:
     said = {refused(capsys, "review", cmd, "1/99", "--db", db, "--reviewer", "anna")
             for cmd in ("show", "approve", "history")}
-    assert said == {"fapreview: error: candidate 1 has no sample 99 (it has 2: 1/0..1/1)"}
+    assert said == {"fapreview: error: candidate 1 has no sample 99 (it has 2: 1/1..1/2)"}
 
 
 # ------------------------------------------------------------------ stored, out of bounds
@@ -302,7 +302,7 @@ def test_a_render_cache_key_past_64_bits_is_one_refusal(store) -> None:
     png = b"\x89PNG\r\n\x1a\n" + b"0" * 8
     for sample, size, error, message in (
             (2**64, (16, 16), UnknownTargetError, "ids are whole numbers from 0 to"),
-            ("1/0", (2**64, 16), StoreError, "a render size is whole numbers of pixels from 1")):
+            ("1/1", (2**64, 16), StoreError, "a render size is whole numbers of pixels from 1")):
         with pytest.raises(error, match=message):
             store.cache_render(sample, "front", size, "head", png)
         with pytest.raises(error, match=message):

@@ -17,12 +17,12 @@ HIDDEN = "hidden until you judge it (--all: the lead's view)"
 
 @pytest.fixture
 def db(target: str | Path, monkeypatch: pytest.MonkeyPatch) -> str:
-    """Candidates 1 and 2 (two samples each): bob approves 1 as a whole, carl rejects 1/0."""
+    """Candidates 1 and 2 (two samples each): bob approves 1 as a whole, carl rejects 1/1."""
     monkeypatch.delenv("FAPREVIEW_REVIEWER", raising=False)
     with Store.open(target) as store:
         store.add_result(make_result(candidates=2, samples=2), "lena")
         store.record_verdict("bob", "1", "approve", "looks sad")
-        store.record_verdict("carl", "1/0", "reject")
+        store.record_verdict("carl", "1/1", "reject")
     return str(target)
 
 
@@ -39,9 +39,9 @@ def test_a_reviewer_sees_no_status_before_judging(db: str, capsys: pytest.Captur
     out = run(capsys, "review", "list", "--db", db, "--reviewer", "anna")
     assert _row(out, 1).endswith(f"  -   -   -  {HIDDEN}") and "approved" not in out
     assert run(capsys, "review", "list", "--status", "approved", "--db", db, "--reviewer", "anna") == "no candidates with status approved\n"
-    run(capsys, "review", "approve", "1/0", "--db", db, "--reviewer", "anna")
-    assert HIDDEN in _row(run(capsys, "review", "list", "--db", db, "--reviewer", "anna"), 1)  # 1/1 not yet
-    run(capsys, "review", "reject", "1/1", "--db", db, "--reviewer", "anna")
+    run(capsys, "review", "approve", "1/1", "--db", db, "--reviewer", "anna")
+    assert HIDDEN in _row(run(capsys, "review", "list", "--db", db, "--reviewer", "anna"), 1)  # 1/2 not yet
+    run(capsys, "review", "reject", "1/2", "--db", db, "--reviewer", "anna")
     out = run(capsys, "review", "list", "--db", db, "--reviewer", "anna")
     assert _row(out, 1).split()[-4:] == ["1", "0", "0", "approved"]  # bob's approval of the whole
     assert HIDDEN in _row(out, 2)
@@ -50,12 +50,12 @@ def test_a_reviewer_sees_no_status_before_judging(db: str, capsys: pytest.Captur
 def test_show_hides_others_verdicts_until_the_reviewer_has_judged(db: str, capsys: pytest.CaptureFixture[str]) -> None:
     out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna")
     assert f"status: {HIDDEN}" in out and "bob" not in out and "carl" not in out and "looks sad" not in out
-    assert f"sample 1/0: seed 0, {HIDDEN}" in out
+    assert f"sample 1/1: seed 0, {HIDDEN}" in out
     assert "no verdicts of yours yet" in out and "2 verdicts of others: the status and others' verdicts" in out
-    run(capsys, "review", "skip", "1/0", "--db", db, "--reviewer", "anna")
+    run(capsys, "review", "skip", "1/1", "--db", db, "--reviewer", "anna")
     out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna")
-    assert "carl" in out and "sample 1/0: seed 0, rejected" in out  # the sample: judged, revealed
-    assert "bob" not in out and f"status: {HIDDEN}" in out and f"sample 1/1: seed 1, {HIDDEN}" in out
+    assert "carl" in out and "sample 1/1: seed 0, rejected" in out  # the sample: judged, revealed
+    assert "bob" not in out and f"status: {HIDDEN}" in out and f"sample 1/2: seed 1, {HIDDEN}" in out
     out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna", "--all")
     assert "bob" in out and "looks sad" in out and "status: approved" in out
 
@@ -79,7 +79,7 @@ def test_todo_is_a_reviewers_own_queue_and_hides_what_they_have_not_judged(
 
 
 def test_undo_says_nothing_of_a_status_the_reviewer_no_longer_judges(db: str, capsys: pytest.CaptureFixture[str]) -> None:
-    run(capsys, "review", "approve", "2/0", "--db", db, "--reviewer", "anna")
+    run(capsys, "review", "approve", "2/1", "--db", db, "--reviewer", "anna")
     main(["review", "undo", "--db", db, "--reviewer", "anna"])
     out = capsys.readouterr().out
-    assert "anna's verdict on 2/0 is now none" in out and HIDDEN in out
+    assert "anna's verdict on 2/1 is now none" in out and HIDDEN in out

@@ -33,13 +33,13 @@ def _judged(path: Path) -> Path:
         store.add_result(generate(Request(None, 0.4, -2.1, options=Options(samples=1)), lexicon, library), "bob")
         for i, (who, target, verdict) in enumerate([
                 ("anna", "1", "approve"), ("bob", "1", "approve"), ("carl", "1", "reject"),
-                ("anna", "2/1", "approve"), ("bob", "3", "reject"), ("anna", "5", "approve"),
-                ("zoë", "6/0", "approve"), ("anna", "1/1", "reject")]):
+                ("anna", "2/2", "approve"), ("bob", "3", "reject"), ("anna", "5", "approve"),
+                ("zoë", "6/1", "approve"), ("anna", "1/2", "reject")]):
             store.record_verdict(who, target, verdict, comment=f"«{who}» 'n°{i}'\n%s ?",  # type: ignore[arg-type]
                                  seconds=[None, 0.1, 1e-7, 12.5, 3.0][i % 5])
         store.undo("carl")
         store.undo("anna")
-        store.cache_render("1/0", "front", (64, 64), "head:1", PNG)
+        store.cache_render("1/1", "front", (64, 64), "head:1", PNG)
     return path
 
 
@@ -57,7 +57,7 @@ def test_a_file_to_a_server_and_back_reads_and_exports_the_same(pg: Panel, tmp_p
         export(s, tmp_path / "from_file")
     with Store.open(url) as server:
         assert there.digest == digest == review_digest(server) and server.history() == history
-        assert server.cached_render("1/0", "front", (64, 64), "head:1") == PNG
+        assert server.cached_render("1/1", "front", (64, 64), "head:1") == PNG
         export(server, tmp_path / "from_server")
         assert copy_review(server, back).digest == digest
         server.record_verdict("dora", "8", "approve")  # ids go on after the copied ones
@@ -108,13 +108,13 @@ def _revised(path: Path) -> Path:
     profiles, beside the judged results."""
     _judged(path)
     with Store.open(path) as store:
-        first = store.add_revision("anna", "1/1", parse_correction("«lids» close", ["19=-200:-50"],
+        first = store.add_revision("anna", "1/2", parse_correction("«lids» close", ["19=-200:-50"],
                                                                    ["19=-100"]), samples=2, seed=8)
         second = store.add_revision("bob", first.id, parse_correction("jaw 'n°2'", ["3=100:200"]),
                                     samples=1, seed=9)
         store.add_revision("carl", "2", parse_correction("no jaw", drops=["3"]), samples=1, seed=10)
         store.record_verdict("anna", second.id, "approve")
-        store.record_verdict("bob", f"{first.id}/0", "approve")
+        store.record_verdict("bob", f"{first.id}/1", "approve")
         parent = load_library().profiles_of("sadness")[0]
         made = store.correct_archetype("zoë", parent, parse_correction("droop", ["19=20:120"]))
         store.correct_archetype("anna", made.profile, parse_correction("again", ["20=0:50"]))

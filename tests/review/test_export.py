@@ -24,15 +24,15 @@ from fapreview.review.store import Store
 @pytest.fixture
 def judged(store: Store) -> Store:
     """Candidate 1 approved by 2 of 3; 2 approved by 1 alone; 3 rejected; 4 pending with sample
-    4/1 approved and 4/0 rejected (the paper's Fig. 3b/3c); 5 rejected, its sample 5/0 approved."""
+    4/2 approved and 4/1 rejected (the paper's Fig. 3b/3c); 5 rejected, its sample 5/1 approved."""
     store.add_result(make_result(candidates=5, samples=2), "anna")
     for who, target, verdict in [
         ("anna", "1", "approve"), ("bob", "1", "approve"), ("carl", "1", "reject"),
         ("anna", "2", "approve"),
         ("anna", "3", "approve"), ("anna", "3", "reject"),  # a change of mind
-        ("anna", "4/0", "reject"), ("anna", "4/1", "approve"),
-        ("bob", "5", "reject"), ("bob", "5/0", "approve"),
-        ("anna", "1/1", "reject"), ("bob", "1/1", "reject"),
+        ("anna", "4/1", "reject"), ("anna", "4/2", "approve"),
+        ("bob", "5", "reject"), ("bob", "5/1", "approve"),
+        ("anna", "1/2", "reject"), ("bob", "1/2", "reject"),
     ]:
         store.record_verdict(who, target, verdict)  # type: ignore[arg-type]
     return store
@@ -52,6 +52,7 @@ def test_only_approved_items_are_exported(judged: Store, tmp_path: Path) -> None
     first = data["profiles"][0]
     assert first["faps"] == {"3": [160, 230], "19": [-310, -110]}
     assert first["review"]["tally"] == {"approvals": 2, "rejections": 1, "skips": 0}
+    # profiles.json names targets by the store's key (Target.key): "1/1" is index 1, judged as 1/2
     assert {(v["reviewer"], v["target"], v["verdict"]) for v in first["review"]["verdicts"]} == {
         ("anna", "1", "approve"), ("bob", "1", "approve"), ("carl", "1", "reject"),
         ("anna", "1/1", "reject"), ("bob", "1/1", "reject")}
@@ -70,7 +71,7 @@ def test_the_profile_set_loads_back_as_a_library(store: Store, tmp_path: Path) -
     store.add_result(generate(Request("depressed", options=Options(samples=2)), lexicon, library), "anna")
     store.add_result(generate(Request(None, 0.4, -2.1, options=Options(samples=1)), lexicon, library), "anna")
     store.record_verdict("anna", "1", "approve")
-    store.record_verdict("anna", "3/1", "approve")
+    store.record_verdict("anna", "3/2", "approve")
     store.record_verdict("anna", "5", "approve")
     export(store, tmp_path / "out")
     approved = load_library(tmp_path / "out" / "profiles.json")
@@ -101,7 +102,7 @@ def test_reexport_is_byte_identical_and_replaces_the_old_export(judged: Store, t
     assert first == snapshot(tmp_path / "b")
     export(judged, tmp_path / "a")
     assert snapshot(tmp_path / "a") == first
-    judged.undo("bob")  # both rejections of 1/1 undone: it follows its approved candidate again
+    judged.undo("bob")  # both rejections of 1/2 undone: it follows its approved candidate again
     judged.undo("anna")
     export(judged, tmp_path / "a")
     assert "depressed_fear0+sadness0_sample2.fap" in snapshot(tmp_path / "a")
@@ -210,7 +211,7 @@ def test_an_approved_intermediate_combines_with_an_archetype(tmp_path) -> None:
         return proc
 
     cli("review", "add", "depressed", "--samples", "1", "--reviewer", "ann")
-    cli("review", "approve", "1/0", "--reviewer", "ann")
+    cli("review", "approve", "1/1", "--reviewer", "ann")
     cli("export", "-o", str(out))
     data = cli("generate", "suspicious", "--pair", "depressed,anger", "--samples", "0",
                "--add-library", str(out / "profiles.json"), "--json").stdout

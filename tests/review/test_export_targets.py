@@ -28,7 +28,7 @@ def _names(report) -> list[str]:
 
 def test_file_names_say_what_they_hold(store: Store, tmp_path: Path) -> None:
     store.add_result(make_result(candidates=2, samples=2), "anna")
-    store.record_verdict("anna", "1/1", "approve")  # the second sample of the first candidate
+    store.record_verdict("anna", "1/2", "approve")  # the second sample of the first candidate
     store.record_verdict("anna", "2", "approve")
     report = export(store, tmp_path / "out")
     assert _names(report) == ["depressed_fear0+sadness0_sample2.fap",
@@ -45,9 +45,9 @@ def test_file_names_say_what_they_hold(store: Store, tmp_path: Path) -> None:
 def test_the_same_word_asked_twice_gets_distinct_and_stable_names(store: Store, tmp_path: Path) -> None:
     store.add_result(make_result(candidates=1, samples=1), "anna")
     store.add_result(make_result(candidates=1, samples=1), "anna")  # the same word again
-    store.record_verdict("anna", "2/0", "approve")
+    store.record_verdict("anna", "2/1", "approve")
     assert _names(build_export(store, parse_policy(None))) == ["depressed-2_fear0+sadness0_sample1.fap"]
-    store.record_verdict("anna", "1/0", "approve")  # the first request's name is its own: stable
+    store.record_verdict("anna", "1/1", "approve")  # the first request's name is its own: stable
     assert _names(build_export(store, parse_policy(None))) == [
         "depressed-2_fear0+sadness0_sample1.fap", "depressed_fear0+sadness0_sample1.fap"]
 
@@ -86,7 +86,7 @@ def test_non_ascii_and_long_words_export(store: Store, tmp_path: Path, library) 
 def test_xface_export_writes_every_partner(store: Store, tmp_path: Path, lexicon, library) -> None:
     result = generate(Request("depressed", options=Options(samples=1)), lexicon, library)
     store.add_result(result, "anna")
-    store.record_verdict("anna", "1/0", "approve")
+    store.record_verdict("anna", "1/1", "approve")
     generic = export(store, tmp_path / "generic")
     xface = export(store, tmp_path / "xface", player="xface")
     assert _names(generic) == _names(xface)
@@ -118,11 +118,11 @@ def test_greta_export_refuses_another_frame_rate(store: Store, tmp_path: Path) -
 def test_summary_has_the_comments(store: Store, tmp_path: Path) -> None:
     store.add_result(make_result(candidates=1, samples=2), "anna")
     store.record_verdict("anna", "1", "approve", "convincing")
-    store.record_verdict("bob", "1/1", "reject", "brows too high")
-    store.record_verdict("carl", "1/0", "approve", "Ça va, \"oui\"; très bien")
+    store.record_verdict("bob", "1/2", "reject", "brows too high")
+    store.record_verdict("carl", "1/1", "approve", "Ça va, \"oui\"; très bien")
     export(store, tmp_path / "out")
     rows = list(csv.DictReader((tmp_path / "out" / "summary.csv").open(encoding="utf-8")))
-    assert [r["sample"] for r in rows] == ["1"]  # 1/1 is rejected on its own
+    assert [r["sample"] for r in rows] == ["1"]  # 1/2 is rejected on its own
     assert rows[0]["comments"] == ("anna (approve, candidate): convincing | "
                                    "carl (approve, sample 1): Ça va, \"oui\"; très bien")
 
@@ -151,7 +151,7 @@ def test_the_command_line_adds_judges_and_exports_a_word_that_is_not_ascii(tmp_p
     assert main(add) == 2  # the same request again: refused, nothing stored
     err = capsys.readouterr().err
     assert "already stored as request 1" in err and err.rstrip().endswith("(--seed N)")
-    assert main(["review", "approve", "1/0", "--db", db, "--reviewer", "anna",
+    assert main(["review", "approve", "1/1", "--db", db, "--reviewer", "anna",
                  "-m", "très bien"]) == 0
     assert main(["export", "-o", str(out), "--db", db, "--player", "xface"]) == 0
     assert "for Xface" in capsys.readouterr().out

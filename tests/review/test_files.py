@@ -175,7 +175,7 @@ def test_an_older_schema_is_migrated_and_keeps_its_data(db_path: Path) -> None:
         assert store.db.schema_version == LATEST_VERSION
         assert store.status("1") == "approved"
         assert store.history()[0].created == "2026-01-01T00:00:01.000Z"
-        store.cache_render("1/0", "front", (64, 64), "head", b"\x89PNG\r\n\x1a\nxx")  # table of v2
+        store.cache_render("1/1", "front", (64, 64), "head", b"\x89PNG\r\n\x1a\nxx")  # table of v2
         conn = sqlite3.connect(db_path)
         steps = conn.execute("SELECT version, name FROM migrations ORDER BY version").fetchall()
         conn.close()

@@ -12,7 +12,7 @@ from fapreview.review.policy import Tally
 from fapreview.review.store import Store, Target
 
 REVIEWERS = ("anna", "bob", "carl")
-TARGETS = ("1", "2", "1/0", "1/1", "2/0")
+TARGETS = ("1", "2", "1/1", "1/2", "2/1")
 ops = st.lists(
     st.one_of(
         st.tuples(st.just("verdict"), st.sampled_from(REVIEWERS), st.sampled_from(TARGETS),

@@ -16,12 +16,12 @@ from fapreview.review.store import Store
 def test_a_verdict_sent_twice_is_stored_once(store: Store) -> None:
     store.add_result(make_result(), "anna")
     made = uuid.uuid4()
-    first = store.record_verdict("anna", "1/1", "reject", "too strong", 3.5, uuid=made)
-    again = store.record_verdict("anna", "1/1", "reject", "too strong", 3.5, uuid=str(made).upper())
+    first = store.record_verdict("anna", "1/2", "reject", "too strong", 3.5, uuid=made)
+    again = store.record_verdict("anna", "1/2", "reject", "too strong", 3.5, uuid=str(made).upper())
     assert again == first and first.uuid == str(made)
     assert [v.id for v in store.history()] == [first.id]
     assert store.candidate(1).samples[1].tally.rejections == 1  # counted once
-    later = store.record_verdict("anna", "1/1", "approve")  # a new verdict: a new UUID
+    later = store.record_verdict("anna", "1/2", "approve")  # a new verdict: a new UUID
     assert later.uuid not in (None, first.uuid) and later.supersedes == first.id
     assert store.check().ok
 
@@ -58,10 +58,10 @@ def test_the_first_verdict_of_a_new_reviewer_and_bad_targets(store: Store) -> No
     that does not exist, a sample of another candidate."""
     store.add_result(make_result(candidates=2, samples=1), "anna")
     assert "zoe" not in store.reviewers()
-    row = store.record_verdict("zoe", "2/0", "skip")
+    row = store.record_verdict("zoe", "2/1", "skip")
     assert row.reviewer == "zoe" and "zoe" in store.reviewers() and row.supersedes is None
-    with pytest.raises(StoreError, match="no sample 3"):
-        store.record_verdict("zoe", "2/3", "skip")
+    with pytest.raises(StoreError, match="no sample 4"):
+        store.record_verdict("zoe", "2/4", "skip")
     with pytest.raises(StoreError, match="no candidate 7"):
         store.record_verdict("zoe", "7", "skip")
     assert [v.id for v in store.history()] == [row.id]

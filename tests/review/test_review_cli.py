@@ -31,8 +31,8 @@ def test_headless_review_session(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert code == 0 and "request 2" in out
 
     assert run(capsys, "review", "approve", "1", "-m", "convincing", "--seconds", "12", "--db", db)[0] == 0
-    code, out, _ = run(capsys, "review", "reject", "1/0", "--db", db, "--reviewer", "bob")
-    assert code == 0 and "bob rejects 1/0" in out and "now rejected" in out
+    code, out, _ = run(capsys, "review", "reject", "1/1", "--db", db, "--reviewer", "bob")
+    assert code == 0 and "bob rejects 1/1" in out and "now rejected" in out
     assert run(capsys, "review", "skip", "2", "--db", db)[0] == 0
     assert run(capsys, "review", "approve", "5", "--db", db)[0] == 0
 
@@ -44,7 +44,7 @@ def test_headless_review_session(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert [line.split()[0] for line in out.splitlines()[1:]] == ["3", "4", "6", "7", "8"]
 
     code, out, _ = run(capsys, "review", "show", "1", "--db", db)
-    assert code == 0 and "open_jaw" in out and "'convincing'" in out and "sample 1/0" in out
+    assert code == 0 and "open_jaw" in out and "'convincing'" in out and "sample 1/1" in out
 
     code, out, _ = run(capsys, "review", "undo", "--db", db)
     assert code == 0 and "undid #4" in out and "on 5 is now none" in out

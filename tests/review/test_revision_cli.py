@@ -34,7 +34,7 @@ def db(target: Path | str, capsys: pytest.CaptureFixture[str],
 
 
 def test_correct_list_lineage_and_show(db: str, capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, err = run(capsys, "review", "correct", "1/1", "--set", "close_t_l_eyelid=-150:-50",
+    code, out, err = run(capsys, "review", "correct", "1/2", "--set", "close_t_l_eyelid=-150:-50",
                          "--value", "19=-100", "-m", "eyes open too wide", "--samples", "2",
                          "--seed", "3", "--db", db)
     assert (code, err) == (0, "")
@@ -51,7 +51,7 @@ def test_correct_list_lineage_and_show(db: str, capsys: pytest.CaptureFixture[st
     code, out, _ = run(capsys, "review", "lineage", "6", "--db", db)
     lines = out.splitlines()
     assert code == 0 and lines[0].startswith("lineage: candidate 1 (fear0+sadness0) from the rules, ")
-    assert re.fullmatch(r"  revision 1: candidate 5 \(fear0\+sadness0\.r1\) from 1 on sample 1/1 by "
+    assert re.fullmatch(r"  revision 1: candidate 5 \(fear0\+sadness0\.r1\) from 1 on sample 1/2 by "
                         r"anna at \S+: 'eyes open too wide'; samples from seed 3, sigma divisor 6",
                         lines[1])
     assert lines[3].startswith("  revision 2: candidate 6 (fear0+sadness0.r2) from 5 by bob at ")
@@ -67,27 +67,27 @@ def test_correct_list_lineage_and_show(db: str, capsys: pytest.CaptureFixture[st
 
 
 @pytest.mark.parametrize(("argv", "said"), [
-    (["1/0", "--set", "3=-10:100"], "unidirectional and cannot go below 0"),
-    (["1/0", "--set", "19=-50:-150"], "lower bound -50 is above upper bound -150"),
-    (["1/0", "--set", "2=0:10"], "FAP 2 (expression) is high level; a profile holds FAPs 3-68"),
-    (["1/0", "--set", "70=0:10"], "FAP 70 does not exist"),
-    (["1/0", "--set", "3=100"], "write FAP=LO:HI"),
+    (["1/1", "--set", "3=-10:100"], "unidirectional and cannot go below 0"),
+    (["1/1", "--set", "19=-50:-150"], "lower bound -50 is above upper bound -150"),
+    (["1/1", "--set", "2=0:10"], "FAP 2 (expression) is high level; a profile holds FAPs 3-68"),
+    (["1/1", "--set", "70=0:10"], "FAP 70 does not exist"),
+    (["1/1", "--set", "3=100"], "write FAP=LO:HI"),
     (["99", "--set", "3=100:200"], "there is no candidate 99 in"),
-    (["1/9", "--set", "3=100:200"], "candidate 1 has no sample 9"),
-    (["1/0", "--set", "3=137:192"], "the correction changes nothing"),
+    (["1/10", "--set", "3=100:200"], "candidate 1 has no sample 10"),
+    (["1/1", "--set", "3=137:192"], "the correction changes nothing"),
     (["1", "--value", "3=150"], "--value edits a sample: correct a sample (e.g. 12/1)"),
-    (["1/0", "--set", "3=100:200", "--samples", "1001"], "samples per candidate must be 0-1000"),
-    (["1/0", "--set", "3=100:200", "--sigma-divisor", "0"], "sigma divisor must be a number from 1"),
-    (["1/0", "--set", "3=100:200", "--seed", "-1"], "the seed must be a whole number"),
+    (["1/1", "--set", "3=100:200", "--samples", "1001"], "samples per candidate must be 0-1000"),
+    (["1/1", "--set", "3=100:200", "--sigma-divisor", "0"], "sigma divisor must be a number from 1"),
+    (["1/1", "--set", "3=100:200", "--seed", "-1"], "the seed must be a whole number"),
 ])
 def test_bad_corrections_are_one_line_and_store_nothing(db: str, argv: list[str], said: str,
                                                         capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = run(capsys, "review", "correct", *argv, "-m", "why", "--db", db)
     assert (code, out) == (2, "") and err.startswith("fapreview: error: ") and said in err
     assert err.count("\n") == 1
-    code, _, err = run(capsys, "review", "correct", "1/0", "--set", "3=100:200", "--db", db)
+    code, _, err = run(capsys, "review", "correct", "1/1", "--set", "3=100:200", "--db", db)
     assert code == 2 and "a correction needs a reason (-m): say why the profile changes" in err
-    assert run(capsys, "review", "correct", "1/0", "--set", "3=100:200", "-m", "  ", "--db", db)[0] == 2
+    assert run(capsys, "review", "correct", "1/1", "--set", "3=100:200", "-m", "  ", "--db", db)[0] == 2
     with Store.open(db) as store:
         assert store.check().counts["revisions"] == 0 and len(store.candidates()) == 4
 

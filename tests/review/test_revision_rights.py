@@ -20,13 +20,13 @@ EYES = parse_correction("eyes open too wide", ["19=-150:-50"])
 
 def test_a_reviewer_adds_revisions_under_their_own_name_only(panel: dict[str, str]) -> None:
     with Store.open(panel["anna"]) as anna:
-        row = anna.add_revision("anna", "1/0", EYES, samples=2, seed=1)
+        row = anna.add_revision("anna", "1/1", EYES, samples=2, seed=1)
         assert row.key == "fear0+sadness0.r1" and anna.candidate(row.id).row.n_samples == 2
-        again = anna.add_revision("anna", f"{row.id}/0", parse_correction("jaw", ["3=100:200"]))
+        again = anna.add_revision("anna", f"{row.id}/1", parse_correction("jaw", ["3=100:200"]))
         assert [s.reviewer for s in anna.lineage(again.id)] == [None, "anna", "anna"]
         with pytest.raises(StoreRightsError, match="a reviewer may add revisions only under their "
                                                    "own name .anna."):
-            anna.add_revision("bob", "1/0", EYES)
+            anna.add_revision("bob", "1/1", EYES)
         with pytest.raises(StoreRightsError, match="may correct library profiles only under their own"):
             anna.correct_archetype("bob", load_library().profiles_of("sadness")[0], EYES)
         mine = anna.correct_archetype("anna", load_library().profiles_of("sadness")[0], EYES)
@@ -40,7 +40,7 @@ def test_a_reviewer_adds_revisions_under_their_own_name_only(panel: dict[str, st
 
 def test_behind_the_stores_back_the_server_refuses_the_rest(panel: dict[str, str]) -> None:
     with Store.open(panel["anna"]) as anna:
-        anna.add_revision("anna", "1/0", EYES)
+        anna.add_revision("anna", "1/1", EYES)
     insert = ("INSERT INTO revisions (reviewer_id, parent_id, root_id, created, reason, correction,"
               " changes, faps, trace, provenance, seed, sigma_divisor, samples, uuid)"
               " SELECT %s, parent_id, root_id, created, reason, correction, changes, faps, trace,"

@@ -92,7 +92,7 @@ def test_through_the_store_the_refusals_are_one_clear_line(panel: dict[str, str]
         with pytest.raises(StoreRightsError, match="only the panel's lead adds requests"):
             anna.add_result(make_result(), "anna")
         anna.undo("anna")
-        anna.cache_render("1/0", "front", (8, 8), "head", b"\x89PNG\r\n\x1a\n")  # the shared cache
+        anna.cache_render("1/1", "front", (8, 8), "head", b"\x89PNG\r\n\x1a\n")  # the shared cache
     with Store.open(panel["lena"]) as lena:
         request = lena.add_result(make_result("suspicious", pair=("anger", "disgust")), "lena")
         lena.record_verdict("lena", "4", "approve")  # a lead judges too
@@ -113,7 +113,7 @@ def test_names_and_comments_shaped_like_sql_are_stored_verbatim(pg: Panel) -> No
     for i, name in enumerate(INJECTIONS):
         with Store.open(pg.url(database, name)) as mine:
             assert mine.role == name
-            mine.record_verdict(name, "1/0" if i % 2 else "1", "approve",
+            mine.record_verdict(name, "1/1" if i % 2 else "1", "approve",
                                 comment=f"'); DELETE FROM verdicts; -- %s %(x)s ? $1 {name}")
     with Store.open(url) as admin:
         history = admin.history()

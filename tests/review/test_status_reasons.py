@@ -12,9 +12,9 @@ from fapreview.review.store import Store
 def test_readings_word_for_word(store: Store) -> None:
     store.add_result(make_result(candidates=4, samples=2), "anna")
     for who, target, verdict in [
-        ("anna", "1/1", "approve"), ("bob", "1/0", "reject"),          # mixed samples
+        ("anna", "1/2", "approve"), ("bob", "1/1", "reject"),          # mixed samples
         ("anna", "2", "approve"), ("bob", "2", "approve"), ("carl", "2", "reject"),
-        ("bob", "2/0", "reject"),                                       # a sample against it
+        ("bob", "2/1", "reject"),                                       # a sample against it
         ("anna", "3", "skip"),                                          # only a skip
     ]:
         store.record_verdict(who, target, verdict)  # type: ignore[arg-type]

@@ -31,11 +31,11 @@ def test_nothing_changed_is_an_empty_answer(store: Store) -> None:
 def test_a_verdict_touches_its_candidate_only(store: Store) -> None:
     store.add_result(make_result(candidates=3, samples=2), "anna")
     mark = store.statuses_since(None, "anna").mark
-    store.record_verdict("bob", "2/1", "approve")
+    store.record_verdict("bob", "2/2", "approve")
     changes = store.statuses_since(mark, "anna")
     assert [r.id for r in changes.rows] == [2] and changes.added == ()
     assert {str(t): (s.mine, s.status) for t, s in changes.statuses.items()} == {
-        "2": (None, "approved"), "2/0": (None, "pending"), "2/1": (None, "approved")}
+        "2": (None, "approved"), "2/1": (None, "pending"), "2/2": (None, "approved")}
     store.add_result(make_result(candidates=1, samples=1), "anna")
     later = store.statuses_since(changes.mark, "anna")
     assert later.added == (4,) and dict(later.seeds) == {4: (0,)} and [r.id for r in later.rows] == [4]
@@ -56,7 +56,7 @@ def test_changes_applied_always_equal_a_full_read(store: Store, seed: int) -> No
         else:
             cid = rng.randint(1, len(store.candidates()))
             n = store.candidates()[cid - 1].n_samples
-            target = f"{cid}/{rng.randrange(n)}" if n and rng.random() < 0.6 else str(cid)
+            target = f"{cid}/{rng.randrange(n) + 1}" if n and rng.random() < 0.6 else str(cid)
             store.record_verdict(rng.choice(["anna", "bob", "carl"]), target,
                                  rng.choice(["approve", "reject", "skip"]))
         if step % 3 == 0:

@@ -100,7 +100,7 @@ def test_verdicts_cannot_be_edited_or_deleted_in_place(store: Store) -> None:
 def test_undo_walks_back_and_restores_what_was_replaced(store: Store) -> None:
     store.add_result(make_result(), "anna")
     v1 = store.record_verdict("anna", "1", "approve")
-    store.record_verdict("anna", "2/0", "reject")
+    store.record_verdict("anna", "2/1", "reject")
     v3 = store.record_verdict("anna", "1", "reject")
     store.record_verdict("bob", "1", "approve")  # other reviewers' verdicts are not touched
 
@@ -125,8 +125,8 @@ def test_undo_walks_back_and_restores_what_was_replaced(store: Store) -> None:
 def test_sample_verdicts_and_effective_status(store: Store) -> None:
     """The paper's Fig. 3: one sample of depressed approved, the other rejected."""
     store.add_result(make_result(candidates=1, samples=2), "anna")
-    store.record_verdict("anna", "1/0", "approve")
-    store.record_verdict("anna", "1/1", "reject")
+    store.record_verdict("anna", "1/1", "approve")
+    store.record_verdict("anna", "1/2", "reject")
     row = store.candidates()[0]
     assert row.own_status == "pending" and row.status == "approved" and row.approved_samples == 1
     assert [s.status for s in store.candidate(1).samples] == ["approved", "rejected"]
@@ -141,7 +141,7 @@ def test_filters_and_the_reviewer_queue(store: Store) -> None:
     store.add_result(make_result("suspicious", candidates=2, pair=("anger", "disgust")), "anna")
     store.record_verdict("anna", "1", "approve")
     store.record_verdict("anna", "2", "reject")
-    store.record_verdict("anna", "3/1", "reject")  # a rejected sample leaves its candidate pending
+    store.record_verdict("anna", "3/2", "reject")  # a rejected sample leaves its candidate pending
     store.record_verdict("bob", "3", "skip")
     assert [r.id for r in store.candidates(status="approved")] == [1]
     assert [r.id for r in store.candidates(status="rejected")] == [2]
@@ -158,8 +158,8 @@ def test_unknown_targets_and_bad_input_are_clear(store: Store) -> None:
     store.add_result(make_result(candidates=1, samples=2), "anna")
     with pytest.raises(UnknownTargetError, match="no candidate 9"):
         store.record_verdict("anna", "9", "approve")
-    with pytest.raises(UnknownTargetError, match="no sample 5.*1/0..1/1"):
-        store.record_verdict("anna", "1/5", "approve")
+    with pytest.raises(UnknownTargetError, match="no sample 6.*1/1..1/2"):
+        store.record_verdict("anna", "1/6", "approve")
     with pytest.raises(UnknownTargetError, match="not a candidate or sample id"):
         Target.parse("one")
     with pytest.raises(StoreError, match="unknown verdict"):
@@ -176,12 +176,12 @@ def test_render_cache(store: Store) -> None:
     sample = store.candidate(1).samples[1]
     assert store.cached_render(sample.id, "front", (256, 256), "makehuman@1") is None
     store.cache_render(sample.id, "front", (256, 256), "makehuman@1", PNG)
-    store.cache_render("1/1", "front", (256, 256), "makehuman@1", PNG + b"2")  # replaces
-    assert store.cached_render("1/1", "front", (256, 256), "makehuman@1") == PNG + b"2"
-    assert store.cached_render("1/1", "left", (256, 256), "makehuman@1") is None
-    assert store.cached_render("1/1", "front", (128, 128), "makehuman@1") is None
+    store.cache_render("1/2", "front", (256, 256), "makehuman@1", PNG + b"2")  # replaces
+    assert store.cached_render("1/2", "front", (256, 256), "makehuman@1") == PNG + b"2"
+    assert store.cached_render("1/2", "left", (256, 256), "makehuman@1") is None
+    assert store.cached_render("1/2", "front", (128, 128), "makehuman@1") is None
     with pytest.raises(StoreError, match="PNG"):
-        store.cache_render("1/1", "front", (256, 256), "h", b"GIF89a")
+        store.cache_render("1/2", "front", (256, 256), "h", b"GIF89a")
     with pytest.raises(UnknownTargetError, match="renders belong to samples"):
         store.cache_render("1", "front", (256, 256), "h", PNG)
     assert store.clear_render_cache() == 1
@@ -214,7 +214,7 @@ def test_check_and_backup(store: Store, tmp_path) -> None:
 def test_check_recounts_the_tallies_from_the_log(store: Store) -> None:
     store.add_result(make_result(), "anna")
     store.record_verdict("anna", "1", "approve")
-    store.record_verdict("bob", "1/0", "reject")
+    store.record_verdict("bob", "1/1", "reject")
     assert store.check().problems == ()
     conn = raw_connection(store)  # damage the derived table
     conn.execute("UPDATE tallies SET approvals = 3 WHERE sample_id = 0")  # behind the store's back
@@ -227,8 +227,8 @@ def test_statuses_for_a_review_window(store: Store) -> None:
     store.add_result(make_result(candidates=2, samples=2), "anna")
     assert store.ensure_reviewer(" dora ") == "dora" and "dora" in store.reviewers()
     store.record_verdict("anna", "1", "approve")
-    store.record_verdict("anna", "1/1", "reject")
-    store.record_verdict("bob", "2/0", "approve")
+    store.record_verdict("anna", "1/2", "reject")
+    store.record_verdict("bob", "2/1", "approve")
     got = store.statuses("anna")
     assert got == {
         Target(1): ("approve", "approved"), Target(1, 0): (None, "approved"),
@@ -236,7 +236,7 @@ def test_statuses_for_a_review_window(store: Store) -> None:
         Target(2, 0): (None, "approved"), Target(2, 1): (None, "pending"),
     }
     assert store.statuses("bob", "unanimous")[(2, 0)] == ("approve", "approved")
-    assert store.status((2, 0)) == store.status("2/0") == "approved"
+    assert store.status((2, 0)) == store.status("2/1") == "approved"
     # the same answers as the per-target API
     assert all(store.status(t) == s.status for t, s in got.items())
 

@@ -88,3 +88,19 @@ def test_exports_are_the_same_bytes(old_db: Path | str, tmp_path: Path, kind: st
     assert line.replace(str(out), "OUT") == EXPECTED["export"][kind]["stdout"]
     files = {p.name: _sha(p.read_text()) for p in sorted(out.iterdir())}
     assert files == EXPECTED["export"][kind]["files sha256"]
+
+
+def test_old_verdicts_stay_on_the_same_samples(old_db: Path | str) -> None:
+    """The earlier code recorded its sample verdicts as "1/1", "2/0", ... (indexes: the acts of
+    ``make_fixture.py``); read today they judge the same samples, which the command line now
+    names 1/2, 2/1, ...: the seeds are those the recorded listing showed with each verdict."""
+    with Store.open(old_db, readonly=True) as store:
+        judged = {(v.reviewer, v.target.key, v.verdict): store.candidate(v.target.candidate_id)
+                  .samples[v.target.sample_index].sample.seed
+                  for v in store.history() if v.target.is_sample}
+    assert judged == {("anna", "1/1", "reject"): 3578933982, ("anna", "2/0", "approve"): 457190280,
+                      ("bob", "2/1", "reject"): 3420841517, ("bob", "7/0", "approve"): 3141116543,
+                      ("anna", "8/0", "approve"): 2613022947, ("anna", "10/0", "reject"): 3964924996}
+    said = _run(old_db, "review", "history", "2/1")  # people's 2/1: the first sample, index 0
+    assert said.splitlines()[1:] == [line for line in EXPECTED["history"].splitlines()
+                                     if " 2/1 " in line] and " anna " in said and "approve" in said

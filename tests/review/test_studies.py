@@ -37,10 +37,10 @@ def test_the_first_study_is_1_and_holds_items_controls_panel_and_protocol(store:
     s = store.studies.get(1)
     assert (s.name, s.created_by, s.seed, s.panel) == ("pilot", "lena", 11, ("anna", "bob"))
     assert s.choices == tuple(sorted({*ARCHETYPES, "depressed", "suspicious"})) + (NONE_OF_THESE,)
-    assert [str(t.target) for t in sorted(s.items, key=lambda t: str(t.target))] == ["1/0", "1/1", "2/0", "2/1"]
+    assert [str(t.target) for t in sorted(s.items, key=lambda t: str(t.target))] == ["1/1", "1/2", "2/1", "2/2"]
     assert [t.intended for t in sorted(s.items, key=lambda t: str(t.target))] == ["depressed"] * 2 + ["suspicious"] * 2
     detail = store.candidate(1)
-    assert s.trial(numbers(store, 1)["1/1"]).values == detail.samples[1].sample.values
+    assert s.trial(numbers(store, 1)["1/2"]).values == detail.samples[1].sample.values
     library = load_library()
     joy0 = next(t for t in s.controls if t.source["profile"] == "joy-0")
     assert joy0.intended == "joy" and joy0.values == {f: centre_value(r) for f, r in library["joy"][0].faps.items()}
@@ -156,12 +156,12 @@ def test_a_bad_study_is_one_line_and_stores_nothing(store: Store) -> None:
     two_words(store)
     store.add_result(make_result("x", candidates=1, samples=1), "lena")  # candidate 3
     point = store.add_result(make_result("y", candidates=1, samples=1), "lena")
-    store.record_verdict("bob", "3/0", "reject")
+    store.record_verdict("bob", "3/1", "reject")
     cases = [([], "a study needs at least one item"),
-             (["1", "1/0"], "item 1/0 is given twice"),
-             (["3"], "item 3/0 is rejected"),
+             (["1", "1/1"], "item 1/1 is given twice"),
+             (["3"], "item 3/1 is rejected"),
              (["9"], "there is no candidate 9"),
-             (["1/5"], "candidate 1 has no sample 5")]
+             (["1/6"], "candidate 1 has no sample 6")]
     for items, message in cases:
         with pytest.raises((StudyError, UnknownTargetError), match=message):
             store.studies.create("s", "lena", items)
@@ -199,22 +199,22 @@ def test_study_policies_decide_from_the_panels_figures(store: Store) -> None:
     assert {str(t): (f.recognised, f.similarity) for t, f in figures.items()} == {
         t: (pytest.approx(RATES[t]), MEDIANS[t]) for t in RATES}
     status = {str(t): s.status for t, s in store.statuses(policy="recognised>=0.6").items()}
-    assert status == {"1": "approved", "1/0": "approved", "1/1": "approved",
-                      "2": "approved", "2/0": "approved", "2/1": "rejected"}
+    assert status == {"1": "approved", "1/1": "approved", "1/2": "approved",
+                      "2": "approved", "2/1": "approved", "2/2": "rejected"}
     status = {str(t): s.status for t, s in store.statuses(policy="recognised>=0.6+similarity>=5").items()}
-    assert status == {"1": "approved", "1/0": "approved", "1/1": "rejected",
-                      "2": "approved", "2/0": "approved", "2/1": "rejected"}
+    assert status == {"1": "approved", "1/1": "approved", "1/2": "rejected",
+                      "2": "approved", "2/1": "approved", "2/2": "rejected"}
     # combined with a verdict policy: nobody approved yet, so nothing is approved...
     assert {r.status for r in store.candidates(policy="majority+recognised>=0.6")} == {"pending"}
-    store.record_verdict("lena", "1/1", "approve")
-    store.record_verdict("lena", "2/1", "approve")  # ...and a failed study figure still rejects
+    store.record_verdict("lena", "1/2", "approve")
+    store.record_verdict("lena", "2/2", "approve")  # ...and a failed study figure still rejects
     rows = {str(t): s.status for t, s in store.statuses(policy="majority+recognised>=0.6").items()}
-    assert rows["1/1"] == "approved" and rows["2/1"] == "rejected" and rows["1/0"] == "pending"
+    assert rows["1/2"] == "approved" and rows["2/2"] == "rejected" and rows["1/1"] == "pending"
     assert [r.status for r in store.candidates(policy="majority+recognised>=0.6")] == ["approved", "pending"]
-    assert store.status("1/0", "similarity>=5") == "approved"
+    assert store.status("1/1", "similarity>=5") == "approved"
     store.add_result(make_result("x", candidates=2, samples=2), "lena")  # 3 and 4: never tested
     store.record_verdict("bob", "3", "reject")
-    store.record_verdict("bob", "4/1", "approve")
+    store.record_verdict("bob", "4/2", "approve")
     for policy, wanted in (("majority+recognised>=0.6", ["rejected", "pending"]),
                            ("recognised>=0.6", ["pending", "pending"])):
         rows = store.candidates(policy=policy)
@@ -234,16 +234,16 @@ def test_bad_study_policies_are_refused(text: str, message: str) -> None:
 
 def test_the_export_records_each_approved_profiles_study_figures(store: Store, tmp_path: Path) -> None:
     two_words(store)
-    sid = store.studies.create("panel", "lena", ["1", "2/1"], seed=3)
+    sid = store.studies.create("panel", "lena", ["1", "2/2"], seed=3)
     by = numbers(store, sid)
     run_panel(lambda n, who, **kw: store.studies.answer(sid, n, who, **kw) if n in by.values() else None,
-              {**by, "2/0": -1})
+              {**by, "2/1": -1})
     report = build_export(store, parse_policy("recognised>=0.6"))
     profiles = json.loads(report.contents["profiles.json"])["profiles"]
     assert [p["provenance"]["candidate"]["store_id"] for p in profiles] == [1]
     study = profiles[0]["provenance"]["study"]
     assert study["candidate"] is None and sorted(study["samples"]) == ["0", "1"]
-    assert study["samples"]["0"] == {"study_id": 1, "study": "panel", "item": by["1/0"],
+    assert study["samples"]["0"] == {"study_id": 1, "study": "panel", "item": by["1/1"],
                                      "intended": "depressed", "recognition_rate": 0.8,
                                      "blind_answers": 5, "similarity_median": 6.0,
                                      "informed_answers": 5}

@@ -75,14 +75,14 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
         "counts": [[7, 2, 1], [2, 7, 1]]}
     answers = _csv(rep / "answers.csv")
     assert len(answers) == 20 and {a["reviewer"] for a in answers} == set(PANEL)
-    eve = next(a for a in answers if a["reviewer"] == "eve" and a["shows"] == "1/0")
+    eve = next(a for a in answers if a["reviewer"] == "eve" and a["shows"] == "1/1")
     assert (eve["chosen"], eve["recognised"], eve["similarity"], eve["seconds"]) == ("none of these", "0", "2", "6")
     people = {r["reviewer"]: r for r in _csv(rep / "reviewers.csv")}
-    # by hand: ada agrees with the others' majority on 1/0 and 2/0, not on 2/1 (1/1 is a tie): 2/3
+    # by hand: ada agrees with the others' majority on 1/1 and 2/1, not on 2/2 (1/2 is a tie): 2/3
     assert float(people["ada"]["agreement_with_rest"]) == pytest.approx(2 / 3, abs=1e-5)
     assert float(people["eve"]["agreement_with_rest"]) == pytest.approx(1 / 3, abs=1e-5)
     items = {r["shows"]: r for r in _csv(rep / "items.csv")}
-    assert items["1/0"]["similarity_median"] == "6" and items["2/1"]["most_chosen"] == "depressed"
+    assert items["1/1"]["similarity_median"] == "6" and items["2/2"]["most_chosen"] == "depressed"
     html = (rep / "report.html").read_text()
     assert '<img src="confusion.png"' in html and "hand-worked" in html
     image = Image.open(rep / "confusion.png")
@@ -109,7 +109,7 @@ def test_study_next_shows_the_face_never_the_word_and_then_nothing(tmp_path: Pat
     db = str(tmp_path / "r.sqlite3")
     with Store.open(db) as store:
         two_words(store)
-    assert run(capsys, "study", "create", "one", "--items", "1/1", "--seed", "1", "--db", db)[0] == 0
+    assert run(capsys, "study", "create", "one", "--items", "1/2", "--seed", "1", "--db", db)[0] == 0
     cache = tmp_path / "cache"
     code, out, _ = run(capsys, "study", "next", "1", "--reviewer", "ada", "--cache", str(cache), "--db", db)
     number, path = out.split()
@@ -172,7 +172,7 @@ def test_each_bad_input_is_one_line_with_status_2_and_nothing_is_lost(tmp_path: 
     for argv, message in cases:
         code, out, err = run(capsys, *argv)
         assert (code, out) == (2, "") and message in err and err.count("\n") == 1, (argv, err)
-    assert run(capsys, "study", "create", "empty", "--items", "2/0", "--db", db)[0] == 0
+    assert run(capsys, "study", "create", "empty", "--items", "2/1", "--db", db)[0] == 0
     code, _, err = run(capsys, "study", "report", "2", "-o", str(tmp_path / "r"), "--db", db)
     assert code == 2 and "study 2 has no answers yet; there is nothing to report" in err
     (tmp_path / "full").mkdir()
@@ -193,7 +193,7 @@ def test_a_clip_study_gives_the_animated_expression_to_watch(tmp_path: Path,
     db = str(tmp_path / "r.sqlite3")
     with Store.open(db) as store:
         two_words(store)
-    assert run(capsys, "study", "create", "clip", "--items", "2/1", "--clip", "--seed", "1", "--db", db)[0] == 0
+    assert run(capsys, "study", "create", "clip", "--items", "2/2", "--clip", "--seed", "1", "--db", db)[0] == 0
     out = run(capsys, "study", "next", "1", "--reviewer", "ada", "--cache", str(tmp_path / "c"), "--db", db)[1]
     number, path = out.split()
     assert path.endswith(".mp4") and "suspicious" not in path

@@ -22,7 +22,7 @@ def main() -> int:
         while start and not os.path.exists(start):  # both writers begin at the same moment
             time.sleep(0.001)
         for i in range(count):
-            target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2}"
+            target = f"{i % candidates + 1}" if i % 3 else f"{i % candidates + 1}/{i % 2 + 1}"
             row = store.record_verdict(reviewer, target, verdicts[i % 3], comment=f"{reviewer} #{i}")
             print(f"stored {row.id} {row.target} {row.verdict} {i}", flush=True)
     return 0

@@ -23,7 +23,7 @@ from ..errors import UnknownTargetError
 from ..policy import parse_policy
 from ..queries import details
 from ..records import Target
-from ..verdicts import check_name, check_uuid, reviewer_id
+from ..verdicts import check_name, check_uuid, no_sample, reviewer_id
 from . import rows
 from .protocol import (StudyError, TrialSpec, check_label, check_rating, check_seconds,
                        check_seed, check_study_name, choice_list, current_answers, draw_session,
@@ -45,10 +45,11 @@ class Studies:
                mode: Mode = "still", seed: int = 0, timing: Timing | None = None,
                library_digest: str | None = None) -> int:
         """Store a study and return its id (the first of a database is 1). ``items`` are targets:
-        ``12`` takes every sample of candidate 12 (its range centres when it has none), ``12/0``
-        one sample; each must be pending or approved and come from a word. ``controls``: the
-        catch trials (:func:`~fapreview.review.study.protocol.control_specs`). Refused whole,
-        with one line that says why, when anything is wrong."""
+        ``12`` takes every sample of candidate 12 (its range centres when it has none), ``12/1``
+        its first sample (as ``(12, 0)`` does); each must be pending or approved and come from a
+        word. ``controls``: the catch trials
+        (:func:`~fapreview.review.study.protocol.control_specs`). Refused whole, with one line
+        that says why, when anything is wrong."""
         title = check_study_name(name)
         who = check_name(lead)
         members = sorted({check_name(n) for n in panel})
@@ -193,8 +194,7 @@ def _item_specs(tx: Tx, targets: list[Target]) -> list[TrialSpec]:
         samples = [s for s in detail.samples
                    if target.sample_index is None or s.index == target.sample_index]
         if target.is_sample and not samples:
-            raise UnknownTargetError(f"candidate {target.candidate_id} has no sample "
-                                     f"{target.sample_index}")
+            raise no_sample(target, len(detail.samples))
         shown = [(s.target, s.id, s.sample.values, s.status, s.sample.seed) for s in samples] or [
             (detail.row.target, None, {f: centre_value(r) for f, r in detail.candidate.faps.items()},
              detail.row.status, None)]

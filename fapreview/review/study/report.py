@@ -6,6 +6,12 @@ recognition rate), ``report.html`` and its PNG figures. The folder must be new o
 written whole or not at all (the export's way: a hidden folder renamed into place). Nothing in it
 depends on when or on which engine it was made: no times of day, rows in a fixed order, seeded
 bootstraps and reproducible PNGs, so the same answers give the same bytes.
+
+The ``shows`` column (and field of ``summary.json``, the HTML and the figures' labels) says what a
+face is as people name it: ``12/1`` is candidate 12's first sample, counted from 1 as in the app,
+the export's ``summary.csv`` and on the command line, so a reader can type it into ``review show``;
+a control shows its library profile's name. The report is read by people; the store's own form
+(``12/0``, :attr:`~fapreview.review.records.Target.key`) stays in the study's stored rows.
 """
 
 from __future__ import annotations
@@ -63,6 +69,7 @@ def _csv(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> bytes:
 
 
 def _where(trial: Any) -> str:
+    """What the trial shows, in people's numbering (the module's docstring)."""
     return str(trial.target) if trial.target is not None else str(trial.source.get("profile", ""))
 
 

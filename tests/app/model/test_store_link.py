@@ -141,8 +141,8 @@ def test_verdicts_while_the_store_is_away_are_kept_and_stored_once(db_path, lexi
     notices = c.take_notices()
     assert notices == [("info", f"reconnected to {port.location}: 2 kept act(s) stored")]
     history = port.store.history(reviewer="rev")
-    assert [(str(v.target), v.verdict) for v in history] == [(f"{first[0]}/0", "approve"),
-                                                             (f"{second[0]}/1", "skip")]
+    assert [(str(v.target), v.verdict) for v in history] == [(f"{first[0]}/1", "approve"),
+                                                             (f"{second[0]}/2", "skip")]
     assert c.statuses == port.statuses("rev")
 
 

@@ -55,7 +55,7 @@ def test_a_server_opens_in_the_background_as_its_role(qtbot, make_window, panel,
     assert window.controller.reviewer == "anna" and window.store_status.label.text() == ""
     assert len(window.controller.items) == 3 and errors.messages == []
     window.approve()
-    assert _history(admin)[0][:3] == ("anna", "1/0", "approve")
+    assert _history(admin)[0][:3] == ("anna", "1/1", "approve")
 
 
 def test_an_unreachable_server_is_a_message_and_the_window_stays(qtbot, make_window, pg, errors):
@@ -98,10 +98,10 @@ def test_the_server_going_away_loses_and_duplicates_nothing(qtbot, make_window, 
     admin, urls = panel
     window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
     c = window.controller
-    window.approve()  # 1/0, stored at once
+    window.approve()  # 1/1, stored at once
     pg.server.stop("immediate")
     try:
-        window.reject()  # 1/1: the server is gone
+        window.reject()  # 1/2: the server is gone
         assert c.link.down is not None and len(c.outbox) == 1
         window.store_status.show()
         qtbot.waitUntil(lambda: bool(errors.messages))
@@ -121,8 +121,8 @@ def test_the_server_going_away_loses_and_duplicates_nothing(qtbot, make_window, 
     qtbot.waitUntil(lambda: c.link.down is None and not c.outbox, timeout=10000)
     qtbot.waitUntil(lambda: window.store_status.label.text() == "", timeout=2000)
     history = _history(admin)
-    assert [h[:3] for h in history] == [("anna", "1/0", "approve"), ("anna", "1/1", "reject"),
-                                        ("anna", "2/0", "skip")]
+    assert [h[:3] for h in history] == [("anna", "1/1", "approve"), ("anna", "1/2", "reject"),
+                                        ("anna", "2/1", "skip")]
     assert len({h[3] for h in history}) == 3  # one UUID per act, each stored once
     assert (c.status((1, 1)).mine, c.status((1, 1)).status) == ("reject", "rejected")
     assert (c.status((2, 0)).mine, c.status((2, 0)).status) == ("skip", "pending")

@@ -20,6 +20,15 @@ those of ``"schema": 5`` and of ``summary.csv`` with ``revision_of`` (empty) bef
 (checked: putting back 4 and dropping that column gives the hashes of the file names' change).
 Since schema 6 (studies) the ``profiles.json`` hashes are those of ``"schema": 6`` (checked:
 putting back 5 gives the hashes before).
+Since targets are written in people's numbering (``12/1`` is candidate 12's first sample, as in the
+app and ``summary.csv``), the listings' sample targets are the recorded ones plus 1: in ``history``,
+``show`` and ``show policy``, the target column of each verdict line and each ``sample N/M:``
+line, and ``show``'s sample columns (``s1 s2``, were ``s0 s1``), changed by a script that adds 1 to
+those numbers alone (checked: a line-by-line diff of the old and new file shows only those; seeds,
+statuses, tallies and the ``list`` outputs are unchanged, and so are both exports' hashes, which
+keep the store's form ``1/0`` in ``profiles.json``). The acts below are the old code's, run by it:
+their ``"1/1"``, ``"2/0"`` ... are sample indexes, which today's command line writes ``1/2``,
+``2/1`` ...
 """
 import contextlib, io, json, sqlite3, sys, tempfile
 from pathlib import Path
