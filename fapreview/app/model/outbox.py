@@ -12,6 +12,7 @@ rights, a target that does not exist) is not retried: it is dropped and its refu
 from __future__ import annotations
 
 import uuid as uuids
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -44,11 +45,13 @@ class Act:
                                 self.seconds, uuid=self.uuid)
         return store.undo_last(self.reviewer, uuid=self.uuid)
 
-    def __str__(self) -> str:
+    def text(self, describe: Callable[[Target], str]) -> str:
+        """The act as people read it, its target named by ``describe`` (the controller's
+        "depressed, sample 2"): the act alone holds only ids, and a sample's id is no number
+        people count by."""
         if self.kind == "undo":
             return f"{self.reviewer}'s undo"
-        target = self.target or ("?", None)
-        where = f"{target[0]}" + (f"/{target[1]}" if target[1] is not None else "")
+        where = "?" if self.target is None else describe(self.target)
         return f"{self.reviewer}'s {self.verdict} on {where}"
 
 

@@ -147,7 +147,8 @@ class Syncing:
         self.link.up()
         sent = self.outbox.flush(store)
         for act, why in sent.refused:
-            self.notices.append(("warning", f"{act} was not stored, and is not sent again: {why}"))
+            self.notices.append(("warning", f"{act.text(self.describe)} was not stored, and is not sent "
+                                             f"again: {why}"))
         self.notices.append(("info", f"reconnected to {store.location}"
                              + (f": {len(sent.stored)} kept act(s) stored" if sent.stored else "")))
         if sent.offline is not None:

@@ -155,7 +155,10 @@ def test_a_kept_verdict_the_store_refuses_is_said_and_not_sent_again(db_path, le
     c.take_notices()
     c.tick()
     (kind, text), *_ = c.take_notices()
-    assert kind == "warning" and "rev's approve on" in text and "not sent again" in text
+    assert kind == "warning" and "not sent again" in text
+    # named as people count it (the first sample is sample 1), not by the store's index
+    assert text.startswith(f"rev's approve on {c.describe(c.targets[0])} was not stored")
+    assert c.targets[0][1] == 0 and c.describe(c.targets[0]).endswith(", sample 1")
     assert "refused recording a verdict" in text and len(c.outbox) == 0
     assert port.store.history() == []
     c.tick()
