@@ -141,8 +141,8 @@ def test_verdicts_while_the_store_is_away_are_kept_and_stored_once(db_path, lexi
     notices = c.take_notices()
     assert notices == [("info", f"reconnected to {port.location}: 2 kept act(s) stored")]
     history = port.store.history(reviewer="rev")
-    assert [(str(v.target), v.verdict) for v in history] == [(f"{first[0]}/0", "approve"),
-                                                             (f"{second[0]}/1", "skip")]
+    assert [(str(v.target), v.verdict) for v in history] == [(f"{first[0]}/1", "approve"),
+                                                             (f"{second[0]}/2", "skip")]
     assert c.statuses == port.statuses("rev")
 
 
@@ -155,7 +155,10 @@ def test_a_kept_verdict_the_store_refuses_is_said_and_not_sent_again(db_path, le
     c.take_notices()
     c.tick()
     (kind, text), *_ = c.take_notices()
-    assert kind == "warning" and "rev's approve on" in text and "not sent again" in text
+    assert kind == "warning" and "not sent again" in text
+    # named as people count it (the first sample is sample 1), not by the store's index
+    assert text.startswith(f"rev's approve on {c.describe(c.targets[0])} was not stored")
+    assert c.targets[0][1] == 0 and c.describe(c.targets[0]).endswith(", sample 1")
     assert "refused recording a verdict" in text and len(c.outbox) == 0
     assert port.store.history() == []
     c.tick()
