@@ -104,6 +104,7 @@ def live(location: str, engine: str, trials: int) -> float:
     app = QApplication.instance() or QApplication([])
     controller = ReviewController(load_lexicon(), load_library(), StoreAdapter.open(location),
                                   "anna")
+    controller.set_lead_view(True)  # others' verdicts show at once (no peeking hides them)
     window = MainWindow(controller, None, ErrorChannel())
     window.show()
     writer = subprocess.Popen([sys.executable, "-c", _WRITER, location], stdin=subprocess.PIPE,
