@@ -132,7 +132,8 @@ def live(location: str, engine: str, trials: int) -> float:
         controller.close()
     print(f"3. live update ({engine}): a verdict committed in another process -> its status in "
           f"this window's list")
-    print(f"   {_ms(lags)}, max {max(lags) * 1000:.1f} ms   target < {LIVE_TARGET_S * 1000:.0f} ms")
+    met = "OK" if max(lags) < LIVE_TARGET_S else "MISSED"
+    print(f"   {_ms(lags)}, max {max(lags) * 1000:.1f} ms   target < {LIVE_TARGET_S * 1000:.0f} ms: {met}")
     return max(lags)
 
 
