@@ -20,6 +20,8 @@ REMEDY_FLAGS = {
     "activation=shifted": "--activation shifted", "angle=atan2": "--angle atan2",
     "pair": "--pair A1,A2", "clamp": "--clamp", "samples": "--samples N", "fps=25": "--fps 25",
     "player=generic": "--player generic", "player=xface": "--player xface", "seed": "--seed N",
+    "reason": "-m REASON", "range": "--set FAP=LO:HI", "value": "--value FAP=V",
+    "a sample": "a target such as 12/1",
 }
 
 

@@ -2,16 +2,17 @@
 sample on screen), ``review lineage``, and ``archetypes correct`` / ``archetypes export`` (the
 archetype library's profiles corrected in the store, and the library file they make).
 
-The words are the core's (:func:`fapreview.core.correction.parse_correction`: ``--set FAP=LO:HI``,
-``--value FAP=V``, ``--drop FAP``, ``-m REASON``), so the command line refuses exactly what the
-app's editor refuses, with the same message; the store does the rest in one transaction.
+The words (:func:`.correction_words.parse_correction`: ``--set FAP=LO:HI``, ``--value FAP=V``,
+``--drop FAP``, ``-m REASON``) make the core's :class:`~fapreview.core.correction.Correction`, so
+the command line refuses exactly what the app's editor refuses, with the same message and the
+flags that answer it; the store does the rest in one transaction.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from ..core.correction import Correction, parse_correction
+from ..core.correction import Correction
 from ..core.errors import FapreviewError
 from ..core.library import load_library
 from ..core.revision import with_profiles
@@ -21,6 +22,7 @@ from ..review.records import LineageRow
 from ..review.store import Store
 from . import db_cmds
 from .common import add_source_options
+from .correction_words import parse_correction
 
 
 def _correction_options(p: argparse.ArgumentParser, sample: bool) -> None:

@@ -10,12 +10,12 @@ export can show the whole chain from the rules to each correction.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from .errors import FapreviewError, ProfileError, brief
+from .errors import FapreviewError, ProfileError
 from .faps import FAPS, HIGH_LEVEL, fap_number
 from .profile import Profile, Range, centre_value, check_range
 from .values import fap_value
@@ -27,7 +27,9 @@ class CorrectionError(FapreviewError, ValueError):
     """A correction that cannot be applied; the message names the FAP and says why."""
 
 
-def _low_level(key: int | str, what: str) -> int:
+def low_level(key: int | str, what: str) -> int:
+    """The FAP number of ``key`` (a number or a name), refused unless it is one of FAPs 3-68, which
+    a profile holds; ``what`` opens the message."""
     try:
         num = fap_number(key)
     except FapreviewError as err:
@@ -82,26 +84,27 @@ class Correction:
     def __post_init__(self) -> None:
         reason = (self.reason or "").strip()
         if not reason:
-            raise CorrectionError("a correction needs a reason (-m): say why the profile changes")
+            raise CorrectionError("a correction needs a reason: say why the profile changes"
+                                  ).answered_by("reason")
         if len(reason) > MAX_REASON:
             raise CorrectionError(f"the reason is {len(reason)} characters; keep it under {MAX_REASON}")
         ranges = {}
         for key, rng in self.ranges.items():
-            num = _low_level(key, f"--set {key}")
+            num = low_level(key, f"the range of FAP {key}")
             try:
                 _, ranges[num] = check_range("the correction", num, rng)
             except ProfileError as err:
-                raise CorrectionError(f"--set {num}: {_without_prefix(err)}") from None
-        drop = frozenset(_low_level(k, f"--drop {k}") for k in self.drop)
+                raise CorrectionError(f"the range of FAP {num}: {without_prefix(err)}") from None
+        drop = frozenset(low_level(k, f"dropping FAP {k}") for k in self.drop)
         both = sorted(drop & set(ranges))
         if both:
             raise CorrectionError(f"FAP {both[0]} is both set and dropped; choose one")
         values = {}
         for key, value in self.values.items():
-            num = _low_level(key, f"--value {key}")
+            num = low_level(key, f"the value of FAP {key}")
             if num in drop:
                 raise CorrectionError(f"FAP {num} is dropped, so the sample cannot keep a value for it")
-            values[num] = fap_value(num, value, f"--value {num}", CorrectionError)
+            values[num] = fap_value(num, value, f"the value of FAP {num}", CorrectionError)
         object.__setattr__(self, "reason", reason)
         object.__setattr__(self, "ranges", MappingProxyType(dict(sorted(ranges.items()))))
         object.__setattr__(self, "drop", drop)
@@ -125,16 +128,19 @@ class Correction:
         its corrected range."""
         for fap in self.values:
             if fap not in corrected.faps:
-                raise CorrectionError(f"--value {fap}: FAP {fap} ({FAPS[fap].name}) is not in the "
-                                      "corrected profile; add its range with --set")
+                raise CorrectionError(f"the value of FAP {fap}: FAP {fap} ({FAPS[fap].name}) is "
+                                      "not in the corrected profile; add its range"
+                                      ).answered_by("range")
         out = {f: self.values.get(f, on_screen.get(f, centre_value(r)))
                for f, r in corrected.faps.items()}
         for fap, value in out.items():
             lo, hi = corrected.faps[fap]
             if not lo <= value <= hi:
-                hint = "" if fap in self.values else f"; set its value too (--value {fap}=V)"
+                edited = fap in self.values
                 raise CorrectionError(f"FAP {fap} ({FAPS[fap].name}): the sample's value {value} is "
-                                      f"outside the corrected range [{lo}, {hi}]{hint}")
+                                      f"outside the corrected range [{lo}, {hi}]"
+                                      + ("" if edited else "; set its value too")
+                                      ).answered_by(*(() if edited else ("value",)))
         return out
 
     def revise(self, parent: Profile, name: str, provenance: Mapping[str, Any],
@@ -146,8 +152,8 @@ class Correction:
         sample = None
         if self.values:
             if on_screen is None:
-                raise CorrectionError("--value edits a sample: correct a sample (e.g. 12/1), "
-                                      "not a whole candidate")
+                raise CorrectionError("an edited value belongs to a sample: correct a sample, "
+                                      "not a whole candidate").answered_by("a sample")
             sample = self.sample(profile, on_screen)
             if not changes and all(on_screen.get(f) == v for f, v in self.values.items()):
                 sample = None
@@ -173,44 +179,6 @@ class Revised:
     sample: Mapping[int, int] | None
 
 
-_NUMBER = r"([+-]?[0-9]{1,4000})"  # more digits than Python converts is no FAP value either
-_RANGE = re.compile(rf"^\s*([A-Za-z_0-9]+)\s*=\s*{_NUMBER}\s*[:,]\s*{_NUMBER}\s*$", re.ASCII)
-_VALUE = re.compile(rf"^\s*([A-Za-z_0-9]+)\s*=\s*{_NUMBER}\s*$", re.ASCII)
-
-
-def _words(texts: Iterable[str], pattern: re.Pattern[str], option: str, usage: str,
-           twice: str) -> dict[int, tuple[str, re.Match[str]]]:
-    """FAP -> (text, match) for each of an option's words, each FAP at most once (``twice``
-    says how a second one is called)."""
-    out: dict[int, tuple[str, re.Match[str]]] = {}
-    for text in texts:
-        m = pattern.match(text)
-        if not m:
-            raise CorrectionError(f"{option} {brief(text)}: write {usage}")
-        num = _low_level(m[1], f"{option} {text}")
-        if num in out:
-            raise CorrectionError(f"{option}: FAP {num} is {twice}")
-        out[num] = (text, m)
-    return out
-
-
-def parse_correction(reason: str, sets: Iterable[str] = (), values: Iterable[str] = (),
-                     drops: Iterable[str] = ()) -> Correction:
-    """A correction from the command line's words: ``FAP=LO:HI``, ``FAP=V`` and ``FAP``, where FAP
-    is a number or a name (``open_jaw=100:300``)."""
-    ranges: dict[int, Range] = {}
-    for num, (text, m) in _words(sets, _RANGE, "--set", "FAP=LO:HI, e.g. 3=100:300 or "
-                                 "open_jaw=100:300", "set twice").items():
-        try:
-            ranges[num] = check_range("the correction", num, (int(m[2]), int(m[3])))[1]
-        except ProfileError as err:
-            raise CorrectionError(f"--set {text}: {_without_prefix(err)}") from None
-    edits = {num: int(m[2]) for num, (_, m) in
-             _words(values, _VALUE, "--value", "FAP=V, e.g. 3=250", "given twice").items()}
-    dropped = [_low_level(t.strip(), f"--drop {t}") for t in drops]
-    return Correction(reason, ranges, frozenset(dropped), edits)
-
-
-def _without_prefix(err: Exception) -> str:
+def without_prefix(err: Exception) -> str:
     """A profile check's message without its "profile 'the correction', " opening."""
     return re.sub(r"^profile 'the correction'[,:] ", "", str(err))

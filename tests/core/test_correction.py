@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fapreview.core.correction import Correction, CorrectionError, diff_profiles, parse_correction
+from fapreview.core.correction import Correction, CorrectionError, diff_profiles
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.profile import Profile
 
 PARENT = Profile.create("sadness-0", {19: (-310, -110), 21: (-310, -110), 31: (40, 160), 3: (0, 100)})
@@ -60,8 +61,33 @@ def test_a_correction_needs_a_reason(reason):
 
 
 def test_a_value_edit_needs_a_sample():
-    with pytest.raises(CorrectionError, match="edits a sample"):
+    with pytest.raises(CorrectionError, match="an edited value belongs to a sample"):
         parse_correction("r", values=["31=100"]).revise(PARENT, "x", {})
+
+
+@pytest.mark.parametrize("make, remedy", [
+    (lambda: Correction("  ", {19: (1, 2)}), "reason"),
+    (lambda: Correction("r", {2: (0, 10)}), None),
+    (lambda: Correction("r", {19: (200, 100)}), None),
+    (lambda: Correction("r", drop=frozenset({70})), None),
+    (lambda: Correction("r", values={31: 10**9}), None),
+    (lambda: Correction("r", values={40: 3}).revise(PARENT, "x", {}, on_screen={}), "range"),
+    (lambda: Correction("r", {31: (0, 20)}, values={19: -250}).revise(
+        PARENT, "x", {}, on_screen={19: -200, 21: -210, 31: 90, 3: 40}), "value"),
+    (lambda: Correction("r", values={31: 100}).revise(PARENT, "x", {}), "a sample"),
+])
+def test_the_cores_messages_name_no_flag_and_say_what_answers_them(make, remedy):
+    """The app's editor shows these messages as they are: no "--set", "-m" or "--value" in them;
+    the command line adds its flags from the remedies (``fapreview.cli.common.REMEDY_FLAGS``)."""
+    from fapreview.cli.common import REMEDY_FLAGS, message_with_flags
+
+    with pytest.raises(CorrectionError) as info:
+        make()
+    text = str(info.value)
+    assert "--" not in text and "-m" not in text, text
+    assert info.value.remedies == (() if remedy is None else (remedy,))
+    if remedy is not None:
+        assert message_with_flags(info.value).endswith(f"({REMEDY_FLAGS[remedy]})")
 
 
 ranges = st.integers(-500, 500).flatmap(lambda lo: st.tuples(st.just(lo), st.integers(lo, 500)))

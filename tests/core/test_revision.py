@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fapreview.core.correction import FapChange, parse_correction
+from fapreview.core.correction import FapChange
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.errors import LibraryError, RuleError
 from fapreview.core.library import Library, load_library, profile_to_dict
 from fapreview.core.profile import Profile

@@ -11,7 +11,7 @@ import pytest
 from pg_server import Panel
 from review_helpers import make_result, snapshot
 from fapreview.cli.main import main
-from fapreview.core.correction import parse_correction
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library

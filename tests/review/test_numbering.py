@@ -13,7 +13,7 @@ from hypothesis import given, strategies as st
 
 from review_helpers import make_result, raw_connection
 from fapreview.cli.main import main
-from fapreview.core.correction import parse_correction
+from fapreview.cli.correction_words import parse_correction
 from fapreview.review.errors import UnknownTargetError
 from fapreview.review.records import MAX_ID, Target
 from fapreview.review.store import Store

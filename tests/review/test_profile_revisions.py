@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from fapreview.core.correction import CorrectionError, FapChange, parse_correction
+from fapreview.core.correction import CorrectionError, FapChange
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library

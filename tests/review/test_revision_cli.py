@@ -75,7 +75,8 @@ def test_correct_list_lineage_and_show(db: str, capsys: pytest.CaptureFixture[st
     (["99", "--set", "3=100:200"], "there is no candidate 99 in"),
     (["1/10", "--set", "3=100:200"], "candidate 1 has no sample 10"),
     (["1/1", "--set", "3=137:192"], "the correction changes nothing"),
-    (["1", "--value", "3=150"], "--value edits a sample: correct a sample (e.g. 12/1)"),
+    (["1", "--value", "3=150"], "an edited value belongs to a sample: correct a sample, not a whole "
+                                "candidate (a target such as 12/1)"),
     (["1/1", "--set", "3=100:200", "--samples", "1001"], "samples per candidate must be 0-1000"),
     (["1/1", "--set", "3=100:200", "--sigma-divisor", "0"], "sigma divisor must be a number from 1"),
     (["1/1", "--set", "3=100:200", "--seed", "-1"], "the seed must be a whole number"),
@@ -86,7 +87,7 @@ def test_bad_corrections_are_one_line_and_store_nothing(db: str, argv: list[str]
     assert (code, out) == (2, "") and err.startswith("fapreview: error: ") and said in err
     assert err.count("\n") == 1
     code, _, err = run(capsys, "review", "correct", "1/1", "--set", "3=100:200", "--db", db)
-    assert code == 2 and "a correction needs a reason (-m): say why the profile changes" in err
+    assert code == 2 and "a correction needs a reason: say why the profile changes (-m REASON)" in err
     assert run(capsys, "review", "correct", "1/1", "--set", "3=100:200", "-m", "  ", "--db", db)[0] == 2
     with Store.open(db) as store:
         assert store.check().counts["revisions"] == 0 and len(store.candidates()) == 4

@@ -10,7 +10,7 @@ import psycopg
 import pytest
 
 from test_rights import panel  # noqa: F401 - the fixture: 3 candidates by lena; anna and bob
-from fapreview.core.correction import parse_correction
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.library import load_library
 from fapreview.review.errors import StoreRightsError
 from fapreview.review.store import Store

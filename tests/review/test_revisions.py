@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 
 from review_helpers import make_result, raw_connection, raw_errors
-from fapreview.core.correction import Correction, CorrectionError, FapChange, parse_correction
+from fapreview.core.correction import Correction, CorrectionError, FapChange
+from fapreview.cli.correction_words import parse_correction
 from fapreview.core.errors import FapreviewError
 from fapreview.core.sampling import sample_seed, sample_values
 from fapreview.review.errors import StoreError, UnknownTargetError
@@ -140,7 +141,7 @@ def test_the_same_revision_sent_again_is_stored_once(store: Store) -> None:
 @pytest.mark.parametrize(("what", "correction", "options", "message"), [
     ("9", EYES, {}, "there is no candidate 9 in"),
     ("1/8", EYES, {}, "candidate 1 has no sample 8"),
-    ("1", EYES, {}, "--value edits a sample: correct a sample"),
+    ("1", EYES, {}, "an edited value belongs to a sample: correct a sample"),
     ("1/1", parse_correction("same", ["3=160:230"]), {}, "the correction changes nothing"),
     ("1/1", parse_correction("gone", drops=["31"]), {}, "FAP 31 (raise_l_i_eyebrow) is not in"),
     ("1/1", parse_correction("v", values=["3=300"]), {}, "the sample's value 300 is outside"),

@@ -84,10 +84,9 @@ def slider_reach(fap: int, *ranges: Range | None) -> tuple[int, int]:
 
 
 def _plain(message: str) -> str:
-    """The core's message without its command-line wording (the app has no -m or --set)."""
-    text = re.sub(r"^profile 'the correction', ", "", message)
-    text = re.sub(r"--(set|value|drop) ([^:]+): ", "", text)
-    return text.replace(" (-m)", "").replace("(--value FAP=V)", "too")
+    """The core's message without the name of the profile being checked, which the editor's
+    rows show already (the core names no flag: its messages are the app's too)."""
+    return re.sub(r"^profile 'the correction', ", "", message)
 
 
 class Editor:
