@@ -111,6 +111,7 @@ class MainWindow(QMainWindow):
         self.tabs.addTab(self.editor, "Correct")
         self.tabs.addTab(self.panel.results, "Results")
         self.tabs.currentChanged.connect(lambda _i: self._on_changed({"position"}))
+        self.tabs.currentChanged.connect(lambda _i: self.renders.ask_cannot_show())
         self.table = FapTable()
         self.lineage = QLabel("")
         self.lineage.setObjectName("lineage")

@@ -23,6 +23,8 @@ class Renders:
         self.window = window
         self.first_done = False  # the large view has painted its first wanted render
         self.service_up = False  # the render service started
+        self.rendered = False  # a first render came back (painted or not)
+        self.asked = False  # what the head cannot show was asked (once)
         self.reported: set[str] = set()  # each render failure is reported once
 
     def face_key(self) -> RenderKey:
@@ -59,6 +61,10 @@ class Renders:
         w = self.window
         for view in (w.face, w.grid, w.review, w.editor, w.playback):
             view.offer(key, rendered.image)
+        if not self.rendered:
+            self.rendered = True
+            if not w.face.isVisible():  # another tab is open: no first paint will come to ask
+                self.ask_cannot_show()
 
     def painted(self, _key: RenderKey) -> None:
         if not self.first_done:
@@ -86,9 +92,12 @@ class Renders:
         w.status.showMessage("Renderer ready", 3000)
 
     def ask_cannot_show(self) -> None:
-        """What the head cannot show, once the service is up and the first face painted: asking
-        builds the head's rig on this thread, which the first render needs first."""
+        """What the head cannot show, once the service is up and the first face painted (or, when
+        the large face is hidden behind another tab, rendered): asking builds the head's rig on
+        this thread, which the first render needs first."""
         w = self.window
-        if self.service_up and self.first_done and w.render is not None:
+        ready = self.first_done or (self.rendered and not w.face.isVisible())
+        if self.service_up and ready and not self.asked and w.render is not None:
+            self.asked = True
             with w.errors.reporting():
                 w.controller.set_cannot_show(w.render.cannot_show())

@@ -244,3 +244,19 @@ def test_faps_the_head_cannot_show_are_listed_not_dropped(qtbot, make_window, st
     assert "not shown by this head" in rows["65"]
     assert "not shown" not in rows["3"]
     wait_render(qtbot, window)
+
+
+def test_what_the_head_cannot_show_is_asked_when_the_large_face_is_not_on_screen(
+        qtbot, lexicon, library, store, render, errors):
+    """The question waits for the first paint of the large face (asking builds the rig on the GUI
+    thread, which the first render needs first); when that face is not on screen (another tab
+    open, or the window not shown yet) no paint comes, and the first render to come back asks."""
+    from fapreview.app.model.controller import ReviewController
+    from fapreview.app.widgets.window import MainWindow
+
+    controller = ReviewController(lexicon, library, store, "tia")
+    window = MainWindow(controller, render, errors)  # never shown: the face is never painted
+    qtbot.addWidget(window)
+    qtbot.waitUntil(lambda: bool(controller.cannot_show), timeout=20000)
+    assert not window.face.isVisible() and not window.renders.first_done
+    assert 65 in controller.cannot_show  # an ear FAP: this head has no ears that move
