@@ -104,7 +104,7 @@ class Store:
     @property
     def studies(self) -> Studies:
         """The recognition studies of this review (:class:`~fapreview.review.study.api.Studies`)."""
-        return Studies(self._db)
+        return Studies(self._db, self.reviewer_name)
 
     # -- reviewers ------------------------------------------------------------------------------
 
@@ -152,7 +152,7 @@ class Store:
         :class:`~fapreview.review.errors.DuplicateRequestError` names it, and nothing is stored.
         The check and the insert are one transaction."""
         columns.check_result(result)
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
 
         def write(tx: Tx) -> int:
             same_request.refuse_duplicate(tx, result)
@@ -320,7 +320,7 @@ class Store:
         drawn when None, and recorded) after the edited sample when values were edited. All in one
         transaction; the parent stays as it was. The new candidate's row. ``uuid`` as for
         :meth:`record_verdict`: sent again with it, the revision is stored once."""
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
         where = Target.parse(target)
         draw = draw_options(samples, seed, sigma_divisor)
         uid = revisions.revision_uuid(uuid)
@@ -341,7 +341,7 @@ class Store:
                           uuid: str | uuids.UUID | None = None) -> ProfileRevisionRow:
         """Store ``reviewer``'s correction of a profile of the archetype library as a corrected
         profile (``sadness-0.r3``: "corrected by NAME from sadness-0: reason"); its row."""
-        name = verdicts.check_name(reviewer)
+        name = self.reviewer_name(reviewer)
         uid = revisions.revision_uuid(uuid)
         return self._db.write(lambda tx: profile_revisions.add(tx, name, profile, correction, uid,
                                                                utc_now()),

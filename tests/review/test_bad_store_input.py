@@ -307,3 +307,19 @@ def test_a_render_cache_key_past_64_bits_is_one_refusal(store) -> None:
             store.cache_render(sample, "front", size, "head", png)
         with pytest.raises(error, match=message):
             store.cached_render(sample, "front", size, "head")
+
+
+def test_a_name_differing_only_by_case_is_one_reviewer_in_revisions_and_studies(db, store) -> None:
+    """Revisions, corrected library profiles, requests stored once and studies go through the
+    store's one name rule too: "alice" is the stored "Alice", never a second reviewer."""
+    from fapreview.cli.correction_words import parse_correction
+    from fapreview.core.library import load_library
+
+    store.record_verdict("Alice", "1/1", "approve")
+    store.add_revision("alice", "1/1", parse_correction("jaw", ["3=100:200"]), samples=1, seed=1)
+    sadness = next(p for p in load_library().all_profiles() if p.name == "sadness-0")
+    store.correct_archetype("ALICE", sadness, parse_correction("droop", ["19=20:120"]))
+    store.add_result_once(make_result("other", candidates=1, samples=1), "alice ")
+    sid = store.studies.create("panel", "alice", ["1"], panel=["ALICE", "bob"], seed=3)
+    assert store.studies.get(sid).panel == ("Alice", "bob")
+    assert store.reviewers() == ["Alice", "anna"]  # no second Alice (bob: not until he answers)

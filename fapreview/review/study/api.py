@@ -12,7 +12,7 @@ the app. Every method is one transaction, as the store's are.
 from __future__ import annotations
 
 import uuid as uuids
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 from ...core.animation import Timing
 from ...core.datafile import dumps
@@ -35,8 +35,9 @@ from .records import (Answer, Figures, Mode, Phase, Progress, Session, Settings,
 class Studies:
     """The studies of one review database (``store.studies``)."""
 
-    def __init__(self, db: Engine) -> None:
+    def __init__(self, db: Engine, name: Callable[[str], str] = check_name) -> None:
         self._db = db
+        self._name = name  # a reviewer's name as stored (the store's reviewer_name: no case)
 
     # -- the lead -------------------------------------------------------------------------------
 
@@ -51,8 +52,8 @@ class Studies:
         (:func:`~fapreview.review.study.protocol.control_specs`). Refused whole, with one line
         that says why, when anything is wrong."""
         title = check_study_name(name)
-        who = check_name(lead)
-        members = sorted({check_name(n) for n in panel})
+        who = self._name(lead)
+        members = sorted({self._name(n) for n in panel})
         if mode not in ("still", "clip"):
             raise StudyError(f"a study shows a still or a clip, not {mode!r}")
         check_seed(seed)
@@ -99,7 +100,7 @@ class Studies:
     def progress(self, study_id: int, reviewer: str) -> Progress:
         """Where ``reviewer`` stands, without starting them (their order is shown as it will be
         drawn)."""
-        name = check_name(reviewer)
+        name = self._name(reviewer)
         return self._db.read(lambda tx: _progress(tx, rows.study(tx, study_id), name, None))
 
     def status(self, study_id: int) -> list[Progress]:
@@ -119,7 +120,7 @@ class Studies:
     def start(self, study_id: int, reviewer: str) -> Progress:
         """Start ``reviewer`` on the study (draw and record their order, once) and say where they
         stand: the next trial, or done."""
-        name = check_name(reviewer)
+        name = self._name(reviewer)
 
         def write(tx: Tx) -> Progress:
             found = rows.study(tx, study_id)
@@ -138,7 +139,7 @@ class Studies:
         informed phase begins once every blind answer is in, and from then on (the intended words
         may have been shown) the blind answers are final. ``uuid`` makes a call sent again store once. The
         rows stored, committed when this returns."""
-        name = check_name(reviewer)
+        name = self._name(reviewer)
         blind, informed = phase_of(label, intensity, confidence, similarity)
         check_seconds(seconds)
         uid = check_uuid(uuid)
