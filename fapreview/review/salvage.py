@@ -27,17 +27,6 @@ from .store import Store
 
 #: How many missing ids in a row end the row-by-row search past the highest id known.
 _GAP = 1000
-#: Table -> (column, table it points to) of every reference a salvaged row must keep whole.
-_REFERENCES = {
-    "requests": (("created_by", "reviewers"),),
-    "candidates": (("request_id", "requests"),),
-    "samples": (("candidate_id", "candidates"),),
-    "verdicts": (("reviewer_id", "reviewers"), ("candidate_id", "candidates"),
-                 ("sample_id", "samples")),
-    "renders": (("sample_id", "samples"),),
-}
-
-
 @dataclass(frozen=True)
 class SalvageReport:
     """A salvage copy: the copy's report, and per table the rows that could not be kept."""
@@ -55,11 +44,13 @@ def salvage_review(path: Path, target: str | os.PathLike[str]) -> SalvageReport:
     except sqlite3.Error as err:
         raise StoreError(f"{path} cannot be opened at all ({err}); nothing can be salvaged") from None
     try:
-        found = {table: _readable(conn, table, columns) for table, columns in COLUMNS.items()}
+        references = {table: _references(conn, table) for table in COLUMNS}
+        found = {table: _readable(conn, table, columns, references)
+                 for table, columns in COLUMNS.items()}
         known = {table: _known_count(conn, table) for table in COLUMNS}
     finally:
         conn.close()
-    kept, unlinked = _whole(found)
+    kept, unlinked = _whole(found, references)
     lost = {t: max(known[t], len(found[t])) - len(kept[t]) for t in COLUMNS}
 
     def verify(dest: Store, counts: dict[str, int]) -> CopyReport:
@@ -72,25 +63,36 @@ def salvage_review(path: Path, target: str | os.PathLike[str]) -> SalvageReport:
     return SalvageReport(copy_rows(kept, target, verify), lost, unlinked)
 
 
-def _readable(conn: sqlite3.Connection, table: str, columns: str) -> list[tuple[Any, ...]]:
-    """Every row of ``table`` that can be read, in id order."""
-    rows, why = rows_until_error(conn, f"SELECT {columns} FROM {table} ORDER BY id")
-    if why is None:
+def _references(conn: sqlite3.Connection, table: str) -> tuple[tuple[str, str], ...]:
+    """(column, table it points to) of every reference of ``table`` that a salvaged row must keep
+    whole, as the file's own schema declares them (so every migration's are there)."""
+    rows, _ = rows_until_error(conn, f"PRAGMA foreign_key_list({table})")
+    return tuple((r[3], r[2]) for r in reversed(rows))
+
+
+def _readable(conn: sqlite3.Connection, table: str, columns: str,
+              references: dict[str, tuple[tuple[str, str], ...]]) -> list[tuple[Any, ...]]:
+    """Every row of ``table`` that can be read, in id order (study_panel, which has no id, by its
+    first column, and without the search row by row, which needs ids)."""
+    first = columns.split(",")[0].strip()
+    rows, why = rows_until_error(conn, f"SELECT {columns} FROM {table} ORDER BY {first}")
+    if why is None or first != "id":
         return rows
     out = {}
-    for rowid in _ids(conn, table, {r[0] for r in rows}):
+    for rowid in _ids(conn, table, {r[0] for r in rows}, references):
         row, fail = rows_until_error(conn, f"SELECT {columns} FROM {table} WHERE id = {rowid}")
         if fail is None and row:
             out[rowid] = row[0]
     return [out[i] for i in sorted(out)]
 
 
-def _ids(conn: sqlite3.Connection, table: str, seen: set[int]) -> Iterator[int]:
+def _ids(conn: sqlite3.Connection, table: str, seen: set[int],
+         references: dict[str, tuple[tuple[str, str], ...]]) -> Iterator[int]:
     """Ids to look up: 1 up to the highest known (from the table or from rows pointing to it),
     then on until :data:`_GAP` ids in a row are missing."""
     high = max(seen, default=0)
     for sql in (f"SELECT max(id) FROM {table}",
-                *(f"SELECT max({col}) FROM {child}" for child, refs in _REFERENCES.items()
+                *(f"SELECT max({col}) FROM {child}" for child, refs in references.items()
                   for col, parent in refs if parent == table)):
         got, _ = rows_until_error(conn, sql)
         if got and got[0][0] is not None:
@@ -109,19 +111,25 @@ def _known_count(conn: sqlite3.Connection, table: str) -> int:
     return int(got[0][0]) if got else 0
 
 
-def _whole(found: dict[str, list[tuple[Any, ...]]]) -> tuple[dict[str, list[Any]], int]:
-    """The rows whose references are all kept (dropping in table order settles it in one pass:
-    each table points only to earlier ones, verdicts to earlier verdicts), and how many
-    verdicts lost a link to a lost verdict (cleared)."""
-    kept: dict[str, list[Any]] = {}
-    ids: dict[str, set[int]] = {}
-    for table, columns in COLUMNS.items():
-        names = [c.strip() for c in columns.split(",")]
-        refs = [(names.index(col), parent) for col, parent in _REFERENCES.get(table, ())]
-        kept[table] = [r for r in found[table]
-                       if all(r[i] is None or r[i] in ids[parent] for i, parent in refs)]
-        ids[table] = {r[0] for r in kept[table]}
-    return kept, _relink(kept, ids["verdicts"])
+def _whole(found: dict[str, list[tuple[Any, ...]]],
+           references: dict[str, tuple[tuple[str, str], ...]]) -> tuple[dict[str, list[Any]], int]:
+    """The rows whose references are all kept, and how many verdicts lost a link to a lost
+    verdict (cleared). Dropping repeats until nothing more goes: references run both ways
+    between candidates and the revisions that made them, and an answer may point to the answer
+    it corrected. A verdict's links to other verdicts are :func:`_relink`'s."""
+    kept = dict(found)
+    while True:
+        ids = {table: {r[0] for r in rows} for table, rows in kept.items()}
+        before = sum(map(len, kept.values()))
+        for table, columns in COLUMNS.items():
+            names = [c.strip() for c in columns.split(",")]
+            refs = [(names.index(col), parent) for col, parent in references[table]
+                    if col in names and not (table == parent == "verdicts")]
+            kept[table] = [r for r in kept[table]
+                           if all(r[i] is None or r[i] in ids[parent] for i, parent in refs)]
+        if sum(map(len, kept.values())) == before:
+            break
+    return kept, _relink(kept, {r[0] for r in kept["verdicts"]})
 
 
 def _relink(kept: dict[str, list[Any]], verdict_ids: set[int]) -> int:

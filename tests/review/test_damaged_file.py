@@ -6,6 +6,7 @@ read into a new file that passes its check. The damaged file itself is never wri
 from __future__ import annotations
 
 import sqlite3
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -17,12 +18,15 @@ from fapreview.review.store import Store
 ON_A_FILE = pytest.mark.parametrize("engine", ["sqlite"], indirect=True)  # about files
 
 
-def _damaged(store: Store) -> Path:
-    """The store's file with one leaf page of ``candidates`` overwritten, as by a bad disk."""
+def _damaged(store: Store, more: Callable[[Store], None] | None = None) -> Path:
+    """The store's file with one leaf page of ``candidates`` overwritten, as by a bad disk
+    (``more`` adds to the review before)."""
     store.add_result(make_result(candidates=40, samples=2), "anna")
     for cid in (1, 2, 40):
         store.record_verdict("anna", str(cid), "approve")
     store.record_verdict("anna", "40", "reject")  # supersedes the approval of 40
+    if more is not None:
+        more(store)
     path = store.path
     store.close()
     conn = sqlite3.connect(path)
@@ -87,6 +91,52 @@ def test_salvage_copies_what_can_still_be_read(store, capsys, tmp_path) -> None:
         assert saved.candidate(40).row.status == "rejected"
 
 
+@ON_A_FILE
+def test_salvage_keeps_revisions_and_studies_whole(store, capsys, tmp_path) -> None:
+    """The tables of later migrations are salvaged too, with the references their schema
+    declares: a study's panel (a table without ids) is kept, and a revision or a trial of a lost
+    candidate is lost with it rather than failing the copy's check."""
+    from fapreview.cli.correction_words import parse_correction
+
+    def more(s: Store) -> None:
+        for cid in range(1, 41, 3):
+            s.add_revision("bob", f"{cid}/1", parse_correction("jaw", ["3=100:200"]), samples=1,
+                           seed=cid)
+        sid = s.studies.create("panel", "anna", [f"{c}/1" for c in range(1, 41, 4)],
+                               panel=["anna", "bob"], seed=3)
+        s.studies.answer(sid, 1, "bob", label="none of these", intensity=2, confidence=2)
+
+    path = _damaged(store, more)
+    unreadable = set(_unreadable(path, capsys))
+    new = tmp_path / "saved.sqlite3"
+    assert main(["db", "copy", "--salvage", str(path), str(new)]) == 0
+    capsys.readouterr()
+    with Store.open(new, readonly=True) as saved:
+        assert saved.check().ok
+        counts = saved.check().counts
+        assert counts["study_panel"] == 2 and counts["studies"] == 1
+        trials = saved.db.read(lambda tx: tx.execute(
+            "SELECT candidate_id FROM study_trials").fetchall())
+        assert trials and not {c for (c,) in trials} & unreadable
+        parents = saved.db.read(lambda tx: tx.execute(
+            "SELECT parent_id FROM revisions").fetchall())
+        assert parents and not {p for (p,) in parents} & unreadable
+
+
 def test_salvage_refuses_a_server(capsys) -> None:
     assert main(["db", "copy", "--salvage", "postgresql://a@/b?host=/nowhere", "x.sqlite3"]) == 2
     assert "--salvage reads a damaged SQLite file" in capsys.readouterr().err
+
+
+@ON_A_FILE
+def test_the_damage_check_reads_every_table_the_migrations_made(store) -> None:
+    """Which tables cannot be read whole is asked of every table the file's schema holds, the
+    later migrations' (revisions, studies) included: no list kept by hand falls behind."""
+    from fapreview.review.engine.sqlite_check import tables
+    from fapreview.review.store import TABLES
+
+    conn = sqlite3.connect(store.path)
+    try:
+        assert set(TABLES) | {"current_verdicts", "tallies"} <= set(tables(conn))
+    finally:
+        conn.close()

@@ -10,14 +10,8 @@ by row and stops at the first error, keeping what came before it.
 from __future__ import annotations
 
 import sqlite3
-from collections.abc import Iterable
 from pathlib import Path
 from urllib.request import pathname2url
-
-#: The store's tables, those it copies first, then those the triggers keep.
-TABLES = ("reviewers", "requests", "candidates", "samples", "verdicts", "renders",
-          "current_verdicts", "tallies")
-
 
 def rows_until_error(conn: sqlite3.Connection, sql: str) -> tuple[list[tuple], str | None]:
     """The rows of ``sql`` until SQLite fails, and why it failed (None: it did not)."""
@@ -33,7 +27,15 @@ def rows_until_error(conn: sqlite3.Connection, sql: str) -> tuple[list[tuple], s
         return out, str(err)
 
 
-def damage(conn: sqlite3.Connection, tables: Iterable[str] = TABLES) -> tuple[list[str], list[str]]:
+def tables(conn: sqlite3.Connection) -> list[str]:
+    """The file's own tables, as its schema lists them (read until it fails): every table a
+    migration made, so that no list kept by hand falls behind the migrations."""
+    rows, _ = rows_until_error(conn, "SELECT name FROM sqlite_master WHERE type = 'table'"
+                                     " AND name NOT LIKE 'sqlite_%' ORDER BY rowid")
+    return [r[0] for r in rows]
+
+
+def damage(conn: sqlite3.Connection) -> tuple[list[str], list[str]]:
     """(problems, damaged tables) of the database behind ``conn``; both empty when healthy."""
     lines, stopped = rows_until_error(conn, "PRAGMA integrity_check")
     problems = [] if [r[0] for r in lines] == ["ok"] and stopped is None else \
@@ -42,8 +44,8 @@ def damage(conn: sqlite3.Connection, tables: Iterable[str] = TABLES) -> tuple[li
         problems.append(f"integrity_check stopped at a damaged page: {stopped}")
     damaged = []
     if problems:
-        for table in tables:
-            _, why = rows_until_error(conn, f"SELECT * FROM {table}")
+        for table in tables(conn):
+            _, why = rows_until_error(conn, f'SELECT * FROM "{table}"')
             if why is not None:
                 damaged.append(table)
     keys, why = rows_until_error(conn, "PRAGMA foreign_key_check")
