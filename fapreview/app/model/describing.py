@@ -23,6 +23,7 @@ class Describing:
     def set_lead_view(self, on: bool) -> None:
         """Show every status and verdict (the lead), or only what this reviewer has judged."""
         self.lead_view = bool(on)
+        self.touched = None  # every shown status may change, not only the last verdict's
         self._changed("statuses", "position")
 
     def status(self, target: Target) -> TargetStatus:

@@ -50,3 +50,16 @@ def test_a_colleagues_comment_and_reading_stay_hidden_until_this_reviewer_judges
     assert hidden == "status: hidden until you judge it"
     c.set_lead_view(True)
     assert c.status_reason((first[0], None)) != hidden
+
+
+def test_the_lead_view_after_a_verdict_names_every_target_as_changed(controller, store):
+    """After a verdict, ``touched`` names that verdict's targets; turning the lead view on changes
+    the shown status of every target, so the list must rebuild, not refresh those rows only."""
+    c = controller
+    far = c.targets[-1]
+    store.store.record_verdict("bob", far, "approve")
+    c.reload()
+    c.judge("approve", target=c.targets[0])
+    assert c.shown_touched() is not None and far not in c.shown_touched()
+    c.set_lead_view(True)
+    assert c.shown_touched() is None and c.status(far).status == "approved"
