@@ -68,6 +68,7 @@ class CandidateList(QWidget):
         layout.addLayout(top)
         layout.addWidget(self.tree)
         self._items: dict[Target, QTreeWidgetItem] = {}
+        self._tops: dict[Any, QTreeWidgetItem] = {}  # candidate id -> its row, when listed
 
     def refresh(self) -> None:
         """Rebuild from the controller (after a generation, a verdict, a filter change)."""
@@ -76,17 +77,19 @@ class CandidateList(QWidget):
         self.tree.setUpdatesEnabled(False)
         self.tree.invisibleRootItem().takeChildren()  # clear() takes seconds on 50,000 rows
         self._items = {}
+        self._tops = {}
+        keep = FILTERS[name]
         shown = 0
         for cand in c.items:
             own = c.status((cand.id, None))
-            top = QTreeWidgetItem([cand.label, own.mine or "", self._cand_status(cand.id)])
+            top = QTreeWidgetItem([cand.label, own.mine or "", own.status])
             top.setData(0, Qt.ItemDataRole.UserRole, (cand.id, None))
-            self._paint(top, self._cand_status(cand.id))
+            self._paint(top, own.status)
             kids = 0
             for s in cand.samples:
                 t = (cand.id, s.id)
                 st = c.status(t)
-                if not c.visible(t, name):
+                if not keep(st):
                     continue
                 kid = QTreeWidgetItem([f"sample {s.index + 1} (seed {s.seed})", st.mine or "",
                                        st.status])
@@ -95,8 +98,9 @@ class CandidateList(QWidget):
                 top.addChild(kid)
                 self._items[t] = kid
                 kids += 1
-            if kids or (not cand.samples and c.visible((cand.id, None), name)):
+            if kids or (not cand.samples and keep(own)):
                 self.tree.addTopLevelItem(top)
+                self._tops[cand.id] = top
                 top.setExpanded(True)
                 if not cand.samples:
                     self._items[(cand.id, None)] = top
@@ -110,10 +114,6 @@ class CandidateList(QWidget):
         as long as the filter still shows just the same rows; otherwise rebuild."""
         c = self.controller
         name = self.filter.currentText()
-        tops: dict[Any, QTreeWidgetItem] = {}
-        for i in range(self.tree.topLevelItemCount()) if targets else ():
-            top = self.tree.topLevelItem(i)
-            tops[top.data(0, Qt.ItemDataRole.UserRole)[0]] = top
         for cid, sid in targets:
             entry = c.catalog.by_id.get(cid)
             is_row = entry is not None and (sid is not None or not entry.samples)
@@ -122,16 +122,12 @@ class CandidateList(QWidget):
                 return
         for target in targets:
             st = c.status(target)
-            item = self._items.get(target) if target[1] is not None else tops.get(target[0])
+            item = self._items.get(target) if target[1] is not None else self._tops.get(target[0])
             if item is not None:
                 item.setText(1, st.mine or "")
                 item.setText(2, st.status)
                 self._paint(item, st.status)
         self.follow()
-
-    def _cand_status(self, cid: Any) -> str:
-        """A candidate's status as the store gives it for the candidate target."""
-        return self.controller.status((cid, None)).status
 
     @staticmethod
     def _paint(item: QTreeWidgetItem, status: str) -> None:
