@@ -30,6 +30,10 @@ class Corrections:
         self.controller = controller
         self.sigma_divisor = DEFAULT_SIGMA_DIVISOR
         self.seed: int | None = None  # None: fresh samples (the store draws a seed)
+        #: lineages read, by candidate, and the store they came from: a stored candidate's
+        #: lineage never changes (revisions are append-only), so each is read once, not per move
+        self._lineages: dict[Any, list[LineageStep]] = {}
+        self._lineage_store: object | None = None
 
     # -- opening -----------------------------------------------------------------------------
 
@@ -102,10 +106,14 @@ class Corrections:
         store = self.controller.store
         if store is None or self.controller.link.down is not None:
             return []
-        try:
-            return list(store.lineage(candidate_id))
-        except FapreviewError:
-            return []
+        if store is not self._lineage_store:
+            self._lineages, self._lineage_store = {}, store
+        if candidate_id not in self._lineages:
+            try:
+                self._lineages[candidate_id] = list(store.lineage(candidate_id))
+            except FapreviewError:
+                return []  # not kept: read again when the store can say
+        return list(self._lineages[candidate_id])
 
     def lineage_text(self, candidate: CandidateItem | None,
                      steps: list[LineageStep] | None = None) -> str:

@@ -33,6 +33,7 @@ class Revising(StoreAdapter):
         return self.new_id
 
     def lineage(self, candidate_id):
+        self.calls.append(("lineage", candidate_id))
         return self.steps.get(candidate_id, [LineageStep(candidate_id)])
 
     def correct_archetype(self, reviewer, profile, correction):
@@ -143,6 +144,20 @@ def test_the_lineage_line(controller, revising):
     detail = fixes.lineage_detail(revising.steps[last.id])
     assert "revision 2 by anna at 2024-05-02 09:00: eyes should close" in detail
     assert "FAP 19 (" in detail
+
+
+def test_a_lineage_is_read_once_per_candidate_not_at_every_move(controller, revising):
+    """A stored candidate's lineage never changes: moving back and forth reads it once."""
+    c = controller
+    fixes = Corrections(c)
+    first, second = c.items[0], c.items[1]
+    for cand in (first, second, first, second, first):
+        fixes.lineage_text(cand)
+    assert [call for call in revising.calls if call[0] == "lineage"] == [
+        ("lineage", first.id), ("lineage", second.id)]
+    c.store = Revising(revising.store)  # another database: read from it
+    fixes.lineage(first.id)
+    assert c.store.calls == [("lineage", first.id)]
 
 
 def test_context_faces_are_neutral_and_the_parents_at_their_centres(controller, library):
