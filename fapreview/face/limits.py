@@ -33,6 +33,7 @@ import numpy as np
 
 from ..core.faps import FAPS
 from .errors import MeshError
+from .guards import VERMILION_GAP
 from .mesh import Head
 from .rig import Rig
 from .zones import JAW_ROTATION
@@ -41,8 +42,6 @@ from .zones import JAW_ROTATION
 #: rows may reduce).
 GAP_FAPS = (4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 18, 19, 20, 31, 32, 33, 34, 35, 36, 51, 52, 53, 54, 55, 56,
             57, 58, 59, 60)
-#: The least height (metres) a lip's red keeps between its outer and inner contour.
-VERMILION_GAP = 0.0012
 #: The share of its neutral distance to the chin boss that the lower lip's outer contour keeps.
 CHIN_KEEP = 0.45
 #: The share of its neutral distance to the upper lid's margin that the brow line keeps.

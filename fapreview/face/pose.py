@@ -150,6 +150,11 @@ def _open_jaw(rig: Rig, vals: dict[int, int], skin: np.ndarray) -> tuple[np.ndar
     return skin, jaw_tf
 
 
+#: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face
+#: (the renderer draws them from here; the mesh check looks at them from here).
+TEETH_SHOW_GAP = 0.0005
+
+
 def _mouth_open(rig: Rig, skin: np.ndarray) -> float:
     """How far the lips' contact arcs are apart beyond the neutral face (0 without them)."""
     mouth_open = 0.0
@@ -188,12 +193,6 @@ def _turn_head(rig: Rig, vals: dict[int, int], skin: np.ndarray, eyes: dict[str,
     skin = skin + rig.head_weight[:, None] * (moved - skin)
     eyes = {k: (e - c) @ r.T + c for k, e in eyes.items()}
     return skin, eyes, about(r, c)
-
-
-def skin_normals(rig: Rig, skin: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals of a deformed skin through the rig's precomputed sparse
-    operators (per frame; ``mesh.vertex_normals`` is the from-scratch version for any mesh)."""
-    return _normals_and_faces(rig, skin)[0]
 
 
 def _normals_and_faces(rig: Rig, skin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

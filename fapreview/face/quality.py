@@ -20,7 +20,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .mesh import Head
-from .pose import Pose, deform
+from .pose import TEETH_SHOW_GAP, Pose, deform
 from .rig import Rig
 
 #: A visible triangle whose normal turned by more than 90 degrees from its neutral direction is
@@ -46,8 +46,6 @@ EYE_DEPTH = 0.0005
 #: A tooth vertex this far (metres) outside the skin, with the skin nearest to it not the mouth's
 #: own, is outside the face.
 TOOTH_OUTSIDE = 0.0005
-#: The lips' opening (metres) from which the renderer draws the teeth (render.TEETH_SHOW_GAP).
-TEETH_SHOWN = 0.0005
 
 
 @dataclass(frozen=True)
@@ -167,17 +165,6 @@ def check_pose(rig: Rig, pose: Pose) -> tuple[Fault, ...]:
     pose = _in_head_frame(pose)
     out = [_flips(ck, pose), _stretch(ck, pose), *_crossings(ck, pose), *_eyes(ck, pose), _teeth(ck, pose)]
     return tuple(f for f in out if f is not None)
-
-
-def pose_warnings(rig: Rig, pose: Pose) -> list[str]:
-    """What a reviewer must be told about a pose: each FAP drawn at another value than asked
-    (named, with why) and any fault the mesh check still finds (a combination of FAPs each
-    within what the head shows alone can still fold the skin)."""
-    out = [c.describe() for c in pose.clamps]
-    faults = check_pose(rig, pose)
-    if faults:
-        out.append("the face shows an artefact here: " + "; ".join(f.describe() for f in faults))
-    return out
 
 
 def value_warnings(rig: Rig, values: Mapping[int, int]) -> list[str]:
@@ -339,7 +326,7 @@ def _teeth(ck: Checker, pose: Pose) -> Fault | None:
     (only while the renderer shows the teeth: the lips parted). Searched from the skin's side,
     in each arch's own frame, where the arch's search tree never changes."""
     head = ck.rig.head
-    if not pose.teeth or pose.mouth_open <= TEETH_SHOWN:
+    if not pose.teeth or pose.mouth_open <= TEETH_SHOW_GAP:
         return None
     outer = ck.mouth_skin[~ck.mouth[ck.mouth_skin]]
     worst, count, where = 0.0, 0, ""

@@ -34,7 +34,7 @@ from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head, vertex_normals
-from .pose import Pose, deform
+from .pose import TEETH_SHOW_GAP, Pose, deform
 from .quality import safe_pose
 from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
@@ -49,8 +49,6 @@ BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
 #: OpenGL's GL_LINEAR (texture filter), named here so that no other module needs OpenGL's constants.
 GL_LINEAR = 0x2601
-#: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face.
-TEETH_SHOW_GAP = 0.0005
 
 __all__ = ["RenderRequest", "RenderResult", "RenderService", "camera_pose", "choose_backend",
            "to_png"]
@@ -424,7 +422,9 @@ class RenderService:
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
-        shading = shade(wrinkle_maps(sc.head), pose.drawn) if req.wrinkles else None
+        # the wrinkles shade the expression's own skin: a heat map colours it instead
+        shaded = req.wrinkles and req.mode in ("expression", "pair")
+        shading = shade(wrinkle_maps(sc.head), pose.drawn) if shaded else None
         if req.mode == "expression":
             image = draw(pose, shading=shading)
         elif req.mode == "pair":
