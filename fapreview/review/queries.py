@@ -66,7 +66,7 @@ def candidate_rows(conn: Tx, policy: Policy, request_id: int | None = None,
         sample_where, _ = conn.in_ids("candidate_id", ids)
     decide = Decisions(policy)
     decided = _sample_decisions(conn, decide, sample_where, args)
-    labels = _labels(conn, request_id)
+    labels = _labels(conn, request_id, ids)
     tallies: dict[tuple[int, int, int], Tally] = {}  # one Tally per distinct count: few of them
     rows: list[CandidateRow] = []
     append = rows.append
@@ -114,9 +114,16 @@ def _with_study(conn: Tx, study: StudyDecider, decide: Decisions,
     return out
 
 
-def _labels(conn: Tx, request_id: int | None) -> dict[int, str]:
-    """Request id -> its label, which all its candidates share."""
-    where, args = ("", ()) if request_id is None else (" WHERE id = ?", (request_id,))
+def _labels(conn: Tx, request_id: int | None, ids: Sequence[int] | None = None) -> dict[int, str]:
+    """Request id -> its label, which all its candidates share: of one request, of the requests
+    of the candidates ``ids``, or of all (a window's refresh after one verdict reads one)."""
+    if request_id is not None:
+        where, args = " WHERE id = ?", (request_id,)
+    elif ids is not None:
+        c_where, args = conn.in_ids("id", ids)
+        where = f" WHERE id IN (SELECT request_id FROM candidates WHERE 1 = 1{c_where})"
+    else:
+        where, args = "", ()
     return {rid: request_label(term, a, e).text for rid, term, a, e in conn.rows(
         "SELECT id, term, activation, evaluation FROM requests" + where, args)}
 

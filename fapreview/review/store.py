@@ -169,7 +169,8 @@ class Store:
             request = queries.request(tx, request_id)
             if request is None:
                 raise UnknownTargetError(f"there is no request {request_id} in {self.location}")
-            ids = [r.id for r in queries.candidate_rows(tx, parse_policy(None), request_id=request_id)]
+            ids = [r[0] for r in tx.rows(
+                "SELECT id FROM candidates WHERE request_id = ? ORDER BY id", (request_id,))]
             return request, queries.details(tx, parse_policy(None), ids)
 
         request, details = self._db.read(read)
