@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import json
 import os
-import secrets
 from pathlib import Path
 from typing import Any
 
 from ..core.correction import Correction, CorrectionError
 from ..core.datafile import dumps
+from ..core.fapfile import write_text_atomic
 from ..core.errors import FapreviewError
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library, profile_to_dict
@@ -113,15 +113,9 @@ def write_library(text: str, out: str | os.PathLike[str]) -> Path:
     if path.exists() and not _ours(path):
         raise ExportError(f"{path} exists and is not an export of corrected profiles; choose "
                           "another -o")
-    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.part")
     try:
-        with open(tmp, "x", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
+        write_text_atomic(path, text, "utf-8")
     except OSError as err:
-        tmp.unlink(missing_ok=True)
         raise ExportError(f"cannot write {path}: {err.strerror or err}; nothing was written") from None
     return path
 

@@ -30,10 +30,14 @@ def sample_id(tx: Tx, sample: Target | str | int) -> int:
     return found
 
 
-def store(tx: Tx, sample: int, view: str, size: tuple[int, int], head: str,
-          png: bytes) -> None:
+def check_png(png: bytes) -> None:
+    """The cache holds PNG images only."""
     if not png.startswith(PNG_MAGIC):
         raise StoreError("the render cache holds PNG images only")
+
+
+def store(tx: Tx, sample: int, view: str, size: tuple[int, int], head: str,
+          png: bytes) -> None:
     width, height = _size(size)
     tx.execute(
         "INSERT INTO renders (sample_id, view, width, height, head, png, created)"

@@ -358,8 +358,7 @@ class Store:
                      head: str, png: bytes) -> None:
         """Keep a rendered PNG of a sample for (view, size, head), replacing an older one. An int
         is a sample's database id (``SampleRow.id``); a target names it as ``12/1`` (its first)."""
-        if not png.startswith(render_cache.PNG_MAGIC):
-            raise StoreError("the render cache holds PNG images only")
+        render_cache.check_png(png)  # before the transaction: a refusal takes no lock
         self._db.write(
             lambda tx: render_cache.store(tx, render_cache.sample_id(tx, sample), view, size, head, png),
             doing="caching a render in")
