@@ -100,7 +100,7 @@ def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str |
         except OSError as err:
             raise _failure(out, err) from None
     else:
-        _write_all(out, report.contents)
+        write_folder(out, report.contents)
     return replace(report, out_dir=out)
 
 
@@ -316,7 +316,9 @@ def _check_destination(out: Path) -> None:
         )
 
 
-def _write_all(out: Path, files: Mapping[str, bytes]) -> None:
+def write_folder(out: Path, files: Mapping[str, bytes]) -> None:
+    """Write ``files`` as the folder ``out``, whole or not at all (a hidden sibling renamed into
+    place); the study report writes its folder the same way."""
     parent = out.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)

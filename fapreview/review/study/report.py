@@ -26,10 +26,10 @@ from typing import Any
 
 from ...core.datafile import dumps
 from ..errors import ExportError
-from ..export import _write_all as write_folder  # the export's atomic write, shared
+from ..export import write_folder  # the export's atomic write, shared
 from .plots import FIGURES, render_all
 from .records import Study
-from .results import Coefficient, Results, ReviewerResult, TrialResult, compute
+from .results import REPS, Coefficient, Results, ReviewerResult, TrialResult, compute
 
 FILES = ("answers.csv", "items.csv", "reviewers.csv", "summary.json", "report.html")
 
@@ -158,7 +158,7 @@ def summary(r: Results) -> dict[str, Any]:
         "format": "fapreview-study-report", "version": 1,
         "study": {"id": r.study.id, "name": r.study.name, "seed": r.study.seed,
                   "created_by": r.study.created_by, "panel": list(r.study.panel),
-                  "settings": r.study.settings.as_dict(), "bootstrap_resamples": 1000},
+                  "settings": r.study.settings.as_dict(), "bootstrap_resamples": REPS},
         "items": [_trial_dict(t) for t in r.items],
         "controls": [_trial_dict(t) for t in r.controls],
         "reviewers": [_reviewer_dict(p) for p in r.reviewers],
