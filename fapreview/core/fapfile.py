@@ -184,15 +184,15 @@ def _ints(tokens: list[str], path: str | None, lineno: int, what: str,
     """The numbers of a line: integers, or with ``decimals`` (a file read as Xface reads it)
     decimals too, such as the xface target's 1e-30."""
     out: list[float] = []
-    for tok in tokens:
-        if decimals and not _INT.match(tok) and _DECIMAL.match(tok):
-            out.append(float(tok))
-            continue
-        if not _INT.match(tok) and _DECIMAL.match(tok):
+    for tok in tokens:  # one match per token: a file may hold millions of them
+        if not _INT.match(tok):
+            if not _DECIMAL.match(tok):
+                raise FapFileError(f"{what}: {brief(tok)} is not an integer", path, lineno)
+            if decimals:
+                out.append(float(tok))
+                continue
             raise FapFileError(f"{what}: {brief(tok)} is not an integer (a file for Xface? read "
                                "it as Xface does)", path, lineno).answered_by("player=xface")
-        if not _INT.match(tok):
-            raise FapFileError(f"{what}: {brief(tok)} is not an integer", path, lineno)
         if len(tok) > MAX_DIGITS:
             raise FapFileError(f"{what}: an integer of {len(tok)} digits is beyond every FAP's "
                                "bound", path, lineno)
