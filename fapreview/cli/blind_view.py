@@ -18,8 +18,8 @@ from ..core.blinding import HIDDEN, revealed
 from ..review.policy import Policy
 from ..review.records import Target, VerdictRow
 from ..review.store import Store
+from .db_cmds import REVIEWER_ENV
 
-REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 HIDDEN_TEXT = f"{HIDDEN} until you judge it (--all: the lead's view)"
 
 

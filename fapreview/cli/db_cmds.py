@@ -6,6 +6,8 @@ on a server only: ``init-server URL`` (schema, roles, row-level security) and ``
 from __future__ import annotations
 
 import argparse
+import getpass
+import os
 from pathlib import Path
 
 from ..core.errors import FapreviewError
@@ -15,9 +17,33 @@ from ..review.errors import DamagedStoreError
 from ..review.store import Store
 
 
+#: Who is reviewing, when --reviewer is not given.
+REVIEWER_ENV = "FAPREVIEW_REVIEWER"
+
+
 def db_target(args: argparse.Namespace) -> str | Path:
     """``--db`` as given (a path or a URL), else the default (``$FAPREVIEW_DB`` or the file)."""
     return args.db if getattr(args, "db", None) else default_target()
+
+
+def open_store(args: argparse.Namespace, readonly: bool = False) -> Store:
+    """The store ``--db`` names (or the default), as every store command opens it."""
+    return Store.open(db_target(args), readonly=readonly)
+
+
+def reviewer(args: argparse.Namespace) -> str:
+    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name. An empty
+    ``--reviewer`` is refused: it would record the login name without a word."""
+    given = getattr(args, "reviewer", None)
+    if given is not None and not given.strip():
+        raise FapreviewError("--reviewer is empty: give the name every verdict is recorded under")
+    name = given or os.environ.get(REVIEWER_ENV)
+    if not name:
+        try:
+            name = getpass.getuser()
+        except (KeyError, OSError):
+            raise FapreviewError(f"who is reviewing? pass --reviewer NAME or set ${REVIEWER_ENV}") from None
+    return name
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:

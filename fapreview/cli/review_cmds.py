@@ -9,8 +9,6 @@ work on a write-protected copy. ``--db`` takes a path (an SQLite file) or a ``po
 from __future__ import annotations
 
 import argparse
-import getpass
-import os
 import sys
 
 from ..core.errors import FapreviewError
@@ -22,10 +20,10 @@ from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
 from . import db_cmds, revision_cmds
 from .blind_view import HIDDEN_TEXT, View, hidden_note, viewer
+from .db_cmds import REVIEWER_ENV, open_store, reviewer
 from .common import (add_animation_options, add_player_option, add_request_options,
                      print_range_warnings, result_from_args)
 
-REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
 
 def _common() -> argparse.ArgumentParser:
@@ -115,25 +113,6 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
 # ------------------------------------------------------------------------------------ helpers
 
 
-def reviewer(args: argparse.Namespace) -> str:
-    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name. An empty
-    ``--reviewer`` is refused: it would record the login name without a word."""
-    given = getattr(args, "reviewer", None)
-    if given is not None and not given.strip():
-        raise FapreviewError("--reviewer is empty: give the name every verdict is recorded under")
-    name = given or os.environ.get(REVIEWER_ENV)
-    if not name:
-        try:
-            name = getpass.getuser()
-        except (KeyError, OSError):
-            raise FapreviewError(f"who is reviewing? pass --reviewer NAME or set ${REVIEWER_ENV}") from None
-    return name
-
-
-def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
-    return Store.open(db_cmds.db_target(args), readonly=readonly)
-
-
 def _as_stored(store: Store, name: str) -> str:
     """The reviewer as the store records them, saying so when that differs from ``name`` by case
     (names are compared without case: "alice" is the stored "Alice")."""
@@ -167,7 +146,7 @@ def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
 def cmd_add(args: argparse.Namespace) -> int:
     result = result_from_args(args)  # carries the lexicon's and library's digests
     print_range_warnings(result)
-    with _open(args) as store:
+    with open_store(args) as store:
         request_id = store.add_result_once(result, _as_stored(store, reviewer(args)))
         rows = store.candidates(request_id=request_id)
         where = store.location
@@ -181,7 +160,7 @@ def cmd_add(args: argparse.Namespace) -> int:
 
 def cmd_list(args: argparse.Namespace) -> int:
     policy = parse_policy(args.policy)
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         view = View.of(store, viewer(args, reviewer(args) if args.todo else None), policy)
         rows = store.candidates(status=args.status if view.shown is None else None,
                                 request_id=args.request, policy=policy,
@@ -250,7 +229,7 @@ def _samples_and_verdicts(detail: CandidateDetail, view: View) -> list[str]:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         policy = parse_policy(args.policy)
         detail = store.candidate(args.id, policy)
         view = View.of(store, viewer(args), policy)
@@ -261,7 +240,7 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_verdict(args: argparse.Namespace) -> int:
-    with _open(args) as store:
+    with open_store(args) as store:
         name = _as_stored(store, reviewer(args))
         row = store.record_verdict(name, args.id, args.verdict, args.comment, args.seconds)
         status = store.status(row.target)
@@ -271,7 +250,7 @@ def cmd_verdict(args: argparse.Namespace) -> int:
 
 
 def cmd_undo(args: argparse.Namespace) -> int:
-    with _open(args) as store:
+    with open_store(args) as store:
         name = _as_stored(store, reviewer(args))
         row = store.undo(name)
         status = store.status(row.target) if row else None
@@ -286,7 +265,7 @@ def cmd_undo(args: argparse.Namespace) -> int:
 
 
 def cmd_history(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         rows = store.history(args.id, reviewer(args) if args.mine else None)
         rows = View.of(store, viewer(args)).history(rows)
     if not rows:
@@ -298,7 +277,7 @@ def cmd_history(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
                         args.apex, args.offset, args.player)
     target = "" if args.player == "generic" else f" for {args.player.capitalize()}"

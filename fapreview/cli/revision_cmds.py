@@ -19,10 +19,9 @@ from ..core.revision import with_profiles
 from ..core.sampling import DEFAULT_SIGMA_DIVISOR
 from ..review.profile_revisions import library_text, write_library
 from ..review.records import LineageRow
-from ..review.store import Store
-from . import db_cmds
 from .common import add_source_options
 from .correction_words import parse_correction
+from .db_cmds import open_store, reviewer
 
 
 def _correction_options(p: argparse.ArgumentParser, sample: bool) -> None:
@@ -75,19 +74,10 @@ def _correction(args: argparse.Namespace) -> Correction:
     return parse_correction(args.reason or "", args.set, getattr(args, "value", []), args.drop)
 
 
-def _reviewer(args: argparse.Namespace) -> str:
-    from .review_cmds import reviewer
-    return reviewer(args)
-
-
-def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
-    return Store.open(db_cmds.db_target(args), readonly=readonly)
-
-
 def cmd_correct(args: argparse.Namespace) -> int:
     correction = _correction(args)  # the core's checks, before the database is opened
-    with _open(args) as store:
-        row = store.add_revision(_reviewer(args), args.id, correction, samples=args.samples,
+    with open_store(args) as store:
+        row = store.add_revision(reviewer(args), args.id, correction, samples=args.samples,
                                  seed=args.seed, sigma_divisor=args.sigma_divisor)
         step = store.lineage(row.id)[-1]
     print(f"revision stored as candidate {row.id} ({row.label} · {row.key}): a revision of "
@@ -113,7 +103,7 @@ def lineage_lines(chain: list[LineageRow]) -> list[str]:
 
 
 def cmd_lineage(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         chain = store.lineage(args.id)
     print("\n".join(lineage_lines(chain)) if len(chain) > 1 else
           f"candidate {chain[0].candidate_id} ({chain[0].key}) is the rules' own, from "
@@ -123,7 +113,7 @@ def cmd_lineage(args: argparse.Namespace) -> int:
 
 def cmd_archetypes_correct(args: argparse.Namespace) -> int:
     correction = _correction(args)
-    with _open(args) as store:
+    with open_store(args) as store:
         library = with_profiles(load_library(args.library, args.add_library),
                                 [r.profile for r in store.corrected_profiles()], store.location)
         parent = next((p for p in library.all_profiles() if p.name == args.profile), None)
@@ -132,7 +122,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
             shown = ", ".join(names[:8]) + (", ..." if len(names) > 8 else "")
             raise FapreviewError(f"the library ({library.origin}) has no profile {args.profile!r}; "
                                  f"it holds {shown}")
-        row = store.correct_archetype(_reviewer(args), parent, correction)
+        row = store.correct_archetype(reviewer(args), parent, correction)
     print(row.name)
     print(f"  {row.profile.provenance['source']}")
     print("\n".join(f"  {change}" for change in row.changes))
@@ -140,7 +130,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
 
 
 def cmd_archetypes_export(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         rows = store.corrected_profiles()
         text = library_text(rows, store.db.schema_version)
     out = write_library(text, args.out)

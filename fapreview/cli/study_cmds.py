@@ -16,13 +16,11 @@ import secrets
 import sys
 from pathlib import Path
 
-from ..review.store import Store
 from ..review.study.protocol import MAX_SEED, control_specs
 from ..review.study.records import Progress, Study, Trial
 from ..review.study.report import build_report, write_report
-from . import db_cmds
+from .db_cmds import open_store, reviewer
 from .common import add_source_options, sources_from_args
-from .review_cmds import reviewer
 
 #: Render size of a face shown by ``study next``.
 SIZE = 512
@@ -84,10 +82,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_report)
 
 
-def _open(args: argparse.Namespace, readonly: bool = False) -> Store:
-    return Store.open(db_cmds.db_target(args), readonly=readonly)
-
-
 def cmd_create(args: argparse.Namespace) -> int:
     seed = secrets.randbelow(MAX_SEED + 1) if args.seed is None else args.seed
     panel = [n for n in (args.panel or "").split(",") if n.strip()]
@@ -95,7 +89,7 @@ def cmd_create(args: argparse.Namespace) -> int:
     if args.controls:
         _, library = sources_from_args(args)
         controls, digest = control_specs(library), library.digest
-    with _open(args) as store:
+    with open_store(args) as store:
         sid = store.studies.create(args.name, reviewer(args), args.items, controls=controls,
                                    panel=panel, mode="clip" if args.clip else "still", seed=seed,
                                    library_digest=digest)
@@ -108,7 +102,7 @@ def cmd_create(args: argparse.Namespace) -> int:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         rows = store.studies.list()
     if not rows:
         print("no studies")
@@ -128,7 +122,7 @@ def _progress_line(p: Progress) -> str:
 
 
 def cmd_status(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         study = store.studies.get(args.id)
         people = store.studies.status(args.id)
     print(f"study {study.id} {study.name!r}: {len(study.items)} items, {len(study.controls)} "
@@ -178,7 +172,7 @@ def render_trial(study: Study, trial: Trial, folder: Path, mesh: str | None = No
 
 
 def cmd_next(args: argparse.Namespace) -> int:
-    with _open(args) as store:
+    with open_store(args) as store:
         progress = store.studies.start(args.id, reviewer(args))
     if progress.next is None:
         return 0  # this reviewer is done: nothing to print
@@ -191,7 +185,7 @@ def cmd_next(args: argparse.Namespace) -> int:
 
 def cmd_answer(args: argparse.Namespace) -> int:
     name = reviewer(args)
-    with _open(args) as store:
+    with open_store(args) as store:
         stored = store.studies.answer(args.id, args.item, name, label=args.label,
                                       intensity=args.intensity, confidence=args.confidence,
                                       similarity=args.similarity, seconds=args.seconds,
@@ -206,7 +200,7 @@ def cmd_answer(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    with _open(args, readonly=True) as store:
+    with open_store(args, readonly=True) as store:
         study, log, sessions = store.studies.answers(args.id)
     files = build_report(study, log, sessions)
     out = write_report(files, args.out)
