@@ -134,7 +134,6 @@ class _NextKey:
         from PySide6.QtCore import Qt
         from PySide6.QtTest import QTest
 
-        from fapreview.app.model.ports import RenderKey
 
         window, c = self.window, self.controller
         ahead: list[float] = []
@@ -148,11 +147,7 @@ class _NextKey:
             t0 = time.perf_counter()
             QTest.keyClick(window.face, Qt.Key.Key_Right)
             ahead.append(self._wait_painted("app", want) - t0)
-            key = RenderKey(((i, 1),))
-            t0 = time.perf_counter()
-            self.view.want(key)
-            self.view.offer(key, self.other if i % 2 else self.image)
-            baseline.append(self._wait_painted("bare", key) - t0)
+            baseline.append(self._bare_repaint(i))
             self.app.processEvents()
         return ahead, baseline
 

@@ -19,7 +19,6 @@ and on a throwaway PostgreSQL server (``tests/review/pg_server.py``, Unix socket
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import random
 import statistics
@@ -35,7 +34,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 from fapreview.app.adapters.store import StoreAdapter  # noqa: E402
 from fapreview.app.adapters.store_rows import item  # noqa: E402
-from tools.bench_store import fill  # noqa: E402
+from tools.bench_store import fill, pg_server  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 LIVE_TARGET_S = 1.0
@@ -137,14 +136,6 @@ def live(location: str, engine: str, trials: int) -> float:
     return max(lags)
 
 
-def _pg_server() -> Any:
-    spec = importlib.util.spec_from_file_location("pg_server", ROOT / "tests" / "review" / "pg_server.py")
-    assert spec and spec.loader
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.Server(settings=())
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions (same sizes)")
@@ -152,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     runs, trials = (3, 5) if args.quick else (7, 15)
     from fapreview.review.rights import init_server
     worst = 0.0
-    server = _pg_server()
+    server = pg_server()
     with tempfile.TemporaryDirectory(dir=ROOT / ".bench" if (ROOT / ".bench").is_dir() else None) as tmp:
         try:
             server.start()

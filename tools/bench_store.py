@@ -174,14 +174,20 @@ def run_sqlite(folder: Path, n: int, runs: int) -> bool:
     return verdict_ms < VERDICT_TARGET_MS and list_ms < LIST_TARGET_MS
 
 
-def run_postgres(n: int, runs: int) -> bool:
+def pg_server() -> Any:
+    """A throwaway PostgreSQL server with its defaults (fsync and synchronous_commit on), made by
+    the tests' own helper (tests/review/pg_server.py); not started yet."""
     spec = importlib.util.spec_from_file_location("pg_server", ROOT / "tests" / "review" / "pg_server.py")
     assert spec and spec.loader
-    pg_server = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(pg_server)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.Server(settings=())
+
+
+def run_postgres(n: int, runs: int) -> bool:
     from fapreview.review.rights import init_server
     try:
-        server = pg_server.Server(settings=())  # the server's defaults: fsync and synchronous_commit on
+        server = pg_server()
     except RuntimeError as err:
         print(f"PostgreSQL: not measured ({err})")
         return False

@@ -18,7 +18,6 @@ Run: ``.venv/bin/python -m tools.bench_study`` (``--quick`` for a smaller run).
 
 from __future__ import annotations
 
-import importlib.util
 import random
 import statistics
 import sys
@@ -32,7 +31,7 @@ from fapreview.app.model.study_session import StudySession
 from fapreview.review.db import utc_now
 from fapreview.review.store import Store
 from fapreview.review.study.report import build_report
-from tools.bench_store import ROOT, _ms, _result, _summary, fill
+from tools.bench_store import ROOT, _ms, _result, _summary, fill, pg_server
 
 ANSWER_TARGET_MS = 5.0
 KEY_TARGET_MS = 20.0
@@ -141,12 +140,8 @@ def bench_report(folder: Path, reviewers: int) -> float:
 
 
 def run_postgres(n: int) -> float:
-    spec = importlib.util.spec_from_file_location("pg_server", ROOT / "tests" / "review" / "pg_server.py")
-    assert spec and spec.loader
-    pg_server = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(pg_server)
     from fapreview.review.rights import init_server
-    server = pg_server.Server(settings=())  # the server's defaults: fsync on
+    server = pg_server()
     try:
         server.start()
         url = server.create_database("answers")

@@ -189,7 +189,7 @@ class ReviewController(Describing, Syncing):
         one is there too), when the controller was given a way to load it."""
         if self.load_library is not None:
             library = self.load_library()
-            if only_if_changed and library.digest == self.library.digest:
+            if only_if_changed and (library is self.library or library.digest == self.library.digest):
                 return  # the same profiles: nothing for the form and the editor to redo
             self.library = library
         self._changed("library")

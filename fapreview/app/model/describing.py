@@ -44,7 +44,7 @@ class Describing:
         cand, target = self.current_candidate, self.current_target
         if cand is None or target is None:
             return "No candidate yet: pick a word or a point on the wheel and press Generate."
-        n = self.targets.index(target) + 1
+        n = self.position + 1  # the current target's place, without a search
         sample = self.current_sample
         which = f"sample {sample.index + 1} of {len(cand.samples)}" if sample else "centre of ranges"
         st = self.status(target)
