@@ -134,7 +134,6 @@ class _NextKey:
         from PySide6.QtCore import Qt
         from PySide6.QtTest import QTest
 
-
         window, c = self.window, self.controller
         ahead: list[float] = []
         baseline: list[float] = []
