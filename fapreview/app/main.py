@@ -138,17 +138,14 @@ def _make_window(args: argparse.Namespace, data: tuple[Lexicon, Library],
     target = str(args.db or StoreAdapter.default_target())
     server = StoreAdapter.is_server(target)  # opened in the background: it may take seconds
     store = None if server else _open_store(args.db, errors)
-    reviewer = args.reviewer or ("demo" if args.generate and args.screenshot else None)
+    reviewer = (args.reviewer or "").strip() or ("demo" if args.generate and args.screenshot else None)
     lexicon, files = data
-    controller = ReviewController(lexicon, files, store)
+    controller = ReviewController(lexicon, files, None, reviewer)
     controller.load_library = LibrarySource(files, lambda: controller.store)  # + corrected ones
-    with errors.reporting():
-        controller.reload_library()
+    with errors.reporting():  # one read of the review, as this reviewer, and of its library
+        controller.set_store(store)
     window = MainWindow(controller, render, errors, open_store=StoreAdapter.open,
                         is_server=StoreAdapter.is_server)
-    if reviewer:
-        with errors.reporting():
-            window.set_reviewer(reviewer)
     window.show()
     if server:
         window.open_database(target)  # "connecting to ..."; the reviewer is its role by default

@@ -136,13 +136,19 @@ class ReviewController(Describing, Syncing):
         self.position = None
         self._seen_version = None
         self.link.up()
+        problem = None
         if store is not None and self.reviewer is not None:
-            self.reviewer = store.ensure_reviewer(self.reviewer) or self.reviewer
+            try:
+                self.reviewer = store.ensure_reviewer(self.reviewer) or self.reviewer
+            except FapreviewError as err:  # (a read-only file) the review opens all the same
+                problem = err
         self.reload()
         if self.load_library is not None:  # the corrected profiles of the database now open
             self.reload_library()
         if old is not None and old is not store:
             old.close()
+        if problem is not None:
+            raise problem
 
     def close(self) -> None:
         """Close the open database (the app is quitting)."""

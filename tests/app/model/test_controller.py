@@ -100,3 +100,21 @@ def test_the_controller_owns_its_store_and_its_render_cache(tmp_path, lexicon, l
     assert c.cached_png(key, "head") is None
     c.cache_png(key, "head", b"\x89PNG")  # no database: nothing to keep, and no error
     c.close()
+
+
+def test_a_review_the_reviewer_cannot_be_added_to_still_opens(controller, db_path, lexicon,
+                                                              library):
+    """Opening a read-only copy as a new reviewer: the name cannot be recorded (said), but the
+    review is read all the same, not left empty."""
+    import pytest
+
+    from fapreview.core.errors import FapreviewError
+    from fapreview.review.store import Store
+
+    n = len(controller.items)
+    controller.store.close()
+    c = ReviewController(lexicon, library, None, "newcomer")
+    with pytest.raises(FapreviewError):
+        c.set_store(StoreAdapter(Store.open(db_path, readonly=True)))
+    assert len(c.items) == n and c.store is not None
+    c.close()

@@ -260,3 +260,35 @@ def test_what_the_head_cannot_show_is_asked_when_the_large_face_is_not_on_screen
     qtbot.waitUntil(lambda: bool(controller.cannot_show), timeout=20000)
     assert not window.face.isVisible() and not window.renders.first_done
     assert 65 in controller.cannot_show  # an ear FAP: this head has no ears that move
+
+
+def test_the_app_reads_the_review_once_at_start_as_its_reviewer(qtbot, db_path, errors, lexicon,
+                                                                library, monkeypatch):
+    """fapreview-app --db FILE --reviewer NAME: the statuses are read once, as NAME (reading them
+    as nobody first, then again as NAME, doubled the start on a large review)."""
+    from fapreview.app.adapters.store import StoreAdapter
+    from fapreview.app.main import _make_window, build_parser
+    from fapreview.core.generate import Options, Request, generate
+
+    with Store.open(db_path) as store:
+        store.add_result(generate(Request("depressed", options=Options(samples=2)), lexicon,
+                                  library), "eve")
+        store.record_verdict("eve", "1/1", "approve")
+    reads: list = []
+    real = StoreAdapter.changes
+
+    def counted(self, reviewer, mark):
+        reads.append((reviewer, mark))
+        return real(self, reviewer, mark)
+
+    monkeypatch.setattr(StoreAdapter, "changes", counted)
+    args = build_parser().parse_args(["--no-render", "--db", str(db_path), "--reviewer", " Eve "])
+    window = _make_window(args, (lexicon, library), None, errors)
+    try:
+        assert reads == [("eve", None)]  # "Eve" is the stored eve: names are compared without case
+        c = window.controller
+        assert c.reviewer == "eve" and c.current_target == c.targets[1]  # her queue: 1/1 is judged
+        assert "— eve —" in window.windowTitle() and errors.messages == []
+    finally:
+        window.close()
+        window.controller.close()
