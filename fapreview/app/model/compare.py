@@ -160,9 +160,9 @@ class ComparePages:
         out = []
         for t in self.targets():
             s = by_id.get(t[1])
-            mine = c.status(t).mine
-            caption = (f"sample {s.index + 1} · {mine or 'not judged'}" if s is not None
-                       else f"centre · {mine or 'not judged'}")
-            out.append(CompareCell(t, caption, mine, t == current, self.key(t),
-                                   t in self.differences, c.status(t).status))
+            st = c.status(t)
+            caption = (f"sample {s.index + 1} · {st.mine or 'not judged'}" if s is not None
+                       else f"centre · {st.mine or 'not judged'}")
+            out.append(CompareCell(t, caption, st.mine, t == current, self.key(t),
+                                   t in self.differences, st.status))
         return out
