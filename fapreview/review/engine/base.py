@@ -95,17 +95,18 @@ class Engine(ABC):
         return self._transaction(fn, doing, write=False)
 
     def _transaction(self, fn: Callable[[Tx], T], doing: str, write: bool) -> T:
+        """``fn`` in one transaction, begun and run again while another program holds the
+        database or a conflict clears by itself, until the patience runs out."""
         with self._lock:
             deadline = time.monotonic() + self.patience
             delay = 0.005
             while True:
-                tx = self._begin(write, doing, deadline)
                 try:
-                    result = fn(tx)
+                    result = fn(self.begin(write))
                     self._commit()
                     return result
                 except self.driver_errors as err:
-                    self._rollback()
+                    self._rollback()  # none open when begin itself failed: nothing to do
                     if self.passing(err) and time.monotonic() < deadline:
                         time.sleep(delay)
                         delay = min(delay * 2, 0.2)
@@ -114,19 +115,6 @@ class Engine(ABC):
                 except BaseException:
                     self._rollback()
                     raise
-
-    def _begin(self, write: bool, doing: str, deadline: float) -> Tx:
-        """Open a transaction, waiting while another program holds the database."""
-        delay = 0.005
-        while True:
-            try:
-                return self.begin(write)
-            except self.driver_errors as err:
-                if self.passing(err) and time.monotonic() < deadline:
-                    time.sleep(delay)
-                    delay = min(delay * 2, 0.2)
-                    continue
-                raise self.translate(err, doing) from err
 
     @abstractmethod
     def begin(self, write: bool) -> Tx:
