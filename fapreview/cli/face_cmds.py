@@ -220,7 +220,8 @@ def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
     return dict(candidate.samples[sample - 1].values)
 
 
-def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str, dict[int, str]]:
+def values_from_args(args: argparse.Namespace
+                     ) -> tuple[dict[int, int], str, dict[int, str], Candidate | None]:
     """The values to render, what they are, and FAP -> why for what the source holds that no
     render shows (the high-level FAPs of a .fap file)."""
     sources = [args.term is not None, bool(getattr(args, "ae", None)), bool(args.fap),
@@ -228,24 +229,25 @@ def values_from_args(args: argparse.Namespace) -> tuple[dict[int, int], str, dic
     if sum(sources) != 1:
         raise FapreviewError("give exactly one of TERM, --ae A,E, --fap FILE, --json FILE, --values F:V,...")
     if args.values:
-        return parse_values(args.values), "values", {}
+        return parse_values(args.values), "values", {}, None
     if args.fap:
         seq = read_fap(args.fap, getattr(args, "as_player", "generic"))
         if not 0 <= args.frame < len(seq.frames):
             raise FapreviewError(f"{args.fap} has frames 0-{len(seq.frames) - 1}, not {args.frame}")
         return (dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}",
-                high_level_notes(seq))
+                high_level_notes(seq), None)
     if args.json:
         result = jsonio.read_result(args.json)
     else:
         result = result_from_args(args)
     c = candidate_of(result, args.candidate)
-    return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}", {}
+    return values_of(c, args.sample), f"candidate {c.id} sample {args.sample}", {}, c
 
 
-def base_from_args(args: argparse.Namespace) -> dict[int, int]:
-    """``--base`` of ``render --mode difference``: FAP values, or the range centres of the
-    candidate rendered; refused without the difference mode, and that mode without it."""
+def base_from_args(args: argparse.Namespace, candidate: Candidate | None) -> dict[int, int]:
+    """``--base`` of ``render --mode difference``: FAP values, or the range centres of
+    ``candidate``, the one rendered (None: the values came from no candidate); refused without
+    the difference mode, and that mode without it."""
     base = getattr(args, "base", None)
     if (base is None) != (args.mode != "difference"):
         raise FapreviewError("--mode difference compares the face with --base F:V,... or --base "
@@ -254,10 +256,9 @@ def base_from_args(args: argparse.Namespace) -> dict[int, int]:
         return {}
     if base.strip().lower() != "centres":
         return parse_values(base, "--base")
-    if args.term is None and not getattr(args, "ae", None) and not args.json:
+    if candidate is None:
         raise FapreviewError("--base centres needs a candidate: TERM, --ae A,E or --json FILE")
-    result = jsonio.read_result(args.json) if args.json else result_from_args(args)
-    return values_of(candidate_of(result, args.candidate), 0)
+    return values_of(candidate, 0)
 
 
 def check_image_args(args: argparse.Namespace) -> None:
@@ -290,10 +291,10 @@ def cmd_render(args: argparse.Namespace) -> int:
     from ..face.render import RenderRequest, RenderService
 
     check_image_args(args)
-    values, what, hidden = values_from_args(args)
+    values, what, hidden, candidate = values_from_args(args)
     values = _as_player(args.as_player, values)
     check_values(values)  # a value beyond its bound fails before the renderer starts
-    base = base_from_args(args)
+    base = base_from_args(args, candidate)
     req = RenderRequest.of(values, view=args.view, size=args.size, mode=args.mode, mesh_dir=args.mesh,
                            heat_max_mm=args.heat_max, wrinkles=args.wrinkles,
                            base_values=tuple(base.items()))

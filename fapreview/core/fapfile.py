@@ -23,7 +23,7 @@ from .animation import DEFAULT_FPS, MAX_FRAMES, Timing, TimingError, check_fps
 from .datafile import read_bytes
 from .errors import FapFileError, brief
 from .faps import FAPS, HIGH_LEVEL, N_FAPS, UNIDIRECTIONAL
-from .names import ascii_token, cut_to, file_token
+from .names import ascii_token, cut_to
 from .players import (Player, check_frame_count, check_player, check_player_fps,
                       xface_file_values)
 from .values import BOUNDS, beyond_bound, check_values, fap_value
