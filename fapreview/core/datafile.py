@@ -118,10 +118,8 @@ def _encodes(text: str) -> bool:
 
 
 def _check_text(text: str) -> None:
-    try:
-        text.encode("utf-8")
-    except UnicodeEncodeError:
-        raise _JsonProblem(f"the text {brief(text)} is not valid Unicode (a lone surrogate)") from None
+    if not _encodes(text):
+        raise _JsonProblem(f"the text {brief(text)} is not valid Unicode (a lone surrogate)")
 
 
 def loads(text: str, origin: str, error: type[FapreviewError]) -> Any:
@@ -153,27 +151,23 @@ def parse_json(text: str, origin: str, fmt: str, what: str,
     return data
 
 
-def _finite(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        raise FapreviewError(f"cannot write {obj} to JSON")
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
-
-
 def dumps(obj: Any, indent: int | None = 1) -> str:
     """Canonical JSON text (sorted keys, no NaN, UTF-8 as is), so equal data gives equal bytes.
 
     Indented with a final newline for files people read and diff; ``indent=None`` gives the compact
-    one-line form the review store keeps in its columns.
+    one-line form the review store keeps in its columns. A number that is not finite is refused
+    by the encoder itself (``allow_nan=False``), in the one pass that writes the text.
     """
-    if indent is None:
-        return json.dumps(_finite(obj), sort_keys=True, separators=(",", ":"), allow_nan=False,
-                          ensure_ascii=False)
-    return json.dumps(_finite(obj), sort_keys=True, indent=indent, allow_nan=False,
-                      ensure_ascii=False) + "\n"
+    try:
+        if indent is None:
+            return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False,
+                              ensure_ascii=False)
+        return json.dumps(obj, sort_keys=True, indent=indent, allow_nan=False,
+                          ensure_ascii=False) + "\n"
+    except ValueError as err:  # NaN or an infinity ("Out of range float values..."), a cycle
+        raise FapreviewError(f"cannot write to JSON: {err} (NaN and infinities have no JSON "
+                             "form)" if "Out of range" in str(err) else
+                             f"cannot write to JSON: {err}") from None
 
 
 def canonical_sha256(obj: Any) -> str:
