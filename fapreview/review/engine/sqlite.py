@@ -116,8 +116,11 @@ class Database(Engine):
         self._conn.execute("COMMIT")
 
     def _rollback(self) -> None:
-        if self._conn.in_transaction:
-            self._conn.execute("ROLLBACK")
+        try:
+            if self._conn.in_transaction:
+                self._conn.execute("ROLLBACK")
+        except sqlite3.ProgrammingError:  # the connection is closed: nothing is open
+            pass
 
     def passing(self, err: BaseException) -> bool:
         return isinstance(err, sqlite3.Error) and is_busy(err)
