@@ -187,20 +187,21 @@ class Editor:
         return self.correction().revise(parent, f"{self.source.label} (corrected)",
                                         {"source": "the editor"}, on_screen)
 
-    def check(self) -> str:
-        """"" when the correction can be stored, else the core's reason in words."""
-        try:
-            self.revised()
-        except FapreviewError as err:
-            return _plain(str(err))
-        return ""
-
-    def changes_text(self) -> str:
+    def verdict(self) -> tuple[str, str]:
+        """(:meth:`check`, :meth:`changes_text`) from one application of the correction: the
+        panel shows both at every slider tick."""
         try:
             changes = self.revised().changes
-        except FapreviewError:
-            return ""
-        return "\n".join(str(c) for c in changes)
+        except FapreviewError as err:
+            return _plain(str(err)), ""
+        return "", "\n".join(str(c) for c in changes)
+
+    def check(self) -> str:
+        """"" when the correction can be stored, else the core's reason in words."""
+        return self.verdict()[0]
+
+    def changes_text(self) -> str:
+        return self.verdict()[1]
 
     # -- what is shown -----------------------------------------------------------------------
 
@@ -227,8 +228,8 @@ class Editor:
                             base=self.source.shown_values)
 
     def rows(self) -> list[EditRow]:
-        before = self.source.faps
-        return [EditRow(f, FAPS[f].name, lo, hi, self.preview_values()[f],
+        before, shown = self.source.faps, self.preview_values()
+        return [EditRow(f, FAPS[f].name, lo, hi, shown[f],
                         slider_reach(f, (lo, hi), before.get(f)), before.get(f),
                         f in UNIDIRECTIONAL, self.cannot_show.get(f, ""))
                 for f, (lo, hi) in sorted(self.ranges.items())]

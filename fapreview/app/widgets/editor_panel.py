@@ -273,8 +273,9 @@ class EditorPanel(QWidget):
 
     def _show_check(self) -> None:
         assert self.editor is not None
-        self.message.setText(self.editor.check())
-        self.changes.setText(self.editor.changes_text())
+        message, changes = self.editor.verdict()
+        self.message.setText(message)
+        self.changes.setText(changes)
 
     def show_message(self, text: str) -> None:
         """A message where the expert is looking (a refused save, what was stored)."""
