@@ -153,8 +153,14 @@ class Store:
         clean = self.reviewer_name(name)
         lead_views.check_rights(self.rights)
         uid = verdicts.check_uuid(uuid)
-        return self._write(lambda tx: lead_views.add(tx, clean, shown, uid, utc_now()),
-                           doing="recording the lead view in")
+        return self._write(lambda tx: lead_views.add(tx, self.rights, clean, shown, uid,
+                                                     utc_now()), doing="recording the lead view in")
+
+    def lead_refusal(self, name: str) -> str | None:
+        """Why ``name`` may not have the lead view, in one line (None: they lead this review: on a
+        server a lead's role, on a file the reviewer who stored its first request)."""
+        clean = self.reviewer_name(name)
+        return self._read(lambda tx: lead_views.refusal(tx, self.rights, clean))
 
     def lead_views(self) -> list[LeadViewRow]:
         """Every time a lead turned the lead view on or off, oldest first."""

@@ -58,11 +58,11 @@ def test_show_hides_others_verdicts_until_the_reviewer_has_judged(db: str, capsy
     out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna")
     assert "carl" in out and "sample 1/1: seed 0, rejected" in out  # the sample: judged, revealed
     assert "bob" not in out and f"status: {HIDDEN}" in out and f"sample 1/2: seed 1, {HIDDEN}" in out
-    out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna", "--all")
+    out = run(capsys, "review", "show", "1", "--db", db, "--reviewer", "lena", "--all")
     assert "bob" in out and "looks sad" in out and "status: approved" in out
     with Store.open(db) as store:  # the lead's view is on the record (a file: under the name given)
         assert [(v.reviewer, v.shown) for v in store.lead_views()] == (
-            [("anna", True)] if store.engine == "sqlite" else [])
+            [("lena", True)] if store.engine == "sqlite" else [])
 
 
 def test_the_environments_reviewer_is_held_to_the_rule_and_nobody_named_is_the_role(
@@ -78,6 +78,11 @@ def test_the_environments_reviewer_is_held_to_the_rule_and_nobody_named_is_the_r
     monkeypatch.setenv("FAPREVIEW_REVIEWER", "anna")
     assert HIDDEN in _row(run(capsys, "review", "list", "--db", db), 1)
     assert run(capsys, "review", "history", "--db", db) == "no verdicts\n"
+    if not db.startswith("postgresql"):  # on a file the lead is who stored the first request
+        assert main(["review", "list", "--db", db, "--all"]) == 2
+        err = capsys.readouterr().err
+        assert "(lena), and anna is not" in err and err.count("\n") == 1
+        monkeypatch.setenv("FAPREVIEW_REVIEWER", "lena")
     assert "approved" in _row(run(capsys, "review", "list", "--db", db, "--all"), 1)
 
 
