@@ -22,6 +22,8 @@ class Comment:
     verdict: str | None
     text: str
     created: str
+    #: its verdict was undone later (in the rows it was read from)
+    undone: bool = False
 
     @property
     def on(self) -> str:
@@ -34,9 +36,12 @@ class Comment:
 
 
 def comments_of(rows: Iterable[VerdictRow]) -> list[Comment]:
-    """Every verdict row's comment, oldest first (rows without one left out)."""
-    return [Comment(r.reviewer, r.target, r.verdict, r.comment, r.created)
-            for r in sorted(rows, key=lambda r: r.id) if r.comment]
+    """Every verdict row's comment, oldest first (rows without one left out), each saying whether
+    an undo among ``rows`` took its verdict back."""
+    ordered = sorted(rows, key=lambda r: r.id)
+    undone = {r.undoes for r in ordered if r.action == "undo"}
+    return [Comment(r.reviewer, r.target, r.verdict, r.comment, r.created, r.id in undone)
+            for r in ordered if r.comment]
 
 
 def summary_comments(detail: CandidateDetail, sample: SampleRow) -> str:

@@ -24,7 +24,7 @@ class EngineAdapter:
 
     @classmethod
     def over(cls, port: StoreAdapter, mesh_dir: str | None = None) -> EngineAdapter:
-        return cls(port.store, mesh_dir)
+        return cls(port.reader, mesh_dir)  # what the window's reviewer may see
 
     @property
     def formats(self) -> Mapping[str, str]:

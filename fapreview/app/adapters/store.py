@@ -20,7 +20,8 @@ from ...review.comments import comments_of
 from ...review.errors import DuplicateRequestError
 from ...review.status_reasons import readings
 from ..model.ports import (AlreadyStoredError, CandidateItem, CandidateNotes, CandidateSummary,
-                           CommentItem, ExportSummary, LineageStep, RenderKey, StatusDelta, Undone)
+                           CommentItem, ExportSummary, LineageStep, RenderKey, StatusDelta,
+                           StoredVerdict, Undone)
 from .store_rows import delta, item, reaches, reaching, summary
 from .study_store import StudyAdapter
 
@@ -32,10 +33,16 @@ INTERACTIVE_PATIENCE = 3.0
 
 class StoreAdapter:
     """:class:`~fapreview.app.model.ports.StorePort` over :class:`fapreview.review.store.Store`.
-    Targets are (candidate id, sample index or None), as the store's ``Target`` is."""
+    Targets are (candidate id, sample index or None), as the store's ``Target`` is.
+
+    ``store`` is the open store (one connection); ``reader`` the same store as the window's
+    reviewer may see it (:meth:`Store.as_reviewer`, or :meth:`Store.as_lead` for the lead view),
+    which every reading call goes through, on a file as on a server: what the window shows and
+    exports is what the store lets that reviewer see, not what the window chooses to hide."""
 
     def __init__(self, store: Store) -> None:
         self.store = store
+        self.reader = store
 
     @classmethod
     def open(cls, path: str | os.PathLike[str] | None,
@@ -61,109 +68,109 @@ class StoreAdapter:
 
     @reaches
     def reviewers(self) -> list[str]:
-        return self.store.reviewers()
+        return self.reader.reviewers()
 
     @reaches
     def ensure_reviewer(self, name: str) -> str:
-        return self.store.ensure_reviewer(name)
+        return self.reader.ensure_reviewer(name)
 
     @reaches
     def add_result(self, result: Result, reviewer: str) -> list[Any]:
         try:
-            request_id = self.store.add_result_once(result, reviewer)
+            request_id = self.reader.add_result_once(result, reviewer)
         except DuplicateRequestError as err:
-            stored = [row.id for row in self.store.candidates(request_id=err.request_id)]
+            stored = [row.id for row in self.reader.candidates(request_id=err.request_id)]
             raise AlreadyStoredError(str(err), stored) from None
-        return [row.id for row in self.store.candidates(request_id=request_id)]
+        return [row.id for row in self.reader.candidates(request_id=request_id)]
 
     @reaches
     def candidates(self) -> list[CandidateSummary]:
-        found = self.store.statuses_since(None)
+        found = self.reader.statuses_since(None)
         return [summary(r, found.seeds.get(r.id, ())) for r in found.rows]
 
     @reaches
     def candidate_items(self, ids: Any) -> list[CandidateItem]:
-        return [item(d) for d in self.store.candidate_details([int(i) for i in ids])]
+        return [item(d) for d in self.reader.candidate_details([int(i) for i in ids])]
 
     @reaches
     def changes(self, reviewer: str | None, mark: Any) -> StatusDelta:
-        return delta(self.store.statuses_since(mark, reviewer))
+        return delta(self.reader.statuses_since(mark, reviewer))
 
     @reaches
     def statuses(self, reviewer: str) -> dict[Target, TargetStatus]:
-        return dict(self.store.statuses(reviewer))
+        return dict(self.reader.statuses(reviewer))
 
     @reaches
     def data_version(self) -> int:
-        return self.store.data_version()
+        return self.reader.data_version()
 
     @reaches
     def ping(self) -> None:
-        self.store.reviewers()
+        self.reader.reviewers()
 
     @reaches
     def record(self, reviewer: str, target: Target, verdict: Verdict, comment: str | None,
                seconds: float | None, uuid: str | None = None) -> None:
-        self.store.record_verdict(reviewer, target, verdict, comment, seconds,
+        self.reader.record_verdict(reviewer, target, verdict, comment, seconds,
                                   uuid=uuid)
 
     @reaches
     def undo_last(self, reviewer: str, uuid: str | None = None) -> Undone | None:
-        row = self.store.undo(reviewer, uuid=uuid)
+        row = self.reader.undo(reviewer, uuid=uuid)
         if row is None:
             return None
-        before = next((v for v in self.store.history(row.target, reviewer) if v.id == row.undoes),
+        before = next((v for v in self.reader.history(row.target, reviewer) if v.id == row.undoes),
                       None)
         return Undone(row.target, None if before is None else before.comment)
 
     @reaches
     def candidate_notes(self, candidate_id: Any, samples: Sequence[Any] = ()) -> CandidateNotes:
         cid = int(candidate_id)
-        history = self.store.history(cid)
+        history = self.reader.history(cid)
         reasons = readings(cid, [int(s) for s in samples], history, parse_policy(None))
-        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created, c.target)
-                         for c in comments_of(history))
+        comments = tuple(CommentItem(c.reviewer, c.on, c.verdict, c.text, c.created, c.target,
+                                     c.undone) for c in comments_of(history))
         return CandidateNotes(dict(reasons), comments)
 
     @reaches
     def cached_png(self, key: RenderKey, head: str) -> bytes | None:
         if key.sample_id is None or key.mode != "plain":
             return None
-        return self.store.cached_render(key.sample_id, key.view,
+        return self.reader.cached_render(key.sample_id, key.view,
                                         (key.size, key.size), head)
 
     @reaches
     def cache_png(self, key: RenderKey, head: str, png: bytes) -> None:
         if key.sample_id is None or key.mode != "plain":
             return
-        self.store.cache_render(key.sample_id, key.view, (key.size, key.size),
+        self.reader.cache_render(key.sample_id, key.view, (key.size, key.size),
                                 head, png)
 
     @reaches
     def revise(self, reviewer: str, target: Target, correction: Correction, *,
                samples: int, seed: int | None, sigma_divisor: float) -> Any:
-        return self.store.add_revision(reviewer, target, correction,
+        return self.reader.add_revision(reviewer, target, correction,
                                        samples=samples, seed=seed, sigma_divisor=sigma_divisor).id
 
     @reaches
     def lineage(self, candidate_id: Any) -> list[LineageStep]:
         return [LineageStep(s.candidate_id, s.parent_id, s.reviewer,
                             s.created if s.is_revision else None, s.reason, s.changes)
-                for s in self.store.lineage(int(candidate_id))]
+                for s in self.reader.lineage(int(candidate_id))]
 
     @reaches
     def correct_archetype(self, reviewer: str, profile: Profile, correction: Correction) -> str:
-        return self.store.correct_archetype(reviewer, profile, correction).name
+        return self.reader.correct_archetype(reviewer, profile, correction).name
 
     @reaches
     def corrected_profiles(self) -> list[Profile]:
-        return [row.profile for row in self.store.corrected_profiles()]
+        return [row.profile for row in self.reader.corrected_profiles()]
 
     @reaches
     def export_preview(self, policy: str, animated: bool,
                        player: str = "generic") -> ExportSummary:
         try:
-            report = build_export(self.store, parse_policy(policy), animated,
+            report = build_export(self.reader, parse_policy(policy), animated,
                                   player=player)  # type: ignore[arg-type]
         except ExportError as err:
             return ExportSummary((), str(err))
@@ -178,15 +185,37 @@ class StoreAdapter:
     @reaches
     def export(self, out_dir: Path, policy: str, animated: bool,
                player: str = "generic") -> ExportSummary:
-        report = export(self.store, out_dir, policy, animated,
+        report = export(self.reader, out_dir, policy, animated,
                         player=player)  # type: ignore[arg-type]
         return ExportSummary(report.files,
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")
 
     def studies(self) -> StudyAdapter:
-        """The recognition studies of this database (the study mode, the Results tab)."""
-        return StudyAdapter(self.store)
+        """The recognition studies of this database (the study mode, the Results tab), as the
+        reviewer may see them."""
+        return StudyAdapter(self.reader)
+
+    @reaches
+    def next_undo(self, reviewer: str) -> StoredVerdict | None:
+        row = self.reader.next_undo(reviewer)
+        return None if row is None else StoredVerdict(row.id, row.target, row.verdict, row.comment,
+                                                      row.created, row.uuid)
+
+    @reaches
+    def read_as(self, reviewer: str | None, lead: bool = False) -> None:
+        if reviewer is None:
+            self.reader = self.store
+        else:
+            self.reader = self.store.as_lead(reviewer) if lead else self.store.as_reviewer(reviewer)
+
+    @reaches
+    def lead_refusal(self, reviewer: str) -> str | None:
+        return self.store.lead_refusal(reviewer)
+
+    @reaches
+    def end_lead_view(self, reviewer: str) -> None:
+        self.store.record_lead_view(reviewer, False)
 
     def close(self) -> None:
         self.store.close()

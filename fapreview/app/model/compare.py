@@ -39,6 +39,9 @@ class ComparePages:
         self.cols = cols
         self.page = 0
         self.differences: set[Target] = set()  # the cells toggled to their difference map
+        #: A verdict moves the selection on to the next face (a setting; off: it stays where the
+        #: reviewer put it, so "Right, A, Right, R" judges the faces they meant).
+        self.advance = False
         #: Whether a render is at hand (the window's render queue, memory or the store's cache):
         #: a cell then shows the review's render of its sample, scaled, rather than wait for one
         #: of its own size (after a generation the background has rendered every sample at the

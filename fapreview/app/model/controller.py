@@ -12,6 +12,9 @@ The controller is composed of parts, each a class of its own file with declared 
 * :class:`~.display.Display` (``display``): view, heat map, neutral face, player.
 * :class:`~.render_plan.RenderPlan` (``plan``): which faces to render, in which order.
 * :class:`~.wording.Wording` (``wording``): the header and the words about a face.
+* :class:`~.comments.CommentBook` (``comments``): each reviewer's drafts, by face.
+* :class:`~.reading.Reading` (``reading``): the reviewer's own view of the review, or the lead's.
+* :class:`~.undoing.Undoing` (``undoing``): which verdict an undo would take back.
 
 The controller itself holds the decisions that change more than one part (judge, undo, move,
 generate, switch stores, take in others' changes) and tells its listeners what changed, so that
@@ -20,7 +23,6 @@ the widgets only display its state and call its methods.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import replace
@@ -30,38 +32,23 @@ from ...core.errors import FapreviewError, RuleError
 from ...core.lexicon import Lexicon
 from ...core.library import Library
 from ...core.players import Player
-from ...core.review_terms import MAX_SECONDS, Target, TargetStatus, Verdict, View
+from ...core.review_terms import Target, TargetStatus, Verdict, View
 from .blinding import status_text
 from .catalog import Catalog
 from .comments import CommentBook
 from .cursor import Cursor
 from .display import Display
 from .fap_rows import FapRow, fap_rows
+from .filters import FILTERS, NoStoreError
 from .outbox import Act
 from .ports import (AlreadyStoredError, CandidateItem, CandidateSummary, RenderKey, SampleItem,
                     StorePort, sample_keys)
+from .reading import Reading
 from .render_plan import RenderPlan
 from .review_statuses import ReviewStatuses
 from .store_session import StoreSession
+from .undoing import PendingUndo, Undoing, undo_words
 from .wording import Wording
-
-#: List filters: label -> predicate on (my verdict, overall status).
-FILTERS: dict[str, Callable[[TargetStatus], bool]] = {
-    "all": lambda s: True,
-    "not judged by me": lambda s: s.mine is None,
-    "skipped by me": lambda s: s.mine == "skip",
-    "approved": lambda s: s.status == "approved",
-    "rejected": lambda s: s.status == "rejected",
-    "pending": lambda s: s.status == "pending",
-}
-
-
-class NoStoreError(FapreviewError):
-    """An action that needs the database while none is open."""
-
-    def __init__(self) -> None:
-        super().__init__("no review database is open: use File > Open database...")
-
 
 class ReviewController:
     """One reviewer's review session over one store (see the module's docstring for its parts).
@@ -90,10 +77,13 @@ class ReviewController:
         self.plan = RenderPlan(self.catalog, self.cursor, self.display, self.session, ahead)
         self.wording = Wording(self.catalog, self.cursor, self.statuses, self.display,
                                self.session, self.candidate, lambda: self.reviewer)
-        self.comments = CommentBook()
+        self.comments = CommentBook(lambda: self.reviewer)
+        self.reading = Reading(self.session, self.statuses, lambda: self.reviewer)
+        self.undoing = Undoing(self.session, lambda: self.reviewer)
         self._listeners: list[Callable[[set[str]], None]] = []
         self._seen_version: int | None = None  # the store's data_version when last synced
         if store is not None:
+            self.reading.read_as(reviewer)  # the store shows this reviewer what they may see
             self.reload()
 
     # -- what the widgets read -------------------------------------------------------------------
@@ -186,15 +176,14 @@ class ReviewController:
             raise FapreviewError(f"{len(self.session.outbox)} verdict(s) have not reached the open "
                                  "review yet (its store is out of reach): open another once they "
                                  "are sent")
+        if store is not self.session.store:
+            self.reading.end_lead()  # (recorded in the review it was on)
         old = self.session.open(store)
         self.cursor.position = None
         self._seen_version = None
         problem = None
-        if store is not None and self.reviewer is not None:
-            try:
-                self.reviewer = store.ensure_reviewer(self.reviewer) or self.reviewer
-            except FapreviewError as err:  # (a read-only file) the review opens all the same
-                problem = err
+        if store is not None:  # the store shows this reviewer what they may see only
+            self.reviewer, problem = self.reading.open(store, self.reviewer)
         self.reload()
         if self.load_library is not None:  # the corrected profiles of the database now open
             self.reload_library()
@@ -213,7 +202,9 @@ class ReviewController:
             raise FapreviewError("a reviewer needs a name: every verdict is recorded under it")
         if self.session.store is not None:
             name = self.session.store.ensure_reviewer(name) or name
-        self.reviewer = name
+        self.reading.end_lead()  # a lead's view is theirs: the next reviewer starts with their own
+        self.reading.read_as(name)  # (refused on a server for another name than the role's)
+        self.reviewer = name  # and with their own drafts (CommentBook)
         self.wording.forget()
         self._take_changes()
         if self.cursor.targets:  # a reviewer starts at their queue: the first they have not judged
@@ -370,10 +361,11 @@ class ReviewController:
     # -- verdicts --------------------------------------------------------------------------------
 
     def judge(self, verdict: Verdict, comment: str | None = None,
-              target: Target | None = None) -> Target:
+              target: Target | None = None, *, advance: bool = True) -> Target:
         """Record a verdict on ``target`` or the current one: committed before this returns, or,
         while the store is out of reach, kept with its UUID and sent once it is back; when it was
-        the current one, move on to the next."""
+        the current one and ``advance``, move on to the next (the compare grid keeps its
+        selection where the reviewer put it, unless set to move on)."""
         self.require_store()
         if self.reviewer is None:
             raise FapreviewError("choose a reviewer first (File > Reviewer...)")
@@ -381,20 +373,20 @@ class ReviewController:
         target = target or current
         if target is None:
             raise FapreviewError("nothing to judge yet: generate candidates for a word first")
-        seconds = self.cursor.seconds_shown() if target == current else None
-        if seconds is not None and not (math.isfinite(seconds) and seconds <= MAX_SECONDS):
-            seconds = None  # a clock jump, or a reviewer away for a day: not time spent judging
+        seconds = self.cursor.judging_seconds() if target == current else None
         typed = self.comments.take(target)  # the comment typed on this target, and no other
         comment = typed if comment is None else comment
         act = Act("verdict", self.reviewer, target, verdict, (comment or "").strip() or None,
                   seconds, before=self.statuses.raw(target))
+        self.undoing.given.add(act.uuid)
         try:
             what = self._deliver(act)
         except BaseException:
             self.comments.give_back(target, typed)
             raise
+        self.wording.note = None
         after = self.cursor.next_one()
-        if target == current and after is not None and self.loaded(after.candidate_id):
+        if advance and target == current and after is not None and self.loaded(after.candidate_id):
             self.cursor.move_to((self.cursor.position or 0) + 1)
             what.add("position")
         self._changed(*what)
@@ -410,38 +402,48 @@ class ReviewController:
             return {"statuses", "connection"}
         return what
 
-    def undo(self) -> Target | None:
+    def undo(self, expect: PendingUndo | None = None) -> Target | None:
         """Undo this reviewer's latest verdict and go back to what it was on: at once, or, while
         the store is out of reach, by taking back a verdict that never left (certainly not
-        stored) or by keeping the undo to send later (its target is not known until then)."""
+        stored) or by keeping the undo to send later (its target is not known until then).
+        ``expect``: the verdict the reviewer was told of (``undoing.pending()``); refused when
+        another is the latest by now. The header says which verdict was undone."""
         self.require_store()
         if self.reviewer is None:
             return None
+        told = self.undoing.still(expect)
         if not self.session.reachable:
             dropped = self.session.outbox.take_back(self.reviewer)
             if dropped is not None and dropped.target is not None:
                 self.statuses.show_kept(dropped.target, None, dropped.before)
                 self.comments.give_back(dropped.target, dropped.comment)
                 self._changed("statuses", "connection")
-                return self._back_to(dropped.target)
+                return self._back_to(dropped.target, told)
         sent, undone = self.session.send(Act("undo", self.reviewer))
         what = (self._take_changes() if sent else None) or {"connection"}
         if undone is not None:
             self.comments.give_back(undone.target, undone.comment)
         self._changed(*what)
-        return None if undone is None else self._back_to(undone.target)
+        return None if undone is None else self._back_to(undone.target, told)
 
-    def _back_to(self, target: Target) -> Target:
+    def _back_to(self, target: Target, told: PendingUndo | None = None) -> Target:
         if target not in self.cursor.targets and target.candidate in self.cursor.targets:
             target = target.candidate
+        if told is not None and told.target is not None:
+            self.wording.note = (target, f"Undone: {undo_words(told, self.describe)}")
         self.go_to(target)
         return target
 
     # -- no peeking ------------------------------------------------------------------------------
 
     def set_lead_view(self, on: bool) -> None:
-        """Show every status and verdict (the lead), or only what this reviewer has judged."""
-        self.statuses.lead_view = bool(on)
+        """Show every status and verdict (a lead's, recorded: :class:`Reading`), or only what
+        this reviewer may see; every status is read again, as the store now shows it."""
+        if not self.reading.turn_lead(bool(on)):
+            return
+        self.statuses.mark = None  # read everything again
+        self.wording.forget()
+        self._take_changes()
         self.statuses.touched = None  # every shown status may change, not only the last verdict's
         self._changed("statuses", "position")
 

@@ -3,11 +3,12 @@ when (the time a reviewer spends on a face is recorded with their verdict)."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ...core.review_terms import Target
+from ...core.review_terms import MAX_SECONDS, Target
 
 
 @dataclass
@@ -45,6 +46,12 @@ class Cursor:
 
     def seconds_shown(self) -> float:
         return max(0.0, self.clock() - self.shown_since)
+
+    def judging_seconds(self) -> float | None:
+        """The time the face on screen was judged in, as a verdict records it: None after a clock
+        jump, or a reviewer away for a day (not time spent judging)."""
+        seconds = self.seconds_shown()
+        return seconds if math.isfinite(seconds) and seconds <= MAX_SECONDS else None
 
     def step(self, delta: int) -> Target | None:
         """The target ``delta`` places away, stopping at the ends (None: no targets)."""

@@ -20,6 +20,7 @@ from ...core.errors import FapreviewError
 from ...core.faps import FAPS, LOW_LEVEL, UNIDIRECTIONAL
 from ...core.profile import Profile, Range, centre_value
 from ...core.review_terms import Target, View
+from .edit_history import EditHistory, EditStep, Field
 from .ports import RenderKey
 
 Kind = Literal["candidate", "archetype"]
@@ -102,6 +103,7 @@ class Editor:
         self.reason = ""
         self.showing: Literal["corrected", "generated"] = "corrected"
         self.side_by_side = False
+        self.history = EditHistory()  # the editor's own undo (Ctrl+Z in the Correct tab)
 
     @property
     def edits_values(self) -> bool:
@@ -110,10 +112,29 @@ class Editor:
 
     # -- edits -------------------------------------------------------------------------------
 
+    def _remember(self, what: str, fap: int | None = None, part: str | None = None) -> None:
+        """Keep the state before an edit, for :meth:`undo` (``part`` of FAP ``fap``: an edit of
+        one field, which the next edits of it join)."""
+        where: Field = None if part is None or fap is None else (part, fap)
+        name = "" if fap is None else f"FAP {fap} ({FAPS[fap].name})"
+        self.history.before(EditStep(what.format(fap=name), where, dict(self.ranges),
+                                     dict(self.values), frozenset(self.edited)))
+
+    def undo(self) -> str | None:
+        """Take back the newest edit (a run of edits of one field at once): what it was, in
+        words (None: nothing is left to undo)."""
+        step = self.history.back()
+        if step is None:
+            return None
+        self.ranges, self.values = dict(step.ranges), dict(step.values)
+        self.edited = set(step.edited)
+        return step.what
+
     def set_range(self, fap: int, lo: int, hi: int) -> None:
         """Set a FAP's range as asked (checked by :meth:`check`, not here); the sample's value
         follows into a range it fell out of."""
         lo, hi = int(lo), int(hi)
+        self._remember("the range of {fap}", fap, "range")
         self.ranges[fap] = (lo, hi)
         if lo > hi:
             return
@@ -133,6 +154,7 @@ class Editor:
         if fap not in self.ranges:
             raise CorrectionError(f"FAP {fap} ({FAPS[fap].name}) is not in the profile: add it "
                                   "first")
+        self._remember("the value of {fap}", fap, "value")
         self.values[fap] = int(value)
         self.edited.add(fap)
 
@@ -145,18 +167,22 @@ class Editor:
             raise CorrectionError(_plain(str(err))) from None
         if num in self.ranges:
             raise CorrectionError(f"FAP {num} ({FAPS[num].name}) is already in the profile")
+        self._remember("adding {fap}", num)
         self.ranges[num] = (0, 0)
         self.values[num] = 0
         self.edited.discard(num)
         return num
 
     def drop(self, fap: int) -> None:
+        if fap in self.ranges:
+            self._remember("dropping {fap}", fap)
         self.ranges.pop(fap, None)
         self.values.pop(fap, None)
         self.edited.discard(fap)
 
     def revert(self) -> None:
-        """Back to the source, as it was."""
+        """Back to the source, as it was (an edit too: undone, the edits are back)."""
+        self._remember("Revert")
         self.ranges = dict(self.source.faps)
         self.values = self.source.shown_values
         self.edited.clear()

@@ -136,9 +136,12 @@ class CommentItem:
     time: str
     #: what it is on, as the app's targets are keyed (None: not known)
     target: Target | None = None
+    #: its verdict was undone since (the comment went back into its reviewer's draft)
+    undone: bool = False
 
     def __str__(self) -> str:
-        return f"{self.reviewer} ({self.verdict or 'undone'}, {self.on}): {self.text}"
+        undone = ", undone" if self.undone else ""
+        return f"{self.reviewer} ({self.verdict or 'undone'}{undone}, {self.on}): {self.text}"
 
 
 @dataclass(frozen=True)
@@ -158,6 +161,20 @@ class Undone:
 
     target: Target
     comment: str | None = None
+
+
+@dataclass(frozen=True)
+class StoredVerdict:
+    """A verdict of the log as an undo would take it back (:meth:`StorePort.next_undo`): its id
+    in the store and its UUID (the act that gave it, when it was given in a window), what and on
+    what it was, its comment and when it was given (UTC, ISO 8601)."""
+
+    id: int
+    target: Target
+    verdict: Verdict | None
+    comment: str | None
+    time: str
+    uuid: str | None = None
 
 
 class AlreadyStoredError(FapreviewError):
@@ -294,6 +311,22 @@ class StorePort(PngCache, Protocol):
     def undo_last(self, reviewer: str, uuid: str | None = None) -> Undone | None:
         """Undo this reviewer's latest verdict: the target it was on and the comment it carried
         (None: nothing to undo). ``uuid`` as for :meth:`record`."""
+
+    def next_undo(self, reviewer: str) -> StoredVerdict | None:
+        """The verdict :meth:`undo_last` would undo now (None: nothing is left), so that the
+        window can say which before it does."""
+
+    def read_as(self, reviewer: str | None, lead: bool = False) -> None:
+        """Read the review from now on as ``reviewer`` may see it (no peeking, held by the store:
+        others' verdicts, comments and tallies only on what they have judged); ``lead``: the lead
+        view, everything, recorded first (refused unless ``reviewer`` leads the review). None: as
+        the store was opened (a server's role; a file: everything)."""
+
+    def lead_refusal(self, reviewer: str) -> str | None:
+        """Why ``reviewer`` may not have the lead view, in one line (None: they lead the review)."""
+
+    def end_lead_view(self, reviewer: str) -> None:
+        """Record that the lead ``reviewer`` turned the lead view off."""
 
     def candidate_notes(self, candidate_id: int, samples: Sequence[int] = ()) -> CandidateNotes:
         """What the review says about one candidate and its ``samples`` (their ids), from one read

@@ -18,7 +18,9 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("approve", ("A",), "Approve the current sample", "Review"),
     Shortcut("reject", ("R",), "Reject the current sample", "Review"),
     Shortcut("skip", ("S",), "Skip the current sample (no opinion; counts as neither)", "Review"),
-    Shortcut("undo", ("Ctrl+Z",), "Undo your latest verdict and go back to it", "Review"),
+    Shortcut("undo", ("Ctrl+Z",), "Undo your latest verdict and go back to it (says which; asks "
+             "first for one not given in this window); in the Correct tab, the newest edit",
+             "Review"),
     Shortcut("next", ("Right",), "Next sample", "Review"),
     Shortcut("previous", ("Left",), "Previous sample", "Review"),
     Shortcut("next_candidate", ("Down",), "First sample of the next candidate", "Review"),
@@ -36,8 +38,9 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("toggle_context", ("K",), "Neutral face and the two parent profiles beside the "
              "candidate (the paper's Fig. 3) on / off", "View"),
     Shortcut("correct", ("E",), "Correct the candidate on screen (the Correct tab)", "Review"),
-    Shortcut("toggle_lead_view", ("Ctrl+Shift+L",), "Lead view on / off: every status and "
-             "verdict, also of what you have not judged (off: hidden until you judge it)", "View"),
+    Shortcut("toggle_lead_view", ("Ctrl+Shift+L",), "Lead view on / off, for a lead of the review "
+             "(asked, and recorded): every status and verdict, also of what you have not judged "
+             "(off: hidden until you judge it)", "View"),
     Shortcut("toggle_flicker", ("T",), "In the Correct tab: flick between the generated and the "
              "corrected face", "View"),
     Shortcut("generate", ("Ctrl+Return", "Ctrl+Enter"), "Generate candidates for the request",
@@ -64,7 +67,8 @@ HELD: tuple[tuple[str, str], ...] = (
 #: What the same keys do in the compare grid, listed in Help.
 IN_GRID: tuple[tuple[str, str], ...] = (
     ("Arrows (compare grid)", "Move the selection: Left / Right one face, Up / Down one row"),
-    ("A / R / S (compare grid)", "Approve / reject / skip the selected face"),
+    ("A / R / S (compare grid)", "Approve / reject / skip the selected face (the selection "
+     "stays on it, unless 'Move on after a verdict' is set)"),
     ("Return (compare grid)", "Enlarge the selected face in the review"),
 )
 

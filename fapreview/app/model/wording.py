@@ -33,6 +33,8 @@ class Wording:
     reviewer: Callable[[], str | None]
     #: candidate id -> its notes (readings and comments), read once per candidate shown
     _notes: dict[int, CandidateNotes] = field(default_factory=dict)
+    #: A line about one face, shown while it is on screen ("Undone: your approve of ...").
+    note: tuple[Target, str] | None = None
 
     def forget(self, candidate_ids: Iterable[int] | None = None) -> None:
         """Read these candidates' notes again when next shown (None: every candidate's): their
@@ -104,7 +106,7 @@ class Wording:
         """The text above the render: :meth:`describe_current`, the FAPs of the current candidate
         that this head cannot show (they are marked in the table, never dropped), what Xface
         fills in when the faces are drawn as it shows them (``values``: a target's values as
-        stored), and the latest comment."""
+        stored), the :attr:`note` about this face, and the latest comment."""
         text = self.describe_current()
         target = self.cursor.current
         cand = None if target is None else self.detail(target.candidate_id)
@@ -120,4 +122,6 @@ class Wording:
                 f"FAP {f} from {p}" for f, p in filled.items()) or "no lip FAP filled") + \
                 " (Xface fills a lip FAP that is 0 from its partner)"
         latest = latest_line(self.shown_notes(cand.id).comments)
+        if self.note is not None and self.note[0] == target:
+            text += f"\n{self.note[1]}"
         return text + (f"\n{latest}" if latest else "")

@@ -2,7 +2,8 @@
 
 The grid size is configurable (3x3 by default) and pages when a candidate has more samples than
 cells. The current sample has a border (the keyboard's verdicts apply to it, as in the review);
-clicking a face enlarges it in the review tab. Display only: which samples are on the page, their
+it stays there after a verdict, unless "Move on after a verdict" is set; clicking a face enlarges
+it in the review tab. Display only: which samples are on the page, their
 captions and render keys come from :class:`~fapreview.app.model.compare.ComparePages`.
 """
 
@@ -10,8 +11,8 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QImage
-from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
-                               QSpinBox, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QCheckBox, QGridLayout, QHBoxLayout, QLabel, QPushButton,
+                               QSizePolicy, QSpinBox, QVBoxLayout, QWidget)
 
 from ...core.review_terms import Target
 from ..model.blinding import status_text
@@ -108,6 +109,13 @@ class CompareGrid(QWidget):
             b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.prev_page.clicked.connect(lambda: self._turn(-1))
         self.next_page.clicked.connect(lambda: self._turn(1))
+        self.advance = QCheckBox("Move on after a verdict")
+        self.advance.setObjectName("gridAdvance")
+        self.advance.setToolTip("After A, R or S the selection moves to the next face (off: it "
+                                "stays on the face just judged)")
+        self.advance.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.advance.setChecked(pages.advance)
+        self.advance.toggled.connect(lambda on: setattr(self.pages, "advance", bool(on)))
         self.title = QLabel("")  # a row of its own: beside the controls it was cut ("0 app")
         self.title.setObjectName("compareTitle")
         self.title.setWordWrap(True)
@@ -119,6 +127,7 @@ class CompareGrid(QWidget):
         top.addWidget(self.cols)
         top.addWidget(self.prev_page)
         top.addWidget(self.next_page)
+        top.addWidget(self.advance)
         self.grid = QGridLayout()
         self.grid.setSpacing(4)
         layout = QVBoxLayout(self)

@@ -347,6 +347,18 @@ class EditorPanel(QWidget):
         self._show_editor()
         self.keysChanged.emit()
 
+    def undo(self) -> str:
+        """Ctrl+Z in the Correct tab: the newest edit taken back (never a verdict), said in the
+        panel; what was said."""
+        what = None if self.editor is None else self.editor.undo()
+        if what is not None:
+            self._rebuild_rows()
+            self._show_editor()
+            self.keysChanged.emit()
+        text = "nothing to undo in the editor" if what is None else f"undid {what}"
+        self.show_message(text)
+        return text
+
     def _revert(self) -> None:
         if self.editor is not None:
             self.editor.revert()

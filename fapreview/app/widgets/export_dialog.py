@@ -1,6 +1,8 @@
 """The export dialog over the store's export: where to, static or animated, which approval policy,
 which engines' formats besides (glTF, ARKit, FACS, when the window has the engine port), and a
-summary of what will be written (asked of the store or the engine port, never computed here)."""
+summary of what will be written (asked of the store or the engine port, never computed here).
+The store exports what the window's reviewer may see (the lead view: everything), and the dialog
+says which (``scope``)."""
 
 from __future__ import annotations
 
@@ -20,7 +22,8 @@ POLICIES = ("majority", "unanimous", "at-least-2")
 
 class ExportDialog(QDialog):
     def __init__(self, store: StorePort, default_dir: Path, report: ErrorChannel,
-                 parent: QWidget | None = None, engines: EnginePort | None = None) -> None:
+                 parent: QWidget | None = None, engines: EnginePort | None = None,
+                 scope: str = "") -> None:
         super().__init__(parent)
         self.setWindowTitle("Export approved profiles")
         self.setObjectName("exportDialog")
@@ -43,6 +46,9 @@ class ExportDialog(QDialog):
         for i, name in enumerate(PLAYERS):
             self.player.setItemData(i, TARGETS[name], Qt.ItemDataRole.ToolTipRole)
         self.player.setToolTip("\n".join(f"{n}: {t}" for n, t in TARGETS.items()))
+        self.scope = QLabel(scope)  # whose view of the review the export holds
+        self.scope.setObjectName("exportScope")
+        self.scope.setWordWrap(True)
         self.summary = QLabel("")
         self.summary.setObjectName("exportSummary")
         self.summary.setWordWrap(True)
@@ -65,6 +71,7 @@ class ExportDialog(QDialog):
         layout = QVBoxLayout(self)
         layout.addLayout(self._form(browse))
         layout.addWidget(QLabel("<b>What will be written</b>"))
+        layout.addWidget(self.scope)
         layout.addWidget(self.summary)
         layout.addWidget(self.outcome)
         layout.addWidget(self.buttons)

@@ -65,10 +65,16 @@ class ResultsTab(QWidget):
             self.chooser.setCurrentIndex(self.chooser.findData(current))
         self.show_results()
 
-    def show_results(self) -> None:
+    def clear(self, text: str) -> None:
+        """Show ``text`` instead of the results shown before (read as another reader, who may not
+        see them)."""
         while self.images:  # the figures of the study shown before
             self.images.pop().deleteLater()
         self._pictures = []
+        self.text.setText(text)
+
+    def show_results(self) -> None:
+        self.clear("")
         port, study_id = self.studies(), self.chooser.currentData()
         if port is None or study_id is None:
             self.text.setText("No study yet: `fapreview study create` makes one.")

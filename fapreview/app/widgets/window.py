@@ -18,12 +18,14 @@ from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
 from PySide6.QtWidgets import (QApplication, QLabel, QMainWindow, QSplitter, QTabWidget,
                                QVBoxLayout, QWidget)
 
+from ...core.errors import FapreviewError
 from ...core.lexicon import ARCHETYPES
 from ...core.review_terms import Target, VIEWS
 from ..model.compare import ComparePages
 from ..model.context import context_faces
 from ..model.controller import ReviewController
 from ..model.correcting import Corrections
+from ..model.reading import export_scope
 from ..model.ports import AlreadyStoredError, EnginePort, RenderPort, StorePort
 from ..model.render_queue import RenderQueue
 from ..model.request_choices import wheel_pair
@@ -48,6 +50,7 @@ from .reviewer_dialog import ReviewerDialog
 from .window_renders import Renders, Tabs
 from .store_status import StoreStatus
 from .study_mode import StudyWindow
+from .undo_action import UndoAction
 
 #: How often a window looks for others' changes (a cheap look; then only what changed is read).
 SYNC_INTERVAL_MS = 250
@@ -88,6 +91,8 @@ class MainWindow(QMainWindow):
         # no peeking's lead view, the study mode, the Results tab
         self.panel = PanelActions(controller, render, errors, self, self.status, self.tabs)
         self.renders = self._make_renders()  # what to render, and where each render goes
+        self.undo_action = UndoAction(controller, self.tabs, (self.review, self.grid), self.editor,
+                                      self.status, errors, self)  # Ctrl+Z, by the tab on screen
         self.store_status = StoreStatus(controller, self.status, errors, self.poster.post,
                                         use_role=self.set_reviewer, retitle=self.update_title,
                                         open_store=open_store, is_server=is_server, parent=self)
@@ -270,13 +275,15 @@ class MainWindow(QMainWindow):
         if self.tabs.currentWidget() is self.editor:
             self.status.showMessage("back to the review (or the compare grid) to judge", 4000)
             return
-        in_grid = self._in_grid()
-        target = self.controller.judge(verdict)  # type: ignore[arg-type]  # with its own comment
-        now = self.controller.current_target
+        c, in_grid = self.controller, self._in_grid()
+        advance = not in_grid or self.grid.pages.advance  # the grid keeps its selection, or not
+        target = c.judge(verdict, advance=advance)  # type: ignore[arg-type]  # with its comment
+        now = c.current_target
         if in_grid and now is not None and now[0] != target[0]:
-            self.controller.go_to(target)  # the grid stays on its candidate
-        done = "kept, for when the store is back," if self.controller.session.outbox else "stored"
-        self.status.showMessage(f"{verdict} {done} for {self.controller.describe(target)}", 4000)
+            c.go_to(target)  # the grid stays on its candidate
+        done = "kept, for when the store is back," if c.session.outbox else "stored"
+        moved = f"; on to {c.describe(now)}" if in_grid and now not in (None, target) else ""
+        self.status.showMessage(f"{verdict} {done} for {c.describe(target)}{moved}", 4000)
 
     def reload(self) -> None:
         self.controller.reload()
@@ -292,9 +299,7 @@ class MainWindow(QMainWindow):
         self._judge("skip")
 
     def undo(self) -> None:
-        target = self.controller.undo()  # its comment is back in the field (_on_changed)
-        self.status.showMessage("nothing to undo" if target is None else
-                                f"undid your verdict on {self.controller.describe(target)}", 4000)
+        self.undo_action.undo()  # an edit or a verdict, by the tab; its comment back in the field
 
     def _step(self, name: str) -> None:
         """Next / previous sample or candidate (the arrows); in the compare grid they move the
@@ -380,10 +385,14 @@ class MainWindow(QMainWindow):
         self.face.setFocus()
 
     def export(self) -> None:
-        store = self.controller.require_store()
-        default = Path.cwd() / "export"
-        dialog = ExportDialog(store, default, self.errors, self,
-                              engines=None if self.engines is None else self.engines(store))
+        c = self.controller
+        store = c.require_store()
+        if c.reviewer is None:
+            raise FapreviewError("choose a reviewer first (File > Reviewer...): an export holds "
+                                 "what that reviewer may see")
+        dialog = ExportDialog(store, Path.cwd() / "export", self.errors, self,
+                              engines=None if self.engines is None else self.engines(store),
+                              scope=export_scope(c.reviewer, c.statuses.lead_view))
         self.dialogs["export"] = dialog
         dialog.open()
 
@@ -411,6 +420,7 @@ class MainWindow(QMainWindow):
     def set_reviewer(self, name: str) -> None:
         """Record every verdict under ``name`` from now on (the reviewer dialog, or --reviewer)."""
         self.controller.set_reviewer(name)
+        self.panel.reader_changed()  # nothing read as the reviewer before stays on screen
         self.update_title()
         self.activateWindow()  # the keyboard belongs to the review again
         self.face.setFocus()

@@ -54,9 +54,11 @@ def test_undo_gives_the_comment_back_and_past_comments_are_shown(controller):
     assert "rev (approve, sample 1): convincing" in c.wording.header_tooltip()
     assert c.undo() == one
     assert c.comments.draft(one) == "convincing"  # back in the field, ready to judge again
+    assert "Latest comment" not in c.header()  # the undone verdict's comment is no latest one
+    assert "rev (approve, undone, sample 1): convincing" in c.wording.header_tooltip()
     c.judge("reject")
     tip = c.wording.header_tooltip()
-    assert tip.index("rev (approve, sample 1): convincing") < tip.index(
+    assert tip.index("rev (approve, undone, sample 1): convincing") < tip.index(
         "rev (reject, sample 1): convincing")
 
 

@@ -1,5 +1,6 @@
-"""The Qt side of the app's tests: one real render service for the session, an error channel, and
-real windows over a store (offscreen), closed after each test."""
+"""The Qt side of the app's tests: one real render service for the session, an error channel,
+real windows over a store (offscreen), closed after each test, and a review on the tests' real
+PostgreSQL server with its reviewers' roles."""
 
 from __future__ import annotations
 
@@ -8,11 +9,14 @@ from collections.abc import Iterator
 
 import pytest
 
+from review_helpers import make_result
 from fapreview.app.adapters.render import RenderAdapter
 from fapreview.app.adapters.store import StoreAdapter
 from fapreview.app.model.controller import ReviewController
 from fapreview.app.widgets.errors import ErrorChannel
 from fapreview.app.widgets.window import MainWindow
+from fapreview.review.rights import grant
+from fapreview.review.store import Store
 
 
 def wait_started(port: RenderAdapter, timeout: float = 60) -> None:
@@ -38,6 +42,21 @@ def render() -> Iterator[RenderAdapter]:
     wait_started(adapter)
     yield adapter
     adapter.close()
+
+
+@pytest.fixture
+def panel(pg):
+    """A server database with 3 candidates x 2 samples (stored by the owner, as "lead"), reviewers
+    anna and bob and the lead lena: (admin URL, role -> URL)."""
+    name = pg.new_database()
+    admin = pg.url(name)
+    with Store.open(admin) as store:
+        store.add_result(make_result(candidates=3, samples=2), "lead")
+    for role in ("anna", "bob"):
+        grant(admin, role)
+    grant(admin, "lena", lead=True)
+    yield admin, {role: pg.url(name, role) for role in ("anna", "bob", "lena")}
+    pg.server.drop_database(name)
 
 
 @pytest.fixture

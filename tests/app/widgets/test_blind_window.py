@@ -1,11 +1,13 @@
 """No peeking in the real window: a colleague's verdict shows neither in the candidate list, the
 header, the compare grid nor the FAP table's tooltips until the reviewer has judged the sample;
-View > Lead view shows it at once."""
+View > Lead view (Ann stored the review's first request: she leads it) shows it once she says
+yes to its question."""
 
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QMessageBox
 
 from fapreview.core.generate import Options, Request
 
@@ -35,6 +37,7 @@ def test_the_window_hides_what_the_reviewer_has_not_judged(qtbot, make_window, s
     lead = window.findChild(QAction, "action_toggle_lead_view")
     assert lead.isCheckable() and not lead.isChecked()
     lead.trigger()  # View > Lead view
+    window.panel.question.button(QMessageBox.StandardButton.Yes).click()
     assert lead.isChecked() and _list_status(window, first) == "approved"
     assert "approved: approved by bob" in window.header.text()
     assert window.list.tree.reason(first) == "approved: approved by bob (majority)"

@@ -68,8 +68,8 @@ def test_a_comment_stays_with_its_sample_and_undo_gives_it_back(qtbot, make_wind
     assert "Latest comment: bo (approve, sample 1): brows too high" in window.header.text()
     key(qtbot, window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
     assert c.current_target == one and window.comment.text() == "brows too high"
-    assert "bo (approve, sample 1): brows too high" in window.header.toolTip()
-    assert "Latest comment: bo (approve, sample 1): brows too high" in window.header.text()
+    assert "bo (approve, undone, sample 1): brows too high" in window.header.toolTip()
+    assert "Latest comment" not in window.header.text()  # it follows the undo
 
 
 def test_clamp_is_in_the_form_and_messages_name_no_flag(qtbot, make_window, store, errors):
@@ -101,7 +101,8 @@ def test_the_status_bar_counts_samples_from_one(qtbot, make_window, store):
     key(qtbot, window, Qt.Key.Key_A)
     assert window.status.currentMessage() == f"approve stored for {key_text}, sample 1"
     key(qtbot, window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
-    assert window.status.currentMessage() == f"undid your verdict on {key_text}, sample 1"
+    assert window.status.currentMessage() == (f"undid your approve of {key_text}, sample 1, "
+                                              "given just now")
 
 
 def test_the_header_says_why_a_candidate_is_approved(qtbot, make_window, store):

@@ -14,26 +14,10 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDialogButtonBox
 
-from review_helpers import PYTHON, make_result
+from review_helpers import PYTHON
 from fapreview.app.adapters.store import StoreAdapter
 from fapreview.core.review_terms import Target
-from fapreview.review.rights import grant
 from fapreview.review.store import Store
-
-
-@pytest.fixture
-def panel(pg):
-    """A server database with 3 candidates x 2 samples, reviewers anna and bob and the lead lena:
-    (admin URL, role -> URL)."""
-    name = pg.new_database()
-    admin = pg.url(name)
-    with Store.open(admin) as store:
-        store.add_result(make_result(candidates=3, samples=2), "lead")
-    for role in ("anna", "bob"):
-        grant(admin, role)
-    grant(admin, "lena", lead=True)
-    yield admin, {role: pg.url(name, role) for role in ("anna", "bob", "lena")}
-    pg.server.drop_database(name)
 
 
 def _history(admin: str) -> list[tuple[str, str, str | None, str | None]]:

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QLabel, QTableWidget
+from PySide6.QtWidgets import QLabel, QMessageBox, QTableWidget
 
 from fapreview.app.model.ports import RenderKey
 from fapreview.app.model.study_ports import TrialView
@@ -104,6 +104,12 @@ def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_w
     main.show_results()
     results = main.panel.results
     assert main.tabs.currentWidget() is results and results.chooser.count() == 1
+    # kim has not finished (the informed phase is to come): the others' answers are not hers yet
+    assert "the lead's to read until you (kim) have finished it" in results.text.text()
+    assert results.images == []
+    main.set_reviewer("lena")  # who stored the review's first request: its lead
+    main.toggle_lead_view(True)
+    main.panel.question.button(QMessageBox.StandardButton.Yes).click()
     assert "s (study 1): 6 answers, 2 items" in results.text.text()
     assert "fleiss kappa:" in results.text.text() and "recognised" in results.text.text()
     assert [p.size().toTuple() for p in results._pictures] == [(1000, 550)] * 4  # as drawn...

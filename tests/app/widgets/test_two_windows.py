@@ -4,6 +4,7 @@ both work, neither sees "database is locked", each notices what the other stored
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QMessageBox
 
 from fapreview.app.adapters.store import StoreAdapter
 from fapreview.app.widgets.window import SYNC_INTERVAL_MS
@@ -18,14 +19,15 @@ def test_two_windows_share_one_database(qtbot, make_window, db_path, render, err
     first, second = StoreAdapter.open(db_path), StoreAdapter.open(db_path)
     try:
         ann = make_window(first, render, reviewer="ann")
-        # the lead's view, in which Bob's verdict shows before Ann judges (otherwise it stays
-        # hidden until she has: test_blind_window.py)
-        ann.toggle_lead_view(True)
         bob = make_window(second, render, reviewer="bob")
         assert bob.controller.items == []
 
         ann.controller.generate(Request(term="depressed", options=Options(samples=2)))
         assert len(ann.controller.items) == 4
+        # the lead's view (she stored the first request: she leads the review), in which Bob's
+        # verdict shows before Ann judges (otherwise it stays hidden: test_blind_window.py)
+        ann.toggle_lead_view(True)
+        ann.panel.question.button(QMessageBox.StandardButton.Yes).click()
 
         # Bob's window notices Ann's candidates by itself (its sync timer), without a restart.
         qtbot.waitUntil(lambda: len(bob.controller.items) == 4, timeout=4 * SYNC_INTERVAL_MS)
