@@ -89,9 +89,12 @@ def _check_tree(data: Any, text: str) -> None:
     r"""Refuse nesting deeper than :data:`MAX_DEPTH` and text that is not Unicode (a lone
     surrogate such as ``"\ud800"``, which no UTF-8 file can hold), without recursion. The walk
     is skipped when ``text`` shows it cannot find either (no surrogate escape, and too few
-    brackets to nest that deep): the store reads thousands of small columns."""
+    brackets to nest that deep, or no nesting that deep, :func:`_deeper_than`): the store reads
+    thousands of small columns."""
     strings = _SURROGATE_ESCAPE.search(text) is not None or not _encodes(text)
-    if not strings and text.count("[") + text.count("{") <= MAX_DEPTH:
+    if not strings and (text.count("[") + text.count("{") <= MAX_DEPTH
+                        or not isinstance(data, (dict, list))
+                        or not _deeper_than(data, MAX_DEPTH)):
         return
     stack = [(data, 1)]
     while stack:
@@ -107,6 +110,25 @@ def _check_tree(data: Any, text: str) -> None:
                     stack.append((value, depth + 1))
         elif isinstance(node, str):
             _check_text(node)
+
+
+def _deeper_than(data: Any, limit: int) -> bool:
+    """Whether ``data`` nests arrays and objects more than ``limit`` deep: a walk level by level
+    over the containers alone (several times quicker than the full walk, which also looks at
+    every string; the store reads thousands of columns, traces of a hundred brackets among
+    them)."""
+    level, depth = [data], 0
+    while level:
+        depth += 1
+        if depth > limit:
+            return True
+        inner = []
+        for node in level:
+            for value in node.values() if type(node) is dict else node:
+                if type(value) is dict or type(value) is list:
+                    inner.append(value)
+        level = inner
+    return False
 
 
 def _encodes(text: str) -> bool:
@@ -151,19 +173,22 @@ def parse_json(text: str, origin: str, fmt: str, what: str,
     return data
 
 
-def dumps(obj: Any, indent: int | None = 1) -> str:
-    """Canonical JSON text (sorted keys, no NaN, UTF-8 as is), so equal data gives equal bytes.
+def dumps(obj: Any, indent: int | None = 1, *, ascii: bool = False) -> str:
+    """Canonical JSON text (sorted keys, no NaN, UTF-8 as is), so equal data gives equal bytes:
+    the one JSON writer of fapreview, for every file it writes and every column it stores.
 
     Indented with a final newline for files people read and diff; ``indent=None`` gives the compact
-    one-line form the review store keeps in its columns. A number that is not finite is refused
-    by the encoder itself (``allow_nan=False``), in the one pass that writes the text.
+    one-line form the review store keeps in its columns. ``ascii`` escapes non-ASCII text (the form
+    the recorded digests were always taken of, :func:`canonical_sha256`). A number that is not
+    finite is refused by the encoder itself (``allow_nan=False``), in the one pass that writes the
+    text.
     """
     try:
         if indent is None:
             return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False,
-                              ensure_ascii=False)
+                              ensure_ascii=ascii)
         return json.dumps(obj, sort_keys=True, indent=indent, allow_nan=False,
-                          ensure_ascii=False) + "\n"
+                          ensure_ascii=ascii) + "\n"
     except ValueError as err:  # NaN or an infinity ("Out of range float values..."), a cycle
         raise FapreviewError(f"cannot write to JSON: {err} (NaN and infinities have no JSON "
                              "form)" if "Out of range" in str(err) else
@@ -174,5 +199,4 @@ def canonical_sha256(obj: Any) -> str:
     """sha256 of ``obj`` in canonical compact form, recorded with every request to say which data
     made it. Non-ASCII text is escaped here, as it always was: another form would give every
     recorded digest of such data a different value for the same data."""
-    canon = json.dumps(obj, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(canon.encode()).hexdigest()
+    return hashlib.sha256(dumps(obj, None, ascii=True).encode()).hexdigest()

@@ -10,7 +10,6 @@ candidate and a candidates file can never drift apart.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from types import MappingProxyType
@@ -19,8 +18,9 @@ from typing import Any
 from .datafile import loads, read_text
 from .errors import FapreviewError, brief
 from .generate import Candidate, Options, Request, Result, Sample
+from .numbers import real_number
 from .profile import Profile, fap_key, ranges_to_dict
-from .rules import TraceEntry
+from .rules import NO_PARAMS, TraceEntry
 from .values import BOUNDS, fap_value, whole
 
 FORMAT = "fapreview-candidates"
@@ -67,12 +67,7 @@ def _real(x: Any, what: str) -> float | None:
     """A trace's ratio, weight or raw bound: None or a finite number."""
     if x is None:
         return None
-    try:
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            raise OverflowError
-    except OverflowError:  # also an integer too large for a float
-        raise ValueError(f"{what} is {brief(x)}, not a finite number") from None
-    return x
+    return real_number(x, what, ValueError)
 
 
 def _finite(x: Any, what: str) -> float:
@@ -97,7 +92,17 @@ def _trace_entry(raw: Mapping[str, Any], fap: int) -> TraceEntry:
         fap, raw["rule"], (_range(inputs[0]), _range(inputs[1])),
         (_real(get("r1"), "r1"), _real(get("r2"), "r2")), (_real(get("w1"), "w1"), _real(get("w2"), "w2")),
         None if span is None else (_finite(span[0], "raw"), _finite(span[1], "raw")),
-        _range(get("result")), tuple(notes))
+        _range(get("result")), tuple(notes), _params(get("params"), fap))
+
+
+def _params(raw: Any, fap: int) -> Mapping[str, float]:
+    """A trace entry's rule set parameters by name (none in entries written before them)."""
+    if raw is None:
+        return NO_PARAMS
+    if not isinstance(raw, Mapping) or not all(isinstance(k, str) for k in raw):
+        raise ValueError(f"the trace of FAP {fap}: params is {brief(raw)}, not an object of "
+                         "numbers")
+    return MappingProxyType({k: _finite(v, f"the parameter {k}") for k, v in raw.items()})
 
 
 def trace_from_dict(raw: Mapping[str, Any]) -> Mapping[int, TraceEntry]:

@@ -13,7 +13,6 @@ shape is still refused: it cannot be read at all.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Mapping
 from types import MappingProxyType
@@ -22,7 +21,9 @@ from typing import Any, TypeVar
 from .errors import FapreviewError, brief
 from .generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request
 from .jsonio import request_from_dict, values_from_dict
+from .numbers import real_number, whole_number
 from .profile import Profile, check_range, fap_key
+from .ruleset import RuleSet, from_request_dict
 from .values import beyond_bound, whole
 
 T = TypeVar("T")
@@ -47,20 +48,14 @@ def _built(cls: type[T], **fields: Any) -> T:
 
 
 def _real(value: Any, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise StoredShapeError(f"{what} is {brief(value)}, not a number")
-    try:
-        if not math.isfinite(value):
-            raise OverflowError
-    except OverflowError:
-        raise StoredShapeError(f"{what} is {brief(value)}, not a finite number") from None
-    return value
+    return real_number(value, what, StoredShapeError)
 
 
 def _integer(value: Any, what: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
+    number = whole_number(value)
+    if number is None:
         raise StoredShapeError(f"{what} is {brief(value)}, not a whole number")
-    return value
+    return number
 
 
 def _choice(value: Any, choices: tuple[str, ...], what: str) -> str:
@@ -87,7 +82,18 @@ def _options(raw: Any) -> Options:
         angle=_choice(given["angle"], ANGLES, "angle"),
         length_factor=_real(given["length_factor"], "the length factor"), clamp=clamp,
         samples=_integer(given["samples"], "samples"), seed=_integer(given["seed"], "the seed"),
-        sigma_divisor=_real(given["sigma_divisor"], "the sigma divisor"))
+        sigma_divisor=_real(given["sigma_divisor"], "the sigma divisor"),
+        rules=_rules(given.get("rules")))
+
+
+def _rules(raw: Any) -> RuleSet | None:
+    """A stored request's rule set (None: its options' own), which must read as recorded."""
+    if raw is None:
+        return None
+    try:
+        return from_request_dict(raw)
+    except FapreviewError as err:
+        raise StoredShapeError(str(err)) from None
 
 
 def _request(raw: Mapping[str, Any]) -> Request:

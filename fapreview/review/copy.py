@@ -25,10 +25,11 @@ from ..core.jsonio import result_to_dict
 from ..core.library import profile_to_dict
 from .engine.base import Tx
 from .engine.location import parse
+from .engine.sqlite import Database as SqliteDatabase
 from .engine.sqlite_file import check_new_file, place, remove_leftovers
 from .errors import ExportError, StoreError, StoreRightsError
 from .export import build_export
-from .policy import parse_policy
+from .policies import parse_policy
 from .store import TABLES, Store
 from .study import rows as study_rows
 from .study.rows import COPIED_COLUMNS as STUDY_COLUMNS
@@ -51,6 +52,7 @@ COLUMNS: Mapping[str, str] = MappingProxyType({
                          " changes, uuid",
     "lead_views": "id, reviewer_id, shown, created, uuid",
     **STUDY_COLUMNS,
+    "rule_sets": "id, name, digest, body, created, created_by",
 })
 assert tuple(COLUMNS) == TABLES
 
@@ -78,6 +80,8 @@ def review_digest(store: Store) -> str:
     digest.update(dumps([[r.id, r.reviewer, r.created, r.uuid, profile_to_dict(r.profile)]
                          for r in store.corrected_profiles()], None).encode())
     digest.update(dumps(store.db.read(study_rows.everything), None).encode())  # studies, answers
+    digest.update(dumps([[r.id, r.name, r.digest, r.created, r.created_by, r.rule_set.to_dict()]
+                         for r in store.rule_sets()], None).encode())
     try:
         files = build_export(store, parse_policy(None)).contents
     except ExportError:
@@ -85,6 +89,17 @@ def review_digest(store: Store) -> str:
     for name in sorted(files):
         digest.update(name.encode() + b"\0" + hashlib.sha256(files[name]).digest())
     return digest.hexdigest()
+
+
+def backup(store: Store, out: str | os.PathLike[str]) -> Path:
+    """An online copy of the review in ``store`` as a new SQLite file at ``out``, whole or absent:
+    SQLite's backup API for a file, a verified copy (:func:`copy_review`) of a server's snapshot."""
+    if isinstance(store.db, SqliteDatabase) and store.viewer is None:
+        return store.db.backup(out)  # a reviewer's copy is refused by copy_review, below
+    if Path(out).exists():
+        raise StoreError(f"{out} already exists; choose a new name for the backup")
+    check_new_file(Path(out), "the backup")
+    return Path(copy_review(store, out).target)
 
 
 def copy_review(source: Store, target: str | os.PathLike[str]) -> CopyReport:

@@ -204,6 +204,9 @@ def test_a_lead_adds_requests_and_studies_only_under_their_own_name(judged: Urls
         refused(lena, "INSERT INTO studies (name, created, created_by, seed, settings) VALUES"
                       " ('s', %s, %s, 1, '{\"mode\": \"still\", \"choices\": [\"joy\"]}')",
                 (NOW, alice), "under their own name")
+        refused(lena, "INSERT INTO rule_sets (name, digest, body, created, created_by)"
+                      " VALUES ('fitted', repeat('a', 64), '{}', %s, %s)", (NOW, alice),
+                "under their own name")
         refused(lena, "INSERT INTO verdicts (reviewer_id, candidate_id, action, verdict, created)"
                       " VALUES (%s, 1, 'verdict', 'reject', %s)", (alice, NOW), "row-level security")
         refused(lena, "UPDATE verdicts SET verdict = 'reject'", (), "permission denied")

@@ -22,6 +22,7 @@ from ...core.generate import Candidate, Result
 from ...core.profile import Profile
 from ...core.review_terms import Target, TargetStatus, Verdict, View
 from ...core.rules import TraceEntry
+from ...core.ruleset import RuleSet
 from .study_ports import StudyPort
 
 Mode = Literal["plain", "heatmap", "difference"]
@@ -349,6 +350,10 @@ class StorePort(PngCache, Protocol):
     def corrected_profiles(self) -> list[Profile]:
         """The library profiles corrected in this database, oldest first: what the app adds to
         the library it loaded (the request form's pairs, generate, the editor's list)."""
+
+    def rule_sets(self) -> list[RuleSet]:
+        """The rule sets this database keeps (the lead's fitted sets), oldest first: what the
+        request form offers beside the default and literal rules."""
 
     def export_preview(self, policy: str, animated: bool,
                        player: str = "generic") -> ExportSummary: ...

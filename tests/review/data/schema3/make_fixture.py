@@ -19,7 +19,9 @@ then, paired by content; only the header's name token differs). With both change
 those of ``"schema": 5`` and of ``summary.csv`` with ``revision_of`` (empty) before ``comments``
 (checked: putting back 4 and dropping that column gives the hashes of the file names' change).
 Since schema 6 (studies) the ``profiles.json`` hashes are those of ``"schema": 6`` (checked:
-putting back 5 gives the hashes before).
+putting back 5 gives the hashes before). Since schema 8 (rule sets) they are those with each
+profile's provenance naming the rule set that made it (``"rules": {"name": "default", ...}``,
+``"literal"`` for request 2) (checked: dropping ``rules`` gives the hashes before).
 From schema 7 on, ``test_stored_data.py`` puts ``"schema": 6`` back into ``profiles.json`` before
 hashing it (the one line each new schema changes), so that a migration leaves these hashes alone.
 Since targets are written in people's numbering (``12/1`` is candidate 12's first sample, as in the
