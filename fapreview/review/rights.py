@@ -77,6 +77,7 @@ def init_server(target: str | os.PathLike[str]) -> InitReport:
     try:
         before = db.inspect()
         created = db.write(_ensure_roles, doing="creating the panel's roles on")
+        db.read(_check_can_grant, doing="reading who may grant the panel's roles on")
         version = db.migrate()
         db.write(_close_to_public, doing="closing to PUBLIC")
     finally:
@@ -91,6 +92,33 @@ def _ensure_roles(tx: Tx) -> tuple[str, ...]:
             tx.execute(f"CREATE ROLE {role} NOLOGIN")
             created.append(role)
     return tuple(created)
+
+
+def _server_version(tx: Tx) -> int:
+    return int(tx.execute("SELECT current_setting('server_version_num')::int").fetchone()[0])
+
+
+def _check_can_grant(tx: Tx) -> None:
+    """Refuse, in words and with the remedy, a role that could not grant the panel's groups.
+    Up to PostgreSQL 15 CREATEROLE is enough; from 16 only a role holding a group with ADMIN may
+    grant it. The role that made the groups holds them so, but the groups are the whole server's:
+    when another role made them (a superuser, or the owner of another review on this server), the
+    server refuses every grant with a message that names no remedy."""
+    if _server_version(tx) < 160000:
+        return
+    me, superuser = tx.execute("SELECT current_user, rolsuper FROM pg_roles"
+                               " WHERE rolname = current_user").fetchone()
+    if superuser:
+        return
+    lacking = [group for group in (REVIEWER_ROLE, LEAD_ROLE) if not tx.execute(
+        "SELECT pg_has_role(?, 'MEMBER WITH ADMIN OPTION')", (group,)).fetchone()[0]]
+    if lacking:
+        groups = ", ".join(lacking)
+        raise StoreRightsError(
+            f"the role {me} may not grant {groups} on this server: from PostgreSQL 16 only a role "
+            f"holding a group with ADMIN may grant it, and {groups} was made by another role (a "
+            "superuser, or the owner of another review on this server); as a superuser, run "
+            f"GRANT {groups} TO \"{me}\" WITH ADMIN OPTION, INHERIT FALSE, SET FALSE")
 
 
 def _close_to_public(tx: Tx) -> None:
@@ -131,6 +159,7 @@ def _grant(tx: Tx, name: str, lead: bool) -> bool:
         tx.raw.execute(sql.SQL("CREATE ROLE {} LOGIN").format(role))
     elif not found[1]:
         tx.raw.execute(sql.SQL("ALTER ROLE {} LOGIN").format(role))
+    _check_can_grant(tx)
     for group in (REVIEWER_ROLE, LEAD_ROLE) if lead else (REVIEWER_ROLE,):
         tx.raw.execute(sql.SQL("GRANT {} TO {}").format(sql.Identifier(group), role))
     tx.raw.execute(sql.SQL("GRANT CONNECT ON DATABASE {} TO {}").format(
@@ -145,12 +174,13 @@ def _refuse_unheld(tx: Tx, name: str) -> None:
     bypasses row-level security, the review's owner (who owns the rules and records nothing), a
     group role (the panel's own, or any role with members, who could SET ROLE to it and vote under
     its name too) and the server's reserved pg_ roles."""
+    from .engine.postgresql import acting
     if name in (REVIEWER_ROLE, LEAD_ROLE) or name.startswith("pg_"):
         raise StoreRightsError(f"{name} is a group role of the server, not a person: grant each "
                                "reviewer a role of their own")
     found = tx.execute(
         "SELECT r.rolsuper OR r.rolbypassrls, c.relowner = r.oid,"
-        " EXISTS (SELECT 1 FROM pg_auth_members m WHERE m.roleid = r.oid)"
+        f" EXISTS (SELECT 1 FROM pg_auth_members m WHERE m.roleid = r.oid{acting(tx, 'm')})"
         " FROM pg_roles r, pg_class c WHERE r.rolname = ? AND c.oid = to_regclass('migrations')",
         (name,)).fetchone()
     if found is None:

@@ -11,8 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import psycopg
+
 from pg_server import Panel
 from study_helpers import two_words
+from fapreview.review.engine.dialect import LEAD_ROLE, REVIEWER_ROLE
 from fapreview.review.rights import grant, init_server
 from fapreview.review.store import Store
 
@@ -38,11 +41,24 @@ class Urls:
         return str(getattr(self, role))
 
 
+def give_groups(conn: psycopg.Connection, owner: str) -> None:
+    """What a superuser does for a second review's owner on one server (the remedy `db grant`
+    names): from PostgreSQL 16 only a role holding a group with ADMIN may grant it, and the
+    session's server made the groups already as a superuser, for other tests' reviews."""
+    for group in (REVIEWER_ROLE, LEAD_ROLE):
+        if conn.execute("SELECT 1 FROM pg_roles WHERE rolname = %s", (group,)).fetchone() is None:
+            conn.execute(f"CREATE ROLE {group} NOLOGIN")
+    if conn.info.server_version >= 160000:
+        conn.execute(f'GRANT {REVIEWER_ROLE}, {LEAD_ROLE} TO "{owner}"'
+                     " WITH ADMIN OPTION, INHERIT FALSE, SET FALSE")
+
+
 def make_template(pg: Panel) -> None:
     with pg.server.admin() as conn:
         found = conn.execute("SELECT 1 FROM pg_roles WHERE rolname = %s", (OWNER,)).fetchone()
         if found is None:
             conn.execute(f'CREATE ROLE "{OWNER}" LOGIN CREATEROLE')
+        give_groups(conn, OWNER)
     pg.server.create_database(TEMPLATE)
     with pg.server.admin() as conn:  # the database's owner may create in its schema public
         conn.execute(f'ALTER DATABASE "{TEMPLATE}" OWNER TO "{OWNER}"')

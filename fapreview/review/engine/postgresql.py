@@ -46,11 +46,22 @@ _DEFAULTS = {"connect_timeout": "10", "application_name": "fapreview", "keepaliv
              "keepalives_interval": "5", "keepalives_count": "2", "tcp_user_timeout": "20000"}
 _READ = "BEGIN ISOLATION LEVEL REPEATABLE READ, READ ONLY"
 _LOCK = "SELECT pg_advisory_xact_lock(hashtext('fapreview migrations'))"
-#: Whether the role ``r`` is a member of a group (the parameter, twice): a superuser only when
-#: it was granted the group.
+#: Whether the role ``r`` acts with a group's rights (the parameter, twice): a superuser only when
+#: it was granted the group. USAGE, not MEMBER: from PostgreSQL 16 a role that made the groups holds
+#: them with ADMIN only (it may grant them, not act as them), as the server's own policies see it.
 _MEMBER = ("CASE WHEN r.rolsuper THEN EXISTS (SELECT 1 FROM pg_auth_members m JOIN pg_roles g"
            " ON g.oid = m.roleid WHERE g.rolname = ? AND m.member = r.oid)"
-           " ELSE pg_has_role(?, 'MEMBER') END")
+           " ELSE pg_has_role(?, 'USAGE') END")
+
+
+def acting(tx: Tx, membership: str) -> str:
+    """The condition (`` AND ...``, or nothing) on the pg_auth_members row ``membership`` that lets
+    its member act as the role: every membership up to PostgreSQL 15; from 16 one that may SET
+    ROLE or inherits. The ADMIN-only membership that PostgreSQL 16 gives the role that made a role
+    lets it grant the role, not act as it, so it makes nobody a group's member."""
+    if int(tx.execute("SELECT current_setting('server_version_num')::int").fetchone()[0]) < 160000:
+        return ""
+    return f" AND ({membership}.set_option OR {membership}.inherit_option)"
 
 
 def connection_params(url: ServerUrl) -> dict[str, Any]:
@@ -302,7 +313,7 @@ def _panel_problems(tx: Tx) -> list[str]:
                             f"ALTER ROLE {name} NOLOGIN")
     for member, group in tx.rows(
             "SELECT m.rolname, g.rolname FROM pg_auth_members a JOIN pg_roles m ON m.oid = a.member"
-            " JOIN pg_roles g ON g.oid = a.roleid WHERE g.rolname IN (?, ?)"
+            " JOIN pg_roles g ON g.oid = a.roleid WHERE g.rolname IN (?, ?)" + acting(tx, "a") +
             " AND (m.rolname IN (?, ?) OR m.oid = (SELECT relowner FROM pg_class"
             " WHERE oid = to_regclass('migrations'))) ORDER BY 1, 2", groups + groups):
         problems.append(f"{member} is a member of {group}: a group role or the review's owner is "
