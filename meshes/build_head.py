@@ -56,9 +56,10 @@ NECK_CUT_Y = 1.40
 SKIN_RGB = (0.5903, 0.4400, 0.3380)
 LIP_RGB = (0.62, 0.33, 0.30)
 BROW_RGB = (0.22, 0.15, 0.10)
-CAVITY_RGB = (0.08, 0.02, 0.02)
+CAVITY_RGB = (0.12, 0.04, 0.04)
 #: The mouth's lining just behind the lips (cheeks' inside, gums' surroundings): a shadowed pink,
-#: darkening to CAVITY_RGB 30 mm in. Chosen by eye: the renderer casts no shadows, and an
+#: darkening to CAVITY_RGB from 6 to 42 mm in (it was 4 to 30: the far corner of the mouth was a
+#: black void in the three-quarter view). Chosen by eye: the renderer casts no shadows, and an
 #: all-dark cavity read as a black gap beside the near-side teeth in a three-quarter view.
 MUCOSA_RGB = (0.50, 0.22, 0.22)
 
@@ -507,7 +508,7 @@ def build(out_dir: Path, cache: Path) -> None:
     from PIL import Image
 
     tex = Image.open(io.BytesIO(geoms["_texture"]["png"].tobytes())).convert("RGB").resize((512, 512))
-    tex.save(out_dir / "eye_texture.png", optimize=True)
+    Image.fromarray(whiter_sclera(np.asarray(tex))).save(out_dir / "eye_texture.png", optimize=True)
     doc = asset_document(cut, wheel_name, fapu0, extras, eyes, points)
     (out_dir / "feature_points.json").write_text(json.dumps(doc, indent=1) + "\n", "utf-8")
     print(f"wrote {out_dir} ({len(cut.keep)} vertices, {len(cut.faces)} triangles)")
@@ -521,6 +522,23 @@ TONGUE_POINT_HOW = {
     "6.3": "most lateral (+x) vertex of the generated tongue's section a third of the way back",
     "6.4": "most lateral (-x) vertex of the generated tongue's section a third of the way back",
 }
+
+
+#: The sclera's grey in brown_eye.png (171/255) and what fapreview paints it instead: under the
+#: renderer's lights the export's grey read as a grey ring round the iris in every render; the
+#: lighter value is chosen by eye.
+SCLERA_GREY, SCLERA_WHITE = 171.0, 214.0
+
+
+def whiter_sclera(rgb: np.ndarray) -> np.ndarray:
+    """The eye texture with its light, unsaturated pixels (the sclera and its veins' surround)
+    lifted from SCLERA_GREY towards SCLERA_WHITE, the iris and pupil left as they are."""
+    a = rgb.astype(float)
+    value = a.max(2)
+    chroma = value - a.min(2)
+    weight = np.clip((value - 120.0) / 40.0, 0.0, 1.0) * np.clip(1.0 - (chroma - 12.0) / 20.0, 0.0, 1.0)
+    gain = 1.0 + weight * (SCLERA_WHITE / SCLERA_GREY - 1.0)
+    return np.clip(np.round(a * gain[..., None]), 0, 255).astype(np.uint8)
 
 
 def cut_head(body: dict) -> Cut:
@@ -640,7 +658,7 @@ def skin_colors(cut: Cut, points: dict, pos: np.ndarray, cavity: set[int], cav: 
     brow = brow_tint(points, verts)
     colors = colors * (1 - brow[:, None]) + np.array(BROW_RGB) * brow[:, None]
     v22 = points["2.2"]["source_vertex"]
-    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.004, 0.030)[:, None]  # darker deeper in
+    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.006, 0.042)[:, None]  # darker deeper in
     lining = np.array(MUCOSA_RGB) * (1 - depth) + np.array(CAVITY_RGB) * depth
     inside = cav.astype(float)[:, None]
     colors = colors * (1 - inside) + lining * inside

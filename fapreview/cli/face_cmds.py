@@ -31,16 +31,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     info.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
     info.add_argument("--points", action="store_true", help="list every feature point and how it was chosen")
     info.set_defaults(func=cmd_mesh_info)
-    check = msub.add_parser("check", help="the mesh check: faults of the face over every archetype, "
-                                          "lexicon word and FAP alone (exit 1 on a fault in an archetype's ranges)")
+    check = msub.add_parser("check", help="the mesh check: what the head draws of every archetype (drawn/asked "
+                                          "per FAP), lexicon word and FAP alone, and its faults (exit 1 when an "
+                                          "archetype is drawn short of its values or with a fault)")
     check.add_argument("--mesh", metavar="DIR", help="a head directory (default: the MakeHuman head)")
     add_source_options(check)
     check.add_argument("--no-render", action="store_true",
                        help="skip the low-resolution renders that look for background through the face")
-    check.add_argument("--write-limits", action="store_true",
-                       help="measure the range each FAP shows alone without a fault and store it beside the "
-                            "head (limits.json), then check")
-    check.add_argument("--all", action="store_true", help="list every case with a fault, not only the worst")
+    check.add_argument("--all", action="store_true", help="list every case with a fault, not only the failed ones")
     check.set_defaults(func=cmd_mesh_check)
 
     p = sub.add_parser("render", help="render a word, a point, a .fap or a JSON result on the head")
@@ -123,17 +121,13 @@ def cmd_mesh_info(args: argparse.Namespace) -> int:
 
 # ----------------------------------------------------------------------------------- mesh check
 def cmd_mesh_check(args: argparse.Namespace) -> int:
-    from ..face.checkrun import run_check, write_limits
-    from ..face.limits import measured_limits
+    from ..face.checkrun import CENTRE_SHARE, END_SHARE, run_check
     from ..face.mesh import load_head
     from ..face.render import RenderService
     from ..face.rig import build_rig
 
     head = load_head(args.mesh)
     rig = build_rig(head)
-    if args.write_limits:
-        print(f"wrote {write_limits(rig)}")
-        measured_limits.cache_clear()
     lexicon, library = sources_from_args(args)
     if args.no_render:
         report = run_check(rig, library, lexicon)
@@ -141,35 +135,37 @@ def cmd_mesh_check(args: argparse.Namespace) -> int:
         with RenderService(args.mesh) as svc:
             report = run_check(rig, library, lexicon, svc)
     print(f"mesh check of {head.path}: {report.cases} cases, {report.renders} mask renders")
-    _print_per_fap(rig, report)
+    print(f"archetypes, drawn/asked per FAP (! below {CENTRE_SHARE:.0%} of the value at the range centres, "
+          f"{END_SHARE:.0%} at the ends):")
+    for label, drawing in report.drawings.items():
+        share = CENTRE_SHARE if label.endswith("centres") else END_SHARE
+        cells = [f"{d.fap}:{d.drawn}/{d.asked}" + ("!" if d.asked and d.shown and d.share < share else "")
+                 for d in drawing.faps.values()]
+        print(f"  {label}: " + " ".join(cells))
+    _print_alone(rig, report)
     listed = report.faults if args.all else {k: v for k, v in report.faults.items() if k in report.failed}
-    for label, faults in listed.items():
+    for label in dict.fromkeys([*report.failed, *listed]):
         mark = "FAIL" if label in report.failed else "    "
-        print(f"{mark} {label}: " + "; ".join(f.describe() for f in faults))
-    others = len(report.faults) - len(report.failed)
+        why = report.reasons.get(label) or [f.describe() for f in report.faults.get(label, ())]
+        print(f"{mark} {label}: " + "; ".join(why))
+    others = len([k for k in report.faults if k not in report.failed])
     if report.ok:
-        print(f"archetypes: no fault within their ranges ({others} other cases with a fault"
+        print(f"archetypes: every FAP drawn as asked, no fault ({others} other cases with a fault"
               f"{'' if args.all else '; --all lists them'})")
         return 0
-    print(f"archetypes: {len(report.failed)} cases with a fault within their ranges")
+    print(f"archetypes: {len(report.failed)} cases drawn short of their values or with a fault")
     return 1
 
 
-def _print_per_fap(rig, report) -> None:
-    from ..face.limits import measured_limits
-
-    limits = measured_limits(rig.head)
-    print("FAP alone (practical range = the FAP table's; shown = the head's measured range, values past it "
-          "are drawn at it and warned):")
+def _print_alone(rig, report) -> None:
+    print("FAP alone at the FAP table's practical extremes and the archetypes' ends (the least drawn of each):")
     for fap in sorted(rig.supported):
         info = FAPS[fap]
         pr = f"{info.practical_range[0]}..{info.practical_range[1]}" if info.practical_range else "-"
-        shown = f"{limits[fap][0]}..{limits[fap][1]}" if fap in limits else "all of it"
-        worst = report.worst.get(fap)
-        clamp = report.clamped.get(fap)
-        what = (f"worst: {worst[0]}: {worst[1].describe()}" if worst else
-                f"largest drawn as: {clamp[0]} -> {clamp[1]}" if clamp else "no fault")
-        print(f"  FAP {fap:>2} {info.name:<22} practical {pr:<15} shows {shown:<15} {what}")
+        least = report.alone.get(fap)
+        what = (f"drawn {least[2]}/{least[1]} ({least[2] / least[1]:.0%}) at {least[0]}" if least
+                else "drawn as asked")
+        print(f"  FAP {fap:>2} {info.name:<22} practical {pr:<15} {what}")
 
 
 # --------------------------------------------------------------------------------------- values
@@ -344,8 +340,8 @@ def cmd_sheet(args: argparse.Namespace) -> int:
     from PIL import Image
 
     from ..core.values import check_values
+    from ..face.drawn import draw
     from ..face.mesh import load_head
-    from ..face.quality import value_warnings
     from ..face.render import RenderService
     from ..face.rig import build_rig, unsupported_faps
     from ..face.sheet import AheadWorker, SheetRow, contact_sheet
@@ -362,7 +358,7 @@ def cmd_sheet(args: argparse.Namespace) -> int:
     for r in rows:
         for s in r.samples:
             missing.update(unsupported_faps(s, head))
-            found = check_values(s) + value_warnings(rig, s)
+            found = check_values(s) + list(draw(rig, s)[1].warnings())
             problems.extend(f"{r.label}: {p}" for p in found if f"{r.label}: {p}" not in problems)
     report(missing, problems)
     title = f"{args.term or args.ae}: {len(rows)} candidates x {max(len(r.samples) for r in rows)} samples"

@@ -11,6 +11,12 @@ Range rule (a fapreview choice, not a published one): each FAP's value v, summed
 units at their intensities, becomes [v - h, v + h] with h = max(SPREAD * |v|, MIN_HALF_WIDTH),
 rounded half away from zero and clipped at 0 for unidirectional FAPs; FAPs with |v| < MIN_VALUE
 are left out as too small to see.
+
+Revisions: where a sum asks more than a face can do (a lip turned inside out, the lower lip pushed
+into the chin, the cheek lifted into the eye), the summed values are scaled before the ranges are
+made, by the factors in ``data/revisions.json`` (measured by ``tools/library_revisions.py`` on
+fapreview's head, the measures in :data:`REVISION_MEASURES`); the profile's provenance records the
+factors, the measures and the values as summed. The published profiles are never revised.
 """
 
 from __future__ import annotations
@@ -65,6 +71,31 @@ TABLE2: dict[str, dict[int, tuple[int, int]]] = {
 }
 
 
+#: What each measure of a revision says (the numbers are fapreview's head's, in its FAP units).
+REVISION_MEASURES: dict[str, str] = {
+    "lip": "each lip's outer contour stays outside its inner one by at least 1.2 mm of red (a lip cannot "
+           "turn inside out), each inner lip corner inside its outer one, and each outer corner moves up or "
+           "down at most as far as it lies from the inner one (2.8 mm) further than the inner corner does",
+    "chin": "the lower lip's outer contour stays above the chin boss (2.10) by at least a quarter of its "
+            "neutral distance; depress_chin (18), whose upward push contradicts a dropped lower lip on "
+            "the jaw-relative reading of the lip FAPs, gives way first",
+    "teeth": "a lip pushed back (16, 17) stops 0.5 mm short of the teeth",
+    "brow": "the brow stays above the upper lid's margin by a fifth of its neutral distance",
+    "cheek": "the cheek point (5.3, 5.4) rises at most half its distance to the lower lid's margin (the "
+             "skin between bunches to half its height; the lid then rises about as far as MakeHuman's "
+             "sculpted squint, eye-*-slit, raises it at full strength)",
+}
+REVISIONS_SOURCE = ("tools/library_revisions.py, measured on fapreview's MakeHuman head (meshes/makehuman), "
+                    "factors in fapreview/core/data/revisions.json")
+
+
+def revisions() -> Mapping[str, Mapping[str, Any]]:
+    """Profile name -> {"scale": {FAP: factor}, "measures": [...]} for the revised profiles."""
+    raw = json.loads(resources.files("fapreview.core").joinpath("data/revisions.json").read_text())
+    return {name: {"scale": {int(f): float(k) for f, k in rec["scale"].items()},
+                   "measures": list(rec["measures"])} for name, rec in raw["revisions"].items()}
+
+
 def au_table() -> Mapping[str, Mapping[int, int]]:
     raw = json.loads(resources.files("fapreview.core").joinpath("data/greta_aus.json").read_text())
     return {au: {int(k): int(v) for k, v in faps.items()} for au, faps in raw["action_units"].items()}
@@ -97,24 +128,31 @@ def ranges_from_values(values: Mapping[int, float]) -> dict[int, tuple[int, int]
 
 def authored_profile(archetype: str, index: int, aus: Mapping[str, float], combination: str,
                      note: str) -> Profile:
-    values = fap_values(aus)
-    return Profile.create(
-        f"{archetype}-{index}",
-        ranges_from_values(values),
-        archetype,
-        index,
-        {
-            "kind": "authored",
-            "source": "authored by fapreview from public facts; not a published profile",
-            "action_units": dict(aus),
-            "combination": combination,
-            "au_to_fap": "Greta aulibrary.xml (isir/greta 48345c53), via mpeg4.md 1.2",
-            "values": {str(k): round(v, 3) for k, v in sorted(values.items())},
-            "ranges": f"v +/- max({SPREAD} |v|, {MIN_HALF_WIDTH}), FAPs with |v| < {MIN_VALUE} "
-                      "left out, unidirectional FAPs clipped at 0",
-            "note": note,
-        },
-    )
+    name = f"{archetype}-{index}"
+    summed = fap_values(aus)
+    revision = revisions().get(name)
+    scale = revision["scale"] if revision else {}
+    values = {f: v * scale.get(f, 1.0) for f, v in summed.items()}
+    provenance: dict[str, Any] = {
+        "kind": "authored",
+        "source": "authored by fapreview from public facts; not a published profile",
+        "action_units": dict(aus),
+        "combination": combination,
+        "au_to_fap": "Greta aulibrary.xml (isir/greta 48345c53), via mpeg4.md 1.2",
+        "values": {str(k): round(v, 3) for k, v in sorted(values.items())},
+        "ranges": f"v +/- max({SPREAD} |v|, {MIN_HALF_WIDTH}), FAPs with |v| < {MIN_VALUE} "
+                  "left out, unidirectional FAPs clipped at 0",
+        "note": note,
+    }
+    if revision:
+        provenance["revision"] = {
+            "reason": "the summed values ask more than a face can do: "
+                      + "; ".join(REVISION_MEASURES[m] for m in revision["measures"]),
+            "scaled": {str(f): k for f, k in sorted(scale.items())},
+            "values_as_summed": {str(k): round(v, 3) for k, v in sorted(summed.items())},
+            "measured_by": REVISIONS_SOURCE,
+        }
+    return Profile.create(name, ranges_from_values(values), archetype, index, provenance)
 
 
 def published_profile(archetype: str) -> Profile:

@@ -81,6 +81,22 @@ FAPS: Mapping[int, Fap] = _load_table()
 FAP_BY_NAME: Mapping[str, int] = MappingProxyType({f.name: n for n, f in FAPS.items()})
 #: FAPs whose value cannot be negative (3, 14, 41, 42, 47).
 UNIDIRECTIONAL: frozenset[int] = frozenset(n for n, f in FAPS.items() if f.unidirectional)
+def _mirror_table() -> Mapping[int, int]:
+    """FAP -> the same FAP on the face's other side, read from the standard's names (``_l_`` /
+    ``_r_``, ``_lm`` / ``_rm``): 6 <-> 7, 19 <-> 20, 31 <-> 32, ..."""
+    out: dict[int, int] = {}
+    for num, fap in FAPS.items():
+        for a, b in (("_lm", "_rm"), ("_rm", "_lm"), ("_l_", "_r_"), ("_r_", "_l_")):
+            if a in fap.name and fap.name.replace(a, b, 1) in FAP_BY_NAME:
+                out[num] = FAP_BY_NAME[fap.name.replace(a, b, 1)]
+                break
+    return MappingProxyType(out)
+
+
+#: FAP -> its mirror image on the other side of the face (left and right FAPs only).
+MIRROR: Mapping[int, int] = _mirror_table()
+#: The (left, right) pairs of FAPs, left first: (6, 7), (8, 9), ..., (67, 68).
+LEFT_RIGHT: tuple[tuple[int, int], ...] = tuple((a, b) for a, b in sorted(MIRROR.items()) if a < b)
 #: The low-level FAPs, 3-68.
 LOW_LEVEL: tuple[int, ...] = tuple(range(3, N_FAPS + 1))
 

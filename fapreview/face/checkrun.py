@@ -1,91 +1,96 @@
-"""``fapreview mesh check``: the mesh check (``quality.py``) over every case an expert may see.
+"""``fapreview mesh check``: the mesh check (``quality.py``) and what the head draws (``drawn.py``)
+over every case an expert may see.
 
 The cases: every archetype profile of the library, every lexicon word's candidates (as
 :func:`fapreview.core.generate.generate` makes them), and each FAP alone, each at the centres of
 its ranges, at both ends, and (for a FAP alone) at its practical extremes. "Practical" is the FAP
 table's practical range (``faps.csv``: Greta's editor range, the only published one; MPEG-4 sets
-no limit); a FAP alone is also tried at the archetypes' own ends for it. A fault within the
-archetypes' ranges fails the check; faults elsewhere are reported, worst case per FAP, because
-there the head shows the FAP at what it can (``limits.py``) and says so.
+no limit); a FAP alone is also tried at the archetypes' own ends for it.
 
-Also here: :func:`measure_limits`, the range each FAP shows alone without a fault, which
-``--write-limits`` stores beside the head (``limits.json``) for the renderer to clamp to.
+An archetype's case fails when the drawn face has a fault, when a FAP is drawn at less than
+:data:`CENTRE_SHARE` of its value at the range centres (:data:`END_SHARE` at the ends), or when a
+left and a right FAP asked alike are drawn more than :data:`PAIR_TOLERANCE` apart: the expert
+must judge the profile, not what the head made of it. Elsewhere the head draws what it can and
+says so; the check reports the worst case per FAP alone.
 """
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from ..core.faps import FAPS
+from ..core.faps import FAPS, LEFT_RIGHT
 from ..core.generate import Options, Request, generate
 from ..core.lexicon import Lexicon
 from ..core.library import Library
 from ..core.profile import centre, round_half_away
-from .limits import LIMITS_FILE
-from .pose import deform
-from .quality import Fault, check_pose, check_values
+from .drawn import Drawing, draw
+from .quality import Fault, check_pose
 from .rig import Rig
 
-#: How far past its practical range a FAP alone is measured (the core warns from 1.5 times on).
-MEASURE_FACTOR = 1.5
-#: Bisection steps of :func:`measure_limits` (the limit is found to 1/2^STEPS of the range).
-STEPS = 7
-#: The share of the largest clean value that becomes the limit: the FAP's neighbours in a profile
-#: (a lid beside a cheek) need some room too.
-MARGIN = 0.9
+#: The least share of its value a FAP of an archetype must be drawn at: at the range centres,
+#: and at the ranges' ends; and how far apart (a share of the larger) a left and a right FAP
+#: asked alike may be drawn.
+CENTRE_SHARE = 0.9
+END_SHARE = 0.75
+PAIR_TOLERANCE = 0.05
 
 
 @dataclass(frozen=True)
 class Case:
     """One setting of FAP values: ``label`` says what it is; ``archetype`` whether it lies within
-    an archetype profile's ranges (a fault there fails the check)."""
+    an archetype profile's ranges (then ``share`` is the least share of each value it must be
+    drawn at)."""
 
     label: str
     values: Mapping[int, int]
     archetype: bool
     alone: int | None = None
+    share: float = 0.0
 
 
 @dataclass
 class CheckReport:
-    """What the check found: per case its faults, per FAP alone its worst case."""
+    """What the check found: per case its faults and what was drawn, per failed archetype case
+    why, per FAP alone its most reduced case."""
 
     faults: dict[str, tuple[Fault, ...]] = field(default_factory=dict)
     failed: list[str] = field(default_factory=list)
-    worst: dict[int, tuple[str, Fault]] = field(default_factory=dict)
+    #: per failed case, why (a fault, a FAP drawn below its share, a pair drawn apart)
+    reasons: dict[str, list[str]] = field(default_factory=dict)
+    #: per archetype case what the head drew
+    drawings: dict[str, Drawing] = field(default_factory=dict)
+    #: per FAP alone: the case it was drawn least in, as (label, asked, drawn)
+    alone: dict[int, tuple[str, int, int]] = field(default_factory=dict)
     cases: int = 0
     renders: int = 0
-    #: per FAP alone: the largest clamp the head made (asked, shown), beyond its measured range
-    clamped: dict[int, tuple[int, int]] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
         return not self.failed
 
 
-def settings(faps: Mapping[int, tuple[int, int]]) -> Iterator[tuple[str, dict[int, int]]]:
-    """The centres of a profile's ranges, their low ends and their high ends."""
-    yield "centres", {f: round_half_away(centre(r)) for f, r in faps.items()}
-    yield "low ends", {f: int(r[0]) for f, r in faps.items()}
-    yield "high ends", {f: int(r[1]) for f, r in faps.items()}
+def settings(faps: Mapping[int, tuple[int, int]]) -> Iterator[tuple[str, dict[int, int], float]]:
+    """The centres of a profile's ranges, their low ends and their high ends, each with the least
+    share of its values an archetype must be drawn at there."""
+    yield "centres", {f: round_half_away(centre(r)) for f, r in faps.items()}, CENTRE_SHARE
+    yield "low ends", {f: int(r[0]) for f, r in faps.items()}, END_SHARE
+    yield "high ends", {f: int(r[1]) for f, r in faps.items()}, END_SHARE
 
 
 def cases(rig: Rig, library: Library, lexicon: Lexicon) -> Iterator[Case]:
     """Every case of the check, archetypes first."""
     ends: dict[int, set[int]] = {}
     for profile in library.all_profiles():
-        for what, values in settings(profile.faps):
-            yield Case(f"{profile.name} {what}", values, True)
+        for what, values, share in settings(profile.faps):
+            yield Case(f"{profile.name} {what}", values, True, share=share)
         for f, (lo, hi) in profile.faps.items():
             ends.setdefault(f, set()).update((int(lo), int(hi)))
     for term in sorted(lexicon):
         for c in generate(Request(term, options=Options(samples=0)), lexicon, library).candidates:
-            for what, values in settings(c.faps):
+            for what, values, _ in settings(c.faps):
                 yield Case(f"{term} {c.id} {what}", values, False)
     for fap in sorted(rig.supported):
         pr = FAPS[fap].practical_range
@@ -95,33 +100,46 @@ def cases(rig: Rig, library: Library, lexicon: Lexicon) -> Iterator[Case]:
 
 
 def run_check(rig: Rig, library: Library, lexicon: Lexicon, service=None) -> CheckReport:
-    """The geometry checks over every case, and with a render ``service`` the background masks
-    of the archetype cases."""
+    """The geometry checks and the drawn values over every case, and with a render ``service``
+    the background masks of the archetype cases."""
     report = CheckReport()
     archetypes = []
     for case in cases(rig, library, lexicon):
         report.cases += 1
+        pose, drawing = draw(rig, case.values)
         if case.archetype:
             archetypes.append(case)
-        pose = deform(rig, case.values, warn=False)
+            report.drawings[case.label] = drawing
+            problems = shortfalls(drawing, case.share)
+            if problems:
+                report.failed.append(case.label)
+                report.reasons[case.label] = problems
         if case.alone is not None:
-            for c in pose.clamps:
-                if c.fap == case.alone and abs(c.asked) > abs(report.clamped.get(c.fap, (0, 0))[0]):
-                    report.clamped[c.fap] = (c.asked, c.shown)
-        found = check_pose(rig, pose)
-        if not found:
-            continue
-        report.faults[case.label] = found
-        if case.archetype:
-            report.failed.append(case.label)
-        if case.alone is not None:
-            worst = max(found, key=lambda f: f.count)
-            old = report.worst.get(case.alone)
-            if old is None or worst.count > old[1].count:
-                report.worst[case.alone] = (case.label, worst)
+            got = drawing.faps[case.alone]
+            old = report.alone.get(case.alone)
+            if got.reduced and (old is None or abs(got.share) < abs(old[2] / old[1])):
+                report.alone[case.alone] = (case.label, got.asked, got.drawn)
+        if drawing.faults:
+            report.faults[case.label] = check_pose(rig, pose)
     if service is not None:
         report.renders = check_backgrounds(service, report, archetypes, str(rig.head.path))
     return report
+
+
+def shortfalls(drawing: Drawing, share: float) -> list[str]:
+    """What keeps a drawn archetype from being the profile judged: faults left, FAPs drawn below
+    ``share`` of their value, left and right FAPs asked alike and drawn apart."""
+    out = [f"artefact: {f}" for f in drawing.faults]
+    for d in drawing.faps.values():
+        if d.asked and d.shown and d.share < share:
+            out.append(f"FAP {d.fap} drawn {d.drawn} of {d.asked} ({d.share:.1%} < {share:.0%})")
+    for left, right in LEFT_RIGHT:
+        a, b = drawing.faps.get(left), drawing.faps.get(right)
+        if a is None or b is None or not a.asked or a.asked != b.asked:
+            continue
+        if abs(a.drawn - b.drawn) > PAIR_TOLERANCE * max(abs(a.drawn), abs(b.drawn)):
+            out.append(f"FAPs {left}/{right} asked {a.asked} each, drawn {a.drawn}/{b.drawn}")
+    return out
 
 
 #: Size (pixels) and views of the masks the background check renders, and how many more pixels
@@ -168,54 +186,5 @@ def check_backgrounds(service, report: CheckReport, archetype_cases: list[Case],
                 report.faults[case.label] = report.faults.get(case.label, ()) + (fault,)
                 if case.label not in report.failed:
                     report.failed.append(case.label)
+                report.reasons.setdefault(case.label, []).append(f"artefact: {fault.describe()}")
     return n
-
-
-def measure_limits(rig: Rig) -> dict[int, tuple[int, int]]:
-    """For each FAP the head shows, the lowest and highest value it shows alone without a fault
-    (with the lips' gap clamps, without any stored limit), searched up to MEASURE_FACTOR times
-    its practical range; FAPs without a fault there are left out (no limit)."""
-    out: dict[int, tuple[int, int]] = {}
-    for fap in sorted(rig.supported):
-        pr = FAPS[fap].practical_range
-        if not pr:
-            continue
-        span = max(map(abs, pr))
-        tops = [int(round((abs(pr[0]) or span) * MEASURE_FACTOR)), int(round((abs(pr[1]) or span) * MEASURE_FACTOR))]
-        found = [_largest_clean(rig, fap, -1, tops[0]), _largest_clean(rig, fap, 1, tops[1])]
-        if found != tops:
-            kept = [t if f == t else int(MARGIN * f) for f, t in zip(found, tops)]
-            out[fap] = (-kept[0], kept[1])
-    return out
-
-
-def _largest_clean(rig: Rig, fap: int, sign: int, top: int) -> int:
-    """The largest magnitude in [0, top] at which the FAP alone shows no fault (bisection)."""
-    if not check_values(rig, {fap: sign * top}, limit="gaps"):
-        return top
-    lo, hi = 0, top
-    for _ in range(STEPS):
-        mid = (lo + hi) // 2
-        if mid == lo:
-            break
-        if check_values(rig, {fap: sign * mid}, limit="gaps"):
-            hi = mid
-        else:
-            lo = mid
-    return lo
-
-
-def write_limits(rig: Rig, path: Path | None = None) -> Path:
-    """Measure the limits and store them beside the head (``limits.json``)."""
-    path = path or rig.head.path / LIMITS_FILE
-    limits = measure_limits(rig)
-    doc = {"format": "fapreview head limits 1",
-           "how": ("measured by `fapreview mesh check --write-limits`: for each FAP alone, the largest "
-                   f"value (each sign, bisection in {STEPS} steps up to {MEASURE_FACTOR:g} times the FAP "
-                   "table's practical range) whose pose has no fault of the mesh check "
-                   f"(fapreview/face/quality.py), times {MARGIN:g}; FAPs without a fault there have no entry"),
-           }
-    lines = [f' "{f}": [{lo}, {hi}]' for f, (lo, hi) in sorted(limits.items())]
-    text = json.dumps({k: v for k, v in doc.items() if k != "limits"}, indent=1)[:-2]
-    path.write_text(text + ',\n "limits": {\n' + ",\n".join(" " + ln for ln in lines) + "\n }\n}\n", "utf-8")
-    return path

@@ -33,7 +33,7 @@ class OrderGuard:
     lower one higher than its partner minus ``gap``, the overlap is undone by moving the two
     apart, each in proportion to how far the *other* one was driven: the arc a FAP pushes keeps
     its place (its feature point stays exact) and the passive arc yields, as a lip pressed
-    against the other pushes it. The correction spreads smoothly to the skin round each arc
+    against the other pushes it; "driven" counts only motion towards the other arc. The correction spreads smoothly to the skin round each arc
     (``spread_*``, (n, pairs) sparse, 1 at the pair's own vertex)."""
 
     name: str
@@ -50,8 +50,11 @@ class OrderGuard:
         over = skin[self.lower, 1] - skin[self.upper, 1] + self.gap
         if not (over > 0).any():
             return skin
-        du = np.abs(skin[self.upper, 1] - neutral[self.upper, 1])
-        dl = np.abs(skin[self.lower, 1] - neutral[self.lower, 1])
+        # how far each arc was driven towards the other: the one that pushes keeps its place, the
+        # one pushed (or moving away, but less) yields (an upper lip raised less than the lower lip
+        # is raised is pushed up by it; it used to share the overlap by how far each had moved)
+        du = np.maximum(neutral[self.upper, 1] - skin[self.upper, 1], 0.0)
+        dl = np.maximum(skin[self.lower, 1] - neutral[self.lower, 1], 0.0)
         share_upper = (dl + 1e-7) / (du + dl + 2e-7)
         for _ in range(3):
             over = np.maximum(skin[self.lower, 1] - skin[self.upper, 1] + self.gap, 0.0)

@@ -15,9 +15,11 @@ import numpy as np
 
 from .mesh import vertex_normals
 
-GUM_RGB = (0.84, 0.50, 0.50)
-#: How much of the crown's height the gum covers at a tooth's middle and between teeth.
-COVER_MIDDLE, COVER_PAPILLA = 0.10, 0.30
+GUM_RGB = (0.76, 0.42, 0.43)
+#: How much of the crown's height the gum covers at a tooth's middle and between teeth, for the
+#: upper and the lower arch (the lower gums cover more: a dropped lower lip showed the whole
+#: lower crowns as a tall fence).
+COVER = {True: (0.10, 0.30), False: (0.20, 0.40)}
 #: How far (in crown heights) a collar reaches past the neck: further for the lower arch, whose
 #: gums must meet the floor of the mouth when the lower lip drops.
 REACH = {True: 0.8, False: 1.3}
@@ -34,11 +36,12 @@ def gum_arch(placed, upper: bool) -> dict[str, np.ndarray]:
     offset = 0
     for centre, tan, nrm, half in placed:
         reach = REACH[upper] * 2 * half[1]
-        h = np.array([half[0] * WIDEN, (2 * half[1] * COVER_PAPILLA + reach) / 2, half[2] * THICKEN])
+        cover_middle, cover_papilla = COVER[upper]
+        h = np.array([half[0] * WIDEN, (2 * half[1] * cover_papilla + reach) / 2, half[2] * THICKEN])
         v, f = rounded_box(h, rings=8, segments=14, exponent=0.45)
-        v = _scallop(v, h, half, upper)
+        v = _scallop(v, h, half, upper, cover_middle, cover_papilla)
         neck = centre[1] + (half[1] if upper else -half[1])  # the neck's height
-        mid_y = neck + (1 if upper else -1) * (reach - 2 * half[1] * COVER_PAPILLA) / 2
+        mid_y = neck + (1 if upper else -1) * (reach - 2 * half[1] * cover_papilla) / 2
         basis = np.stack([tan, [0.0, 1.0, 0.0], nrm])
         world = v @ basis + np.array([centre[0], mid_y, centre[2]]) + nrm * (0.15 * half[2])
         if np.linalg.det(basis) < 0:
@@ -53,13 +56,14 @@ def gum_arch(placed, upper: bool) -> dict[str, np.ndarray]:
     return {"vertices": v, "faces": f, "normals": vertex_normals(v, f), "colors": colors}
 
 
-def _scallop(v: np.ndarray, h: np.ndarray, half: np.ndarray, upper: bool) -> np.ndarray:
+def _scallop(v: np.ndarray, h: np.ndarray, half: np.ndarray, upper: bool, cover_middle: float,
+             cover_papilla: float) -> np.ndarray:
     """Move the collar's crown-side end away from the biting edge over the tooth's middle (the
     margin arcs) and leave it reaching towards the edge at the sides (the papillae)."""
     toward_edge = -1.0 if upper else 1.0
     end = (v[:, 1] * toward_edge) / h[1]  # 1 at the end nearest the biting edge
     u = np.clip(np.abs(v[:, 0]) / h[0], 0.0, 1.0)
-    recede = (COVER_PAPILLA - COVER_MIDDLE) * 2 * half[1] * (1.0 - u ** 2)
+    recede = (cover_papilla - cover_middle) * 2 * half[1] * (1.0 - u ** 2)
     out = v.copy()
     out[:, 1] -= toward_edge * recede * np.clip(end, 0.0, 1.0) ** 2
     return out

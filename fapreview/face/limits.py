@@ -14,8 +14,9 @@ smooth shape. Each reduction is recorded as a :class:`Clamp` and reported, never
 * **chin**: the lower lip's outer contour (8.2, 8.7, 8.8) stays above the chin boss 2.10 by at
   least ``CHIN_KEEP`` of its neutral distance (surprise's wide-open lower lip no longer tears
   down to the chin);
-* **head limits**: each FAP alone stays within the range this head was measured to show without a
-  fault (``limits.json`` beside the head, written by ``fapreview mesh check --write-limits``).
+
+What is left of a fault after these (two FAPs that fold the skin together) is the mesh check's to
+find, and :mod:`fapreview.face.drawn` reduces the FAPs that take part in it.
 
 The lips' motion is measured where the jaw takes each point (open_jaw carries the lower lip).
 """
@@ -23,7 +24,6 @@ The lips' motion is measured where the jaw takes each point (open_jaw carries th
 from __future__ import annotations
 
 import functools
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -31,8 +31,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..core.faps import FAPS
-from .errors import MeshError
+from ..core.faps import FAPS, LEFT_RIGHT
 from .guards import VERMILION_GAP
 from .mesh import Head
 from .rig import Rig
@@ -43,13 +42,12 @@ from .zones import JAW_ROTATION
 GAP_FAPS = (4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 18, 19, 20, 31, 32, 33, 34, 35, 36, 51, 52, 53, 54, 55, 56,
             57, 58, 59, 60)
 #: The share of its neutral distance to the chin boss that the lower lip's outer contour keeps.
-CHIN_KEEP = 0.45
+CHIN_KEEP = 0.25
 #: The share of its neutral distance to the upper lid's margin that the brow line keeps.
-BROW_KEEP = 0.35
+BROW_KEEP = 0.2
 #: The share of its neutral height that each row of skin between two such arcs keeps.
 ROW_KEEP = 0.05
 CHIN_FAP = 18
-LIMITS_FILE = "limits.json"
 
 
 @dataclass(frozen=True)
@@ -64,21 +62,6 @@ class Clamp:
     def describe(self) -> str:
         return (f"FAP {self.fap} ({FAPS[self.fap].name}) = {self.asked} is past what this head can "
                 f"show ({self.why}): drawn as {self.shown}")
-
-
-@functools.lru_cache(maxsize=8)
-def measured_limits(head: Head) -> Mapping[int, tuple[int, int]]:
-    """FAP -> (lowest, highest) value this head shows alone without a fault, from the head's
-    ``limits.json``; empty for a head without one."""
-    path = head.path / LIMITS_FILE
-    if not path.is_file():
-        return MappingProxyType({})
-    try:
-        doc = json.loads(path.read_text("utf-8"))
-        table = {int(k): (int(v[0]), int(v[1])) for k, v in doc["limits"].items()}
-    except (ValueError, KeyError, TypeError, IndexError) as err:
-        raise MeshError(f"{path}: not a limits file ({err})") from None
-    return MappingProxyType(table)
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,6 +101,7 @@ def _vertical_groups(rig: Rig) -> list:
     if chin is not None:
         groups.append((*chin, CHIN_KEEP, "the lower lip would fold into the chin"))
         groups.append((*_columns(head, *chin), ROW_KEEP, "the skin under the lower lip would fold"))
+    groups += _commissure_groups(head)
     for side in ("left", "right"):
         brow = _brow_pairs(head, side)
         if brow is not None:
@@ -162,6 +146,36 @@ def _corner_groups(head: Head) -> list:
     return groups
 
 
+#: How far (a share of their distance apart) the outer lip corner may move up or down further
+#: than the inner one: beyond it the red at the corner stands on end and its triangles turn over.
+COMMISSURE = 1.0
+COMMISSURE_WHY = "its outer lip corner would leave the inner one"
+
+
+def _commissure_groups(head: Head) -> list:
+    """Each outer lip corner (8.3, 8.4) stays within COMMISSURE of its distance from the inner
+    corner (2.4, 2.5) of where the inner corner goes, up and down (the commissure is one place)."""
+    groups = []
+    for inner, outer in (("2.4", "8.3"), ("2.5", "8.4")):
+        if inner in head.points and outer in head.points:
+            a, b = head.points[inner].vertex, head.points[outer].vertex
+            slack = COMMISSURE * float(np.linalg.norm(head.point(inner) - head.point(outer)))
+            groups.append((np.array([a]), np.array([b]), ("slack", slack), COMMISSURE_WHY))
+            groups.append((np.array([b]), np.array([a]), ("slack", slack), COMMISSURE_WHY))
+    return groups
+
+
+def _keep(v: np.ndarray, a: np.ndarray, b: np.ndarray, share, axis: int) -> np.ndarray:
+    """The least gap each pair keeps: the red's (None), a share of the neutral gap, or the neutral
+    gap less a slack (("slack", metres))."""
+    gap = v[a, axis] - v[b, axis]
+    if share is None:
+        return np.minimum(VERMILION_GAP, 0.5 * np.maximum(gap, 0.0))
+    if isinstance(share, tuple):
+        return gap - share[1]
+    return share * gap
+
+
 def _rows(rig: Rig, groups: list, axis: int) -> GapRows | None:
     if not groups:
         return None
@@ -169,8 +183,7 @@ def _rows(rig: Rig, groups: list, axis: int) -> GapRows | None:
     above = np.concatenate([a for a, _, _, _ in groups])
     below = np.concatenate([b for _, b, _, _ in groups])
     gap0 = v[above, axis] - v[below, axis]
-    keep = np.concatenate([np.minimum(VERMILION_GAP, 0.5 * np.maximum(v[a, axis] - v[b, axis], 0.0))
-                           if share is None else share * (v[a, axis] - v[b, axis]) for a, b, share, _ in groups])
+    keep = np.concatenate([_keep(v, a, b, share, axis) for a, b, share, _ in groups])
     why = tuple(w for a, _, _, w in groups for _ in a)
     w = rig.weights[axis::3]  # (n, k) weights along the axis
     scale = rig.units[None, :]
@@ -258,32 +271,53 @@ def _carry(rig: Rig, idx: np.ndarray, open_jaw: int) -> np.ndarray:
     return rig.jaw[idx] * (moved - p)[:, 1]
 
 
-def effective_values(rig: Rig, values: Mapping[int, int], *, head_limits: bool = True
+def effective_values(rig: Rig, values: Mapping[int, int], reasons: frozenset[str] | None = None
                      ) -> tuple[dict[int, int], tuple[Clamp, ...]]:
-    """The values to draw and the clamps that made them (none: the values as asked)."""
+    """The values to draw and the clamps that made them (none: the values as asked); with
+    ``reasons``, only the limits that give one of these reasons (``tools/library_revisions.py``
+    holds only a face's own limits against a profile, not the head's)."""
     head = rig.head
     vals = dict(values)
     why: dict[int, str] = {}
-    limits = measured_limits(head) if head_limits else {}
-    for fap, value in list(vals.items()):
-        if fap in limits and value:
-            lo, hi = limits[fap]
-            shown = min(max(value, lo), hi)
-            if shown != value:
-                vals[fap] = shown
-                why[fap] = f"alone it shows {lo}..{hi} without a fault"
     if any(vals.get(f) for f in GAP_FAPS):
-        all_rows = gap_rows(rig)
+        all_rows = gap_rows(rig) if reasons is None else _only(rig, reasons)
         carries = [_row_carry(rig, rows, vals.get(JAW_ROTATION, 0)) for rows in all_rows]
         for _ in range(2):
             for rows, carry in zip(all_rows, carries):
                 _keep_gaps(rig, rows, vals, why, carry)
-    for fap, room in lip_room(head).items():
+    teeth = "the lip would be pushed back through the teeth"
+    for fap, room in (lip_room(head).items() if reasons is None or teeth in reasons else ()):
         if vals.get(fap, 0) < -room:
             vals[fap] = -room
-            why.setdefault(fap, "the lip would be pushed back through the teeth")
+            why.setdefault(fap, teeth)
+    _same_on_both_sides(values, vals, why)
     clamps = tuple(Clamp(f, values[f], vals[f], why[f]) for f in sorted(why) if vals[f] != values[f])
     return vals, clamps
+
+
+@functools.lru_cache(maxsize=16)
+def _only(rig: Rig, reasons: frozenset[str]) -> tuple[GapRows, ...]:
+    """The gap rows that give one of ``reasons``."""
+    out = []
+    for rows in gap_rows(rig):
+        keep = np.array([w in reasons for w in rows.why])
+        if keep.any():
+            out.append(GapRows(rows.above[keep], rows.below[keep], rows.keep[keep], rows.gap0[keep],
+                               rows.wa[keep], rows.wb[keep], tuple(w for w, k in zip(rows.why, keep) if k),
+                               rows.axis))
+    return tuple(out)
+
+
+def _same_on_both_sides(asked: Mapping[int, int], vals: dict[int, int], why: dict[int, str]) -> None:
+    """A left and a right FAP asked alike are drawn alike: where the limits reduced one of them
+    more (its neighbours were asked differently), the other is drawn as far reduced."""
+    for left, right in LEFT_RIGHT:
+        a = asked.get(left, 0)
+        if not a or asked.get(right, 0) != a or vals.get(left) == vals.get(right):
+            continue
+        less, more = (left, right) if abs(vals[left]) < abs(vals[right]) else (right, left)
+        vals[more] = vals[less]
+        why.setdefault(more, f"as FAP {less} on the other side ({why.get(less, 'reduced')})")
 
 
 def _keep_gaps(rig: Rig, rows: GapRows, vals: dict[int, int], why: dict[int, str], carry: np.ndarray) -> None:

@@ -55,31 +55,39 @@ class Pose:
     drawn: Mapping[int, int] = field(default_factory=lambda: MappingProxyType({}))
     #: the head's rotation about 7.1 (48-50) as a 4x4 transform
     head_transform: np.ndarray = field(default_factory=lambda: np.eye(4))
+    #: feature point -> how far (metres, (3,)) the guards moved it off where its FAPs put it (one
+    #: lip pushing the other, a lid kept off its eyeball); only points the guards moved
+    guard_shift: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
 
 
-def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str = True) -> Pose:
+def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool = True) -> Pose:
     """Apply FAP values to the head: skin FAPs (one sparse product), then jaw, eyes, head.
 
     FAPs the head cannot show are skipped with a :class:`FaceWarning` naming them (``warn``);
-    absurd values raise :class:`~fapreview.core.errors.FapValueError`. Values past what the
-    head can show are drawn at what it can (``limit``; :func:`~fapreview.face.limits.effective_values`)
-    and named in ``Pose.clamps`` (and in a warning); ``limit="gaps"`` keeps the lips' gaps but
-    not the head's measured limits (what ``quality.measure_limits`` measures them with).
+    absurd values raise :class:`~fapreview.core.errors.FapValueError`. Values that would turn a
+    lip inside out or fold one feature into another are drawn at what the head can show
+    (``limit``; :func:`~fapreview.face.limits.effective_values`) and named in ``Pose.clamps``
+    (and in a warning). What the renderer draws is :func:`fapreview.face.drawn.draw`'s pose,
+    which also reduces FAPs that fold the skin together.
     """
     head = rig.head
     asked = as_dict(values)
     problems = check_values(asked)
-    vals, clamps = effective_values(rig, asked, head_limits=limit != "gaps") if limit else (asked, ())
+    vals, clamps = effective_values(rig, asked) if limit else (asked, ())
     if warn:
         _warn(rig, asked, problems + [c.describe() for c in clamps])
     skin = head.vertices + (rig.weights @ (_column_values(rig, vals) * rig.units)).reshape(-1, 3)
     skin, jaw_tf = _open_jaw(rig, vals, skin)
+    before = skin[rig.point_vertices].copy()
     # the upper lip stays over the lower one, each lip's outer contour outside its inner one, each
     # upper lid over its lower lid (twice: one guard's correction can undo another's)
     for _ in range(2):
         for og in rig.order_guards:
             og.apply(skin, head.vertices)
     keep_outside_eyes(skin, head, rig.eye_guard)
+    shifted = skin[rig.point_vertices] - before
+    guard_shift = {name: shifted[k] for k, name in enumerate(rig.point_names)
+                   if np.abs(shifted[k]).max() > 1e-6}
     local = np.linalg.norm(skin - head.vertices, axis=1)
     mouth_open = _mouth_open(rig, skin)
     eye_tfs = _eye_transforms(head, vals)
@@ -98,7 +106,8 @@ def deform(rig: Rig, values: FapValues, *, warn: bool = True, limit: bool | str 
     return Pose(skin=skin, normals=normals, face_normals=face_normals, eyes=MappingProxyType(eyes),
                 local_displacement=local, teeth=MappingProxyType(teeth), mouth_open=mouth_open,
                 tongue=tongue, eye_transforms=MappingProxyType({k: head_tf @ t for k, t in eye_tfs.items()}),
-                clamps=clamps, drawn=MappingProxyType(dict(vals)), head_transform=head_tf)
+                clamps=clamps, drawn=MappingProxyType(dict(vals)), head_transform=head_tf,
+                guard_shift=MappingProxyType(guard_shift))
 
 
 def _warn(rig: Rig, vals: dict[int, int], problems: list[str]) -> None:
@@ -151,8 +160,10 @@ def _open_jaw(rig: Rig, vals: dict[int, int], skin: np.ndarray) -> tuple[np.ndar
 
 
 #: The teeth are drawn once the inner lip contour opens this far (metres) beyond the neutral face
-#: (the renderer draws them from here; the mesh check looks at them from here).
-TEETH_SHOW_GAP = 0.0005
+#: (the renderer draws them from here; the mesh check looks at them from here). Through a slit of
+#: less (sadness presses the lips but parts them by a millimetre in places) the teeth showed as
+#: white slivers along the lips; a real mouth shows only shadow there.
+TEETH_SHOW_GAP = 0.0015
 
 
 def _mouth_open(rig: Rig, skin: np.ndarray) -> float:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
 import numpy as np
@@ -43,6 +43,9 @@ CROSS_TOLERANCE = 2e-5
 #: socket, and how far skin may sink into the ball.
 EYE_GAP = 0.003
 EYE_DEPTH = 0.0005
+#: How far (metres) an eyeball's centre may move in its socket (thrust_l/r_eyeball, 27/28): the
+#: ball sits in fat and muscle and moves a little; further, the eye reads as sunken or bulging.
+EYE_SHIFT = 0.002
 #: A tooth vertex this far (metres) outside the skin, with the skin nearest to it not the mouth's
 #: own, is outside the face.
 TOOTH_OUTSIDE = 0.0005
@@ -57,6 +60,9 @@ class Fault:
     count: int
     worst: float
     near: str
+    #: the skin vertices where it is (for :mod:`fapreview.face.drawn`, which reduces the FAPs that
+    #: move them); empty for faults of the rigid parts alone
+    vertices: tuple[int, ...] = field(default=(), compare=False, repr=False)
 
     def describe(self) -> str:
         unit = KIND_UNITS.get(self.kind, "")
@@ -167,45 +173,6 @@ def check_pose(rig: Rig, pose: Pose) -> tuple[Fault, ...]:
     return tuple(f for f in out if f is not None)
 
 
-def value_warnings(rig: Rig, values: Mapping[int, int]) -> list[str]:
-    """The warnings of the pose :func:`safe_pose` draws for ``values``."""
-    return safe_pose(rig, values)[1]
-
-
-#: Bisection steps of :func:`safe_pose` when it must scale a whole pose down.
-BACKOFF_STEPS = 6
-
-
-def safe_pose(rig: Rig, values: Mapping[int, int]) -> tuple[Pose, list[str]]:
-    """The pose to draw for ``values`` and what a reviewer must be told about it.
-
-    Each FAP is first drawn within what the head shows (``limits.py``); if the FAPs together
-    still fold the skin (every FAP of a .fap file at its practical extreme, say), all of them
-    are scaled down together, as little as keeps the mesh check clean (bisection), and the
-    warning says by how much. In the usual case this costs one mesh check."""
-    pose = deform(rig, values, warn=False)
-    faults = check_pose(rig, pose)
-    if not faults:
-        return pose, [c.describe() for c in pose.clamps]
-    drawn = {f: v for f, v in values.items()}
-    drawn.update({c.fap: c.shown for c in pose.clamps})
-    lo, hi, best = 0.0, 1.0, None
-    for _ in range(BACKOFF_STEPS):
-        mid = (lo + hi) / 2
-        trial = deform(rig, {f: int(v * mid) for f, v in drawn.items()}, warn=False)
-        if check_pose(rig, trial):
-            hi = mid
-        else:
-            lo, best = mid, trial
-    notes = [c.describe() for c in pose.clamps]
-    if best is None:
-        notes.append("the face shows an artefact here: " + "; ".join(f.describe() for f in faults))
-        return pose, notes
-    notes.append(f"these FAPs together are past what this head can show ({faults[0].describe()}): "
-                 f"all drawn at {lo:.0%} of their values")
-    return best, notes
-
-
 def _in_head_frame(pose: Pose) -> Pose:
     h = pose.head_transform
     if np.allclose(h, np.eye(4)):
@@ -243,7 +210,8 @@ def _flips(ck: Checker, pose: Pose) -> Fault | None:
         return None
     dots = dots / np.maximum(np.linalg.norm(fn, axis=1), 1e-30)
     k = bad[np.argmin(dots[bad])]
-    return Fault("flipped triangles", len(bad), float(dots[k]), _near(ck, ck.rig.head.vertices[f[k]].mean(0)))
+    return Fault("flipped triangles", len(bad), float(dots[k]), _near(ck, ck.rig.head.vertices[f[k]].mean(0)),
+                 _where(f[bad]))
 
 
 def _stretch(ck: Checker, pose: Pose) -> Fault | None:
@@ -253,7 +221,8 @@ def _stretch(ck: Checker, pose: Pose) -> Fault | None:
     if not len(bad):
         return None
     k = bad[np.argmax(ratio[bad])]
-    return Fault("stretched edges", len(bad), float(ratio[k]), _near(ck, ck.rig.head.vertices[e[k, 0]]))
+    return Fault("stretched edges", len(bad), float(ratio[k]), _near(ck, ck.rig.head.vertices[e[k, 0]]),
+                 _where(e[bad]))
 
 
 def _crossings(ck: Checker, pose: Pose) -> list[Fault]:
@@ -265,7 +234,8 @@ def _crossings(ck: Checker, pose: Pose) -> list[Fault]:
             k = bad[np.argmax(over[bad])]
             kind = ("lips crossing" if name == "lips" else
                     "lip rolled inside out" if name.startswith("vermilion") else "lids crossing")
-            out.append(Fault(kind, len(bad), float(over[k] * 1000), _near(ck, ck.rig.head.vertices[a[k]])))
+            out.append(Fault(kind, len(bad), float(over[k] * 1000), _near(ck, ck.rig.head.vertices[a[k]]),
+                             _where(np.r_[a[bad], b[bad]])))
     return out
 
 
@@ -281,10 +251,14 @@ def _eyes(ck: Checker, pose: Pose) -> list[Fault]:
         r0 = np.linalg.norm(head.vertices[rim] - eye.centre, axis=1)
         r = np.linalg.norm(pose.skin[rim] - centre, axis=1)
         off = np.maximum(r - np.maximum(r0, eye.radius) - EYE_GAP, np.minimum(r0, eye.radius) - EYE_DEPTH - r)
+        # a ball pushed in or out of its socket (27/28) further than EYE_SHIFT: sunken or staring
+        shift = float(np.linalg.norm(centre - eye.centre)) - EYE_SHIFT
+        off = np.maximum(off, shift)
         bad = np.nonzero(off > 0)[0]
         if len(bad):
             k = bad[np.argmax(off[bad])]
-            out.append(Fault("eyeball out of its socket", len(bad), float(off[k] * 1000), "3.5" if side == "left" else "3.6"))
+            out.append(Fault("eyeball out of its socket", len(bad), float(off[k] * 1000),
+                             "3.5" if side == "left" else "3.6", _where(rim[bad])))
         fault = _iris(ck, pose, side, rim)
         if fault is not None:
             out.append(fault)
@@ -313,7 +287,7 @@ def _iris(ck: Checker, pose: Pose, side: str, rim: np.ndarray) -> Fault | None:
         outside = max(outside, 0.01)  # the pupil turned to the back of the ball
     if outside <= 0:
         return None
-    return Fault("iris outside the eye opening", 1, float(outside * 1000), fp)
+    return Fault("iris outside the eye opening", 1, float(outside * 1000), fp, _where(rim))
 
 
 def _sorted(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -330,6 +304,7 @@ def _teeth(ck: Checker, pose: Pose) -> Fault | None:
         return None
     outer = ck.mouth_skin[~ck.mouth[ck.mouth_skin]]
     worst, count, where = 0.0, 0, ""
+    touched: list[np.ndarray] = []
     for name, tf in pose.teeth.items():
         tree, points = ck.teeth_trees[name]
         local = (pose.skin[outer] - tf[:3, 3]) @ tf[:3, :3]
@@ -341,11 +316,19 @@ def _teeth(ck: Checker, pose: Pose) -> Fault | None:
         d = ((tooth - pose.skin[outer[hit]]) * pose.normals[outer[hit]]).sum(1)
         bad = d > TOOTH_OUTSIDE
         if bad.any():
+            touched.append(outer[hit][bad])
             count += int(bad.sum())
             k = int(np.argmax(d))
             if d[k] * 1000 > worst:
                 worst, where = float(d[k] * 1000), _near(ck, head.vertices[outer[hit][k]])
-    return Fault("teeth outside the face", count, worst, where) if count else None
+    return Fault("teeth outside the face", count, worst, where, _where(*touched)) if count else None
+
+
+def _where(*indices: np.ndarray) -> tuple[int, ...]:
+    """The distinct skin vertices of a fault, sorted."""
+    if not indices:
+        return ()
+    return tuple(int(i) for i in np.unique(np.concatenate([np.ravel(i) for i in indices])))
 
 
 def _teeth_trees(head: Head) -> dict[str, tuple[cKDTree, np.ndarray]]:

@@ -32,10 +32,11 @@ from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
+from .eyeshade import lid_shadow
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head, vertex_normals
 from .pose import TEETH_SHOW_GAP, Pose, deform
-from .quality import safe_pose
+from .drawn import Drawing, draw
 from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
@@ -106,6 +107,9 @@ class RenderResult:
     #: the FAP values the face was drawn with: as asked, except those the head cannot show as
     #: asked (each named in ``warnings``), for a table that marks them
     drawn: Mapping[int, int] = field(default_factory=dict)
+    #: per FAP asked (and per FAP drawn though not asked) its asked and drawn value and why each
+    #: reduction (:class:`fapreview.face.drawn.Drawing`); None only for results made by hand
+    drawing: Drawing | None = None
 
     def png(self, compress_level: int = 1) -> bytes:
         return to_png(self.image, compress_level)
@@ -267,9 +271,12 @@ class _Scene:
             normals = verts - _eye_centre(verts)
             normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
             uv = eye.uv if eye.uv is not None else np.zeros((len(verts), 2))
-            parts.append((verts, normals, None, eye.faces, uv))
-        v, n, _, f, uv = _concatenate(parts)
-        return self.pr.Primitive(positions=v, normals=n, texcoord_0=uv, indices=f, material=self.eye_material)
+            shade = np.round(255 * lid_shadow(self.head, pose.skin, side, verts)).astype(np.uint8)
+            colors = np.c_[shade, shade, shade, np.full(len(verts), 255, np.uint8)]
+            parts.append((verts, normals, colors, eye.faces, uv))
+        v, n, c, f, uv = _concatenate(parts)
+        return self.pr.Primitive(positions=v, normals=n, color_0=c, texcoord_0=uv, indices=f,
+                                 material=self.eye_material)
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
@@ -410,14 +417,14 @@ class RenderService:
         unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FaceWarning)
-            pose, notes = safe_pose(sc.rig, values)
-        problems = tuple(check_values(values)) + tuple(notes)
+            pose, drawing = draw(sc.rig, values)
+        problems = tuple(check_values(values)) + drawing.warnings()
         size = int(req.size)
         if renderer.viewport_width != size or renderer.viewport_height != size:
             renderer.viewport_width = renderer.viewport_height = size
         sc.set_view(req.view)
 
-        def draw(p: Pose, colors=None, shading=None) -> np.ndarray:
+        def paint(p: Pose, colors=None, shading=None) -> np.ndarray:
             sc.set_pose(p, colors, shading)
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
@@ -426,22 +433,22 @@ class RenderService:
         shaded = req.wrinkles and req.mode in ("expression", "pair")
         shading = shade(wrinkle_maps(sc.head), pose.drawn) if shaded else None
         if req.mode == "expression":
-            image = draw(pose, shading=shading)
+            image = paint(pose, shading=shading)
         elif req.mode == "pair":
-            image = np.concatenate([draw(sc.neutral), draw(pose, shading=shading)], axis=1)
+            image = np.concatenate([paint(sc.neutral), paint(pose, shading=shading)], axis=1)
         else:
             moved = pose.local_displacement
             if req.mode == "difference":  # where the two poses differ, on the face of ``values``
-                base, base_notes = safe_pose(sc.rig, dict(req.base_values))
+                base, base_drawing = draw(sc.rig, dict(req.base_values))
                 moved = difference(pose.skin, base.skin)
-                problems += tuple(f"base: {n}" for n in base_notes)
+                problems += tuple(f"base: {n}" for n in base_drawing.warnings())
             colors, vmax = heat_colors(moved, req.heat_max_mm)
-            image = draw(pose, colors)
+            image = paint(pose, colors)
             from .heatmap import add_scale_bar
 
             image = add_scale_bar(image, vmax)
         return RenderResult(request=req, image=image, unsupported=unsupported, warnings=problems,
-                            seconds=time.perf_counter() - t0, drawn=dict(pose.drawn))
+                            seconds=time.perf_counter() - t0, drawn=drawing.values, drawing=drawing)
 
     def bare_render(self, size: int = 512, repeat: int = 1) -> list[float]:
         """Seconds per plain render of the undeformed head's already-built scene, on the render

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
@@ -19,11 +19,12 @@ from ..core.faps import FAPS, LOW_LEVEL
 from ..core.values import FapValues, as_dict
 from .falloff import smoothstep
 from .guards import EyeGuard, OrderGuard, eye_guards, order_guards
+from .lips import has_lip_bands, lip_weights, stretch_weights
 from .mesh import Head
 from .regions import jaw_map, masks
 from .tongue import TongueRig, tongue_weights
-from .mesh import vertex_normals
-from .weights import (blend_family, brow_weights, cheek_bulge, cheek_weights, eye_slide_directions, lid_directions,
+from .weights import (blend_family, brow_weights, cheek_weights, eye_slide_directions, lid_directions, smoothed,
+                      surface_lift_directions,
                       lid_raise_weights, squeeze_weights, zone_weights)
 from .zones import (CANNOT_SHOW, EYE_ROTATIONS, EYE_THRUST, HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS,
                     CHEEK_EXCESS, CHEEK_KNEE, LID_FOLLOWS_EXCESS, TONGUE, ZONES)
@@ -49,6 +50,9 @@ class Rig:
     eye_guard: Mapping[str, EyeGuard]
     order_guards: tuple[OrderGuard, ...] = ()
     tongue: TongueRig | None = None
+    #: the skin feature points (names, and their vertices): where a pose says the guards moved them
+    point_names: tuple[str, ...] = ()
+    point_vertices: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
 
 
 @functools.lru_cache(maxsize=4)
@@ -75,7 +79,9 @@ def build_rig(head: Head) -> Rig:
                supported=frozenset(f for f in LOW_LEVEL if f not in unsupported),
                unsupported=MappingProxyType(unsupported), normal_matrix=normal_matrix, edge_matrices=edges,
                eye_guard=MappingProxyType(eye_guards(head)), order_guards=order_guards(head, mk),
-               tongue=tongue_weights(head.tongue.vertices, head.tongue.s) if head.tongue is not None else None)
+               tongue=tongue_weights(head.tongue.vertices, head.tongue.s) if head.tongue is not None else None,
+               point_names=tuple(k for k, p in head.points.items() if p.vertex is not None),
+               point_vertices=np.array([p.vertex for p in head.points.values() if p.vertex is not None], int))
 
 
 def unsupported_faps(values: FapValues, head: Head | None = None) -> dict[int, str]:
@@ -93,11 +99,14 @@ def _skin_weights(head: Head, mk: dict[str, np.ndarray], unsupported: dict[int, 
     per_fap: dict[int, np.ndarray] = {}
     raw: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     brows = {side: brow_weights(head, side) for side in ("left", "right")}
+    bands = {**lip_weights(head, mk), **stretch_weights(head, mk)} if has_lip_bands(head) else {}
     for fap, zone in ZONES.items():
         if zone.fp not in head.points:
             unsupported[fap] = f"feature point {zone.fp} is not on this head"
             continue
-        if zone.kind == "brow" and brows[zone.mask[5:]] is not None:
+        if fap in bands:
+            per_fap[fap] = bands[fap]
+        elif zone.kind == "brow" and brows[zone.mask[5:]] is not None:
             per_fap[fap] = brows[zone.mask[5:]][zone.fp]
         elif zone.kind == "cheek":
             per_fap[fap] = cheek_weights(head, zone, lift=CHEEK_KNEE * head.fapu0.ENS0 / 1024)
@@ -108,7 +117,7 @@ def _skin_weights(head: Head, mk: dict[str, np.ndarray], unsupported: dict[int, 
     families: dict[str, list[int]] = {}
     for fap, zone in ZONES.items():
         if fap in raw:
-            if zone.family:
+            if zone.family and not bands:
                 families.setdefault(zone.family, []).append(fap)
             else:
                 per_fap[fap] = raw[fap][0]
@@ -125,29 +134,16 @@ def _upper_lids(head: Head, mk: dict[str, np.ndarray], per_fap: dict[int, np.nda
         key = f"lid_upper_{side}"
         if fap in per_fap and key in head.maps:
             raw = np.asarray(head.maps[key]) * mk[key] * _still_canthi(head, side)
-            w = _smoothed(head, raw) * (raw > 0)  # no wider than MakeHuman's unit
+            # averaged with its neighbours: MakeHuman's closure unit moves some vertices of the lid's
+            # inner side far less than their neighbours on its front, which folded the skin at the
+            # inner canthus when the lid closed; no wider than the unit
+            w = smoothed(head, raw) * (raw > 0)
             fp = head.points[ZONES[fap].fp].vertex
             per_fap[fap] = w / w[fp] if fp is not None and w[fp] > 0 else w
             raise_map = lid_raise_weights(head, side, np.asarray(head.maps[key]), mk[key])
             if raise_map is not None:
                 negative[fap] = raise_map
     return negative
-
-
-def _smoothed(head: Head, w: np.ndarray, rounds: int = 3) -> np.ndarray:
-    """A per-vertex map averaged with its neighbours' a few times: MakeHuman's closure unit moves
-    some vertices of the lid's inner side far less than their neighbours on its front, which
-    folds the skin at the inner canthus when the lid closes."""
-    f = head.faces
-    n = head.n_vertices
-    adj = sp.csr_matrix((np.ones(6 * len(f)), (np.r_[f[:, 0], f[:, 1], f[:, 2], f[:, 1], f[:, 2], f[:, 0]],
-                                               np.r_[f[:, 1], f[:, 2], f[:, 0], f[:, 0], f[:, 1], f[:, 2]])),
-                        shape=(n, n))
-    adj.data[:] = 1.0
-    deg = np.asarray(adj.sum(1)).ravel()
-    for _ in range(rounds):
-        w = 0.5 * w + 0.5 * (adj @ w) / np.maximum(deg, 1)
-    return w
 
 
 def _still_canthi(head: Head, side: str) -> np.ndarray:
@@ -170,10 +166,10 @@ def _directions(head: Head, per_fap: dict[int, np.ndarray]) -> dict[int, np.ndar
         if zone.direction == "lid":
             out[fap] = lid_directions(head, side, axis[1])
         elif zone.kind == "cheek":
-            # up (sliding over the ball near it), and forward where the lift bunches the skin
-            w = np.maximum(per_fap[fap], 0.2)
-            n0 = vertex_normals(head.vertices, head.faces)
-            out[fap] = eye_slide_directions(head, side, axis[1]) + (cheek_bulge(head, zone) / w)[:, None] * n0
+            # up along the skin's own surface (it slides over the cheek bone and keeps its shape),
+            # and over the eyeball near it
+            surface = surface_lift_directions(head, per_fap[fap], CHEEK_KNEE * head.fapu0.ENS0 / 1024, axis[1], side)
+            out[fap] = eye_slide_directions(head, side, axis[1], surface)
         else:
             out[fap] = np.tile(axis, (head.n_vertices, 1))
     return out
@@ -187,11 +183,25 @@ def _jaw(head: Head, per_fap: dict[int, np.ndarray], directions: dict[int, np.nd
         for fap in (JAW_ROTATION, *JAW_TRANSLATIONS):
             unsupported[fap] = "the head has no jaw joint or no feature point 2.1"
         return None
-    jaw = jaw_map(head)
+    jaw = _jaw_with_soft_corners(head, jaw_map(head))
     for fap in JAW_TRANSLATIONS:
         per_fap[fap] = jaw
         directions[fap] = np.tile(np.asarray(FAPS[fap].axis, float), (head.n_vertices, 1))
     return jaw
+
+
+#: Round the lips' corners (metres) the jaw's map is averaged with its neighbours: MakeHuman's map
+#: goes from 0.54 to 0.66 within a millimetre there, which sheared the corners' hair-thin
+#: triangles over when the jaw opened wide (surprise-1's 1000).
+JAW_CORNER_REACH = 0.008
+
+
+def _jaw_with_soft_corners(head: Head, jaw: np.ndarray) -> np.ndarray:
+    if not all(fp in head.points for fp in ("2.4", "2.5")):
+        return jaw
+    near = np.max([1.0 - smoothstep(np.linalg.norm(head.vertices - head.point(fp), axis=1),
+                                    0.5 * JAW_CORNER_REACH, JAW_CORNER_REACH) for fp in ("2.4", "2.5")], axis=0)
+    return jaw + near * (smoothed(head, jaw, 6) - jaw)
 
 
 def _weight_matrix(n: int, per_fap: dict[int, np.ndarray], negative: dict[int, np.ndarray],

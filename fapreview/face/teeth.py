@@ -11,7 +11,9 @@ feature points gets arches of its own size):
 
 * a U-shaped curve in the occlusal plane, ``z = z0 - D (|x| / W)^2.2``: ``z0`` just behind the
   upper lip's inner wall on the midline (the cavity's front-most wall over the incisors' height,
-  minus a clearance), half-width ``W = 0.55 MW0``, depth ``D = 0.85 MW0``;
+  minus a clearance), half-width ``W = 0.55 MW0``, depth ``D = 0.80 MW0``, power 3.8 (it was 0.85 MW0
+  and 2.2: a narrow V whose canines stood 12 mm from the midline, so the far side's teeth hid
+  behind the incisors in a three-quarter view and the mouth's far corner was an empty void);
 * seven teeth a side per arch (central and lateral incisor, canine, two premolars, two molars),
   with textbook proportions of width, labial-lingual thickness and crown height, scaled so that
   they fill the curve; each tooth is a superellipsoid (a rounded box) whose labial face is
@@ -41,11 +43,23 @@ import numpy as np
 from .gums import gum_arch
 from .mesh import vertex_normals
 
-TEETH_RGB = (0.86, 0.84, 0.77)
+TEETH_RGB = (0.87, 0.85, 0.79)
 #: Enamel colours from the neck to the biting edge: yellower at the gum, greyer and bluer at the
 #: thin edge (chosen by eye to read as enamel under the renderer's lights, not measured).
-NECK_RGB = (0.80, 0.74, 0.60)
-EDGE_RGB = (0.78, 0.80, 0.82)
+NECK_RGB = (0.83, 0.77, 0.63)
+EDGE_RGB = (0.80, 0.82, 0.84)
+#: How much darker the molars at the back are than the incisors (the renderer casts no shadows:
+#: teeth lit like the incisors deep in the mouth would glow), and a tooth's sides than its middle
+#: (so that neighbours read as separate teeth). 0.8 made the far side's teeth a black void in the
+#: three-quarter view.
+BACK_SHADE, SIDE_SHADE = 0.55, 0.35
+#: In a closed bite the upper incisors' edges overlap the lower teeth's top few millimetres and
+#: shade them: the lower crowns are this much darker at their top, fading over their top third,
+#: so that clenched teeth read as two rows, not one white block.
+BITE_SHADE = 0.28
+#: The lower teeth stand behind and under the upper ones and the lower lip: a little darker all
+#: over, so that they read as the row behind (as lit, the two rows looked equally near).
+LOWER_SHADE = 0.86
 #: Least distance (metres) from any tooth vertex to the skin, on the mouth's air side.
 CLEARANCE = 0.0012
 #: (width, thickness, height) in mm of the upper and lower teeth from the midline backwards.
@@ -59,7 +73,10 @@ UPPER_EDGE = (-2.5, -2.2, -2.5, -1.7, -1.5, -1.1, -0.9)
 LOWER_EDGE = (-0.5, -0.5, -0.8, -1.4, -1.4, -1.4, -1.4)
 #: How far (mm) the lower arch's labial curve lies inside the upper one, per upper tooth.
 LOWER_INSET = (4.5, 4.5, 6.0, 4.0, 3.0, 3.0, 3.0)
-ARCH_POWER = 2.2
+ARCH_POWER = 3.8
+#: The arch's half-width and depth in MW0 (a textbook arch is about as wide at the canines as
+#: two thirds of the mouth and its first molars about 25 mm behind the incisors; by eye).
+ARCH_HALF_WIDTH, ARCH_DEPTH = 0.55, 0.80
 #: Superellipsoid exponent of a crown's cross-section (0.3 was a box; 1 is an ellipsoid).
 TOOTH_EXPONENT = 0.55
 #: The teeth of one side of an arch: (centre, tangent, outward normal, half-extents) each.
@@ -303,7 +320,7 @@ def _front_of_arch(mouth: _Mouth) -> float:
 def _arches(z0: float, mw0: float, y_contact: float) -> tuple[Placed, Placed]:
     """The upper and lower teeth of the left side: the upper ones along the U-shaped curve, the
     lower ones along that curve moved inward by LOWER_INSET (interpolated along it)."""
-    up_pts, up_n = _curve(z0, 0.55 * mw0, 0.85 * mw0)
+    up_pts, up_n = _curve(z0, ARCH_HALF_WIDTH * mw0, ARCH_DEPTH * mw0)
     s_up = _arc_length(up_pts)
     up_len = s_up[-1]
     upper = _place(up_pts, up_n, UPPER, UPPER_EDGE, y_contact, True, up_len)
@@ -334,7 +351,7 @@ def _arch_mesh(name: str, teeth: Placed, mouth: _Mouth, z0: float, mw0: float
             vs.append(v)
             fs.append(f + offset)
             offset += len(v)
-            cs.append(_tooth_colors(v, z0, mw0, e))
+            cs.append(_tooth_colors(v, z0, mw0, e, name == "upper"))
     return np.vstack(vs), np.vstack(fs).astype(np.int32), np.vstack(cs).astype(np.uint8), placed
 
 
@@ -354,15 +371,19 @@ def _fit_tooth(name: str, centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, 
     raise ValueError(f"a {name} tooth at x = {centre[0] * 1000:.1f} mm does not fit inside the mouth")
 
 
-def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray) -> np.ndarray:
+def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray, upper: bool = True) -> np.ndarray:
     """Enamel from NECK_RGB to EDGE_RGB, darker towards the back of the mouth (no shadows in the
-    renderer) and at each tooth's sides (so that neighbours read as separate teeth)."""
+    renderer), at each tooth's sides (so that neighbours read as separate teeth) and, on the lower
+    teeth, under the upper incisors' edges."""
     depth_in = np.clip((z0 - v[:, 2]) / (0.6 * mw0), 0.0, 1.0)
-    shade = 1.0 - 0.8 * depth_in ** 0.7
+    shade = 1.0 - BACK_SHADE * depth_in ** 0.8
     mid = np.asarray(TEETH_RGB)
     t = np.clip(where[:, :1], 0.0, 1.0)
     rgb = np.where(t < 0.5, np.asarray(NECK_RGB) + (mid - NECK_RGB) * (2 * t),
                    mid + (np.asarray(EDGE_RGB) - mid) * (2 * t - 1))
     side = where[:, 1]
-    rgb = rgb * (shade * (1.0 - 0.12 * side ** 4))[:, None]
+    shade = shade * (1.0 - SIDE_SHADE * side ** 3)
+    if not upper:
+        shade = shade * LOWER_SHADE * (1.0 - BITE_SHADE * np.clip((t[:, 0] - 0.65) / 0.35, 0.0, 1.0) ** 1.5)
+    rgb = rgb * shade[:, None]
     return np.c_[np.round(rgb * 255), np.full(len(v), 255)]

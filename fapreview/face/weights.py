@@ -17,8 +17,6 @@ from .mesh import Head
 from .regions import arc_height, contact_arc, side_ramp, side_ramp_width
 from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
 
-#: How far forward (per unit of lift) the bunched skin under the eye bulges at its middle.
-CHEEK_BULGE = 0.18
 #: The most a cheek lift may compress the skin between the cheek and the lower lid (a share of
 #: its neutral height; past ~1 it folds, and well before that it creases).
 MAX_SQUASH = 0.6
@@ -108,7 +106,12 @@ def _brow_vertical(head: Head, side: str, ax: np.ndarray, y_brow: np.ndarray) ->
     else:
         top = "3.1" if side == "left" else "3.2"
         y_lid = np.full(len(v), head.point(top)[1]) if top in head.points else y_brow - 0.012
-    down = smoothstep(v[:, 1], y_lid + 0.0015, np.maximum(y_brow - 0.002, y_lid + 0.003))
+    # below the brow line the skin down to the lid's fold is compressed evenly (half linear, half
+    # smooth): a smoothstep squeezed its middle rows half as much again as the average, and they
+    # folded when the brow came down onto a raised lid (anger-1's 4+5)
+    lo, hi = y_lid + 0.0015, np.maximum(y_brow - 0.002, y_lid + 0.003)
+    t = np.clip((v[:, 1] - lo) / (hi - lo), 0.0, 1.0)
+    down = 0.7 * t + 0.3 * t * t * (3.0 - 2.0 * t)
     return np.where(u >= 0, up, down)
 
 
@@ -157,24 +160,6 @@ def cheek_weights(head: Head, zone: Zone, follows: float = LID_FOLLOWS_CHEEK, li
     front = smoothstep(v[:, 2], p[2] - 0.04, p[2] - 0.02)
     reach = 1.0 - smoothstep(np.linalg.norm(v - p, axis=1), 0.85 * zone.radius * es, zone.radius * es)
     return vertical * lateral * front * reach * side_ramp(head, zone)
-
-
-def cheek_bulge(head: Head, zone: Zone) -> np.ndarray:
-    """Forward motion (per unit of lift) of the skin a cheek lift bunches between the cheek point
-    and the lower lid: sin^2 over the way up, times CHEEK_BULGE, so the bunched skin rounds into
-    a soft bulge under the eye instead of folding into a crease. 0 at the cheek point (which
-    moves exactly as its FAP says) and at the lid's margin."""
-    v = head.vertices
-    p = head.point(zone.fp)
-    side = "left" if p[0] > 0 else "right"
-    arc = contact_arc(head, f"lid_margin_{side}", -1.0)
-    if arc is None:
-        return np.zeros(len(v))
-    y_lid = np.maximum(arc_height(head, arc, v[:, 0]), p[1] + 0.004)
-    t = np.clip((v[:, 1] - p[1]) / (y_lid - p[1]), 0.0, 1.0)
-    lateral = raised_cosine(np.abs(v[:, 0] - p[0]) / (0.45 * head.fapu0.ES0))
-    front = smoothstep(v[:, 2], p[2] - 0.02, p[2] - 0.01)
-    return CHEEK_BULGE * np.sin(np.pi * t) ** 2 * lateral * front
 
 
 def squeeze_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> np.ndarray:
@@ -236,12 +221,106 @@ def lid_directions(head: Head, side: str, sign: float) -> np.ndarray:
     return t
 
 
-def eye_slide_directions(head: Head, side: str, sign: float) -> np.ndarray:
+def smoothed(head: Head, w: np.ndarray, rounds: int = 3) -> np.ndarray:
+    """A per-vertex field ((n,) or (n, k)) averaged with its neighbours' ``rounds`` times."""
+    import scipy.sparse as sp
+
+    f = head.faces
+    n = head.n_vertices
+    rows = np.r_[f[:, 0], f[:, 1], f[:, 2], f[:, 1], f[:, 2], f[:, 0]]
+    cols = np.r_[f[:, 1], f[:, 2], f[:, 0], f[:, 0], f[:, 1], f[:, 2]]
+    adj = sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+    adj.data[:] = 1.0
+    deg = np.asarray(adj.sum(1)).ravel()
+    deg = deg[:, None] if w.ndim == 2 else deg
+    for _ in range(rounds):
+        w = 0.5 * w + 0.5 * (adj @ w) / np.maximum(deg, 1)
+    return w
+
+
+#: The share of the hollow under the lower lid (the tear trough: the skin behind the straight line
+#: from the cheek point to the lid's margin) that a cheek lift of CHEEK_KNEE fills: the cheek's
+#: fat rises into it, so the shadow there lessens instead of deepening (fapreview's choice by eye).
+TROUGH_FILL = 0.8
+
+
+def surface_lift_directions(head: Head, weight: np.ndarray, lift: float, sign: float,
+                            side: str | None = None) -> np.ndarray:
+    """Vertical motion that keeps the skin on its own surface: each vertex a zone of weight
+    ``weight`` moves ``weight * lift`` up (``sign`` +1) goes to the neutral surface's depth at the
+    height it reaches (the front-most skin there), so a lift of about ``lift`` slides the skin
+    over the bone and keeps its shape; the vertical component is exactly 1. Lifted straight up,
+    the rows under the lower lid (which face down there) turned further down as the lift
+    compressed them: a dark band under the eye in every smile. With ``side``, the cheek's fat also
+    fills TROUGH_FILL of the hollow under that eye's lower lid as it rises."""
+    v = head.vertices
+    d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1))
+    moving = np.nonzero(weight > 1e-3)[0]
+    if not len(moving):
+        return d
+    depth = _front_depth(head, v[moving].min(0) - 0.03, v[moving].max(0) + 0.03)
+    rise = np.maximum(weight[moving] * lift, 1e-4)
+    x, y = v[moving, 0], v[moving, 1]
+    here = depth(np.c_[x, y])
+    target = depth(np.c_[x, y + sign * rise])
+    if side is not None:
+        target = target + TROUGH_FILL * np.clip(rise / lift, 0.0, 1.0) * _trough(head, depth, side, x, y + sign * rise)
+    slope = (target - here) / rise
+    # only skin on the front surface (not the lids' inside, not behind the ball) slides over it
+    ok = np.isfinite(slope) & (np.abs(here - v[moving, 2]) < 0.0015)
+    d[moving[ok], 2] = np.clip(slope[ok], -1.5, 1.5)
+    return d
+
+
+def _trough(head: Head, depth, side: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """How far (metres) the skin at (x, y) lies behind the straight line, down its column, from
+    the cheek point's height to just under the lower lid's margin (0 outside that span)."""
+    cheek = head.point("5.3" if side == "left" else "5.4")[1]
+    arc = contact_arc(head, f"lid_margin_{side}", -1.0)
+    if arc is None:
+        return np.zeros(len(x))
+    top = arc_height(head, arc, x) - 0.001
+    z_lo, z_hi = depth(np.c_[x, np.full(len(x), cheek)]), depth(np.c_[x, top])
+    t = (y - cheek) / np.maximum(top - cheek, 1e-4)
+    chord = z_lo + np.clip(t, 0.0, 1.0) * (z_hi - z_lo)
+    gap = np.nan_to_num(chord - depth(np.c_[x, y]))
+    return np.where((t > 0) & (t < 1), np.maximum(gap, 0.0), 0.0)
+
+
+def _front_depth(head: Head, lo: np.ndarray, hi: np.ndarray):
+    """A function giving z of the face's front-most skin at points (x, y) inside a box: the
+    largest z where a vertical line (along z) meets a front-facing skin triangle (nan where none
+    does)."""
+    v, f = head.vertices, head.faces
+    tri = v[f]
+    n_z = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])[:, 2]
+    box = np.all((tri[:, :, :2].max(1) > lo[:2]) & (tri[:, :, :2].min(1) < hi[:2]), axis=1)
+    tri = tri[(n_z > 0) & box & (tri[:, :, 2].max(1) > lo[2])]
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    den = (b[:, 1] - c[:, 1]) * (a[:, 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (a[:, 1] - c[:, 1])
+
+    def depth(xy: np.ndarray) -> np.ndarray:
+        out = np.full(len(xy), np.nan)
+        for s0 in range(0, len(xy), 256):
+            p = xy[s0:s0 + 256, None, :]
+            l1 = ((b[:, 1] - c[:, 1]) * (p[..., 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (p[..., 1] - c[:, 1])) / den
+            l2 = ((c[:, 1] - a[:, 1]) * (p[..., 0] - c[:, 0]) + (a[:, 0] - c[:, 0]) * (p[..., 1] - c[:, 1])) / den
+            l3 = 1.0 - l1 - l2
+            hit = (l1 >= 0) & (l2 >= 0) & (l3 >= 0)
+            z = np.where(hit, l1 * a[:, 2] + l2 * b[:, 2] + l3 * c[:, 2], -np.inf)
+            best = z.max(1)
+            out[s0:s0 + 256] = np.where(np.isfinite(best), best, np.nan)
+        return out
+
+    return depth
+
+
+def eye_slide_directions(head: Head, side: str, sign: float, base: np.ndarray | None = None) -> np.ndarray:
     """Vertical motion that turns into sliding over the eyeball (tangent) near it: tangent within
     3 mm of the ball, the plain axis from 10 mm on; only the lid and the skin just below it slide
     (the cheek further down, beside or below the ball, rises straight: sliding it over the ball's
     lower side turned a lift into a sideways shove that folded the skin under the eye corner)."""
-    d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1))
+    d = np.tile([0.0, sign, 0.0], (head.n_vertices, 1)) if base is None else base
     key = f"eye_{side}"
     if key not in head.pivots or side not in head.eyes:
         return d

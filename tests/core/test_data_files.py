@@ -9,7 +9,7 @@ from fapreview.core.errors import FapreviewError, LexiconError, LibraryError, Pr
 from fapreview.core.faps import FAPS, UNIDIRECTIONAL, fap_number, fapu0_from_points
 from fapreview.core.lexicon import ARCHETYPES, load_lexicon
 from fapreview.core.library import load_library, parse_library
-from fapreview.core.profile import Profile
+from fapreview.core.profile import Profile, round_half_away
 from fapreview.core.reproduce import DEPRESSED
 
 
@@ -126,12 +126,24 @@ def test_packaged_library_is_what_its_recipe_builds():
 
 
 def test_authored_values_follow_the_au_table():
-    # joy-0 = AU6 + AU12: FAP 41 lift_l_cheek gets 400 from AU6 alone -> [300, 500] (+/- 25 %)
-    # FAP 21 close_b_l_eyelid: AU6 100 -> [75, 125]; FAP 59 raise_l_cornerlip_o: AU12 300 -> [225, 375]
+    # joy-0 = AU6 + AU12: FAP 21 close_b_l_eyelid: AU6 100 -> [75, 125] (+/- 25 %); FAP 41
+    # lift_l_cheek gets 400 from AU6 alone, more than a face lifts its cheek: the revision scales
+    # it (factor in revisions.json) before the range is made, and the provenance keeps the sum
     joy0 = load_library()["joy"][0]
-    assert joy0.faps[41] == (300, 500)
     assert joy0.faps[21] == (75, 125)
-    assert joy0.faps[59] == (225, 375)
+    prov = joy0.provenance
+    assert prov["revision"]["values_as_summed"]["41"] == 400.0
+    k = prov["revision"]["scaled"]["41"]
+    assert 0 < k < 1 and "cheek point" in prov["revision"]["reason"]
+    v = 400 * k
+    assert joy0.faps[41] == (round_half_away(v - max(0.25 * v, 20)), round_half_away(v + max(0.25 * v, 20)))
+
+
+def test_only_authored_profiles_are_revised():
+    lib = load_library()
+    revised = {p.name for p in lib.all_profiles() if "revision" in p.provenance}
+    assert revised and not revised & {"fear-0", "sadness-0"}
+    assert revised <= {f"{a}-{i}" for a, i, *_ in authoring.RECIPES}
 
 
 def test_library_flag_loads_another_file(tmp_path):

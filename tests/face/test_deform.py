@@ -68,8 +68,8 @@ def test_feature_point_moves_by_value_times_fapu(rig, head, fap):
     along = float(d @ axis)
     assert along == pytest.approx(expected, rel=0.01, abs=1e-6), (fap, d)
     off = d - along * axis
-    if zone.direction == "lid":
-        off[2] = 0.0  # lids slide over the eyeball: forward motion is free
+    if zone.direction == "lid" or zone.kind == "cheek":
+        off[2] = 0.0  # lids slide over the eyeball, a cheek over its bone: forward motion is free
     assert np.linalg.norm(off) <= 0.02 * expected + 1e-6, (fap, d)
 
 
@@ -83,13 +83,25 @@ def test_negative_values_move_the_other_way(zones_only, head, fap):
     np.testing.assert_allclose(d_neg, -d_pos, atol=1e-7)
 
 
+def reach(head, fap):
+    """How far from its feature point a FAP's skin may move: its zone's radius, or for the lips'
+    bands (``lips.py``) the mouth and the skin round it (corners and chin boss: to the cheek, the
+    nose's base and below the chin boss, within 0.9 MW0 of the point)."""
+    from fapreview.face.lips import CHIN_FAP, CONTOURS, STRETCH
+
+    banded = {f for nodes in CONTOURS.values() for _, f in nodes} | {f for f, _, _ in STRETCH} | {CHIN_FAP}
+    zone = ZONES[fap]
+    return (0.9 * head.fapu0.MW0, 1.0) if fap in banded else (zone.radius * getattr(head.fapu0, zone.scale),
+                                                                zone.squash_x)
+
+
 @pytest.mark.parametrize("fap", LINEAR)
 def test_skin_outside_the_zone_does_not_move(zones_only, head, fap):
     pose = deform(zones_only, {fap: VALUE}, warn=False)
     zone = ZONES[fap]
-    radius = zone.radius * getattr(head.fapu0, zone.scale)
+    radius, squash = reach(head, fap)
     delta = head.vertices - head.point(zone.fp)
-    delta[:, 0] *= zone.squash_x
+    delta[:, 0] *= squash
     far = np.linalg.norm(delta, axis=1) > radius * 1.0001
     if fap in (19, 20):  # the upper lids' zone is MakeHuman's closure map
         far = np.asarray(head.maps[f"lid_upper_{'left' if fap == 19 else 'right'}"]) == 0
@@ -241,9 +253,10 @@ def test_implausible_values_warn_and_absurd_ones_fail(rig):
         deform(rig, {49: 400000})
     with pytest.warns(FaceWarning) as caught:
         deform(rig, {5: 4000})
-    said = [str(w.message) for w in caught]
-    assert any("far outside" in m for m in said)
-    assert any("past what this head can show" in m for m in said)
+    assert any("far outside" in str(w.message) for w in caught)
+    from fapreview.face.drawn import draw
+
+    assert any("FAP 5 (" in m and "past what this head can show" in m for m in draw(rig, {5: 4000})[1].warnings())
 
 
 def test_all_faps_at_once_is_finite_and_fast_enough_to_call(rig):

@@ -60,14 +60,24 @@ def test_render_a_fap_file_past_what_the_head_shows_warns_naming_each_fap(tmp_pa
     err = capsys.readouterr().err
     for f in (3, 27, 41, 61):
         assert f"warning: FAP {f} ({FAPS[f].name}) = {values[f]} is past what this head can show" in err, f
-    assert "together are past what this head can show" in err
+    assert "it would show " in err and ": drawn at " in err  # FAPs that fold the face together
 
 
 @pytest.mark.render
 def test_sheet_warns_about_what_the_head_draws_otherwise(tmp_path, capsys):
+    import json
+
+    from fapreview.core.library import load_library
+
+    doc = load_library().to_dict()
+    joy = next(p for p in doc["profiles"] if p["id"] == "joy-0")
+    joy["faps"]["41"] = joy["faps"]["42"] = [560, 640]  # a cheek lift into the eye
+    lib = tmp_path / "lib.json"
+    lib.write_text(json.dumps(doc))
     out = tmp_path / "s.png"
-    assert main(["sheet", "joy", "--samples", "1", "--size", "48", "--no-wrinkles", "-o", str(out)]) == 0
-    assert "lift_l_cheek" in capsys.readouterr().err  # joy lifts the cheeks past what the head shows
+    assert main(["sheet", "joy", "--samples", "1", "--size", "48", "--no-wrinkles", "--library", str(lib),
+                 "-o", str(out)]) == 0
+    assert "lift_l_cheek" in capsys.readouterr().err
 
 
 @pytest.mark.render

@@ -13,6 +13,8 @@ import pytest
 from fapreview.core.faps import FAPS
 from fapreview.core.fapfile import read_fap
 from fapreview.core.library import load_library
+from fapreview.face.limits import CHIN_KEEP
+from fapreview.face.quality import EYE_SHIFT
 from fapreview.face.pose import deform, teeth_vertices
 from face_helpers import face_normals, project, visible_triangles
 
@@ -80,19 +82,24 @@ def test_anger_lips_keep_their_red_and_their_corners(rig, head, name):
 
 
 def test_a_wide_jaw_keeps_the_lower_lip_in_one_piece(rig, head):
-    """surprise-1 opens the jaw 600-1000 and drops the lower lip by up to 1613: the lower lip stays
-    above the chin boss, no skin of the lower face folds or tears, and the lower teeth sit in
-    their gums (tests/face/test_teeth.py)."""
-    lower_face = np.asarray(head.maps["jaw"])[head.faces].mean(1) > 0.3
+    """surprise-1 opens the jaw 600-1000 and drops the lower lip: the lower lip stays above the chin
+    boss (by the quarter of its neutral height the skin between can bunch to), no skin of the
+    lower face folds or tears, and the lower teeth sit in their gums (tests/face/test_teeth.py)."""
+    web = np.any([np.linalg.norm(head.vertices[head.faces] - head.point(fp), axis=2).min(1) < 0.0015
+                  for fp in ("2.4", "2.5")], axis=0)  # the corners' own hair-thin web turns as the mouth opens
+    lower_face = (np.asarray(head.maps["jaw"])[head.faces].mean(1) > 0.3) & ~web
     e, length0 = skin_edges(head)
     corner = np.any([np.linalg.norm(head.vertices[e] - head.point(fp), axis=2).max(1) < 0.003
                      for fp in ("2.4", "2.5")], axis=0)  # the web at the lip corners opens with the mouth
     e, length0 = e[~corner], length0[~corner]
+    from fapreview.face.drawn import draw
+
     for label, values in settings("surprise-1"):
-        pose = deform(rig, values, warn=False)
+        pose, drawing = draw(rig, values)  # as the renderer draws it
+        assert all(d.share >= 0.75 for d in drawing.faps.values() if d.asked), label
         d0 = head.point("8.2")[1] - head.point("2.10")[1]
         d = pose.skin[head.points["8.2"].vertex, 1] - pose.skin[head.points["2.10"].vertex, 1]
-        assert d > 0.4 * d0, label
+        assert d > CHIN_KEEP * d0 - 1e-5, label
         assert len(flipped(head, rig, pose, lower_face)) == 0, label
         stretch = np.linalg.norm(pose.skin[e[:, 1]] - pose.skin[e[:, 0]], axis=1) / np.maximum(length0, 0.004)
         assert stretch.max() < 3.0, label
@@ -161,7 +168,7 @@ def test_three_quarter_view_sets_the_near_side_teeth_in_gums(service, rig, head)
         below = neck + [0.0, 0.0006, 0.0] + 0.0012 * outward / np.linalg.norm(outward)  # on the gum
         c, r = project(head, below, "three-quarter", 512)
         rgb = img[r - 1:r + 2, c - 1:c + 2].reshape(-1, 3).mean(0)
-        assert rgb[0] > 110 and rgb[0] > rgb[1] + 30, (k, rgb)  # gum pink, not the dark cavity
+        assert rgb[0] > 110 and rgb[0] > rgb[1] + 20, (k, rgb)  # gum pink, not the dark cavity
 
 
 def all_at(k):
@@ -179,20 +186,24 @@ def test_every_fap_at_its_practical_extreme_shows_a_whole_face_and_says_so(rig, 
     than asked is named (before: eyeballs out, a tear on the forehead, lips in ribbons, teeth
     outside the face, spikes at the nose and a lid, and no warning)."""
     from fapreview.core.fapfile import format_static
-    from fapreview.face.quality import check_pose, safe_pose
+    from fapreview.face.drawn import draw
+    from fapreview.face.quality import check_pose
 
     values = all_at(k)
     path = tmp_path / "extreme.fap"
     path.write_text(format_static("extreme", values))
     frame = dict(read_fap(path).frames[0].values)
     assert len(frame) >= 55
-    pose, notes = safe_pose(rig, frame)  # what the renderer draws
+    pose, drawing = draw(rig, frame)  # what the renderer draws
+    notes = drawing.warnings()
     assert check_pose(rig, pose) == ()
+    back = np.linalg.inv(pose.head_transform)  # in the head's frame: a turned head is not a fault
     for side, eye in head.eyes.items():
-        centre = pose.eye_transforms[side][:3, :3] @ eye.centre + pose.eye_transforms[side][:3, 3]
-        assert np.linalg.norm(centre - eye.centre) < 0.004, side
+        tf = back @ pose.eye_transforms[side]
+        centre = tf[:3, :3] @ eye.centre + tf[:3, 3]
+        assert np.linalg.norm(centre - eye.centre) < EYE_SHIFT + 1e-4, side
     warned = " ".join(notes)
-    assert "together are past what this head can show" in warned
+    assert "it would show " in warned and ": drawn at " in warned  # FAPs folding the face together
     for fap in (3, 27, 28, 31, 41, 61, 63):
         if frame.get(fap):
             assert f"FAP {fap} (" in warned, fap

@@ -1,6 +1,6 @@
 """The mesh check (``fapreview/face/quality.py``, ``checkrun.py``, ``fapreview mesh check``):
 it passes on every archetype, lexicon word and FAP alone, finds each kind of fault where one is,
-keeps the head's stored limits current, and renders and sheets say what the head drew otherwise."""
+and renders and sheets say what the head drew otherwise."""
 
 from __future__ import annotations
 
@@ -12,10 +12,10 @@ import pytest
 from fapreview.cli.main import main
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
-from fapreview.face.checkrun import background_holes, measure_limits, run_check
-from fapreview.face.limits import measured_limits
+from fapreview.face.checkrun import background_holes, run_check
+from fapreview.face.drawn import draw
 from fapreview.face.pose import deform
-from fapreview.face.quality import check_pose, check_values, safe_pose
+from fapreview.face.quality import check_pose, check_values
 
 
 @pytest.mark.render
@@ -24,7 +24,7 @@ def test_the_mesh_check_passes_on_every_case_in_seconds(rig, service):
     report = run_check(rig, load_library(), load_lexicon(), service)
     seconds = time.perf_counter() - t
     assert report.cases > 500 and report.renders > 70
-    assert report.ok, report.failed
+    assert report.ok, report.reasons
     assert report.faults == {}  # the lexicon's candidates and each FAP alone too
     assert seconds < 60
 
@@ -39,7 +39,7 @@ def test_the_mesh_check_passes_on_every_case_in_seconds(rig, service):
 def test_each_kind_of_fault_is_found_where_the_head_is_pushed_past_it(rig, values, kind):
     found = check_values(rig, values, limit=False)  # drawn as asked
     assert kind in {f.kind for f in found}, found
-    assert check_pose(rig, safe_pose(rig, values)[0]) == ()  # as the renderer draws it: whole
+    assert check_pose(rig, draw(rig, values)[0]) == ()  # as the renderer draws it: whole
 
 
 def test_crossing_lips_and_lids_are_found(rig, head):
@@ -66,15 +66,12 @@ def test_background_through_the_face_is_counted_only_where_enclosed():
     assert background_holes(img) == 12
 
 
-def test_the_stored_limits_are_what_the_check_measures(rig, head):
-    assert measure_limits(rig) == dict(measured_limits(head))
-
-
 def test_mesh_check_command(capsys):
     assert main(["mesh", "check", "--no-render"]) == 0
     out = capsys.readouterr().out
-    assert "archetypes: no fault within their ranges" in out
-    assert "FAP 41 lift_l_cheek" in out and "shows -" in out
+    assert "archetypes: every FAP drawn as asked, no fault" in out
+    assert "FAP 41 lift_l_cheek" in out and "drawn " in out
+    assert "  joy-0 centres: " in out and " 41:" in out  # drawn/asked per FAP of every archetype
 
 
 def test_mesh_check_fails_on_a_fault_in_an_archetype(tmp_path, capsys):
@@ -93,7 +90,7 @@ def test_mesh_check_fails_on_a_fault_in_an_archetype(tmp_path, capsys):
     lib.write_text(json.dumps(doc))
     assert main(["mesh", "check", "--no-render", "--library", str(lib)]) == 1
     out = capsys.readouterr().out
-    assert "FAIL extreme-0 centres" in out and "archetypes: 3 cases with a fault" in out
+    assert "FAIL extreme-0 centres" in out and "archetypes: 3 cases drawn short of their values" in out
 
 
 @pytest.mark.render
