@@ -21,6 +21,9 @@ The measures, on fapreview's MakeHuman head (``meshes/makehuman``), in its FAP u
   while they drop the lower lip, which contradict each other on the jaw-relative reading;
 * ``teeth``: a lip pushed back (16, 17) stops 0.5 mm short of the teeth;
 * ``brow``: the brow stays above the upper lid's margin by a fifth of its neutral distance;
+* ``upper lip``: a raised upper lip's middle (2.2, 8.1) rises at least as far as the points beside it
+  (FACS, Ekman, Friesen and Hager 2002, AU10: the centre of the upper lip is drawn straight up, its
+  outer portions up but not as high); Greta's AU10 raises 2.6/2.7 three times as far as 2.2, an M;
 * ``cheek``: the cheek point (5.3, 5.4) rises at most half its distance to the lower lid's margin
   (the skin between bunches to half its height): on this head 5.3 lies 22 mm under the lid, so
   at most 11 mm (247 ENS units); lifted that far the lid rises by about what MakeHuman's sculpted
@@ -46,6 +49,8 @@ OUT = Path(__file__).resolve().parents[1] / "fapreview" / "core" / "data" / "rev
 #: The most a cheek point may rise (metres): half its distance to the lower lid's margin.
 CHEEK_SHARE = 0.5
 CHIN_FAP = 18
+#: The upper lip's middle FAPs and the points beside them (inner, outer contour).
+UPPER_LIP = ((4, (8, 9)), (51, (55, 56)))
 #: The head's limits that are measures of a face (limits.py's reasons), by measure; its other
 #: limits (rows of skin that would fold) are the head's own business and are not held against a
 #: profile.
@@ -97,6 +102,10 @@ def factors_for(rig, aus: dict[str, float], caps: dict[int, int]) -> tuple[dict[
             used.add(measure)
 
         for vals in settings({f: v * factor[f] for f, v in base.items()}):
+            for middle, pair in UPPER_LIP:
+                for f in pair:
+                    if vals.get(middle, 0) < 0 and vals.get(f, 0) < vals[middle]:
+                        ask(f, vals[middle] / vals[f], "upper lip")
             for fap, cap in caps.items():
                 if vals.get(fap, 0) > cap:
                     ask(fap, cap / vals[fap], "cheek")

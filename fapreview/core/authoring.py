@@ -81,6 +81,9 @@ REVISION_MEASURES: dict[str, str] = {
             "the jaw-relative reading of the lip FAPs, gives way first",
     "teeth": "a lip pushed back (16, 17) stops 0.5 mm short of the teeth",
     "brow": "the brow stays above the upper lid's margin by a fifth of its neutral distance",
+    "upper lip": "a raised upper lip's middle (2.2, 8.1) rises at least as far as the points beside it "
+                 "(FACS, Ekman, Friesen and Hager 2002, AU10: the centre of the upper lip is drawn straight up, "
+                 "its outer portions up but not as high)",
     "cheek": "the cheek point (5.3, 5.4) rises at most half its distance to the lower lid's margin (the "
              "skin between bunches to half its height; the lid then rises about as far as MakeHuman's "
              "sculpted squint, eye-*-slit, raises it at full strength)",

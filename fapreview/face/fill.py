@@ -14,8 +14,10 @@ at ``share`` times the middle's value, the share by which MakeHuman's sculpted l
 * lower outer lip (52 -> 57, 58): ``mouth-depression-retraction`` 8.2 -408, 8.7/8.8 -325 (0.80);
 * upper outer lip (51 -> 55, 56): ``mouth-elevation`` 8.1 -180, 8.5/8.6 -209 (1.16).
 
-A neighbour given (even one of the two) is never filled: then the profile says what it wants. The
-filled FAPs are reported, asked 0 (:mod:`fapreview.face.drawn`).
+The other way round too: a middle FAP not given while both its neighbours are, alike in sign, is
+drawn at their mean over the share (anger's AU23 raises 2.6 and 2.7 by 4 mm and leaves 2.2, which
+made the upper lip an M). A FAP given (even one of the two neighbours) is never filled: then the
+profile says what it wants. The filled FAPs are reported, asked 0 (:mod:`fapreview.face.drawn`).
 """
 
 from __future__ import annotations
@@ -35,15 +37,23 @@ FILLS: tuple[tuple[int, tuple[int, int], float], ...] = (
 
 
 def fill_neighbours(values: Mapping[int, int]) -> tuple[dict[int, int], dict[int, str]]:
-    """The values with each lone middle FAP's neighbours filled, and per filled FAP why."""
+    """The values with each lone middle FAP's neighbours filled (and each lone pair's middle), and
+    per filled FAP why."""
     out = dict(values)
     notes: dict[int, str] = {}
     for middle, pair, share in FILLS:
         value = values.get(middle, 0)
-        if value and not any(values.get(f, 0) for f in pair):
+        sides = [values.get(f, 0) for f in pair]
+        if value and not any(sides):
             for f in pair:
                 out[f] = int(round_half_away(share * value))
                 notes[f] = (f"filled from FAP {middle} ({FAPS[middle].name}) = {value}: a lip's middle alone "
                             f"would make a V, so its neighbours follow it ({share:g} of it, as MakeHuman's "
                             "sculpted lip shapes move them)")
+        elif not value and all(sides) and (sides[0] > 0) == (sides[1] > 0):
+            mean = (sides[0] + sides[1]) / 2
+            out[middle] = int(round_half_away(mean / share))
+            notes[middle] = (f"filled from FAPs {pair[0]} and {pair[1]} ({sides[0]}, {sides[1]}): a lip's sides "
+                             f"alone would make it an M, so its middle follows them (1/{share:g} of them, as "
+                             "MakeHuman's sculpted lip shapes move it)")
     return out, notes

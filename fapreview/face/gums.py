@@ -23,6 +23,9 @@ COVER = {True: (0.10, 0.30), False: (0.20, 0.40)}
 #: How far (in crown heights) a collar reaches past the neck: further for the lower arch, whose
 #: gums must meet the floor of the mouth when the lower lip drops.
 REACH = {True: 0.8, False: 1.3}
+#: How much darker a collar is away from its margin (the lower gums lie in the lower lip's shadow:
+#: lit like the upper ones, a dropped lip showed them as a bright pink band under a fence of teeth).
+DARKEN = {True: 0.3, False: 0.5}
 #: The collar's size against its tooth: along the arch, and labial-lingual.
 WIDEN, THICKEN = 1.12, 1.18
 
@@ -50,7 +53,7 @@ def gum_arch(placed, upper: bool) -> dict[str, np.ndarray]:
         fs.append(f + offset)
         offset += len(v)
         depth = np.clip((v[:, 1] * (1 if upper else -1) / h[1] + 1) / 2, 0, 1)  # 0 at the margin
-        cs.append(np.outer(1.0 - 0.3 * depth, GUM_RGB))
+        cs.append(np.outer(1.0 - DARKEN[upper] * depth, GUM_RGB))
     v, f = np.vstack(vs), np.vstack(fs).astype(np.int32)
     colors = np.c_[np.round(np.vstack(cs) * 255), np.full(len(v), 255)].astype(np.uint8)
     return {"vertices": v, "faces": f, "normals": vertex_normals(v, f), "colors": colors}

@@ -67,10 +67,18 @@ WALL_FULL, WALL_NONE = 0.002, 0.010
 CHIN_FAP = 18
 
 
+#: The share of the central-difference tangent the lip curves keep at their points (a cardinal
+#: spline's tension): 0, a smoothstep from point to point. Full tangents (Catmull-Rom) overshot
+#: between a point and its neighbour when both dropped nearly alike (surprise's 5 and 10: the lip
+#: bulged 1.3 mm past both, a sharp ridge at its middle), half of them still by 0.9 mm; the flat
+#: steps zero tangents leave at each point fall between the lip's vertices on this head.
+TANGENT = 0.0
+
+
 def hermite_basis(nodes: np.ndarray, x: np.ndarray, flat: int | None = None) -> np.ndarray:
     """(len(nodes), len(x)) weights of the cubic Hermite spline through ``nodes`` (ascending),
-    tangents by central differences (one-sided at the ends, 0 at node ``flat``): row j is the
-    curve through the unit value at node j, so any curve through values p at the nodes is
+    tangents TANGENT times the central differences (one-sided at the ends, 0 at node ``flat``): row
+    j is the curve through the unit value at node j, so any curve through values p at the nodes is
     ``p @ basis``. Held flat beyond the end nodes. The middle of the mouth is ``flat``: a tangent
     there from one side's FAP would swing the other side of the lip the other way."""
     k = len(nodes)
@@ -81,7 +89,7 @@ def hermite_basis(nodes: np.ndarray, x: np.ndarray, flat: int | None = None) -> 
         if i == flat:
             continue
         lo, hi = max(i - 1, 0), min(i + 1, k - 1)
-        tangent[:, i] = (eye[:, hi] - eye[:, lo]) / (nodes[hi] - nodes[lo])
+        tangent[:, i] = TANGENT * (eye[:, hi] - eye[:, lo]) / (nodes[hi] - nodes[lo])
     seg = np.clip(np.searchsorted(nodes, xq, side="right") - 1, 0, k - 2)
     x0, x1 = nodes[seg], nodes[seg + 1]
     h = x1 - x0

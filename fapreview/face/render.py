@@ -33,6 +33,7 @@ from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
 from .eyeshade import lid_shadow
+from .mouthlight import teeth_light
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head, vertex_normals
 from .pose import TEETH_SHOW_GAP, Pose, deform
@@ -200,23 +201,41 @@ class _Scene:
         self.camera = pyrender.PerspectiveCamera(yfov=math.radians(FOV_DEGREES), znear=0.2, zfar=2.0)
         self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
         self.nodes: list = []
-        # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes
+        # the teeth are rigid; each frame they are made again with the light the lips let in
+        # (``mouthlight.py``), one node per arch (teeth and gums move with it)
         self.teeth_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
         self.gum_material = pyrender.MetallicRoughnessMaterial(
             baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
-        # teeth and gums: one node per arch (both parts move with it)
-        self.teeth_nodes = {}
-        for name, arch in head.teeth.items():
-            prims = [self._rigid(arch, self.teeth_material)]
-            if name in head.gums:
-                prims.append(self._rigid(head.gums[name], self.gum_material))
-            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh(prims))
+        self.teeth_nodes: dict = {}
         self.neutral = deform(self.rig, {}, warn=False)
 
-    def _rigid(self, part, material):
+    def _rigid(self, part, material, light: np.ndarray | None = None):
+        colors = part.colors
+        if light is not None:
+            colors = part.colors.copy()
+            colors[:, :3] = np.round(colors[:, :3] * light[:, None]).astype(np.uint8)
         return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
-                                 color_0=part.colors, indices=part.faces, material=material)
+                                 color_0=colors, indices=part.faces, material=material)
+
+    def _teeth(self, pose: Pose, show: bool, lit: bool = False) -> None:
+        """Each arch (and its gums) as a node at its pose's transform, as bright as the lips'
+        opening lets it be (``lit``: fully, for the benchmark's static scene)."""
+        for node in self.teeth_nodes.values():
+            self.scene.remove_node(node)
+        self.teeth_nodes = {}
+        if not show:
+            return
+        head = self.head
+        for name, arch in head.teeth.items():
+            if name not in pose.teeth:
+                continue
+            parts = [(arch, self.teeth_material)]
+            if name in head.gums:
+                parts.append((head.gums[name], self.gum_material))
+            prims = [self._rigid(p, m, None if lit else teeth_light(head, pose.skin, p.vertices[:, 0]))
+                     for p, m in parts]
+            self.teeth_nodes[name] = self.scene.add(self.pr.Mesh(prims), pose=pose.teeth[name])
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
         """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
@@ -242,9 +261,7 @@ class _Scene:
         self.nodes.append(self.scene.add(pr.Mesh([skin])))
         if head.eyes:
             self.nodes.append(self.scene.add(pr.Mesh([self._eyes(pose)])))
-        for name, node in self.teeth_nodes.items():
-            node.mesh.is_visible = show and name in pose.teeth
-            self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
+        self._teeth(pose, show)
 
     def _soft_parts(self, pose: Pose, colors: np.ndarray, tongue_shown: bool) -> tuple[np.ndarray, ...]:
         """Positions, normals, colours, triangles and texture coordinates of the skin with the
@@ -401,8 +418,7 @@ class RenderService:
         renderer.viewport_width = renderer.viewport_height = req.size
         sc.set_view("front")
         sc.set_pose(sc.neutral)
-        for node in sc.teeth_nodes.values():  # the same static scene as a sample: teeth drawn
-            node.mesh.is_visible = True
+        sc._teeth(sc.neutral, True, lit=True)  # the same static scene as a sample: teeth drawn
         out = []
         for _ in range(req.repeat):
             t = time.perf_counter()

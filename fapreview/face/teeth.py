@@ -53,9 +53,9 @@ EDGE_RGB = (0.80, 0.82, 0.84)
 #: (so that neighbours read as separate teeth). 0.8 made the far side's teeth a black void in the
 #: three-quarter view.
 BACK_SHADE, SIDE_SHADE = 0.55, 0.35
-#: In a closed bite the upper incisors' edges overlap the lower teeth's top few millimetres and
-#: shade them: the lower crowns are this much darker at their top, fading over their top third,
-#: so that clenched teeth read as two rows, not one white block.
+#: In a closed bite the upper incisors' edges overlap the lower teeth's top 2 mm and shade the next
+#: ones: the lower crowns are this much darker over their top 38 %, fading over the next 20 %, so
+#: that clenched teeth read as two rows, not one white block.
 BITE_SHADE = 0.28
 #: The lower teeth stand behind and under the upper ones and the lower lip: a little darker all
 #: over, so that they read as the row behind (as lit, the two rows looked equally near).
@@ -76,7 +76,7 @@ LOWER_INSET = (4.5, 4.5, 6.0, 4.0, 3.0, 3.0, 3.0)
 ARCH_POWER = 3.8
 #: The arch's half-width and depth in MW0 (a textbook arch is about as wide at the canines as
 #: two thirds of the mouth and its first molars about 25 mm behind the incisors; by eye).
-ARCH_HALF_WIDTH, ARCH_DEPTH = 0.55, 0.80
+ARCH_HALF_WIDTH, ARCH_DEPTH = 0.62, 0.80
 #: Superellipsoid exponent of a crown's cross-section (0.3 was a box; 1 is an ellipsoid).
 TOOTH_EXPONENT = 0.55
 #: The teeth of one side of an arch: (centre, tangent, outward normal, half-extents) each.
@@ -384,6 +384,7 @@ def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray, upper
     side = where[:, 1]
     shade = shade * (1.0 - SIDE_SHADE * side ** 3)
     if not upper:
-        shade = shade * LOWER_SHADE * (1.0 - BITE_SHADE * np.clip((t[:, 0] - 0.65) / 0.35, 0.0, 1.0) ** 1.5)
+        bite = t[:, 0] - 0.42
+        shade = shade * LOWER_SHADE * (1.0 - BITE_SHADE * np.clip(bite / 0.2, 0.0, 1.0) ** 2 * (3 - 2 * np.clip(bite / 0.2, 0.0, 1.0)))
     rgb = rgb * shade[:, None]
     return np.c_[np.round(rgb * 255), np.full(len(v), 255)]

@@ -14,7 +14,7 @@ import pytest
 from fapreview.core.faps import FAPS, LEFT_RIGHT
 from fapreview.core.library import load_library
 from fapreview.face.checkrun import CENTRE_SHARE, END_SHARE, PAIR_TOLERANCE, settings
-from fapreview.face.drawn import draw
+from fapreview.face.drawn import PUSH_SHOWN, draw
 from fapreview.face.pose import deform, feature_point_position
 from fapreview.face.quality import check_pose
 from fapreview.face.zones import ZONES
@@ -79,7 +79,8 @@ def own_motion(rig, pose, jaw_only, fp):
 @pytest.mark.parametrize("name", PROFILES)
 def test_the_drawn_values_are_where_the_feature_points_are(rig, head, name):
     """Each drawn value is what its feature point does: the point's own motion along the FAP's axis
-    is the drawn value times the FAPU (to 4 % and 0.08 mm, with the couplings of COUPLED),
+    is the drawn value times the FAPU (to 4 % and the smallest push a drawn value reports, with the
+    couplings of COUPLED),
     a lip pushed by the other one included, so an expert reading the drawn column reads the face."""
     for what, values, _ in settings(profile(name).faps):
         pose, drawing = draw(rig, values)
@@ -96,4 +97,4 @@ def test_the_drawn_values_are_where_the_feature_points_are(rig, head, name):
                 if drawn.get(other):
                     alone = deform(rig, {other: drawn[other]}, warn=False, limit=False)
                     expected += float((feature_point_position(rig, alone, fp) - head.point(fp)) @ axis)
-            assert along == pytest.approx(expected, rel=0.04, abs=8e-5), (name, what, fap, along, expected)
+            assert along == pytest.approx(expected, rel=0.04, abs=PUSH_SHOWN + 2e-5), (name, what, fap, along, expected)
