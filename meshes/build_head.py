@@ -39,6 +39,7 @@ sys.path.insert(0, str(HERE.parent))
 
 from fapreview.core.faps import Fapu0, fapu0_from_points  # noqa: E402
 from fapreview.face.falloff import smoothstep  # noqa: E402
+from fapreview.face.featurepoints import brow_points  # noqa: E402
 from fapreview.face.mesh import vertex_normals  # noqa: E402
 from fapreview.face.teeth import make_teeth, LOWER_EDGE  # noqa: E402
 from fapreview.face.tongue import make_tongue, tongue_points  # noqa: E402
@@ -347,10 +348,10 @@ class PointPicker:
         return lid, v31, v33
 
     def brows(self) -> None:
-        for fp, unit_name in (("4.1", "eyebrows-left-inner-up"), ("4.3", "eyebrows-left-up"),
-                              ("4.5", "eyebrows-left-extern-up")):
+        units = ("eyebrows-left-inner-up", "eyebrows-left-up", "eyebrows-left-extern-up")
+        for fp, unit_name in zip(brow_points("left"), units):
             self.put(fp, int(np.argmax(unit_magnitude(self.units, unit_name))),
-                     f"vertex moved most by MakeHuman's {unit_name} unit", uncertain=(fp == "4.3"))
+                     f"vertex moved most by MakeHuman's {unit_name} unit", uncertain=(fp == brow_points("left")[1]))
 
     def cheeks(self, corner_out: int, v33: int) -> None:
         """No unit matches the cheek points: geometric, uncertain."""
@@ -375,7 +376,7 @@ class PointPicker:
     def mirror_right_side(self) -> None:
         for left, right in (("2.4", "2.5"), ("2.6", "2.7"), ("2.8", "2.9"), ("8.3", "8.4"), ("8.5", "8.6"),
                             ("8.7", "8.8"), ("3.1", "3.2"), ("3.3", "3.4"), ("3.7", "3.12"), ("3.11", "3.8"),
-                            ("4.1", "4.2"), ("4.3", "4.4"), ("4.5", "4.6"), ("5.1", "5.2"), ("5.3", "5.4"),
+                            *zip(brow_points("left"), brow_points("right")), ("5.1", "5.2"), ("5.3", "5.4"),
                             ("9.1", "9.2")):
             self.mirror(left, right)
 
@@ -669,7 +670,7 @@ def brow_tint(points: dict, verts: np.ndarray) -> np.ndarray:
     """How much brow colour each vertex takes: a band along the polyline 4.1-4.3-4.5 (4.2-4.4-4.6),
     3 mm below to 4 mm above it in y, narrowing towards the outer end; only on the front of the face."""
     brow = np.zeros(len(verts))
-    for chain in (("4.1", "4.3", "4.5"), ("4.2", "4.4", "4.6")):
+    for chain in (brow_points("left"), brow_points("right")):
         q = np.array([points[fp]["position"] for fp in chain])
         side = np.sign(q[0, 0])
         near = (np.sign(verts[:, 0]) == side) & (verts[:, 2] > q[:, 2].min() - 0.012)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .falloff import smoothstep
+from .featurepoints import brow_points
 from .mesh import Head
 
 #: Points along each brow and across it.
@@ -49,13 +50,13 @@ def brow_strips(head: Head) -> BrowStrips | None:
     """The strips of a head that has all six brow points (None otherwise)."""
     from .teeth import closest_points
 
-    chains = (("4.1", "4.3", "4.5"), ("4.2", "4.4", "4.6"))
+    chains = (brow_points("left"), brow_points("right"))
     if not all(fp in head.points for chain in chains for fp in chain):
         return None
     pts, lifts, cols, faces = [], [], [], []
     for chain in chains:
         p, lift, col = _strip(np.array([head.point(fp) for fp in chain]))
-        faces.append(_grid(sum(len(x) for x in pts), chain[0] == "4.2"))
+        faces.append(_grid(sum(len(x) for x in pts), chain == brow_points("right")))
         pts.append(p)
         lifts.append(lift)
         cols.append(col)

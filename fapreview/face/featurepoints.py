@@ -16,8 +16,19 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..core.faps import FAPU_POINTS
+from ..core.faps import FAPS, FAPU_POINTS
 from .errors import MeshError
+
+#: The FAPs that raise each brow's inner, middle and outer point (raise_l_i/m/o_eyebrow, and the
+#: right side's); their feature points, read from the FAP table, are the brow's points.
+BROW_FAPS = {"left": (31, 33, 35), "right": (32, 34, 36)}
+
+
+def brow_points(side: str) -> tuple[str, str, str]:
+    """The (inner, middle, outer) feature points of one brow ("left" or "right"), as the FAP table
+    names them (4.1, 4.3, 4.5 on the left): the one place the brows' points are defined."""
+    inner, middle, outer = (FAPS[f].feature_point for f in BROW_FAPS[side])
+    return inner, middle, outer
 
 
 @dataclass(frozen=True)

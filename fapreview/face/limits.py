@@ -32,6 +32,7 @@ from types import MappingProxyType
 import numpy as np
 
 from ..core.faps import FAPS, LEFT_RIGHT
+from .featurepoints import brow_points
 from .guards import VERMILION_GAP
 from .mesh import Head
 from .rig import Rig
@@ -115,7 +116,7 @@ def _brow_pairs(head: Head, side: str) -> tuple[np.ndarray, np.ndarray] | None:
     vertex nearest the brow line straight above it."""
     from .regions import contact_arc
 
-    names = ("4.1", "4.3", "4.5") if side == "left" else ("4.2", "4.4", "4.6")
+    names = brow_points(side)
     margin = contact_arc(head, f"lid_margin_{side}", +1.0)
     if margin is None or not all(n in head.points for n in names):
         return None

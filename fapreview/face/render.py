@@ -33,6 +33,7 @@ from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .brows import brow_strips, strip_vertices
 from .eyeshade import lid_shadow
+from .featurepoints import brow_points
 from .mouthlight import teeth_light
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head, vertex_normals
@@ -134,7 +135,8 @@ def to_png(image: np.ndarray, compress_level: int = 1) -> bytes:
 def camera_pose(head: Head, view: str) -> np.ndarray:
     """Camera-to-world matrix: looking at the face's centre, from the front or 35 degrees to the
     face's left (three-quarter)."""
-    top = head.point("4.3")[1] if "4.3" in head.points else head.point("3.1")[1] + 0.02
+    middle = brow_points("left")[1]
+    top = head.point(middle)[1] if middle in head.points else head.point("3.1")[1] + 0.02
     bottom = head.point("2.1")[1] if "2.1" in head.points else head.point("2.2")[1] - 0.04
     target = np.array([0.0, (top + bottom) / 2 + 0.005, head.point("3.5")[2] - 0.03])
     dist = 0.78

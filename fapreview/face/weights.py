@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .falloff import raised_cosine, smoothstep
+from .featurepoints import brow_points
 from .mesh import Head
 from .regions import arc_height, contact_arc, side_ramp, side_ramp_width
 from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
@@ -20,8 +21,6 @@ from .zones import BROW_REACH, FOREHEAD_HEIGHT, LID_FOLLOWS_CHEEK, Zone
 #: The most a cheek lift may compress the skin between the cheek and the lower lid (a share of
 #: its neutral height; past ~1 it folds, and well before that it creases).
 MAX_SQUASH = 0.6
-#: The brow's (inner, middle, outer) feature points on each side.
-BROW_POINTS = {"left": ("4.1", "4.3", "4.5"), "right": ("4.2", "4.4", "4.6")}
 
 
 def zone_weights(head: Head, zone: Zone, mk: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -69,7 +68,7 @@ def brow_weights(head: Head, side: str) -> dict[str, np.ndarray] | None:
     smoothly). Vertical: 1 on the brow line (through the three points), 0 just above the upper
     lid's margin, and up the forehead a slow fall-off over FOREHEAD_HEIGHT x ES0, so that even a
     raise of 25 mm (560 ENS units) stretches the forehead instead of folding it."""
-    names = BROW_POINTS[side]
+    names = brow_points(side)
     if not all(n in head.points for n in names):
         return None
     v = head.vertices
@@ -185,7 +184,7 @@ def lid_raise_weights(head: Head, side: str, closure: np.ndarray, mask: np.ndarr
     at the margin to 0 just under the brow, across the lid's width as the closure map has it at
     the margin."""
     arc = contact_arc(head, f"lid_margin_{side}", +1.0)
-    brow = BROW_POINTS[side]
+    brow = brow_points(side)
     if arc is None or not all(b in head.points for b in brow):
         return None
     v = head.vertices

@@ -6,16 +6,22 @@ forbids). So each fold is a darkening pattern painted in a front projection of t
 forehead, the brows, the nose and the cheeks all face the camera) and weighted by the FAP values
 that cause it, as FACS describes the wrinkles of its action units:
 
-* **forehead lines** (AU1+2, the brows raised: FAPs 31-36 positive), per side;
+* **forehead lines** (AU1+2, the brows raised: FAPs 31-36 positive), per side: four uneven,
+  gently waving lines that break up along their length (evenly spaced, even grooves read as
+  engraved);
 * **the vertical furrow** between the brows (AU4, the brows squeezed together and lowered: 37/38
   positive, 31/32 negative);
-* **nasolabial folds** (AU6+12, the cheeks lifted and the lip corners raised and pulled: 41/42,
-  12/13 and 59/60 positive, 53/54 positive), per side;
-* **the nose wrinkle** (AU9: the nose wings pulled up and out, the tip raised: 61/62 positive,
-  63 positive, 64 either way), across the bridge and down its sides.
+* **nasolabial folds** (AU12's lip corners raised, 12/13 and 59/60 positive, and
+  AU10's upper lip raised, 4/8/9 negative), per side, from beside the nose's wing to beside the
+  lip's corner, deepest by the wing and ending at the corner's height (they ran down to the jaw,
+  and a cheek lift alone drew them, so surprise and fear-1, which lift the cheeks a little, had
+  them: FACS gives the furrow to AU10, 11 and 12, not to AU6);
+* **the nose wrinkle** (AU9: the nose tip raised, 63 positive, the wings pulled, 61/62, 64 either
+  way): short oblique lines on the nose's upper sides, none across the bridge (two bars across
+  and two down the sides read as the box of a pair of glasses).
 
 Every pattern is fapreview's own, placed from the head's feature points; the lines' number,
-spacing (8 mm on the forehead), width (~1 mm) and darkness (at most 35 %) and the FAP value at
+spacing (7-9 mm on the forehead), width (~1.3 mm) and darkness (at most 35 %) and the FAP value at
 which a fold is fully drawn are chosen by eye, not measured. The texture is white (nothing) where
 no FAP asks for a fold, and the renderer then draws no texture at all. No OpenGL here.
 """
@@ -30,20 +36,24 @@ import numpy as np
 
 from .falloff import smoothstep
 from .mesh import Head
+from .featurepoints import brow_points
 
 #: Texture side (pixels) and the face's box it covers (metres, x and y around 9.15's height).
 SIZE = 256
 HALF_WIDTH, BELOW, ABOVE = 0.075, 0.075, 0.115
 #: Darkness of a fully drawn line.
 DEPTH = 0.35
-#: FAP value at which each driver draws its fold fully: (FAPs, sign, full value).
-DRIVERS: Mapping[str, tuple[tuple[tuple[tuple[int, ...], int, float], ...], ...]] = {
-    "forehead_left": (((31, 33, 35), 1, 260.0),),
-    "forehead_right": (((32, 34, 36), 1, 260.0),),
-    "furrow": (((37, 38), 1, 140.0), ((31, 32), -1, 200.0)),
-    "nasolabial_left": (((41,), 1, 300.0), ((12, 59), 1, 260.0), ((53,), 1, 180.0)),
-    "nasolabial_right": (((42,), 1, 300.0), ((13, 60), 1, 260.0), ((54,), 1, 180.0)),
-    "nose": (((61, 62), 1, 70.0), ((63,), 1, 160.0), ((64,), 0, 200.0)),
+#: How each driver draws its fold: (FAPs, sign, the value where the fold starts, where it is full);
+#: the fold's level is the mean of its FAPs' values on the driving side between the two.
+DRIVERS: Mapping[str, tuple[tuple[tuple[int, ...], int, float, float], ...]] = {
+    "forehead_left": (((31, 33, 35), 1, 0.0, 260.0),),
+    "forehead_right": (((32, 34, 36), 1, 0.0, 260.0),),
+    "furrow": (((37, 38), 1, 0.0, 140.0), ((31, 32), -1, 0.0, 200.0)),
+    # the upper lip's own raise (AU10) deepens the furrow only past 3 mm: the jaw's drop raises it
+    # a little too (Greta's AU26/AU27), with no furrow
+    "nasolabial_left": (((12, 59), 1, 0.0, 260.0), ((4, 8), -1, 150.0, 450.0)),
+    "nasolabial_right": (((13, 60), 1, 0.0, 260.0), ((4, 9), -1, 150.0, 450.0)),
+    "nose": (((63,), 1, 0.0, 160.0), ((61, 62), 1, 0.0, 240.0), ((64,), 0, 0.0, 200.0)),
 }
 
 
@@ -58,15 +68,15 @@ class WrinkleMaps:
 
 def intensities(values: Mapping[int, int]) -> dict[str, float]:
     """How fully (0-1) each fold is drawn for these FAP values: the strongest of its drivers,
-    each the mean of its FAPs' values on the driving side over its full value."""
+    each the mean of its FAPs' values on the driving side, from its start to its full value."""
     out = {}
     for fold, drivers in DRIVERS.items():
         level = 0.0
-        for faps, sign, full in drivers:
+        for faps, sign, start, full in drivers:
             vals = [values.get(f, 0) for f in faps]
             mean = float(np.mean([abs(v) if sign == 0 else max(sign * v, 0) for v in vals]))
-            level = max(level, mean / full)
-        out[fold] = min(level, 1.0)
+            level = max(level, (mean - start) / (full - start))
+        out[fold] = float(np.clip(level, 0.0, 1.0))
     return out
 
 
@@ -113,46 +123,58 @@ def _line(d: np.ndarray, width: float = 0.0011) -> np.ndarray:
 
 
 def _forehead(head: Head, gx, gy, side: str, sgn: float) -> np.ndarray:
-    names = ("4.1", "4.3", "4.5") if side == "left" else ("4.2", "4.4", "4.6")
+    """Four lines above the brow, unevenly spaced, arching gently (not the brow's own peak) and
+    waving a little, each breaking up along its length (its depth waxing and waning)."""
+    names = brow_points(side)
     pts = np.array([head.point(n) for n in names])
-    order = np.argsort(pts[:, 0])
-    y_brow = np.interp(gx, pts[order, 0], pts[order, 1])
+    inner, outer = pts[0], pts[2]
     ax = sgn * gx
+    t = np.clip((ax - abs(inner[0])) / (abs(outer[0]) - abs(inner[0])), -0.5, 1.5)
+    base = inner[1] + t * (outer[1] - inner[1]) + 0.25 * (pts[1, 1] - (inner[1] + outer[1]) / 2) * (1 - (2 * t - 1) ** 2)
     out = np.zeros_like(gx)
-    for k, offset in enumerate((0.010, 0.018, 0.026, 0.034)):
-        out += (1.0 - 0.22 * k) * _line(gy - y_brow - offset - 0.002 * (ax / 0.04) ** 2)
-    reach = smoothstep(ax, 0.003, 0.012) * (1.0 - smoothstep(ax, abs(pts[2, 0]) - 0.005, abs(pts[2, 0]) + 0.01))
+    for k, (offset, depth, phase) in enumerate(FOREHEAD_LINES):
+        wave = 0.0005 * np.sin(2 * np.pi * ax / 0.034 + phase)
+        along = 0.5 + 0.5 * np.sin(2 * np.pi * ax / (0.019 + 0.004 * k) + 2.1 * phase) ** 2
+        out += depth * along * _line(gy - base - offset - 0.002 * (ax / 0.04) ** 2 - wave, 0.0014)
+    reach = smoothstep(ax, 0.003, 0.012) * (1.0 - smoothstep(ax, abs(outer[0]) - 0.005, abs(outer[0]) + 0.01))
     return out * reach
 
 
+#: The forehead's lines: (height above the brow line (m), depth, phase of its waves), by eye.
+FOREHEAD_LINES = ((0.0095, 1.0, 0.4), (0.0155, 0.8, 2.3), (0.0255, 0.62, 4.1), (0.0320, 0.42, 1.2))
+
+
 def _furrow(head: Head, gx, gy) -> np.ndarray:
-    y0 = (head.point("4.1")[1] + head.point("4.2")[1]) / 2
+    inner = brow_points("left")[0], brow_points("right")[0]
+    y0 = (head.point(inner[0])[1] + head.point(inner[1])[1]) / 2
     height = smoothstep(gy, y0 - 0.006, y0 - 0.002) * (1.0 - smoothstep(gy, y0 + 0.008, y0 + 0.016))
     lines = _line(np.abs(gx) - 0.0045) + 0.5 * _line(np.abs(gx) - 0.0095)
     return lines * height
 
 
 def _nasolabial(head: Head, gx, gy, side: str, sgn: float) -> np.ndarray:
+    """From just beside the nose's wing to beside the lip's corner, bowing out towards the cheek,
+    deepest by the wing and gone by the corner's height."""
     wing, corner = ("9.1", "8.3") if side == "left" else ("9.2", "8.4")
     a = head.point(wing) + [sgn * 0.003, 0.001, 0.0]
-    b = head.point(corner) + [sgn * 0.004, -0.004, 0.0]
+    b = head.point(corner) + [sgn * 0.0035, 0.001, 0.0]
     t = np.clip(((gx - a[0]) * (b[0] - a[0]) + (gy - a[1]) * (b[1] - a[1])) /
                 ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2), 0.0, 1.0)
     bow = sgn * 0.003 * np.sin(np.pi * t)  # the fold bows out towards the cheek
     d = np.hypot(gx - (a[0] + t * (b[0] - a[0]) + bow), gy - (a[1] + t * (b[1] - a[1])))
-    return _line(d, 0.0013) * (1.0 - 0.5 * t) * smoothstep(t, 0.0, 0.08)
+    return _line(d, 0.0013) * (1.0 - 0.5 * t) * smoothstep(t, 0.0, 0.08) * (1.0 - smoothstep(t, 0.7, 1.0))
 
 
 def _nose(head: Head, gx, gy) -> np.ndarray:
+    """Short oblique lines on the upper sides of the nose (AU9's), running down and out from beside
+    the bridge at about 30 degrees, each fading at both ends; nothing across the bridge itself."""
     top = (head.point("3.11")[1] + head.point("3.8")[1]) / 2 if "3.11" in head.points else head.point("9.3")[1] + 0.03
-    tip = head.point("9.3")[1]
     out = np.zeros_like(gx)
-    for k in range(2):  # across the bridge, below the eyes' inner corners
-        y = top - 0.005 - 0.004 * k
-        out += 0.8 * _line(gy - y - 0.002 * (gx / 0.008) ** 2) * (1.0 - smoothstep(np.abs(gx), 0.006, 0.010))
-    for k in range(2):  # down the sides, slanting in towards the tip
-        x0 = 0.0075 + 0.003 * k
-        d = np.abs(gx) - x0 + 0.25 * (gy - (top - 0.008))
-        height = smoothstep(gy, tip + 0.007, tip + 0.011) * (1.0 - smoothstep(gy, top - 0.009, top - 0.005))
-        out += 0.6 * _line(d) * height
-    return out
+    ax = np.abs(gx)
+    for k in range(2):
+        x0, y0 = 0.003 + 0.0008 * k, top - 0.002 - 0.0035 * k  # where the line starts, by the bridge
+        u = (ax - x0) * 0.85 - (gy - y0) * 0.53  # along the line, down and out
+        v = (ax - x0) * 0.53 + (gy - y0) * 0.85  # across it
+        span = smoothstep(u, 0.0, 0.0015) * (1.0 - smoothstep(u, 0.004, 0.007))
+        out += (0.6 - 0.15 * k) * _line(v, 0.0015) * span
+    return out * smoothstep(ax, 0.0022, 0.0032)

@@ -14,6 +14,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
+from ..core.faps import FAPS
+from .featurepoints import BROW_FAPS
+
 #: FAPs that no head of this kind can show, and why (reported, never silently dropped).
 CANNOT_SHOW: Mapping[int, str] = MappingProxyType({
     1: "high-level viseme: not rendered (give low-level FAPs)",
@@ -100,11 +103,12 @@ def _eyes_and_brows(z: dict[int, Zone]) -> None:
     # brows: a lateral partition of unity along each brow times a vertical profile that is 1 on
     # the brow line, 0 at the upper lid and fades slowly up the forehead (the frontalis lifts the
     # whole forehead's skin; a short fall-off above the brow folds it for large raises)
-    for fap, fp, side in ((31, "4.1", "left"), (33, "4.3", "left"), (35, "4.5", "left"),
-                          (32, "4.2", "right"), (34, "4.4", "right"), (36, "4.6", "right")):
-        z[fap] = Zone(fp, BROW_REACH, "ES0", f"brow_{side}", f"brow_{side}_y", kind="brow")
-    z[37] = Zone("4.1", 0.4, "ES0", "brow_left", kind="squeeze")
-    z[38] = Zone("4.2", 0.4, "ES0", "brow_right", kind="squeeze")
+    for side, faps in BROW_FAPS.items():
+        for fap in faps:
+            z[fap] = Zone(FAPS[fap].feature_point, BROW_REACH, "ES0", f"brow_{side}", f"brow_{side}_y",
+                          kind="brow")
+    z[37] = Zone(FAPS[37].feature_point, 0.4, "ES0", "brow_left", kind="squeeze")
+    z[38] = Zone(FAPS[38].feature_point, 0.4, "ES0", "brow_right", kind="squeeze")
 
 
 def _cheeks_and_nose(z: dict[int, Zone]) -> None:

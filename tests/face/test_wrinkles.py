@@ -1,6 +1,7 @@
 """Wrinkles driven by the FAPs that cause them (``fapreview/face/wrinkles.py``): forehead lines
-when the brows rise, the furrow when they squeeze, nasolabial folds when the cheeks lift, the
-nose's wrinkle from FAPs 61-64; drawn only where a FAP asks for them, and switched off on request."""
+when the brows rise, the furrow when they squeeze, nasolabial folds when the lip corners rise and
+pull or the upper lip rises, the nose's wrinkle from FAPs 61-64; drawn only where and as strongly
+as a FAP asks for them, shaped as real ones are (issue #19), and switched off on request."""
 
 from __future__ import annotations
 
@@ -26,8 +27,12 @@ def test_each_fold_is_driven_by_its_faps():
     assert level["forehead_left"] == pytest.approx(0.5) and level["forehead_right"] == 0.0
     assert intensities({37: 140, 38: 140})["furrow"] == 1.0
     assert intensities({31: -100, 32: -100})["furrow"] == pytest.approx(0.5)
-    assert intensities({42: 300})["nasolabial_right"] == 1.0
-    assert intensities({61: 70, 62: 70})["nose"] == 1.0 and intensities({64: -200})["nose"] == 1.0
+    assert intensities({13: 260, 60: 260})["nasolabial_right"] == 1.0
+    assert intensities({13: 260, 60: 260})["nasolabial_left"] == 0.0
+    assert intensities({4: -300, 9: -300})["nasolabial_right"] == pytest.approx(0.5)  # from 150 to 450
+    assert intensities({4: -100, 9: -100})["nasolabial_right"] == 0.0
+    assert intensities({42: 300})["nasolabial_right"] == 0.0  # a cheek lift alone: FACS's AU6 has no furrow
+    assert intensities({61: 240, 62: 240})["nose"] == 1.0 and intensities({64: -200})["nose"] == 1.0
     assert intensities({3: 800, 19: 500})["nose"] == 0.0
 
 
@@ -36,7 +41,7 @@ def test_each_fold_is_driven_by_its_faps():
     ({31: 300, 33: 300, 35: 300, 32: 300, 34: 300, 36: 300}, ("4.3", [0.0, 0.020, 0.0])),
     ({37: 150, 38: 150}, ("4.1", [-0.011, 0.004, 0.0])),
     ({41: 300, 59: 200}, ("8.3", [0.004, 0.008, 0.0])),
-    ({61: 70, 62: 70, 63: 150}, ("9.3", [0.0, 0.020, -0.010])),
+    ({61: 200, 62: 200, 63: 150}, ("9.3", [0.004, 0.030, -0.012])),
 ])
 def test_a_fold_darkens_the_skin_where_it_lies(service, head, values, where):
     on = service.render(RenderRequest.of(values, size=SIZE)).image
@@ -65,3 +70,94 @@ def test_no_wrinkles_flag(tmp_path):
     assert main(["render", "--values", "31:300,32:300,33:300,34:300", "--size", "96", "--no-wrinkles",
                  "-o", str(b)]) == 0
     assert np.abs(np.asarray(Image.open(a), int) - np.asarray(Image.open(b), int)).max() > 20
+
+
+# ------------------------------------------------------------------ where real folds are (#19)
+def centres(name):
+    from fapreview.core.library import load_library
+    from fapreview.core.profile import centre, round_half_away
+
+    p = next(p for p in load_library().all_profiles() if p.name == name)
+    return {f: round_half_away(centre(r)) for f, r in p.faps.items()}
+
+
+@pytest.mark.parametrize("name", ["surprise-0", "surprise-1", "fear-0", "fear-1", "sadness-0"])
+def test_no_nasolabial_fold_where_the_mouth_corners_do_not_rise(name):
+    """Surprise and fear lift the cheeks a little and leave the lip corners: no nasolabial fold (a
+    cheek lift drew one at full strength in surprise and fear-1)."""
+    level = intensities(centres(name))
+    assert level["nasolabial_left"] < 0.1 and level["nasolabial_right"] < 0.1, (name, level)
+    assert intensities(centres("joy-0"))["nasolabial_left"] > 0.5  # a smile has them
+
+
+def pattern(head, fold):
+    """The fold's pattern over the face (SIZE x SIZE, rows up the face) and the face coordinates
+    (x, y in metres) of its cells."""
+    from fapreview.face import wrinkles
+
+    maps = wrinkles.wrinkle_maps(head)
+    ref = head.point("9.15")
+    xs = (np.arange(wrinkles.SIZE) + 0.5) / wrinkles.SIZE * 2 * wrinkles.HALF_WIDTH - wrinkles.HALF_WIDTH
+    ys = (np.arange(wrinkles.SIZE) + 0.5) / wrinkles.SIZE * (wrinkles.BELOW + wrinkles.ABOVE) + ref[1] - wrinkles.BELOW
+    return maps.patterns[fold], xs, ys
+
+
+def test_nasolabial_folds_end_at_the_lip_corners(head):
+    """A nasolabial fold runs from beside the nose's wing to the lip's corner and ends there: none
+    of it lies 1 mm or more below the corner (it ran on down towards the jaw)."""
+    p, xs, ys = pattern(head, "nasolabial_left")
+    corner = head.point("8.3")
+    assert p[ys < corner[1] - 0.001].max() < 0.02
+    wing = head.point("9.1")
+    assert p[(ys > corner[1] + 0.004) & (ys < wing[1] - 0.002)].max() > 0.5  # and it is there above
+
+
+def test_the_nose_wrinkle_is_no_box(head):
+    """AU9's lines lie on the nose's upper sides: nothing crosses the bridge (two bars across it and
+    two down its sides read as the box of a pair of glasses)."""
+    p, xs, ys = pattern(head, "nose")
+    bridge = np.abs(xs) < 0.002
+    assert p[:, bridge].max() < 0.02
+    sides = (np.abs(xs) > 0.003) & (np.abs(xs) < 0.012)
+    assert p[:, sides].max() > 0.3
+
+
+def test_forehead_lines_are_not_engraved_grooves(head):
+    """The forehead's lines are uneven: their spacing varies by more than a tenth and each one's
+    depth along its length by more than a third (four even, equally deep lines read as engraved)."""
+    from scipy.signal import find_peaks
+
+    p, xs, ys = pattern(head, "forehead_left")
+    col = int(np.argmin(np.abs(xs - head.point("4.3")[0])))
+    crests, _ = find_peaks(p[:, col], height=0.1)
+    gaps = np.diff(ys[crests])
+    assert len(crests) >= 3 and gaps.std() / gaps.mean() > 0.1, ys[crests]
+    row = crests[0]
+    line = p[row - 3:row + 4, (xs > head.point("4.1")[0] + 0.004) & (xs < head.point("4.5")[0] - 0.004)].max(0)
+    assert line.min() < 0.67 * line.max(), (line.min(), line.max())
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("name", ["joy-0", "joy-1", "disgust-0"])
+def test_no_dark_band_under_the_lids_when_the_cheeks_lift(service, rig, head, name):
+    """Under the lower lid, from a millimetre below its margin down to the cheek point (where they
+    are in the pose), a lifted cheek leaves no band darker than the neutral face's darkest there (a
+    dark band stayed under the lids whenever the cheek lifted, with the wrinkles off too), in the
+    middle of the eye and towards its outer corner."""
+    from fapreview.face.drawn import draw
+
+    values = centres(name)
+    pose, _ = draw(rig, values)
+    neutral = rig.head.vertices
+    off = service.render(RenderRequest.of(values, size=SIZE, wrinkles=False)).image.astype(float)
+    base = service.render(RenderRequest.of({}, size=SIZE, wrinkles=False)).image.astype(float)
+
+    def darkest(img, skin, offset):
+        lid, cheek = skin[head.points["3.3"].vertex], skin[head.points["5.3"].vertex]
+        c, r0 = project(head, lid + [offset, -0.001, 0.0], "front", SIZE)
+        _, r1 = project(head, np.array([lid[0], cheek[1], cheek[2]]), "front", SIZE)
+        lum = 0.299 * img[..., 0] + 0.587 * img[..., 1] + 0.114 * img[..., 2]
+        return float(lum[r0:r1, c - 1:c + 2].mean(1).min())
+
+    for offset in (0.0, 0.006):
+        assert darkest(off, pose.skin, offset) >= 0.95 * darkest(base, neutral, offset), (name, offset)
