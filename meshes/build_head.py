@@ -31,18 +31,19 @@ import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from fapreview.core.faps import Fapu0, fapu0_from_points  # noqa: E402
-from fapreview.face.falloff import smoothstep  # noqa: E402
-from fapreview.face.featurepoints import brow_points  # noqa: E402
-from fapreview.face.mesh import vertex_normals  # noqa: E402
-from fapreview.face.teeth import make_teeth, LOWER_EDGE  # noqa: E402
-from fapreview.face.tongue import make_tongue, tongue_points  # noqa: E402
+from fapreview.core.faps import Fapu0, fapu0_from_points  # after the path above
+from fapreview.face.falloff import smoothstep
+from fapreview.face.featurepoints import brow_points
+from fapreview.face.mesh import vertex_normals
+from fapreview.face.teeth import make_teeth, LOWER_EDGE
+from fapreview.face.tongue import make_tongue, tongue_points
 
 ZAE = Path("/usr/share/assimp/models/Collada/human.zae")
 ZAE_MD5 = "875165d86d45420d2bf5cbf995678171"
@@ -57,10 +58,9 @@ NECK_CUT_Y = 1.40
 SKIN_RGB = (0.5903, 0.4400, 0.3380)
 LIP_RGB = (0.62, 0.33, 0.30)
 BROW_RGB = (0.22, 0.15, 0.10)
-CAVITY_RGB = (0.12, 0.04, 0.04)
+CAVITY_RGB = (0.08, 0.02, 0.02)
 #: The mouth's lining just behind the lips (cheeks' inside, gums' surroundings): a shadowed pink,
-#: darkening to CAVITY_RGB from 6 to 42 mm in (it was 4 to 30: the far corner of the mouth was a
-#: black void in the three-quarter view). Chosen by eye: the renderer casts no shadows, and an
+#: darkening to CAVITY_RGB 30 mm in. Chosen by eye: the renderer casts no shadows, and an
 #: all-dark cavity read as a black gap beside the near-side teeth in a three-quarter view.
 MUCOSA_RGB = (0.50, 0.22, 0.22)
 
@@ -71,6 +71,17 @@ class BuildError(SystemExit):
 
 
 # --------------------------------------------------------------------------------------- sources
+def _child(element: ET.Element, path: str) -> ET.Element:
+    found = element.find(path, NS)
+    if found is None:
+        raise BuildError(f"human.dae: {element.get('name') or element.tag} has no {path}")
+    return found
+
+
+def _text(element: ET.Element, path: str) -> str:
+    return _child(element, path).text or ""
+
+
 def read_zae(path: Path) -> dict[str, dict[str, np.ndarray]]:
     if not path.is_file():
         raise BuildError(f"{path} is missing: install Debian's assimp-testmodels (apt-get install assimp-testmodels)")
@@ -84,18 +95,18 @@ def read_zae(path: Path) -> dict[str, dict[str, np.ndarray]]:
         texture = zf.read("textures/brown_eye.png")
     out: dict[str, dict[str, np.ndarray]] = {}
     for geom in root.iterfind(".//c:geometry", NS):
-        mesh = geom.find("c:mesh", NS)
-        sources = {s.get("id"): np.array(s.find("c:float_array", NS).text.split(), float)
+        mesh = _child(geom, "c:mesh")
+        sources = {s.get("id"): np.array(_text(s, "c:float_array").split(), float)
                    for s in mesh.iterfind("c:source", NS)}
-        poly = mesh.find("c:polylist", NS)
-        vcount = np.array(poly.find("c:vcount", NS).text.split(), int)
+        poly = _child(mesh, "c:polylist")
+        vcount = np.array(_text(poly, "c:vcount").split(), int)
         if not np.all(vcount == 4):
             raise BuildError(f"{geom.get('name')}: expected quads only")
-        inputs = {i.get("semantic"): int(i.get("offset")) for i in poly.iterfind("c:input", NS)}
-        idx = np.array(poly.find("c:p", NS).text.split(), int).reshape(-1, len(inputs))
-        name = geom.get("name")
-        pos = next(v for k, v in sources.items() if k.endswith("-Position")).reshape(-1, 3)
-        uv = next(v for k, v in sources.items() if k.endswith("-UV")).reshape(-1, 2)
+        inputs = {i.get("semantic"): int(i.attrib["offset"]) for i in poly.iterfind("c:input", NS)}
+        idx = np.array(_text(poly, "c:p").split(), int).reshape(-1, len(inputs))
+        name = geom.attrib["name"]
+        pos = next(v for k, v in sources.items() if k and k.endswith("-Position")).reshape(-1, 3)
+        uv = next(v for k, v in sources.items() if k and k.endswith("-UV")).reshape(-1, 2)
         out[name] = {"pos": pos, "uv": uv, "quad_v": idx[:, inputs["VERTEX"]].reshape(-1, 4),
                      "quad_uv": idx[:, inputs["TEXCOORD"]].reshape(-1, 4)}
     out["_texture"] = {"png": np.frombuffer(texture, np.uint8)}
@@ -299,7 +310,7 @@ class PointPicker:
                 raise BuildError("the midline profile from the nose tip does not reach 8.1")
             prof.append(max(nxt, key=lambda k: pos[k, 2]))
         bends = []
-        for a, b, c in zip(prof, prof[1:], prof[2:]):
+        for a, b, c in zip(prof, prof[1:], prof[2:], strict=False):  # consecutive triples
             u = pos[b, 1:] - pos[a, 1:]
             w = pos[c, 1:] - pos[b, 1:]
             cos = float(u @ w / (np.linalg.norm(u) * np.linalg.norm(w)))
@@ -349,7 +360,7 @@ class PointPicker:
 
     def brows(self) -> None:
         units = ("eyebrows-left-inner-up", "eyebrows-left-up", "eyebrows-left-extern-up")
-        for fp, unit_name in zip(brow_points("left"), units):
+        for fp, unit_name in zip(brow_points("left"), units, strict=True):
             self.put(fp, int(np.argmax(unit_magnitude(self.units, unit_name))),
                      f"vertex moved most by MakeHuman's {unit_name} unit", uncertain=(fp == brow_points("left")[1]))
 
@@ -376,7 +387,8 @@ class PointPicker:
     def mirror_right_side(self) -> None:
         for left, right in (("2.4", "2.5"), ("2.6", "2.7"), ("2.8", "2.9"), ("8.3", "8.4"), ("8.5", "8.6"),
                             ("8.7", "8.8"), ("3.1", "3.2"), ("3.3", "3.4"), ("3.7", "3.12"), ("3.11", "3.8"),
-                            *zip(brow_points("left"), brow_points("right")), ("5.1", "5.2"), ("5.3", "5.4"),
+                            *zip(brow_points("left"), brow_points("right"), strict=True), ("5.1", "5.2"),
+                            ("5.3", "5.4"),
                             ("9.1", "9.2")):
             self.mirror(left, right)
 
@@ -659,7 +671,7 @@ def skin_colors(cut: Cut, points: dict, pos: np.ndarray, cavity: set[int], cav: 
     brow = brow_tint(points, verts)
     colors = colors * (1 - brow[:, None]) + np.array(BROW_RGB) * brow[:, None]
     v22 = points["2.2"]["source_vertex"]
-    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.006, 0.042)[:, None]  # darker deeper in
+    depth = smoothstep(-(verts[:, 2] - pos[v22, 2]), 0.004, 0.030)[:, None]  # darker deeper in
     lining = np.array(MUCOSA_RGB) * (1 - depth) + np.array(CAVITY_RGB) * depth
     inside = cav.astype(float)[:, None]
     colors = colors * (1 - inside) + lining * inside
@@ -690,7 +702,7 @@ def write_arrays(path: Path, cut: Cut, rgba: np.ndarray, maps: dict[str, np.ndar
                  teeth: dict[str, np.ndarray], tongue: dict[str, np.ndarray]) -> None:
     f32 = np.float32
 
-    def part(prefix: str, arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def part(prefix: str, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
         return {f"{prefix}_{k}": (a if a.dtype.kind in "iu" else a.astype(f32)) for k, a in arrays.items()}
 
     gums = {k.replace("_gum_", "_"): a for k, a in teeth.items() if "_gum_" in k}
@@ -748,7 +760,7 @@ def asset_document(cut: Cut, wheel_name: str, fapu0: Fapu0, extras: dict, eyes: 
         "gums": "gums_upper_* / gums_lower_*: a scalloped collar round each tooth's neck "
                 "(fapreview/face/gums.py), moving with its arch; shape and colour chosen by eye",
         "tongue": "tongue_*: generated by fapreview/face/tongue.py inside the lower arch (its width the "
-                  "space between the lower teeth, its top 2.5 mm below the lower incisors' edges); moves "
+                  "space between the lower teeth, its top 4 mm below the lower incisors' edges, so that it lies behind them in a mouth opened a little); moves "
                   "with the jaw and with FAPs 43-47; shape and colour chosen by eye, not measured",
         "unsupported": {"9.8-9.11": "the teeth are two generated rigid arches "
                         "without feature points",

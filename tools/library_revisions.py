@@ -78,6 +78,8 @@ def cheek_caps(rig) -> dict[int, int]:
     for fap, fp, side in ((41, "5.3", "left"), (42, "5.4", "right")):
         p = head.point(fp)
         arc = contact_arc(head, f"lid_margin_{side}", -1.0)
+        if arc is None:
+            continue
         lid = float(arc_height(head, arc, p[[0]])[0])
         out[fap] = int(CHEEK_SHARE * (lid - p[1]) / head.fapu0.unit(fap))
     return out

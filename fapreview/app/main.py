@@ -11,16 +11,19 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from PySide6.QtWidgets import QApplication
 
     from ..core.lexicon import Lexicon
     from ..core.library import Library
     from .adapters.render import RenderAdapter
     from .adapters.store import StoreAdapter
+    from .model.ports import EnginePort, StorePort
     from .widgets.errors import ErrorChannel
     from .widgets.window import MainWindow
 
@@ -71,7 +74,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     from .widgets.errors import ErrorChannel
 
-    app = QApplication.instance() or QApplication([sys.argv[0]])
+    existing = QApplication.instance()
+    app = existing if isinstance(existing, QApplication) else QApplication([sys.argv[0]])
     app.setApplicationName("fapreview")
     errors = ErrorChannel()
     errors.install_hooks()
@@ -145,13 +149,24 @@ def _make_window(args: argparse.Namespace, data: tuple[Lexicon, Library],
     with errors.reporting():  # one read of the review, as this reviewer, and of its library
         controller.set_store(store)
     window = MainWindow(controller, render, errors, open_store=StoreAdapter.open,
-                        is_server=StoreAdapter.is_server)
+                        is_server=StoreAdapter.is_server, engines=_engines(args.mesh))
     window.show()
     if server:
         window.open_database(target)  # "connecting to ..."; the reviewer is its role by default
     elif not reviewer and store is not None and not args.screenshot:
         window.choose_reviewer()
     return window
+
+
+def _engines(mesh: str | None) -> Callable[[StorePort], EnginePort]:
+    """The export dialog's glTF, ARKit and FACS files over the open store, with the app's head."""
+    def over(store: StorePort) -> EnginePort:
+        from typing import cast
+
+        from .adapters.engines import EngineAdapter
+
+        return EngineAdapter.over(cast("StoreAdapter", store), mesh)  # the app's only store port
+    return over
 
 
 def _schedule(args: argparse.Namespace, app: QApplication, window: MainWindow,
@@ -238,14 +253,14 @@ def _correct_the_jaw(window: MainWindow) -> None:
     window.editor.side.setChecked(True)
 
 
-def wait_settled(window: MainWindow, then: object, interval_ms: int = 100) -> None:
+def wait_settled(window: MainWindow, then: Callable[[], object], interval_ms: int = 100) -> None:
     """Call ``then`` once every face on screen (and the player's frames) is rendered."""
     from PySide6.QtCore import QTimer
 
     def poll() -> None:
         player = window.playback.player
         if window.settled() and (not player.active or player.all_ready):
-            QTimer.singleShot(200, then)  # type: ignore[arg-type]
+            QTimer.singleShot(200, then)
         else:
             QTimer.singleShot(interval_ms, poll)
     poll()

@@ -11,15 +11,14 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..core.errors import FapreviewError
 from ..core.faps import FAPS
 from ..review.db import default_target
 from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
-from . import db_cmds, revision_cmds
-from .blind_view import HIDDEN_TEXT, View, hidden_note, viewer
+from . import db_cmds, engine_cmds, revision_cmds
+from .blind_view import EVERYTHING, HIDDEN_TEXT, View, hidden_note, viewer
 from .db_cmds import REVIEWER_ENV, open_store, reviewer
 from .common import (add_animation_options, add_player_option, add_request_options,
                      print_range_warnings, result_from_args)
@@ -58,11 +57,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     common = _common()
     _register_review(sub, common)
     revision_cmds.register_archetypes(sub, common)  # under the core's `archetypes`, made before
-    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV")
+    p = sub.add_parser("export", parents=[common], help="write the approved profiles: .fap, JSON, CSV; "
+                                                          "glTF, ARKit, FACS")
     p.add_argument("-o", "--out", required=True, metavar="DIR",
                    help="a new or empty folder, or an earlier export (replaced as a whole)")
     add_animation_options(p)
     add_player_option(p)
+    engine_cmds.add_engine_options(p, engine_cmds.EXPORT_FORMATS)
     _policy_arg(p)
     p.set_defaults(func=cmd_export)
     db_cmds.register(sub, common)
@@ -124,14 +125,14 @@ def _as_stored(store: Store, name: str) -> str:
 
 
 def _status_text(row: CandidateRow) -> str:
-    text = row.status
+    text: str = row.status
     if row.n_samples and row.approved_samples:
         text += f" ({row.approved_samples}/{row.n_samples} samples approved)"
     return text
 
 
 def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
-    what = v.verdict or "no verdict"
+    what: str = v.verdict or "no verdict"
     if v.action == "undo":
         what = f"undo #{v.undoes} -> {what}"
     extra = f" ({v.seconds:g} s)" if v.seconds is not None else ""
@@ -153,7 +154,7 @@ def cmd_add(args: argparse.Namespace) -> int:
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
           f"{where}")
     for row in rows:
-        sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+        sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles, strict=False))
         print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")
     return 0
 
@@ -179,9 +180,9 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _show(detail: CandidateDetail, view: View = View(None, None)) -> list[str]:
+def _show(detail: CandidateDetail, view: View = EVERYTHING) -> list[str]:
     row, req, cand = detail.row, detail.request, detail.candidate
-    sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles))
+    sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles, strict=False))
     options = req.request.options.as_dict()
     lines = [
         f"candidate {row.id} ({row.key}) of request {req.id}: {row.label}, {sources}",
@@ -253,7 +254,7 @@ def cmd_undo(args: argparse.Namespace) -> int:
     with open_store(args) as store:
         name = _as_stored(store, reviewer(args))
         row = store.undo(name)
-        status = store.status(row.target) if row else None
+        status: str | None = store.status(row.target) if row else None
         if row is not None and not View.of(store, name).sees(row.target):
             status = HIDDEN_TEXT
     if row is None:
@@ -277,13 +278,19 @@ def cmd_history(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    engines = engine_cmds.export_formats(args)
     with open_store(args, readonly=True) as store:
-        report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
-                        args.apex, args.offset, args.player)
+        if engines:
+            done = engine_cmds.cmd_export_engines(args, store)
+            report, out_dir, extra = done.report, done.out_dir, list(done.engine_files)
+        else:
+            report = export(store, args.out, args.policy, args.animated, args.fps, args.onset,
+                            args.apex, args.offset, args.player)
+            out_dir, extra = report.out_dir, []
     target = "" if args.player == "generic" else f" for {args.player.capitalize()}"
     for warning in report.warnings:
         print(f"fapreview: warning: {warning}", file=sys.stderr)
     print(f"exported {report.profiles} approved profiles and {len(report.fap_files)} "
-          f"{'animated' if args.animated else 'static'} .fap files{target} to {report.out_dir} "
-          f"({report.policy} policy)")
+          f"{'animated' if args.animated else 'static'} .fap files{target} to {out_dir} "
+          f"({report.policy} policy)" + (f"; with {', '.join(engines)}: {', '.join(extra)}" if extra else ""))
     return 0

@@ -35,7 +35,7 @@ MIN_HALF_WIDTH = 20
 MIN_VALUE = 15
 
 GRETA = "Greta facelibrary.xml (isir/greta 48345c53)"
-EKMAN = "Ekman and Friesen's EMFACS prototype (METHOD.md 6)"
+EKMAN = "Ekman and Friesen's EMFACS prototype (docs/method.md 6)"
 MPEG4 = "the MPEG-4 standard's description of the expression (mpeg4.md 1.1)"
 
 #: (archetype, index, action units with intensities, where the combination comes from, note)
@@ -130,10 +130,12 @@ def ranges_from_values(values: Mapping[int, float]) -> dict[int, tuple[int, int]
 
 
 def authored_profile(archetype: str, index: int, aus: Mapping[str, float], combination: str,
-                     note: str) -> Profile:
+                     note: str, revised: bool = True) -> Profile:
+    """The library's profile of one recipe (``revised=False``: as summed, before the revision that
+    keeps it within what a face can do; what an action-unit fit must give back exactly)."""
     name = f"{archetype}-{index}"
     summed = fap_values(aus)
-    revision = revisions().get(name)
+    revision = revisions().get(name) if revised else None
     scale = revision["scale"] if revision else {}
     values = {f: v * scale.get(f, 1.0) for f, v in summed.items()}
     provenance: dict[str, Any] = {

@@ -53,7 +53,8 @@ def brow_strips(head: Head) -> BrowStrips | None:
     chains = (brow_points("left"), brow_points("right"))
     if not all(fp in head.points for chain in chains for fp in chain):
         return None
-    pts, lifts, cols, faces = [], [], [], []
+    pts: list[np.ndarray] = []
+    lifts, cols, faces = [], [], []
     for chain in chains:
         p, lift, col = _strip(np.array([head.point(fp) for fp in chain]))
         faces.append(_grid(sum(len(x) for x in pts), chain == brow_points("right")))

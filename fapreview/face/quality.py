@@ -190,7 +190,7 @@ def _in_head_frame(pose: Pose) -> Pose:
                    eye_transforms={k: inv @ t for k, t in pose.eye_transforms.items()})
 
 
-def check_values(rig: Rig, values: Mapping[int, int], limit: bool | str = True) -> tuple[Fault, ...]:
+def check_values(rig: Rig, values: Mapping[int, int], limit: bool = True) -> tuple[Fault, ...]:
     """The faults of the pose of ``values`` (``limit`` as :func:`~fapreview.face.pose.deform`)."""
     return check_pose(rig, deform(rig, values, warn=False, limit=limit))
 

@@ -27,28 +27,24 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.values import FapValues, as_dict, check_values
 from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
-from .brows import brow_strips, strip_vertices
-from .eyeshade import lid_shadow
-from .featurepoints import brow_points
-from .mouthlight import teeth_light
 from .heatmap import difference, heat_colors
-from .mesh import Head, load_head, vertex_normals
-from .pose import TEETH_SHOW_GAP, Pose, deform
+from .mesh import Head, load_head
 from .drawn import Drawing, draw
+from .pose import Pose, deform
+from .scene import (AMBIENT, BACKGROUND, FOV_DEGREES, LIGHTS, MATERIALS, ZFAR, ZNEAR, Part, camera_pose,
+                    eyes_part, join, mouth_parts_shown, rigid_parts, skin_part, tongue_part)
 from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
 View = Literal["front", "three-quarter"]
 Mode = Literal["expression", "pair", "heatmap", "difference"]
 VIEWS: tuple[str, ...] = ("front", "three-quarter")
-#: Vertical field of view of the camera: narrow, like a portrait lens, so the face is not distorted.
-FOV_DEGREES = 16.5
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap", "difference")
-BACKGROUND = (0.86, 0.87, 0.89)
 MAX_SIZE = 2048
 #: OpenGL's GL_LINEAR (texture filter), named here so that no other module needs OpenGL's constants.
 GL_LINEAR = 0x2601
@@ -132,27 +128,7 @@ def to_png(image: np.ndarray, compress_level: int = 1) -> bytes:
 
 
 # --------------------------------------------------------------------------------------- scene
-def camera_pose(head: Head, view: str) -> np.ndarray:
-    """Camera-to-world matrix: looking at the face's centre, from the front or 35 degrees to the
-    face's left (three-quarter)."""
-    middle = brow_points("left")[1]
-    top = head.point(middle)[1] if middle in head.points else head.point("3.1")[1] + 0.02
-    bottom = head.point("2.1")[1] if "2.1" in head.points else head.point("2.2")[1] - 0.04
-    target = np.array([0.0, (top + bottom) / 2 + 0.005, head.point("3.5")[2] - 0.03])
-    dist = 0.78
-    yaw = 0.0 if view == "front" else math.radians(35)
-    eye = target + dist * np.array([math.sin(yaw), 0.03, math.cos(yaw)])
-    fwd = target - eye
-    fwd /= np.linalg.norm(fwd)
-    right = np.cross(fwd, [0.0, 1.0, 0.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, fwd)
-    pose = np.eye(4)
-    pose[:3, 0], pose[:3, 1], pose[:3, 2], pose[:3, 3] = right, up, -fwd, eye
-    return pose
-
-
-def _light_pose(direction: np.ndarray) -> np.ndarray:
+def _light_pose(direction: ArrayLike) -> np.ndarray:
     """A directional light shining along ``direction`` (pyrender lights shine along their -z)."""
     z = -np.asarray(direction, float)
     z /= np.linalg.norm(z)
@@ -172,7 +148,8 @@ class _BareRender:
 class _Scene:
     """One head's pyrender scene, owned by the render thread: skin and eyes are re-made per frame
     (new vertex buffers), the teeth (if the head has them) are fixed meshes moved by their node
-    poses, camera and lights are fixed."""
+    poses, camera and lights are fixed. What is drawn comes from :mod:`.scene`, which the glTF
+    export reads too."""
 
     def __init__(self, pyrender, head: Head) -> None:
         from PIL import Image
@@ -180,64 +157,45 @@ class _Scene:
         self.pr = pyrender
         self.head = head
         self.rig = build_rig(head)
-        self.scene = pyrender.Scene(bg_color=[*BACKGROUND, 1.0], ambient_light=[0.18, 0.17, 0.17])
-        self.skin_material = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62)
-        self.eye_material = None
+        self.scene = pyrender.Scene(bg_color=[*BACKGROUND, 1.0], ambient_light=list(AMBIENT))
+        self.skin_material = self._material("skin")
         if head.eye_texture is not None:
             tex = pyrender.Texture(source=np.asarray(Image.open(head.eye_texture).convert("RGB")),
                                    source_channels="RGB")
-            self.eye_material = pyrender.MetallicRoughnessMaterial(
-                baseColorTexture=tex, metallicFactor=0.0, roughnessFactor=0.25)
+            self.eye_material = self._material("eyes", baseColorTexture=tex)
         else:
-            self.eye_material = pyrender.MetallicRoughnessMaterial(
-                baseColorFactor=[0.9, 0.9, 0.88, 1.0], metallicFactor=0.0, roughnessFactor=0.3)
-        # key light from above the face's right-front (shadows of brows, lids, nasolabial folds),
-        # a weaker fill from the other side, and a little light from below for the lips
-        self.scene.add(pyrender.DirectionalLight(color=[1.0, 0.97, 0.92], intensity=3.4),
-                       pose=_light_pose([0.45, -0.55, -0.70]))
-        self.scene.add(pyrender.DirectionalLight(color=[0.85, 0.9, 1.0], intensity=1.3),
-                       pose=_light_pose([-0.6, -0.1, -0.8]))
-        self.scene.add(pyrender.DirectionalLight(color=[1.0, 1.0, 1.0], intensity=0.5),
-                       pose=_light_pose([0.0, 0.6, -0.8]))
-        self.camera = pyrender.PerspectiveCamera(yfov=math.radians(FOV_DEGREES), znear=0.2, zfar=2.0)
+            self.eye_material = self._material("eyes_plain")
+        for color, intensity, direction in LIGHTS:
+            self.scene.add(pyrender.DirectionalLight(color=list(color), intensity=intensity),
+                           pose=_light_pose(direction))
+        self.camera = pyrender.PerspectiveCamera(yfov=math.radians(FOV_DEGREES), znear=ZNEAR, zfar=ZFAR)
         self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
         self.nodes: list = []
-        # the teeth are rigid; each frame they are made again with the light the lips let in
-        # (``mouthlight.py``), one node per arch (teeth and gums move with it)
-        self.teeth_material = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.75)
-        self.gum_material = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.5)
+        # the teeth and gums (one node per arch) are made again each frame: their light comes
+        # through the lips' opening (``mouthlight.py``, in ``scene.rigid_parts``)
         self.teeth_nodes: dict = {}
         self.neutral = deform(self.rig, {}, warn=False)
 
-    def _rigid(self, part, material, light: np.ndarray | None = None):
-        colors = part.colors
-        if light is not None:
-            colors = part.colors.copy()
-            colors[:, :3] = np.round(colors[:, :3] * light[:, None]).astype(np.uint8)
-        return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
-                                 color_0=colors, indices=part.faces, material=material)
+    def _material(self, name: str, **extra):
+        m = MATERIALS[name]
+        return self.pr.MetallicRoughnessMaterial(baseColorFactor=list(m.base_color), metallicFactor=0.0,
+                                                 roughnessFactor=m.roughness, **extra)
 
     def _teeth(self, pose: Pose, show: bool, lit: bool = False) -> None:
-        """Each arch (and its gums) as a node at its pose's transform, as bright as the lips'
-        opening lets it be (``lit``: fully, for the benchmark's static scene)."""
+        """Each arch and its gums as a node, where the pose put them and as bright as the lips'
+        opening lets them be (``lit``: fully, for the benchmark's static scene)."""
         for node in self.teeth_nodes.values():
             self.scene.remove_node(node)
         self.teeth_nodes = {}
         if not show:
             return
-        head = self.head
-        for name, arch in head.teeth.items():
-            if name not in pose.teeth:
-                continue
-            parts = [(arch, self.teeth_material)]
-            if name in head.gums:
-                parts.append((head.gums[name], self.gum_material))
-            prims = [self._rigid(p, m, None if lit else teeth_light(head, pose.skin, p.vertices[:, 0]))
-                     for p, m in parts]
-            self.teeth_nodes[name] = self.scene.add(self.pr.Mesh(prims), pose=pose.teeth[name])
+        by_arch: dict[str, list] = {}
+        for part in rigid_parts(self.head, pose, lit=lit):
+            arch = part.name.split("_", 1)[1]
+            if arch in pose.teeth:
+                by_arch.setdefault(arch, []).append(self._primitive(part, self._material(part.material), False))
+        for arch, prims in by_arch.items():
+            self.teeth_nodes[arch] = self.scene.add(self.pr.Mesh(prims))
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
         """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
@@ -250,70 +208,29 @@ class _Scene:
         head = self.head
         material = self.skin_material
         if shading is not None:
-            material = pr.MetallicRoughnessMaterial(
-                baseColorFactor=[1.0, 1.0, 1.0, 1.0], metallicFactor=0.0, roughnessFactor=0.62,
-                baseColorTexture=pr.Texture(source=shading, source_channels="RGB", sampler=pr.Sampler(
-                    magFilter=GL_LINEAR, minFilter=GL_LINEAR)))  # no mipmaps: cheaper on llvmpipe
-        # Through the hairline slit that the closed lips of a mesh leave, teeth would show as a
-        # white line where the dark cavity shows; so the teeth are drawn only once the lips part
-        show = pose.mouth_open > TEETH_SHOW_GAP
-        v, n, c, f, uv = self._soft_parts(pose, head.colors if colors is None else colors, show)
-        skin = pr.Primitive(positions=v, normals=n, color_0=c, texcoord_0=uv if shading is not None else None,
-                            indices=f, material=material)
+            material = self._material("skin", baseColorTexture=pr.Texture(
+                source=shading, source_channels="RGB",
+                sampler=pr.Sampler(magFilter=GL_LINEAR, minFilter=GL_LINEAR)))  # no mipmaps: cheaper on llvmpipe
+        show = mouth_parts_shown(pose)
+        soft = [skin_part(head, pose, colors)]
+        tongue = tongue_part(head, pose) if show else None
+        if tongue is not None:
+            soft.append(tongue)
+        skin = self._primitive(join("skin", soft), material, with_uv=shading is not None)
         self.nodes.append(self.scene.add(pr.Mesh([skin])))
-        if head.eyes:
-            self.nodes.append(self.scene.add(pr.Mesh([self._eyes(pose)])))
+        eyes = eyes_part(head, pose)
+        if eyes is not None:
+            self.nodes.append(self.scene.add(pr.Mesh([self._primitive(eyes, self.eye_material, with_uv=True)])))
         self._teeth(pose, show)
 
-    def _soft_parts(self, pose: Pose, colors: np.ndarray, tongue_shown: bool) -> tuple[np.ndarray, ...]:
-        """Positions, normals, colours, triangles and texture coordinates of the skin with the
-        brow strips (``brows.py``, riding on the posed skin) and the tongue appended."""
-        head = self.head
-        uv_skin = wrinkle_maps(head).uv
-        parts = [(pose.skin, pose.normals, colors, head.faces, uv_skin)]
-        strips = brow_strips(head)
-        if strips is not None:
-            sv = strip_vertices(strips, head.faces, pose.skin, pose.normals)
-            parts.append((sv, vertex_normals(sv, strips.faces), strips.colors, strips.faces,
-                          uv_skin[head.faces[strips.tri, 0]]))
-        if tongue_shown and head.tongue is not None and pose.tongue is not None:
-            t = head.tongue
-            parts.append((pose.tongue, vertex_normals(pose.tongue, t.faces), t.colors, t.faces,
-                          np.zeros((len(t.vertices), 2), np.float32)))  # a white corner of the wrinkles
-        return _concatenate(parts)
-
-    def _eyes(self, pose: Pose):
-        """Both eyeballs as one primitive."""
-        parts = []
-        for side, eye in self.head.eyes.items():
-            verts = pose.eyes[side]
-            normals = verts - _eye_centre(verts)
-            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
-            uv = eye.uv if eye.uv is not None else np.zeros((len(verts), 2))
-            shade = np.round(255 * lid_shadow(self.head, pose.skin, side, verts)).astype(np.uint8)
-            colors = np.c_[shade, shade, shade, np.full(len(verts), 255, np.uint8)]
-            parts.append((verts, normals, colors, eye.faces, uv))
-        v, n, c, f, uv = _concatenate(parts)
-        return self.pr.Primitive(positions=v, normals=n, color_0=c, texcoord_0=uv, indices=f,
-                                 material=self.eye_material)
+    def _primitive(self, part: Part, material, with_uv: bool):
+        uv = part.uv.astype(np.float32) if with_uv and part.uv is not None else None
+        return self.pr.Primitive(positions=part.positions.astype(np.float32),
+                                 normals=part.normals.astype(np.float32), color_0=part.colors,
+                                 texcoord_0=uv, indices=part.faces.astype(np.int32), material=material)
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
-
-
-def _concatenate(parts) -> tuple[np.ndarray, ...]:
-    """(positions, normals, colours or None, triangles, uv) of several meshes as one."""
-    offsets = np.cumsum([0] + [len(p[0]) for p in parts[:-1]])
-    v = np.vstack([p[0] for p in parts]).astype(np.float32)
-    n = np.vstack([p[1] for p in parts]).astype(np.float32)
-    c = None if parts[0][2] is None else np.vstack([p[2] for p in parts])
-    f = np.vstack([p[3] + o for p, o in zip(parts, offsets)]).astype(np.int32)
-    uv = np.vstack([p[4] for p in parts]).astype(np.float32)
-    return v, n, c, f, uv
-
-
-def _eye_centre(verts: np.ndarray) -> np.ndarray:
-    return (verts.max(0) + verts.min(0)) / 2
 
 
 # -------------------------------------------------------------------------------------- service
@@ -380,7 +297,7 @@ class RenderService:
         try:
             pr = pyrender_module()
             renderer = make_offscreen(512)
-        except Exception as err:  # noqa: BLE001 - handed to the caller's thread
+        except Exception as err:  # handed to the caller's thread
             self._ready.set_exception(err if isinstance(err, RenderBackendError) else RenderBackendError(
                 f"cannot make an OpenGL context with {self.backend} ({err})"))
             return
@@ -405,7 +322,7 @@ class RenderService:
                 fut.set_result(self._bare(pr, renderer, scenes, request))
             else:
                 fut.set_result(self._render_one(pr, renderer, scenes, request))
-        except BaseException as err:  # noqa: BLE001 - the caller gets it
+        except BaseException as err:  # the caller gets it
             fut.set_exception(err)
 
     def _scene(self, pr, scenes: dict, mesh_dir: str | None) -> _Scene:
@@ -449,7 +366,7 @@ class RenderService:
 
         # the wrinkles shade the expression's own skin: a heat map colours it instead
         shaded = req.wrinkles and req.mode in ("expression", "pair")
-        shading = shade(wrinkle_maps(sc.head), pose.drawn) if shaded else None
+        shading = shade(wrinkle_maps(sc.head), drawing.values) if shaded else None
         if req.mode == "expression":
             image = paint(pose, shading=shading)
         elif req.mode == "pair":

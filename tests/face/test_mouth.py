@@ -28,6 +28,7 @@ def turn_at_middle(head, skin, key, sign):
     """The angle (degrees, front view) between the two segments of a contact arc that meet at its
     middle vertex: 0 for a straight lip, large for a V."""
     arc = contact_arc(head, key, sign)
+    assert arc is not None
     k = int(np.argmin(np.abs(head.vertices[arc, 0])))
     a, m, b = skin[arc[k - 1], :2], skin[arc[k], :2], skin[arc[k + 1], :2]
     u, w = m - a, b - m
@@ -166,6 +167,7 @@ def slit_mask(head, pose, size):
     from face_helpers import project
 
     up = contact_arc(head, "lip_contact", 1.0)
+    assert up is not None
     cols = np.array([project(head, p, "front", size)[0] for p in pose.skin[up]])
     order = np.argsort(cols)
     x_of_col = np.interp(np.arange(size), cols[order], head.vertices[up[order], 0])
