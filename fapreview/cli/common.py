@@ -12,6 +12,7 @@ from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Resu
 from ..core.lexicon import Lexicon, load_lexicon
 from ..core.library import Library, load_library
 from ..core.players import PLAYERS, TARGETS
+from ..core.sampling import PAIR_DRAWS
 from ..core.values import range_warnings
 
 #: The flags that give each remedy a core error names (``FapreviewError.remedies``): the core's
@@ -66,6 +67,9 @@ def add_request_options(p: argparse.ArgumentParser, term_required: bool = False)
                    help="rule 2 length factor (1; the paper's garbled '1/3' is 0.3333)")
     p.add_argument("--sigma-divisor", type=float, default=6.0,
                    help="sigma = range length / divisor (6)")
+    p.add_argument("--pair-draws", choices=PAIR_DRAWS, default="paired",
+                   help="a left/right pair of FAPs in a sample: paired (default: one z-score for "
+                        "both sides, each in its own range) or independent (each side alone)")
     p.add_argument("--clamp", action="store_true",
                    help="clamp t to [0, 1] when the pair's arc does not hold the point")
     p.add_argument("--literal", action="store_true",
@@ -98,7 +102,7 @@ def _floats(text: str, what: str, n: int = 2) -> tuple[float, ...]:
 
 def options_from_args(args: argparse.Namespace) -> Options:
     values = dict(samples=args.samples, seed=args.seed, sigma_divisor=args.sigma_divisor,
-                  clamp=args.clamp)
+                  clamp=args.clamp, pair_draws=getattr(args, "pair_draws", "paired"))
     if args.literal:
         return Options.literal(**values)
     return Options(weights=args.weights, activation=args.activation, angle=args.angle,

@@ -17,9 +17,11 @@ from .lexicon import Entry, Lexicon, check_term
 from .library import Library
 from .profile import Profile, Range
 from .rules import Factors, TraceEntry
-from .sampling import DEFAULT_SIGMA_DIVISOR, sample_seed, sample_values
+from .sampling import (DEFAULT_SIGMA_DIVISOR, STORED_WITHOUT_CHOICE, check_pair_draws, sample_seed,
+                       sample_values)
 
 Weights = Literal["proximity", "as-printed"]
+PairDraws = Literal["paired", "independent"]
 Activation = Literal["shifted", "signed", "magnitude"]
 WEIGHTS: tuple[str, ...] = ("proximity", "as-printed")
 ACTIVATIONS: tuple[str, ...] = ("shifted", "signed", "magnitude")
@@ -58,6 +60,8 @@ class Options:
     samples: int = 4
     seed: int = 0
     sigma_divisor: float = DEFAULT_SIGMA_DIVISOR
+    #: A left/right pair drawn once for both sides, or each side alone (core/sampling.py).
+    pair_draws: PairDraws = "paired"
 
     def __post_init__(self) -> None:
         if self.weights not in WEIGHTS:
@@ -75,6 +79,7 @@ class Options:
             raise RuleError(f"samples per candidate must be 0-1000, got {brief(self.samples)}")
         sample_seed(self.seed, 0, 0)  # validates the seed
         _real_in(self.sigma_divisor, "sigma divisor", *SIGMA_DIVISORS)
+        check_pair_draws(self.pair_draws)
 
     @classmethod
     def literal(cls, **overrides: Any) -> Options:
@@ -83,7 +88,19 @@ class Options:
         return cls(**{**base, **overrides})
 
     def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """Every option; ``pair_draws`` only when it is not what its absence means (each side
+        drawn alone, :meth:`stored`), so that what an older fapreview stored writes out again
+        byte for byte, and a request of today's default says ``paired``."""
+        out = asdict(self)
+        if out["pair_draws"] == STORED_WITHOUT_CHOICE:
+            del out["pair_draws"]
+        return out
+
+    @classmethod
+    def stored(cls, raw: Mapping[str, Any]) -> Options:
+        """Options as a request stored them: one stored before the pair draws were a choice drew
+        each side of a pair alone, and reads so (``independent``), not as today's default."""
+        return cls(**{"pair_draws": STORED_WITHOUT_CHOICE, **raw})
 
 
 class RequestLabel(NamedTuple):
@@ -224,7 +241,8 @@ def _with_samples(candidate: Candidate, m: int, options: Options) -> Candidate:
     samples = []
     for k in range(options.samples):
         seed = sample_seed(options.seed, m, k)
-        samples.append(Sample(seed, sample_values(candidate.profile, seed, options.sigma_divisor)))
+        samples.append(Sample(seed, sample_values(candidate.profile, seed, options.sigma_divisor,
+                                                  options.pair_draws)))
     return replace(candidate, samples=tuple(samples))
 
 

@@ -163,7 +163,7 @@ def candidate_from_dict(raw: Mapping[str, Any], origin: str = "<json>") -> Candi
 
 def request_from_dict(raw: Mapping[str, Any], origin: str = "<json>") -> Request:
     try:
-        opts = Options(**(raw.get("options") or {}))
+        opts = Options.stored(raw.get("options") or {})
         pair = tuple(raw["pair"]) if raw.get("pair") else None
         return Request(raw.get("term"), raw.get("activation"), raw.get("evaluation"),
                        pair, opts)

@@ -20,7 +20,7 @@ from .generate import Options, Sample
 from .library import CORRECTED, Library, profile_to_dict, wheel_archetype
 from .profile import Profile, Range, fap_key
 from .rules import TraceEntry
-from .sampling import sample_seed, sample_values
+from .sampling import DEFAULT_PAIR_DRAWS, sample_seed, sample_values
 
 #: The rule a corrected FAP's trace names, so that the FAP table says an expert set it.
 CORRECTION_RULE = "correction"
@@ -44,13 +44,18 @@ def draw_options(samples: int, seed: int | None, sigma_divisor: float) -> tuple[
     return opts.samples, opts.seed, float(opts.sigma_divisor)
 
 
+#: How a revision's fresh samples draw a left/right pair (recorded in its provenance).
+REVISION_PAIR_DRAWS = DEFAULT_PAIR_DRAWS
+
+
 def fresh_samples(profile: Profile, samples: int, seed: int, sigma_divisor: float,
                   edited: Mapping[int, int] | None = None,
                   edited_seed: int = 0) -> tuple[Sample, ...]:
     """The revision's samples: the sample on screen as the expert edited it first (when values
     were edited; it keeps the seed of the sample it was), then ``samples`` Gaussian draws of the
-    corrected ranges, sample k from ``sample_seed(seed, 0, k)``."""
-    drawn = tuple(Sample(s, sample_values(profile, s, sigma_divisor))
+    corrected ranges, sample k from ``sample_seed(seed, 0, k)``, a left/right pair drawn as
+    :data:`REVISION_PAIR_DRAWS`."""
+    drawn = tuple(Sample(s, sample_values(profile, s, sigma_divisor, REVISION_PAIR_DRAWS))
                   for s in (sample_seed(seed, 0, k) for k in range(samples)))
     if edited is None:
         return drawn

@@ -23,6 +23,7 @@ from .errors import FapreviewError, brief
 from .generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request
 from .jsonio import request_from_dict, values_from_dict
 from .profile import Profile, check_range, fap_key
+from .sampling import PAIR_DRAWS, STORED_WITHOUT_CHOICE
 from .values import beyond_bound, whole
 
 T = TypeVar("T")
@@ -76,7 +77,7 @@ def _options(raw: Any) -> Options:
     unknown = sorted(set(raw) - set(Options.__dataclass_fields__))
     if unknown:
         raise StoredShapeError(f"the options hold {brief(unknown[0])}, which no fapreview wrote")
-    base = Options().as_dict()
+    base = {**Options().as_dict(), "pair_draws": STORED_WITHOUT_CHOICE}
     given = {**base, **raw}
     clamp = given["clamp"]
     if not isinstance(clamp, bool):
@@ -87,7 +88,8 @@ def _options(raw: Any) -> Options:
         angle=_choice(given["angle"], ANGLES, "angle"),
         length_factor=_real(given["length_factor"], "the length factor"), clamp=clamp,
         samples=_integer(given["samples"], "samples"), seed=_integer(given["seed"], "the seed"),
-        sigma_divisor=_real(given["sigma_divisor"], "the sigma divisor"))
+        sigma_divisor=_real(given["sigma_divisor"], "the sigma divisor"),
+        pair_draws=_choice(given["pair_draws"], PAIR_DRAWS, "pair draws"))
 
 
 def _request(raw: Mapping[str, Any]) -> Request:

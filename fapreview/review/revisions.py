@@ -20,7 +20,8 @@ from ..core.correction import Correction
 from ..core.datafile import dumps
 from ..core.jsonio import trace_to_dict
 from ..core.profile import ranges_to_dict
-from ..core.revision import changes_from_list, changes_to_list, fresh_samples, revision_trace
+from ..core.revision import (REVISION_PAIR_DRAWS, changes_from_list, changes_to_list, fresh_samples,
+                             revision_trace)
 from .engine.base import Tx
 from .errors import StoreError, UnknownTargetError
 from .policy import parse_policy
@@ -95,7 +96,7 @@ def _row(tx: Tx, parent: Any, parent_id: int, sample: SampleRow | None, correcti
         "reviewer": name, "at": created, "reason": correction.reason,
         # the machine form (12/0), as rows stored before people's numbering hold it
         "edited_sample": None if revised.sample is None or sample is None else sample.target.key,
-        "seed": seed, "sigma_divisor": sigma,
+        "seed": seed, "sigma_divisor": sigma, "pair_draws": REVISION_PAIR_DRAWS,
     }
     return (parent_id, _root(tx, parent_id), None if sample is None else sample.id, created,
             correction.reason, dumps(correction.as_dict(), None),

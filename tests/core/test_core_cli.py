@@ -105,3 +105,17 @@ def test_lexicon_and_archetypes_listings():
 def test_reproduce_table2():
     out = run("reproduce", "table2").stdout
     assert "default:" in out and "literal:" in out and "Table 2" in out
+
+
+def test_generate_draws_a_pair_once_unless_told_otherwise():
+    # depressed's candidates ask the inner brows 31/32 alike: drawn alike by default
+    paired = json.loads(run("generate", "depressed", "--samples", "6", "--json").stdout)
+    assert paired["request"]["options"]["pair_draws"] == "paired"
+    alike = [(s["values"]["31"], s["values"]["32"]) for c in paired["candidates"]
+             for s in c["samples"] if c["faps"]["31"] == c["faps"]["32"]]
+    assert alike and all(a == b for a, b in alike)
+    alone = json.loads(run("generate", "depressed", "--samples", "6", "--json",
+                           "--pair-draws", "independent").stdout)
+    assert "pair_draws" not in alone["request"]["options"]  # what its absence means
+    assert any(s["values"]["31"] != s["values"]["32"] for c in alone["candidates"]
+               for s in c["samples"])

@@ -46,3 +46,62 @@ def test_each_sample_has_its_own_recorded_seed(lexicon, library):
     for k, s in enumerate(c.samples):
         assert s.seed == sample_seed(11, 1, k)
         assert sample_values(c.profile, s.seed) == s.values
+
+
+# --- left/right pairs (#19): one draw per pair by default, independent draws as an option -------
+
+PAIRED = Profile.create("paired", {31: (100, 500), 32: (100, 500), 53: (0, 200), 54: (-100, 300),
+                                   3: (0, 400)})
+
+
+def test_a_pair_asked_alike_is_drawn_alike_by_default():
+    for seed in range(200):
+        v = sample_values(PAIRED, seed)
+        assert v[31] == v[32]
+
+
+def test_a_pair_shares_its_z_score_each_side_in_its_own_range():
+    for seed in range(200):
+        v = sample_values(PAIRED, seed)
+        z53, z54 = (v[53] - 100) / (200 / 6), (v[54] - 100) / (400 / 6)
+        assert z53 == pytest.approx(z54, abs=0.5 / (200 / 6) + 0.5 / (400 / 6))
+        assert 0 <= v[53] <= 200 and -100 <= v[54] <= 300
+
+
+def test_the_first_side_and_the_unpaired_faps_draw_as_before():
+    for seed in range(50):
+        paired, independent = sample_values(PAIRED, seed), \
+            sample_values(PAIRED, seed, pair_draws="independent")
+        assert paired[3] == independent[3] and paired[31] == independent[31]
+
+
+def test_independent_draws_are_kept_as_an_option():
+    draws = [sample_values(PAIRED, s, pair_draws="independent") for s in range(200)]
+    assert sum(v[31] != v[32] for v in draws) > 150
+    with pytest.raises(RuleError, match="pair draws"):
+        sample_values(PAIRED, 0, pair_draws="both")
+
+
+def test_a_fixed_side_leaves_the_other_side_its_own_draw():
+    one = Profile.create("one", {31: (200, 200), 32: (100, 500)})
+    values = {sample_values(one, s)[32] for s in range(50)}
+    assert len(values) > 10
+
+
+def test_the_request_records_its_pair_draws_and_old_requests_read_as_independent(lexicon, library):
+    from fapreview.core.jsonio import request_from_dict
+    from fapreview.core.stored import read_request
+    assert Options().pair_draws == "paired"
+    new = Request(term="worried", options=Options(samples=3, pair_draws="independent"))
+    assert request_from_dict(new.as_dict()).options.pair_draws == "independent"
+    assert request_from_dict(Request(term="worried").as_dict()).options.pair_draws == "paired"
+    old = Request(term="worried").as_dict()
+    del old["options"]["pair_draws"]
+    assert request_from_dict(old).options.pair_draws == "independent"
+    assert read_request(old, "request 1")[0].options.pair_draws == "independent"
+    beyond = {**old, "options": {**old["options"], "length_factor": 20.0}}
+    assert read_request(beyond, "request 2")[0].options.pair_draws == "independent"
+    result = generate(new, lexicon, library)
+    for c in result.candidates:
+        for s in c.samples:
+            assert dict(s.values) == dict(sample_values(c.profile, s.seed, pair_draws="independent"))

@@ -44,7 +44,11 @@ def test_a_stored_request_of_the_right_shape_always_reads(lf, a, e, samples, sig
         today_ok = False
     assert bool(notes) != today_ok
     assert all(n.startswith(f"request 7 is {OUTSIDE}: ") for n in notes)
-    assert request.as_dict() == {**raw, "options": {**Options().as_dict(), **raw["options"]}}
+    # stored without the pair draws' choice: each side of a pair drawn alone, as it was, and
+    # written out again without it
+    assert request.options.pair_draws == "independent"
+    assert request.as_dict() == {**raw, "options": {**Options(pair_draws="independent").as_dict(),
+                                                    **raw["options"]}}
 
 
 def test_a_length_factor_of_twenty_reads_with_todays_refusal_as_a_note() -> None:

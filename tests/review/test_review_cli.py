@@ -90,3 +90,16 @@ def test_default_db_path(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Non
     monkeypatch.delenv("FAPREVIEW_DB")
     checkout = Path(__file__).resolve().parents[2]
     assert default_db_path() == checkout / "db" / DEFAULT_NAME
+
+
+def test_review_add_records_the_pair_draws(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from fapreview.review.store import Store
+    db = str(tmp_path / "r.sqlite3")
+    assert run(capsys, "review", "add", "depressed", "--samples", "2", "--db", db,
+               "--reviewer", "anna")[0] == 0
+    assert run(capsys, "review", "add", "depressed", "--samples", "2", "--db", db,
+               "--reviewer", "anna", "--pair-draws", "independent")[0] == 0
+    with Store.open(db, readonly=True) as store:
+        draws = [store.result(rid).request.options.pair_draws for rid in (1, 2)]
+    assert draws == ["paired", "independent"]
+    assert "pair_draws=paired" in run(capsys, "review", "show", "1", "--db", db)[1]

@@ -16,7 +16,7 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout
 
 from ...core.errors import FapreviewError, RuleError
 from ...core.generate import ACTIVATIONS, WEIGHTS, Options, Request
-from ...core.sampling import DEFAULT_SIGMA_DIVISOR
+from ...core.sampling import DEFAULT_SIGMA_DIVISOR, PAIR_DRAWS
 from ...core.lexicon import Entry, Lexicon
 from ..model.request_choices import (Choice, PairFor, entry_label, point_choice, wheel_points,
                                      word_choice)
@@ -113,6 +113,12 @@ class RequestForm(QWidget):
         self.sigma_divisor.setValue(DEFAULT_SIGMA_DIVISOR)
         self.sigma_divisor.setToolTip("The samples' spread: sigma = range length / this; larger "
                                       "is tighter")
+        self.pair_draws = QComboBox()
+        self.pair_draws.setObjectName("pairDraws")
+        self.pair_draws.addItems(list(PAIR_DRAWS))
+        self.pair_draws.setToolTip("A left/right pair of FAPs in a sample: paired draws one "
+                                   "z-score for both sides (each in its own range), independent "
+                                   "draws each side alone")
         self.clamp = QCheckBox("to the arc's nearer end")
         self.clamp.setObjectName("clamp")
         self.clamp.setToolTip("When a named pair's arc does not hold the point, use the arc's "
@@ -126,6 +132,7 @@ class RequestForm(QWidget):
         for label, widget in (("Weights", self.weights), ("Activation", self.activation),
                               ("Length factor", self.length_factor), ("Samples", self.samples),
                               ("Sigma divisor", self.sigma_divisor),
+                              ("Pair draws", self.pair_draws),
                               ("Seed", self.seed), ("Clamp", self.clamp)):
             form.addRow(label, widget)
         box = QGroupBox("Options")
@@ -201,6 +208,7 @@ class RequestForm(QWidget):
                        length_factor=float(self.length_factor.value()),
                        samples=int(self.samples.value()), seed=int(self.seed.value()),
                        sigma_divisor=float(self.sigma_divisor.value()),
+                       pair_draws=self.pair_draws.currentText(),  # type: ignore[arg-type]
                        clamp=self.clamp.isChecked())
 
     def set_emotions(self, emotions: list[str]) -> None:
