@@ -21,7 +21,7 @@ from ..core.library import load_library
 from ..core.names import ascii_token, sample_stem
 from ..core.players import PLAYERS, filled_by_xface
 from ..core.reproduce import table2_report
-from . import engine_cmds
+from . import engine_cmds, head_notes
 from .common import (add_animation_options, add_player_option, add_request_options,
                      add_source_options, print_range_warnings, result_from_args, sources_from_args)
 
@@ -142,6 +142,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
     result = result_from_args(args)
     files = output_files(result, args) if args.out else {}
     print_range_warnings(result)
+    head_notes.warn_result(result)
     if args.json:
         print(dumps(jsonio.result_to_dict(result)), end="")
     else:

@@ -17,7 +17,7 @@ from ..review.export import export
 from ..review.policy import POLICY_HELP, STATUSES, parse_policy
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
-from . import db_cmds, engine_cmds, revision_cmds
+from . import db_cmds, engine_cmds, head_notes, revision_cmds
 from .blind_view import EVERYTHING, HIDDEN_TEXT, View, hidden_note, viewer
 from .db_cmds import REVIEWER_ENV, open_store, reviewer
 from .common import (add_animation_options, add_player_option, add_request_options,
@@ -147,6 +147,7 @@ def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
 def cmd_add(args: argparse.Namespace) -> int:
     result = result_from_args(args)  # carries the lexicon's and library's digests
     print_range_warnings(result)
+    head_notes.warn_result(result)
     with open_store(args) as store:
         request_id = store.add_result_once(result, _as_stored(store, reviewer(args)))
         rows = store.candidates(request_id=request_id)

@@ -15,10 +15,12 @@ import argparse
 from ..core.correction import Correction
 from ..core.errors import FapreviewError
 from ..core.library import load_library
-from ..core.revision import with_profiles
+from ..core.revision import draw_options, fresh_samples, with_profiles
 from ..core.sampling import DEFAULT_SIGMA_DIVISOR
 from ..review.profile_revisions import library_text, write_library
-from ..review.records import LineageRow
+from ..review.records import LineageRow, Target
+from ..review.store import Store
+from . import head_notes
 from .common import add_source_options
 from .correction_words import parse_correction
 from .db_cmds import open_store, reviewer
@@ -76,15 +78,42 @@ def _correction(args: argparse.Namespace) -> Correction:
 
 def cmd_correct(args: argparse.Namespace) -> int:
     correction = _correction(args)  # the core's checks, before the database is opened
+    count, seed, sigma = draw_options(args.samples, args.seed, args.sigma_divisor)
     with open_store(args) as store:
-        row = store.add_revision(reviewer(args), args.id, correction, samples=args.samples,
-                                 seed=args.seed, sigma_divisor=args.sigma_divisor)
+        _warn_revision(store, args.id, correction, count, seed, sigma)
+        row = store.add_revision(reviewer(args), args.id, correction, samples=count,
+                                 seed=seed, sigma_divisor=sigma)
         step = store.lineage(row.id)[-1]
     print(f"revision stored as candidate {row.id} ({row.label} · {row.key}): a revision of "
           f"candidate {step.parent_id} by {step.reviewer}, {row.n_samples} samples (seed "
           f"{step.seed}, sigma divisor {step.sigma_divisor:g})")
     print("\n".join(f"  {change}" for change in step.changes))
     return 0
+
+
+def _warn_revision(store: Store, target_text: str, correction: Correction, count: int, seed: int,
+                   sigma: float) -> None:
+    """Before the revision is stored: its samples (the same the store will draw, from the same
+    seed) that the head must reduce. A target the store refuses is left to the store's message."""
+    try:
+        target = Target.parse(target_text)
+        details = store.candidate_details([target.candidate_id])
+    except FapreviewError:
+        return
+    if not details:
+        return
+    detail = details[0]
+    sample = next((s for s in detail.samples if s.index == target.sample_index), None)
+    on_screen = None if sample is None else sample.sample.values
+    try:
+        revised = correction.revise(detail.candidate.profile, detail.candidate.profile.name, {},
+                                    on_screen)
+    except FapreviewError:
+        return
+    samples = fresh_samples(revised.profile, count, seed, sigma, revised.sample,
+                            0 if sample is None else sample.sample.seed)
+    head_notes.warn_samples(f"the revision of candidate {target.candidate_id}", samples,
+                            edited=revised.sample is not None)
 
 
 def lineage_lines(chain: list[LineageRow]) -> list[str]:
@@ -122,6 +151,12 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
             shown = ", ".join(names[:8]) + (", ..." if len(names) > 8 else "")
             raise FapreviewError(f"the library ({library.origin}) has no profile {args.profile!r}; "
                                  f"it holds {shown}")
+        try:
+            corrected = correction.revise(parent, parent.name, {}, None).profile
+        except FapreviewError:
+            corrected = None  # the store says why
+        if corrected is not None:
+            head_notes.warn_profile(f"the correction of {parent.name}", corrected)
         row = store.correct_archetype(reviewer(args), parent, correction)
     print(row.name)
     print(f"  {row.profile.provenance['source']}")

@@ -29,6 +29,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Literal
 
 import numpy as np
 
@@ -46,6 +47,9 @@ BACKOFF_STEPS = 6
 #: A FAP takes part in a fault when its zone moves the fault's skin by at least this share of its
 #: own largest weight there.
 INVOLVED = 0.1
+
+#: How a FAP's drawn value stands to its asked one (:attr:`DrawnFap.change`).
+Change = Literal["as asked", "less", "more", "filled", "not shown"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +73,24 @@ class DrawnFap:
     def share(self) -> float:
         """drawn / asked (1.0 for a FAP asked 0)."""
         return 1.0 if self.asked == 0 else self.drawn / self.asked
+
+    @property
+    def change(self) -> Change:
+        """``as asked``; ``less`` (toward 0, or past it: the head reduced it); ``more`` (a guard
+        pushed it further); ``filled`` (not asked, drawn because a neighbour was); ``not shown``
+        (this head has no part that shows it)."""
+        if not self.shown:
+            return "not shown"
+        if self.drawn == self.asked:
+            return "as asked"
+        if self.asked == 0:
+            return "filled"
+        return "more" if self.drawn * self.asked > 0 and abs(self.drawn) > abs(self.asked) else "less"
+
+    @property
+    def short(self) -> bool:
+        """Asked and drawn less than asked, or not at all: what a request must be told."""
+        return self.change in ("less", "not shown")
 
     def describe(self) -> str:
         """One line for a warning: what was asked, what is drawn and why."""
@@ -100,8 +122,13 @@ class Drawing:
 
     @property
     def reduced(self) -> tuple[DrawnFap, ...]:
-        """The FAPs drawn at another value than asked, by FAP number."""
+        """The FAPs drawn at another value than asked (less, more, filled, not shown), by FAP."""
         return tuple(d for d in self.faps.values() if d.reduced)
+
+    @property
+    def short(self) -> tuple[DrawnFap, ...]:
+        """The FAPs asked that are drawn less than asked or not at all, by FAP number."""
+        return tuple(d for d in self.faps.values() if d.short)
 
     @property
     def not_shown(self) -> dict[int, str]:
@@ -248,4 +275,4 @@ def _names(faps: set[int]) -> str:
         "FAPs " + ", ".join(str(f) for f in listed)
 
 
-__all__ = ["Drawing", "DrawnFap", "draw", "drawing", "involved_faps"]
+__all__ = ["Change", "Drawing", "DrawnFap", "draw", "drawing", "involved_faps"]

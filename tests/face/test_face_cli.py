@@ -106,3 +106,47 @@ def test_render_animate_refuses_bad_clips_before_rendering(tmp_path, capsys, arg
     assert main(["render", "depressed", "--animate", *args]) == 2
     assert message in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def _strong_joy(tmp_path):
+    import json
+
+    from fapreview.core.library import load_library
+
+    doc = load_library().to_dict()
+    joy = next(p for p in doc["profiles"] if p["id"] == "joy-0")
+    joy["faps"]["41"] = joy["faps"]["42"] = [760, 840]  # a cheek lift into the eye
+    lib = tmp_path / "lib.json"
+    lib.write_text(json.dumps(doc))
+    return lib
+
+
+def test_generate_and_review_add_say_what_the_head_will_reduce(tmp_path, capsys):
+    lib = _strong_joy(tmp_path)
+    assert main(["generate", "joy", "--samples", "2", "--library", str(lib)]) == 0
+    err = capsys.readouterr().err
+    assert "warning: candidate joy0, sample " in err
+    assert "FAP 41 (lift_l_cheek) = " in err and "is past what this head can show" in err
+    assert "(reduced in 2 of 2)" in err
+    db = str(tmp_path / "r.sqlite3")
+    assert main(["review", "add", "joy", "--samples", "1", "--library", str(lib), "--db", db,
+                 "--reviewer", "anna"]) == 0
+    assert "FAP 42 (lift_r_cheek) = " in capsys.readouterr().err
+    # the packaged library's profiles are drawn as asked: nothing to say
+    assert main(["generate", "joy", "--samples", "2"]) == 0
+    assert "past what this head can show" not in capsys.readouterr().err
+
+
+def test_corrections_say_what_the_head_will_reduce_before_they_are_stored(tmp_path, capsys):
+    db = str(tmp_path / "r.sqlite3")
+    assert main(["review", "add", "joy", "--samples", "1", "--db", db, "--reviewer", "anna"]) == 0
+    capsys.readouterr()
+    assert main(["review", "correct", "1/1", "--set", "41=760:840", "--value", "41=800",
+                 "-m", "more", "--samples", "2", "--db", db, "--reviewer", "anna"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: the revision of candidate 1, " in err
+    assert "FAP 41 (lift_l_cheek) = " in err and "(reduced in 3 of 3)" in err  # edited + 2 fresh
+    assert main(["archetypes", "correct", "joy-0", "--set", "42=760:840", "-m", "more", "--db", db,
+                 "--reviewer", "anna"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: the correction of joy-0, its range" in err and "FAP 42 (lift_r_cheek) = " in err
