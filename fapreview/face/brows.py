@@ -23,6 +23,7 @@ import numpy as np
 from .falloff import smoothstep
 from .featurepoints import brow_points
 from .mesh import Head
+from .shapes import closest_points
 
 #: Points along each brow and across it.
 ALONG, ACROSS = 30, 7
@@ -48,8 +49,6 @@ class BrowStrips:
 @functools.lru_cache(maxsize=4)
 def brow_strips(head: Head) -> BrowStrips | None:
     """The strips of a head that has all six brow points (None otherwise)."""
-    from .teeth import closest_points
-
     chains = (brow_points("left"), brow_points("right"))
     if not all(fp in head.points for chain in chains for fp in chain):
         return None

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import vertex_normals
+from .shapes import rounded_box
 
 GUM_RGB = (0.76, 0.42, 0.43)
 #: How much of the crown's height the gum covers at a tooth's middle and between teeth, for the
@@ -33,8 +34,6 @@ WIDEN, THICKEN = 1.12, 1.18
 def gum_arch(placed, upper: bool) -> dict[str, np.ndarray]:
     """``{vertices, faces, normals, colors}`` of one arch's gums from its fitted teeth (centre,
     tangent, outward normal, half-extents each, both sides)."""
-    from .teeth import rounded_box
-
     vs, fs, cs = [], [], []
     offset = 0
     for centre, tan, nrm, half in placed:

@@ -36,6 +36,7 @@ from .featurepoints import brow_points
 from .guards import VERMILION_GAP
 from .mesh import Head
 from .rig import Rig
+from .rotations import jaw_angle, rot_x
 from .zones import JAW_ROTATION
 
 #: The FAPs that move the lips' contours, the chin, the upper lids and the brows (those the gap
@@ -269,8 +270,6 @@ def _carry(rig: Rig, idx: np.ndarray, open_jaw: int) -> np.ndarray:
     head = rig.head
     if not open_jaw or rig.jaw is None or "jaw" not in head.pivots:
         return np.zeros(len(idx))
-    from .pose import jaw_angle, rot_x
-
     joint = head.pivots["jaw"]
     p = head.vertices[idx]
     theta = jaw_angle(head, open_jaw * head.fapu0.unit(JAW_ROTATION))

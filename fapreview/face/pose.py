@@ -8,7 +8,6 @@ between the jaw and the head rotation, on the face as the FAPs shaped it.
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -23,6 +22,7 @@ from .guards import keep_outside_eyes
 from .limits import Clamp, effective_values
 from .mesh import Head
 from .rig import Rig
+from .rotations import about, jaw_angle, rot_x, rot_y, rot_z
 from .tongue import pose_tongue
 from .zones import HEAD_ROTATIONS, JAW_ROTATION, JAW_TRANSLATIONS
 
@@ -216,47 +216,6 @@ def _normals_and_faces(rig: Rig, skin: np.ndarray) -> tuple[np.ndarray, np.ndarr
     fn[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     n = rig.normal_matrix @ fn
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12), fn
-
-
-# ---------------------------------------------------------------------------------- rotations
-def rot_x(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def rot_y(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def rot_z(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-def about(r: np.ndarray, centre: np.ndarray) -> np.ndarray:
-    """The 4x4 transform rotating by ``r`` about ``centre``."""
-    tf = np.eye(4)
-    tf[:3, :3] = r
-    tf[:3, 3] = centre - r @ centre
-    return tf
-
-
-def jaw_angle(head: Head, drop: float) -> float:
-    """The jaw rotation (radians about +x through the joint) that lowers 2.1 by ``drop`` metres.
-
-    Opening rotates the chin down and back on a circle about the joint; MPEG-4 measures
-    open_jaw as the chin's vertical displacement, so the angle is solved from it exactly.
-    """
-    if drop == 0:
-        return 0.0
-    r = head.point("2.1") - head.pivots["jaw"]
-    ry, rz = r[1], r[2]
-    radius = math.hypot(ry, rz)
-    phi = math.atan2(rz, ry)
-    # the chin cannot drop further than the circle's bottom
-    target = min(max((ry - drop) / radius, -1.0), 1.0)
-    return math.acos(target) - phi
 
 
 # ---------------------------------------------------------------------------------- queries

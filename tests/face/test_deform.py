@@ -19,7 +19,8 @@ from fapreview.core.faps import FAPS
 from fapreview.core.errors import FapValueError
 from fapreview.core.values import check_values
 from fapreview.face.errors import FaceWarning
-from fapreview.face.pose import deform, feature_point_position, jaw_angle
+from fapreview.face.pose import deform, feature_point_position
+from fapreview.face.rotations import jaw_angle
 from fapreview.face.rig import unsupported_faps
 from fapreview.face.zones import ZONES
 

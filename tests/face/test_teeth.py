@@ -10,11 +10,13 @@ import numpy as np
 import pytest
 
 from fapreview.core.faps import FAPS
-from fapreview.face.pose import deform, jaw_angle, rot_x, rot_y, teeth_vertices
+from fapreview.face.pose import deform, teeth_vertices
+from fapreview.face.rotations import jaw_angle, rot_x, rot_y
 from fapreview.face.rig import build_rig
 from fapreview.face.mesh import DEFAULT_MESH_DIR, load_head
 from fapreview.face.render import RenderRequest
-from fapreview.face.teeth import CLEARANCE, clearance
+from fapreview.face.shapes import clearance
+from fapreview.face.teeth import CLEARANCE
 from face_helpers import SIZE, project
 
 

@@ -10,7 +10,7 @@ import pytest
 from fapreview.core.faps import FAPS
 from fapreview.face.pose import deform, feature_point_position
 from fapreview.face.render import RenderRequest
-from fapreview.face.teeth import clearance
+from fapreview.face.shapes import clearance
 from face_helpers import SIZE, project
 
 
