@@ -4,7 +4,9 @@ Prints figures measured side by side in one run, repeated and interleaved, becau
 are shared and noisy; it is not a timed test. What it measures:
 
 1. applying every FAP of a generated profile sample (and of all 55 FAPs the head shows) to the
-   head: median milliseconds (target < 2 ms);
+   head: median milliseconds (target < 2 ms); and what a render does before it draws, the drawn
+   values (``face.drawn.draw``: the deformation and the mesh check) of that sample and of the twelve
+   archetype profiles' range centres;
 2. one sample from values to PNG (deform, render 512 x 512, PNG encode) against a bare pyrender
    render of the undeformed head at the same size with the same renderer: ratio (target <= 1.3);
 3. a contact sheet of 3 candidates x 4 samples (+ neutral), with one render process and with a
@@ -61,6 +63,29 @@ def bench_deform(repeat: int = 300) -> None:
     print(f"apply a profile sample ({len(profile)} FAPs, depressed): median {_median_ms(a):.2f} ms "
           f"(target < 2 ms)")
     print(f"apply all {len(every)} FAPs the head shows: median {_median_ms(b):.2f} ms")
+    bench_drawn(rig, profile)
+
+
+def bench_drawn(rig, profile: dict[int, int], repeat: int = 100) -> None:
+    from fapreview.core.library import load_library
+    from fapreview.face.drawn import draw
+
+    centres = [{f: round((lo + hi) / 2) for f, (lo, hi) in p.faps.items()}
+               for p in load_library().all_profiles()]
+    one, each = [], []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        draw(rig, profile)
+        one.append(time.perf_counter() - t)
+    for _ in range(max(1, repeat // 10)):
+        for values in centres:
+            t = time.perf_counter()
+            draw(rig, values)
+            each.append(time.perf_counter() - t)
+    print(f"drawn values of that sample (deform + mesh check, face.drawn.draw): median "
+          f"{_median_ms(one):.2f} ms")
+    print(f"drawn values of the {len(centres)} archetype profiles' centres: median "
+          f"{_median_ms(each):.2f} ms, slowest {max(each) * 1000:.2f} ms")
 
 
 def bench_render(repeat: int = 40) -> None:
@@ -142,6 +167,8 @@ def bench_clip(repeat: int = 5) -> float:
 
 
 def main() -> int:
+    print(f"load average (1, 5, 15 min): {', '.join(f'{x:.1f}' for x in os.getloadavg())} on "
+          f"{os.cpu_count()} cores")
     bench_deform()
     bench_render()
     bench_sheet()

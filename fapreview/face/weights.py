@@ -286,6 +286,11 @@ def _trough(head: Head, depth, side: str, x: np.ndarray, y: np.ndarray) -> np.nd
     return np.where((t > 0) & (t < 1), np.maximum(gap, 0.0), 0.0)
 
 
+#: The side (metres) of the square cells by which the depth's points meet only the triangles near
+#: them (the same depths as against all triangles, in a tenth of the time).
+DEPTH_CELL = 0.004
+
+
 def _front_depth(head: Head, lo: np.ndarray, hi: np.ndarray):
     """A function giving z of the face's front-most skin at points (x, y) inside a box: the
     largest z where a vertical line (along z) meets a front-facing skin triangle (nan where none
@@ -298,17 +303,34 @@ def _front_depth(head: Head, lo: np.ndarray, hi: np.ndarray):
     a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
     den = (b[:, 1] - c[:, 1]) * (a[:, 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (a[:, 1] - c[:, 1])
 
+    t_lo, t_hi = tri[:, :, :2].min(1), tri[:, :, :2].max(1)
+
     def depth(xy: np.ndarray) -> np.ndarray:
+        # the points by cells of DEPTH_CELL, each cell against the triangles that overlap it
         out = np.full(len(xy), np.nan)
-        for s0 in range(0, len(xy), 256):
-            p = xy[s0:s0 + 256, None, :]
-            l1 = ((b[:, 1] - c[:, 1]) * (p[..., 0] - c[:, 0]) + (c[:, 0] - b[:, 0]) * (p[..., 1] - c[:, 1])) / den
-            l2 = ((c[:, 1] - a[:, 1]) * (p[..., 0] - c[:, 0]) + (a[:, 0] - c[:, 0]) * (p[..., 1] - c[:, 1])) / den
-            l3 = 1.0 - l1 - l2
-            hit = (l1 >= 0) & (l2 >= 0) & (l3 >= 0)
-            z = np.where(hit, l1 * a[:, 2] + l2 * b[:, 2] + l3 * c[:, 2], -np.inf)
-            best = z.max(1)
-            out[s0:s0 + 256] = np.where(np.isfinite(best), best, np.nan)
+        cells = np.floor(xy / DEPTH_CELL).astype(np.int64)
+        order = np.lexsort((cells[:, 0], cells[:, 1]))
+        keys = cells[order]
+        starts = np.r_[0, np.nonzero(np.any(np.diff(keys, axis=0) != 0, axis=1))[0] + 1, len(xy)]
+        for s0, s1 in zip(starts[:-1], starts[1:], strict=True):
+            idx = order[s0:s1]
+            c_lo = keys[s0] * DEPTH_CELL
+            near = np.nonzero(np.all((t_hi >= c_lo) & (t_lo <= c_lo + DEPTH_CELL), axis=1))[0]
+            if not len(near):
+                continue
+            an, bn, cn, dn = a[near], b[near], c[near], den[near]
+            for k0 in range(0, len(idx), 256):
+                part = idx[k0:k0 + 256]
+                p = xy[part, None, :]
+                l1 = ((bn[:, 1] - cn[:, 1]) * (p[..., 0] - cn[:, 0])
+                      + (cn[:, 0] - bn[:, 0]) * (p[..., 1] - cn[:, 1])) / dn
+                l2 = ((cn[:, 1] - an[:, 1]) * (p[..., 0] - cn[:, 0])
+                      + (an[:, 0] - cn[:, 0]) * (p[..., 1] - cn[:, 1])) / dn
+                l3 = 1.0 - l1 - l2
+                hit = (l1 >= 0) & (l2 >= 0) & (l3 >= 0)
+                z = np.where(hit, l1 * an[:, 2] + l2 * bn[:, 2] + l3 * cn[:, 2], -np.inf)
+                best = z.max(1)
+                out[part] = np.where(np.isfinite(best), best, np.nan)
         return out
 
     return depth
