@@ -32,22 +32,42 @@ def test_the_library_has_the_twelve_archetype_profiles():
     assert {p.split("-")[0] for p in PROFILES} == {"joy", "sadness", "anger", "fear", "disgust", "surprise"}
 
 
+def assert_drawn_as_asked(drawing, values, share, where):
+    """Every FAP asked drawn at ``share`` of its value or more, every pair asked alike drawn alike."""
+    assert drawing.faults == (), where
+    for fap, value in values.items():
+        if not value:
+            continue
+        d = drawing.faps[fap]
+        assert d.asked == value and d.shown
+        assert d.drawn / value >= share, (*where, fap, value, d.drawn, d.why)
+    for left, right in LEFT_RIGHT:
+        if values.get(left) and values.get(left) == values.get(right):
+            a, b = drawing.faps[left].drawn, drawing.faps[right].drawn
+            assert abs(a - b) <= PAIR_TOLERANCE * max(abs(a), abs(b)), (*where, left, a, b)
+
+
 @pytest.mark.parametrize("name", PROFILES)
 def test_every_archetype_is_drawn_as_asked(rig, name):
     for what, values, share in settings(profile(name).faps):
         pose, drawing = draw(rig, values)
-        assert drawing.faults == (), (name, what)
         assert check_pose(rig, pose) == (), (name, what)
-        for fap, value in values.items():
-            if not value:
-                continue
-            d = drawing.faps[fap]
-            assert d.asked == value and d.shown
-            assert d.drawn / value >= share, (name, what, fap, value, d.drawn, d.why)
-        for left, right in LEFT_RIGHT:
-            if values.get(left) and values.get(left) == values.get(right):
-                a, b = drawing.faps[left].drawn, drawing.faps[right].drawn
-                assert abs(a - b) <= PAIR_TOLERANCE * max(abs(a), abs(b)), (name, what, left, a, b)
+        assert_drawn_as_asked(drawing, values, share, (name, what))
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("view", ["front", "three-quarter"])
+def test_the_renders_of_every_archetype_draw_it_as_asked_in_both_views(service, view):
+    """What the renderer draws in each view (``RenderResult.drawing``, the values the face on
+    screen shows) is what it was asked, to the same shares, at the centres and both ends of each
+    of the twelve profiles; the render is small: the drawing does not depend on the picture."""
+    from fapreview.face.render import RenderRequest
+
+    for name in PROFILES:
+        for what, values, share in settings(profile(name).faps):
+            result = service.render(RenderRequest.of(values, size=64, view=view))
+            assert result.drawing is not None
+            assert_drawn_as_asked(result.drawing, values, share, (name, what, view))
 
 
 def test_the_shares_are_the_issues():

@@ -103,6 +103,81 @@ def test_clenched_teeth_show_the_bite(service, rig, head):
     assert shadow < 0.85 * upper and shadow < 0.9 * lower, (upper, shadow, lower)
 
 
+def settings_of(name):
+    """A library profile at the centres of its ranges and at both ends."""
+    p = next(p for p in load_library().all_profiles() if p.name == name)
+    return {"centres": centres(name), "low": {f: lo for f, (lo, _) in p.faps.items()},
+            "high": {f: hi for f, (_, hi) in p.faps.items()}}
+
+
+def incisor_edges(rig, pose, k):
+    """The upper incisor ``k``'s cutting edge and the lower one's below it (posed, model space)."""
+    from fapreview.face.pose import teeth_vertices
+
+    up = teeth_vertices(rig, pose, "upper").reshape(14, -1, 3)[k]
+    lo = teeth_vertices(rig, pose, "lower").reshape(14, -1, 3)[k]
+    return up, lo, up[np.argmin(up[:, 1] - 0.2 * up[:, 2])], lo[np.argmax(lo[:, 1] + 0.2 * lo[:, 2])]
+
+
+@pytest.mark.parametrize("name", ["neutral", "joy-0", "sadness-1"])
+def test_the_lower_incisors_stand_behind_the_upper_ones_in_a_closed_bite(rig, name):
+    """With the jaw closed (no FAP 3) the upper central incisors overlap the lower ones from the
+    front: the lower cutting edge lies above the upper one (an overbite of at least 1 mm) and the
+    lower crown, where the two overlap, at least 1 mm behind the upper crown's front face. (A
+    geometric guard: the head of main held it too; its double row was the light, tested below.)"""
+    values = {} if name == "neutral" else centres(name)
+    assert not values.get(3)
+    pose, _ = draw(rig, values)
+    for k in (0, 7):  # the left and right central incisors
+        up, lo, up_edge, lo_edge = incisor_edges(rig, pose, k)
+        assert lo_edge[1] - up_edge[1] > 0.001, (name, k, lo_edge[1] - up_edge[1])
+        overlap = lo[lo[:, 1] > up_edge[1]]
+        front = up[up[:, 1] < up_edge[1] + 0.002][:, 2].max()
+        assert front - overlap[:, 2].max() > 0.001, (name, k, front - overlap[:, 2].max())
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("setting", ["centres", "low", "high"])
+def test_a_smiles_lower_row_stands_behind_the_upper_one(service, rig, head, setting):
+    """joy-1 shows both rows of teeth: the lower incisors, set back and in the upper lip's and
+    teeth's shade, are darker than the upper ones (under 85 % of their luminance), so they read as
+    behind them (the lower row was lit almost like the upper, 92-93 %, and stood in front of it:
+    a double row)."""
+    from face_helpers import project
+
+    values = settings_of("joy-1")[setting]
+    pose, _ = draw(rig, values)
+    img = render(service, values)
+    for k in (0, 7):
+        _, _, up_edge, lo_edge = incisor_edges(rig, pose, k)
+        cu, ru = project(head, up_edge, "front", SIZE)
+        cl, rl = project(head, lo_edge, "front", SIZE)
+        upper = luminance(img, cu, (ru - 9, ru - 3))
+        lower = luminance(img, cl, (rl + 2, rl + 8))
+        assert lower < 0.85 * upper, (setting, k, upper, lower)
+
+
+@pytest.mark.render
+def test_an_open_jaw_shows_no_fence_of_lower_teeth(service, rig, head):
+    """surprise-1 opens the jaw wide (3 = 800): under the upper incisors' edge the opening shows
+    the tongue and the lining with the lower teeth as a band at its bottom, at most a third of it
+    tooth-coloured (the whole lower arch stood up in it as a tall fence, 48 %, like a denture)."""
+    from face_helpers import project
+
+    from fapreview.face.pose import teeth_vertices
+
+    values = centres("surprise-1")
+    pose, _ = draw(rig, values)
+    img = render(service, values).astype(int)
+    upper = teeth_vertices(rig, pose, "upper")
+    edge_row = max(project(head, q, "front", SIZE)[1] for q in upper[upper[:, 1] < upper[:, 1].min() + 0.001])
+    below = opening_mask(head, pose, SIZE)
+    below[:edge_row + 2] = False
+    tooth_coloured = (img.max(2) - img.min(2) < 40) & (img.min(2) > 90)
+    assert below.sum() > 3000  # the mouth is wide open
+    assert (tooth_coloured & below).sum() <= below.sum() / 3, ((tooth_coloured & below).sum(), below.sum())
+
+
 def opening_mask(head, pose, size):
     """Pixels inside the lips' opening (the posed inner contour, front view), one pixel wider."""
     from PIL import Image, ImageDraw
