@@ -25,6 +25,7 @@ import json
 import math
 import sys
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,13 @@ from fapreview.core.faps import FAPS
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
-from fapreview.core.profile import centre, round_half_away
+try:
+    from fapreview.core.profile import centre_values
+except ImportError:  # --panels run with an older checkout first on the path (the "before")
+    from fapreview.core.profile import centre, round_half_away
+
+    def centre_values(faps: Mapping[int, tuple[float, float]]) -> dict[int, int]:
+        return {f: round_half_away(centre(r)) for f, r in faps.items()}
 from fapreview.face.mesh import load_head
 from fapreview.face.render import FOV_DEGREES, RenderRequest, RenderService, camera_pose
 
@@ -90,12 +97,12 @@ CLOSEUPS: tuple[tuple[str, str, str, str, bool, tuple[tuple[str, object], ...]],
 
 def centres(word: str, candidate: int = 0) -> dict[int, int]:
     c = generate(Request(word, options=Options(samples=1)), load_lexicon(), load_library()).candidates[candidate]
-    return {f: round_half_away(centre(r)) for f, r in c.faps.items()}
+    return centre_values(c.faps)
 
 
 def profile(name: str) -> dict[int, int]:
     p = next(p for p in load_library().all_profiles() if p.name == name)
-    return {f: round_half_away(centre(r)) for f, r in p.faps.items()}
+    return centre_values(p.faps)
 
 
 def values_of(spec: object) -> dict[int, int]:

@@ -12,13 +12,16 @@ import argparse
 import sys
 
 from ..core.faps import FAPS
+from ..core.review_terms import STATUSES
 from ..review.db import default_target
 from ..review.export import export
-from ..review.policy import POLICY_HELP, STATUSES, parse_policy
+from ..review.policies import parse_policy
+from ..review.policy import POLICY_HELP
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
-from . import db_cmds, engine_cmds, head_notes, revision_cmds
-from .blind_view import EVERYTHING, HIDDEN_TEXT, View, hidden_note, viewer
+from . import db_cmds, engine_cmds, head_notes, revision_cmds, rules_cmds
+from .blind_view import EVERYTHING, HIDDEN_TEXT, View, add_all_option, reader, wants_lead_view
+from .rules_cmds import RULE_OPTIONS, in_review, stored_rules
 from .db_cmds import REVIEWER_ENV, open_store, reviewer
 from .common import (add_animation_options, add_player_option, add_request_options,
                      print_range_warnings, result_from_args)
@@ -47,9 +50,7 @@ def _policy_arg(p: argparse.ArgumentParser) -> None:
 
 
 def _all_arg(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--all", action="store_true",
-                   help="the lead's view: every verdict and status, also of what the reviewer "
-                        "named by --reviewer or $FAPREVIEW_REVIEWER has not judged yet")
+    add_all_option(p)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -65,8 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_player_option(p)
     engine_cmds.add_engine_options(p, engine_cmds.EXPORT_FORMATS)
     _policy_arg(p)
+    _all_arg(p)
     p.set_defaults(func=cmd_export)
     db_cmds.register(sub, common)
+    rules_cmds.register(sub, common)
 
 
 def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -75,6 +78,9 @@ def _register_review(sub: argparse._SubParsersAction, common: argparse.ArgumentP
 
     p = rsub.add_parser("add", parents=[common], help="generate candidates and store them for review")
     add_request_options(p)
+    p.add_argument("--no-memory", dest="memory", action="store_false",
+                   help="offer only the rules' candidates, not also the corrected profiles the "
+                        "panel approved for the same word or a point near it")
     p.set_defaults(func=cmd_add)
 
     p = rsub.add_parser("list", parents=[common], help="candidates with their review status")
@@ -145,28 +151,35 @@ def _verdict_line(v: VerdictRow, superseded: set[int]) -> str:
 
 
 def cmd_add(args: argparse.Namespace) -> int:
-    result = result_from_args(args)  # carries the lexicon's and library's digests
-    print_range_warnings(result)
-    head_notes.warn_result(result)
+    # a request that needs no set of the review is checked before the review is opened
+    result = None if in_review(args.rules) else result_from_args(args)  # with both digests
     with open_store(args) as store:
-        request_id = store.add_result_once(result, _as_stored(store, reviewer(args)))
+        if result is None:
+            result = result_from_args(args, stored_rules(store, args.rules))
+        print_range_warnings(result)
+        head_notes.warn_result(result)
+        request_id = store.add_result_once(result, _as_stored(store, reviewer(args, store)),
+                                           remember=args.memory)
         rows = store.candidates(request_id=request_id)
         where = store.location
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
-          f"{where}")
+          f"{where}" + (f" (rule set {result.request.options.rule_set.label})"
+                        if result.request.options.rules is not None else ""))
     for row in rows:
         sources = " + ".join(f"{a} P({k})" for a, k in zip(row.pair, row.profiles, strict=False))
-        print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples")
+        memo = "  remembered: the panel's corrected profile" if ".mem" in row.key else ""
+        print(f"  {row.id:>5}  {row.key:<22} {sources}, {row.n_samples} samples{memo}")
     return 0
 
 
 def cmd_list(args: argparse.Namespace) -> int:
     policy = parse_policy(args.policy)
-    with open_store(args, readonly=True) as store:
-        view = View.of(store, viewer(args, reviewer(args) if args.todo else None), policy)
+    with open_store(args, readonly=not wants_lead_view(args)) as opened:
+        queue = reviewer(args, opened) if args.todo else None
+        store = reader(opened, args, queue)
+        view = View.of(store)
         rows = store.candidates(status=args.status if view.shown is None else None,
-                                request_id=args.request, policy=policy,
-                                unjudged_by=reviewer(args) if args.todo else None)
+                                request_id=args.request, policy=policy, unjudged_by=queue)
     if view.shown is not None:  # a status filter must not show what the status of the rest is
         rows = [r for r in rows if args.status is None or (view.sees(r.target) and r.status == args.status)]
     if not rows:
@@ -192,7 +205,9 @@ def _show(detail: CandidateDetail, view: View = EVERYTHING) -> list[str]:
         if view.sees(row.target) else f"status: {HIDDEN_TEXT}",
         f"request by {req.created_by} at {req.created}; lexicon {str(req.lexicon_digest)[:12]}, "
         f"library {str(req.library_digest)[:12]}; options "
-        + ", ".join(f"{k}={v}" for k, v in sorted(options.items())),
+        + ", ".join(f"{k}={v}" for k, v in sorted(options.items())
+                    if "rules" not in options or k not in RULE_OPTIONS)
+        + (f"; rule set {req.request.options.rule_set.label}" if "rules" in options else ""),
         *(f"note: {note}" for note in (*req.notes, *detail.notes)),
         "",
         f"{'FAP':>4} {'name':<22} {'rule':<13} {'range':>14}"
@@ -224,17 +239,20 @@ def _samples_and_verdicts(detail: CandidateDetail, view: View) -> list[str]:
         lines.append("verdicts (oldest first):")
         lines += [_verdict_line(v, superseded) for v in history]
     else:
-        lines.append("no verdicts yet" if history == list(detail.history) else "no verdicts of yours yet")
-    if len(history) < len(detail.history):
-        lines.append(hidden_note(len(detail.history) - len(history), "verdicts of others"))
+        lines.append("no verdicts yet" if view.shown is None else "no verdicts of yours yet")
+    unseen = [t for t in (detail.row.target, *(s.target for s in detail.samples)) if not view.sees(t)]
+    if unseen:
+        lines.append(f"others' verdicts on {', '.join(map(str, unseen))} stay hidden until you "
+                     "judge them (--all: the lead's view)")
     return lines
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
+    with open_store(args, readonly=not wants_lead_view(args)) as opened:
         policy = parse_policy(args.policy)
+        store = reader(opened, args)
         detail = store.candidate(args.id, policy)
-        view = View.of(store, viewer(args), policy)
+        view = View.of(store)
         chain = store.lineage(detail.row.id)
     print("\n".join(_show(detail, view) + [""] * (len(chain) > 1)
                     + revision_cmds.lineage_lines(chain)))
@@ -243,7 +261,7 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 def cmd_verdict(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        name = _as_stored(store, reviewer(args))
+        name = _as_stored(store, reviewer(args, store))
         row = store.record_verdict(name, args.id, args.verdict, args.comment, args.seconds)
         status = store.status(row.target)
     print(f"recorded #{row.id}: {name} {row.verdict}s {row.target}"
@@ -253,10 +271,11 @@ def cmd_verdict(args: argparse.Namespace) -> int:
 
 def cmd_undo(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        name = _as_stored(store, reviewer(args))
+        name = _as_stored(store, reviewer(args, store))
         row = store.undo(name)
-        status: str | None = store.status(row.target) if row else None
-        if row is not None and not View.of(store, name).sees(row.target):
+        mine = store.as_reviewer(name)
+        status: str | None = mine.status(row.target) if row else None
+        if row is not None and not View.of(mine).sees(row.target):
             status = HIDDEN_TEXT
     if row is None:
         print(f"{name} has nothing left to undo")
@@ -267,9 +286,9 @@ def cmd_undo(args: argparse.Namespace) -> int:
 
 
 def cmd_history(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
-        rows = store.history(args.id, reviewer(args) if args.mine else None)
-        rows = View.of(store, viewer(args)).history(rows)
+    with open_store(args, readonly=not wants_lead_view(args)) as opened:
+        store = reader(opened, args)
+        rows = store.history(args.id, reviewer(args, opened) if args.mine else None)
     if not rows:
         print("no verdicts")
         return 0
@@ -280,7 +299,8 @@ def cmd_history(args: argparse.Namespace) -> int:
 
 def cmd_export(args: argparse.Namespace) -> int:
     engines = engine_cmds.export_formats(args)
-    with open_store(args, readonly=True) as store:
+    with open_store(args, readonly=not wants_lead_view(args)) as opened:
+        store = reader(opened, args)  # a reviewer's export holds only what they may see
         if engines:
             done = engine_cmds.cmd_export_engines(args, store)
             report, out_dir, extra = done.report, done.out_dir, list(done.engine_files)

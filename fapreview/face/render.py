@@ -41,7 +41,6 @@ from .scene import (AMBIENT, BACKGROUND, FOV_DEGREES, LIGHTS, MATERIALS, ZFAR, Z
 from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
-View = Literal["front", "three-quarter"]
 Mode = Literal["expression", "pair", "heatmap", "difference"]
 VIEWS: tuple[str, ...] = ("front", "three-quarter")
 MODES: tuple[str, ...] = ("expression", "pair", "heatmap", "difference")

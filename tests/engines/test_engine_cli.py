@@ -64,31 +64,31 @@ def test_a_server_exports_what_the_file_exports(pg_store, exported, tmp_path):
 
 def test_an_export_replaces_an_earlier_one_with_engine_files(approved_db, exported, tmp_path):
     out = tmp_path / "again"
-    assert main(["export", "--db", str(approved_db), "-o", str(out), "--format", "arkit", "--each-sample"]) == 0
+    assert main(["export", "--all", "--db", str(approved_db), "-o", str(out), "--format", "arkit", "--each-sample"]) == 0
     assert not (out / "approved.glb").exists()
     for name in ("arkit.json", "joy-0_livelink.csv"):  # the same store gives the same bytes
         assert (out / name).read_bytes() == (exported / name).read_bytes(), name
-    assert main(["export", "--db", str(approved_db), "-o", str(out), "--format", "facs"]) == 0
+    assert main(["export", "--all", "--db", str(approved_db), "-o", str(out), "--format", "facs"]) == 0
     assert sorted(p.name for p in out.iterdir() if not p.name.endswith(".fap")) == [
         "facs.csv", "facs.json", "profiles.json", "summary.csv"]
 
 
 def test_bad_export_requests_are_one_line_and_write_nothing(approved_db, tmp_path, capsys):
     out = tmp_path / "never"
-    _one_line_error(capsys, ["export", "--db", str(approved_db), "-o", str(out), "--format", "gltf,obj"],
+    _one_line_error(capsys, ["export", "--all", "--db", str(approved_db), "-o", str(out), "--format", "gltf,obj"],
                     "--format 'obj'", "fap, gltf, arkit, facs")
     empty = tmp_path / "empty.sqlite3"
     with Store.open(empty):
         pass
-    _one_line_error(capsys, ["export", "--db", str(empty), "-o", str(out), "--format", "gltf"],
+    _one_line_error(capsys, ["export", "--all", "--db", str(empty), "-o", str(out), "--format", "gltf"],
                     "nothing is approved")
-    _one_line_error(capsys, ["export", "--db", str(approved_db), "-o", str(out), "--format", "arkit",
+    _one_line_error(capsys, ["export", "--all", "--db", str(approved_db), "-o", str(out), "--format", "arkit",
                          "--fps", "0"], "frame rate")
     assert not out.exists()
     foreign = tmp_path / "foreign"
     foreign.mkdir()
     (foreign / "notes.txt").write_text("mine")
-    _one_line_error(capsys, ["export", "--db", str(approved_db), "-o", str(foreign), "--format", "gltf"],
+    _one_line_error(capsys, ["export", "--all", "--db", str(approved_db), "-o", str(foreign), "--format", "gltf"],
                     "not a fapreview export")
     assert [p.name for p in foreign.iterdir()] == ["notes.txt"]
 

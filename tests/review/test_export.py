@@ -17,7 +17,7 @@ from fapreview.core.lexicon import load_lexicon
 from fapreview.core.library import load_library
 from fapreview.review.errors import ExportError
 from fapreview.review.export import build_export, export
-from fapreview.review.policy import parse_policy
+from fapreview.review.policies import parse_policy
 from fapreview.review.store import Store
 
 
@@ -214,7 +214,7 @@ def test_an_approved_intermediate_combines_with_an_archetype(tmp_path) -> None:
 
     cli("review", "add", "depressed", "--samples", "1", "--reviewer", "ann")
     cli("review", "approve", "1/1", "--reviewer", "ann")
-    cli("export", "-o", str(out))
+    cli("export", "--all", "--all", "-o", str(out))
     data = cli("generate", "suspicious", "--pair", "depressed,anger", "--samples", "0",
                "--add-library", str(out / "profiles.json"), "--json").stdout
     result = json.loads(data)

@@ -12,13 +12,13 @@ import pytest
 
 from review_helpers import make_result
 from fapreview.core.errors import FapreviewError
-from fapreview.core.fapfile import MAX_HEADER, parse_fap, read_fap
+from fapreview.core.fapfile import parse_fap, read_fap
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.lexicon import load_lexicon
 from fapreview.core.players import XFACE_ZERO, xface_applies
 from fapreview.review.errors import ExportError
 from fapreview.review.export import build_export, export
-from fapreview.review.policy import parse_policy
+from fapreview.review.policies import parse_policy
 from fapreview.review.store import Store
 
 
@@ -73,7 +73,7 @@ def test_non_ascii_and_long_words_export(store: Store, tmp_path: Path, library) 
     assert sum(n.startswith("tres_inquiet_") for n in names) == 4
     assert sum(n.startswith("tres_inquiet-2_") for n in names) == 4
     headers = [(out / n).read_text("ascii").split("\n", 1)[0] for n in names]
-    assert all(len(h) <= MAX_HEADER and h.isascii() for h in headers)
+    assert all(len(h) <= 78 and h.isascii() for h in headers)  # VREng: 80 bytes with "\n\0"
     assert len(set(headers)) == 12  # the four long ones are cut, and stay distinct
     data = json.loads((out / "profiles.json").read_bytes().decode("utf-8"))
     assert {p["provenance"]["request"]["term"] for p in data["profiles"]} == {
@@ -153,7 +153,7 @@ def test_the_command_line_adds_judges_and_exports_a_word_that_is_not_ascii(tmp_p
     assert "already stored as request 1" in err and err.rstrip().endswith("(--seed N)")
     assert main(["review", "approve", "1/1", "--db", db, "--reviewer", "anna",
                  "-m", "très bien"]) == 0
-    assert main(["export", "-o", str(out), "--db", db, "--player", "xface"]) == 0
+    assert main(["export", "--all", "-o", str(out), "--db", db, "--player", "xface"]) == 0
     assert "for Xface" in capsys.readouterr().out
     (fap,) = out.glob("*.fap")
     assert fap.name == "tres_inquiet_anger0+disgust0_sample1.fap"
@@ -161,7 +161,7 @@ def test_the_command_line_adds_judges_and_exports_a_word_that_is_not_ascii(tmp_p
     rows = list(csv.DictReader((out / "summary.csv").open(encoding="utf-8")))
     assert rows[0]["label"] == "très inquiet"
     assert rows[0]["comments"] == "anna (approve, sample 1): très bien"
-    assert main(["export", "-o", str(tmp_path / "g"), "--db", db, "--player", "greta",
+    assert main(["export", "--all", "-o", str(tmp_path / "g"), "--db", db, "--player", "greta",
                  "--fps", "30"]) == 2
     err = capsys.readouterr().err
     assert "Greta plays every .fap file at 25 fps" in err and "(--fps 25 or --player generic)" in err

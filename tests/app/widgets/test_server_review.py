@@ -7,7 +7,6 @@ the server is back. A verdict the server's rights refuse is shown and not sent a
 from __future__ import annotations
 
 import subprocess
-import time
 
 import pytest
 from PySide6.QtCore import Qt
@@ -16,21 +15,23 @@ from PySide6.QtWidgets import QDialogButtonBox
 
 from review_helpers import PYTHON, make_result
 from fapreview.app.adapters.store import StoreAdapter
+from fapreview.core.review_terms import Target
 from fapreview.review.rights import grant
 from fapreview.review.store import Store
 
 
 @pytest.fixture
 def panel(pg):
-    """A server database with 3 candidates x 2 samples, reviewers anna and bob: (admin URL,
-    role -> URL)."""
+    """A server database with 3 candidates x 2 samples, reviewers anna and bob and the lead lena:
+    (admin URL, role -> URL)."""
     name = pg.new_database()
     admin = pg.url(name)
     with Store.open(admin) as store:
         store.add_result(make_result(candidates=3, samples=2), "lead")
     for role in ("anna", "bob"):
         grant(admin, role)
-    yield admin, {role: pg.url(name, role) for role in ("anna", "bob")}
+    grant(admin, "lena", lead=True)
+    yield admin, {role: pg.url(name, role) for role in ("anna", "bob", "lena")}
     pg.server.drop_database(name)
 
 
@@ -68,28 +69,30 @@ def test_an_unreachable_server_is_a_message_and_the_window_stays(qtbot, make_win
 
 
 _WRITER = r"""
-import sys, time
+import sys
 from fapreview.review.store import Store
 with Store.open(sys.argv[1]) as store:
     store.record_verdict("bob", "2", "reject")
-    print(time.monotonic(), flush=True)
+    print("stored", flush=True)
 """
 
 
-def test_a_verdict_from_another_process_shows_within_a_second(qtbot, make_window, panel):
+def test_a_verdict_from_another_process_shows_in_the_window(qtbot, make_window, panel):
+    """Another process's committed verdict shows in this window's list by itself (how soon:
+    tools/bench_app_store.py, "a verdict committed in another process -> its status shown")."""
     admin, urls = panel
-    window = make_window(StoreAdapter.open(urls["anna"]), None, reviewer="anna")
+    # the lead, whose role reads every verdict: a reviewer's would not read bob's on a face
+    # it has not judged (test_server_blinding.py)
+    window = make_window(StoreAdapter.open(urls["lena"]), None, reviewer="lena")
     c = window.controller
-    c.set_lead_view(True)  # bob's verdict shows before anna has judged (no peeking otherwise)
-    assert c.status((2, None)).status == "pending"
+    c.set_lead_view(True)  # bob's verdict shows before lena has judged (no peeking otherwise)
+    assert c.status(Target(2)).status == "pending"
     done = subprocess.run([PYTHON, "-c", _WRITER, urls["bob"]], capture_output=True, text=True,
                           timeout=60)
     assert done.returncode == 0, done.stderr
-    committed = float(done.stdout)
-    qtbot.waitUntil(lambda: c.status((2, None)).status == "rejected", timeout=1000)
-    assert time.monotonic() - committed < 1.5  # the wait above began after the commit
+    qtbot.waitUntil(lambda: c.status(Target(2)).status == "rejected", timeout=20000)
     item = window.list.tree.topLevelItem(1)
-    assert item.text(2) == "rejected" and c.status((2, None)).mine is None
+    assert item.text(2) == "rejected" and c.status(Target(2)).mine is None
     window.controller.store.close()
 
 
@@ -102,7 +105,7 @@ def test_the_server_going_away_loses_and_duplicates_nothing(qtbot, make_window, 
     pg.server.stop("immediate")
     try:
         window.reject()  # 1/2: the server is gone
-        assert c.link.down is not None and len(c.outbox) == 1
+        assert c.session.link.down is not None and len(c.session.outbox) == 1
         window.store_status.show()
         qtbot.waitUntil(lambda: bool(errors.messages))
         assert "cannot reach the review server" in errors.messages[0]
@@ -112,20 +115,20 @@ def test_the_server_going_away_loses_and_duplicates_nothing(qtbot, make_window, 
         assert "out of reach since" in label and "1 verdict kept" in label
         qtbot.keyClick(window.face, Qt.Key.Key_Right)  # still usable: moving, judging
         window.skip()
-        assert len(c.outbox) == 2 and c.status((2, 0)).mine == "skip"
+        assert len(c.session.outbox) == 2 and c.status(Target(2, 0)).mine == "skip"
         window.close()  # refused once: verdicts are waiting
         assert window.isVisible()
         qtbot.waitUntil(lambda: "have not reached the review store yet" in errors.messages[-1])
     finally:
         pg.server.start()
-    qtbot.waitUntil(lambda: c.link.down is None and not c.outbox, timeout=10000)
+    qtbot.waitUntil(lambda: c.session.link.down is None and not c.session.outbox, timeout=10000)
     qtbot.waitUntil(lambda: window.store_status.label.text() == "", timeout=2000)
     history = _history(admin)
     assert [h[:3] for h in history] == [("anna", "1/1", "approve"), ("anna", "1/2", "reject"),
                                         ("anna", "2/1", "skip")]
     assert len({h[3] for h in history}) == 3  # one UUID per act, each stored once
-    assert (c.status((1, 1)).mine, c.status((1, 1)).status) == ("reject", "rejected")
-    assert (c.status((2, 0)).mine, c.status((2, 0)).status) == ("skip", "pending")
+    assert (c.status(Target(1, 1)).mine, c.status(Target(1, 1)).status) == ("reject", "rejected")
+    assert (c.status(Target(2, 0)).mine, c.status(Target(2, 0)).status) == ("skip", "pending")
     window.controller.store.close()
 
 
@@ -138,7 +141,7 @@ def test_a_verdict_the_servers_rights_refuse_is_shown_not_retried(qtbot, make_wi
         window.approve()
     qtbot.waitUntil(lambda: bool(errors.messages))
     assert "a reviewer may record verdicts only under their own name (anna)" in errors.messages[0]
-    assert not window.controller.outbox and window.controller.link.down is None
+    assert not window.controller.session.outbox and window.controller.session.link.down is None
     window.store_status.tick()
     assert _history(admin) == []
     window.controller.store.close()
