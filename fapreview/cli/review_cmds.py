@@ -19,7 +19,7 @@ from ..review.policies import parse_policy
 from ..review.policy import POLICY_HELP
 from ..review.records import CandidateDetail, CandidateRow, VerdictRow
 from ..review.store import Store
-from . import db_cmds, engine_cmds, revision_cmds, rules_cmds
+from . import db_cmds, engine_cmds, head_notes, revision_cmds, rules_cmds
 from .blind_view import EVERYTHING, HIDDEN_TEXT, View, add_all_option, reader, wants_lead_view
 from .rules_cmds import RULE_OPTIONS, in_review, stored_rules
 from .db_cmds import REVIEWER_ENV, open_store, reviewer
@@ -157,6 +157,7 @@ def cmd_add(args: argparse.Namespace) -> int:
         if result is None:
             result = result_from_args(args, stored_rules(store, args.rules))
         print_range_warnings(result)
+        head_notes.warn_result(result)
         request_id = store.add_result_once(result, _as_stored(store, reviewer(args, store)),
                                            remember=args.memory)
         rows = store.candidates(request_id=request_id)

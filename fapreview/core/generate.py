@@ -19,9 +19,11 @@ from .numbers import real_in
 from .profile import Profile, Range
 from .rules import Factors, TraceEntry
 from .ruleset import Params, RuleSet, RuleSetError
-from .sampling import DEFAULT_SIGMA_DIVISOR, sample_seed, sample_values
+from .sampling import (DEFAULT_SIGMA_DIVISOR, STORED_WITHOUT_CHOICE, check_pair_draws, sample_seed,
+                       sample_values)
 
 Weights = Literal["proximity", "as-printed"]
+PairDraws = Literal["paired", "independent"]
 Activation = Literal["shifted", "signed", "magnitude"]
 WEIGHTS: tuple[str, ...] = ("proximity", "as-printed")
 ACTIVATIONS: tuple[str, ...] = ("shifted", "signed", "magnitude")
@@ -59,6 +61,8 @@ class Options:
     samples: int = 4
     seed: int = 0
     sigma_divisor: float = DEFAULT_SIGMA_DIVISOR
+    #: A left/right pair drawn once for both sides, or each side alone (core/sampling.py).
+    pair_draws: PairDraws = "paired"
     rules: RuleSet | None = None
 
     def __post_init__(self) -> None:
@@ -77,6 +81,7 @@ class Options:
             raise RuleError(f"samples per candidate must be 0-1000, got {brief(self.samples)}")
         sample_seed(self.seed, 0, 0)  # validates the seed
         _real_in(self.sigma_divisor, "sigma divisor", *SIGMA_DIVISORS)
+        check_pair_draws(self.pair_draws)
         if self.rules is not None:
             self._take_rules(self.rules)
 
@@ -110,12 +115,22 @@ class Options:
         return cls(**{**base, **overrides})
 
     def as_dict(self) -> dict[str, Any]:
-        """The options as requests record them; ``rules`` only when a set other than the
-        options' own made the candidates (so that every earlier request keeps its form)."""
+        """The options as requests record them: ``rules`` only when a set other than the options'
+        own made the candidates, ``pair_draws`` only when it is not what its absence means (each
+        side drawn alone, :meth:`stored`), so that every earlier request keeps its form and writes
+        out again byte for byte, and a request of today's default says ``paired``."""
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "rules"}
+        if out["pair_draws"] == STORED_WITHOUT_CHOICE:
+            del out["pair_draws"]
         if self.rules is not None:
             out["rules"] = self.rules.request_dict()
         return out
+
+    @classmethod
+    def stored(cls, raw: Mapping[str, Any]) -> Options:
+        """Options as a request stored them: one stored before the pair draws were a choice drew
+        each side of a pair alone, and reads so (``independent``), not as today's default."""
+        return cls(**{"pair_draws": STORED_WITHOUT_CHOICE, **raw})
 
 
 class RequestLabel(NamedTuple):
@@ -260,7 +275,8 @@ def with_samples(candidate: Candidate, m: int, options: Options) -> Candidate:
     samples = []
     for k in range(options.samples):
         seed = sample_seed(options.seed, m, k)
-        samples.append(Sample(seed, sample_values(candidate.profile, seed, options.sigma_divisor)))
+        samples.append(Sample(seed, sample_values(candidate.profile, seed, options.sigma_divisor,
+                                                  options.pair_draws)))
     return replace(candidate, samples=tuple(samples))
 
 

@@ -4,7 +4,7 @@ The file holds the head as the renderer draws it (:mod:`.scene`): the skin with 
 and the brow strips, the textured eyeballs, both dental arches with their gums and the tongue, one
 mesh of seven primitives with fapreview's materials, and the front camera of fapreview's renders.
 Each morph target is one expression as this face deforms it: the pose
-:func:`~.quality.safe_pose` gives (what a render of it shows, clamps and all), stored as the
+:func:`~.drawn.draw` gives (what a render of it shows, reductions and all), stored as the
 difference of every vertex position and normal from the neutral face.
 
 Rotations are baked, not rigged: the jaw's turn, the eyeballs' (23-26) and the head's (48-50) are
@@ -32,7 +32,7 @@ from ..core.values import FapValues, as_dict
 from .glb import ELEMENT_ARRAY_BUFFER, GlbBuilder
 from .mesh import Head
 from .pose import Pose
-from .quality import safe_pose
+from .drawn import draw
 from .rig import Rig
 from .scene import FOV_DEGREES, MATERIALS, ZFAR, ZNEAR, Part, camera_pose, eyes_part, mouth_parts_shown, \
     rigid_parts, skin_part, tongue_part
@@ -81,10 +81,10 @@ def head_parts(head: Head, pose: Pose, hidden_at: Mapping[str, np.ndarray] | Non
     tongue. A mouth part the pose does not show is collapsed onto its point in ``hidden_at``
     (part name -> point; default: the centre of its own vertices)."""
     parts = [skin_part(head, pose)]
-    eyes = eyes_part(head, pose)
+    eyes = eyes_part(head, pose, shaded=False)  # a morph target cannot move a painted shadow
     if eyes is not None:
         parts.append(eyes)
-    mouth = rigid_parts(head, pose)
+    mouth = rigid_parts(head, pose, lit=True)
     tongue = tongue_part(head, pose)
     if tongue is not None:
         mouth.append(tongue)
@@ -99,9 +99,9 @@ def head_parts(head: Head, pose: Pose, hidden_at: Mapping[str, np.ndarray] | Non
 
 
 def posed(rig: Rig, values: FapValues) -> tuple[Pose, tuple[str, ...]]:
-    """The pose a render of ``values`` draws and what it tells the reviewer (clamps, scaling)."""
-    pose, notes = safe_pose(rig, as_dict(values))
-    return pose, tuple(notes)
+    """The pose a render of ``values`` draws and what it tells the reviewer (each reduction)."""
+    pose, drawing = draw(rig, as_dict(values))
+    return pose, drawing.warnings()
 
 
 def build_head_glb(rig: Rig, targets: Sequence[MorphTarget], clips: Sequence[WeightClip] = (),

@@ -34,10 +34,10 @@ from .errors import FaceWarning, RenderBackendError, RenderRequestError
 from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head
+from .drawn import Drawing, draw
 from .pose import Pose, deform
-from .quality import safe_pose
 from .scene import (AMBIENT, BACKGROUND, FOV_DEGREES, LIGHTS, MATERIALS, ZFAR, ZNEAR, Part, camera_pose,
-                    eyes_part, join, mouth_parts_shown, skin_part, tongue_part)
+                    eyes_part, join, mouth_parts_shown, rigid_parts, skin_part, tongue_part)
 from .wrinkles import shade, wrinkle_maps
 from .rig import build_rig
 
@@ -104,6 +104,9 @@ class RenderResult:
     #: the FAP values the face was drawn with: as asked, except those the head cannot show as
     #: asked (each named in ``warnings``), for a table that marks them
     drawn: Mapping[int, int] = field(default_factory=dict)
+    #: per FAP asked (and per FAP drawn though not asked) its asked and drawn value and why each
+    #: reduction (:class:`fapreview.face.drawn.Drawing`); None only for results made by hand
+    drawing: Drawing | None = None
 
     def png(self, compress_level: int = 1) -> bytes:
         return to_png(self.image, compress_level)
@@ -167,14 +170,9 @@ class _Scene:
         self.camera = pyrender.PerspectiveCamera(yfov=math.radians(FOV_DEGREES), znear=ZNEAR, zfar=ZFAR)
         self.camera_node = self.scene.add(self.camera, pose=camera_pose(head, "front"))
         self.nodes: list = []
-        # the teeth are rigid: their meshes are uploaded once, each frame only moves their nodes;
-        # one node per arch (teeth and gums move with it)
-        self.teeth_nodes = {}
-        for name, arch in head.teeth.items():
-            prims = [self._rigid(arch, self._material("teeth"))]
-            if name in head.gums:
-                prims.append(self._rigid(head.gums[name], self._material("gums")))
-            self.teeth_nodes[name] = self.scene.add(pyrender.Mesh(prims))
+        # the teeth and gums (one node per arch) are made again each frame: their light comes
+        # through the lips' opening (``mouthlight.py``, in ``scene.rigid_parts``)
+        self.teeth_nodes: dict = {}
         self.neutral = deform(self.rig, {}, warn=False)
 
     def _material(self, name: str, **extra):
@@ -182,9 +180,21 @@ class _Scene:
         return self.pr.MetallicRoughnessMaterial(baseColorFactor=list(m.base_color), metallicFactor=0.0,
                                                  roughnessFactor=m.roughness, **extra)
 
-    def _rigid(self, part, material):
-        return self.pr.Primitive(positions=part.vertices.astype(np.float32), normals=part.normals.astype(np.float32),
-                                 color_0=part.colors, indices=part.faces, material=material)
+    def _teeth(self, pose: Pose, show: bool, lit: bool = False) -> None:
+        """Each arch and its gums as a node, where the pose put them and as bright as the lips'
+        opening lets them be (``lit``: fully, for the benchmark's static scene)."""
+        for node in self.teeth_nodes.values():
+            self.scene.remove_node(node)
+        self.teeth_nodes = {}
+        if not show:
+            return
+        by_arch: dict[str, list] = {}
+        for part in rigid_parts(self.head, pose, lit=lit):
+            arch = part.name.split("_", 1)[1]
+            if arch in pose.teeth:
+                by_arch.setdefault(arch, []).append(self._primitive(part, self._material(part.material), False))
+        for arch, prims in by_arch.items():
+            self.teeth_nodes[arch] = self.scene.add(self.pr.Mesh(prims))
 
     def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
         """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
@@ -210,9 +220,7 @@ class _Scene:
         eyes = eyes_part(head, pose)
         if eyes is not None:
             self.nodes.append(self.scene.add(pr.Mesh([self._primitive(eyes, self.eye_material, with_uv=True)])))
-        for name, node in self.teeth_nodes.items():
-            node.mesh.is_visible = show and name in pose.teeth
-            self.scene.set_pose(node, pose.teeth.get(name, np.eye(4)))
+        self._teeth(pose, show)
 
     def _primitive(self, part: Part, material, with_uv: bool):
         uv = part.uv.astype(np.float32) if with_uv and part.uv is not None else None
@@ -328,8 +336,7 @@ class RenderService:
         renderer.viewport_width = renderer.viewport_height = req.size
         sc.set_view("front")
         sc.set_pose(sc.neutral)
-        for node in sc.teeth_nodes.values():  # the same static scene as a sample: teeth drawn
-            node.mesh.is_visible = True
+        sc._teeth(sc.neutral, True, lit=True)  # the same static scene as a sample: teeth drawn
         out = []
         for _ in range(req.repeat):
             t = time.perf_counter()
@@ -344,38 +351,38 @@ class RenderService:
         unsupported = {f: r for f, r in sc.rig.unsupported.items() if values.get(f)}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FaceWarning)
-            pose, notes = safe_pose(sc.rig, values)
-        problems = tuple(check_values(values)) + tuple(notes)
+            pose, drawing = draw(sc.rig, values)
+        problems = tuple(check_values(values)) + drawing.warnings()
         size = int(req.size)
         if renderer.viewport_width != size or renderer.viewport_height != size:
             renderer.viewport_width = renderer.viewport_height = size
         sc.set_view(req.view)
 
-        def draw(p: Pose, colors=None, shading=None) -> np.ndarray:
+        def paint(p: Pose, colors=None, shading=None) -> np.ndarray:
             sc.set_pose(p, colors, shading)
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
         # the wrinkles shade the expression's own skin: a heat map colours it instead
         shaded = req.wrinkles and req.mode in ("expression", "pair")
-        shading = shade(wrinkle_maps(sc.head), pose.drawn) if shaded else None
+        shading = shade(wrinkle_maps(sc.head), drawing.values) if shaded else None
         if req.mode == "expression":
-            image = draw(pose, shading=shading)
+            image = paint(pose, shading=shading)
         elif req.mode == "pair":
-            image = np.concatenate([draw(sc.neutral), draw(pose, shading=shading)], axis=1)
+            image = np.concatenate([paint(sc.neutral), paint(pose, shading=shading)], axis=1)
         else:
             moved = pose.local_displacement
             if req.mode == "difference":  # where the two poses differ, on the face of ``values``
-                base, base_notes = safe_pose(sc.rig, dict(req.base_values))
+                base, base_drawing = draw(sc.rig, dict(req.base_values))
                 moved = difference(pose.skin, base.skin)
-                problems += tuple(f"base: {n}" for n in base_notes)
+                problems += tuple(f"base: {n}" for n in base_drawing.warnings())
             colors, vmax = heat_colors(moved, req.heat_max_mm)
-            image = draw(pose, colors)
+            image = paint(pose, colors)
             from .heatmap import add_scale_bar
 
             image = add_scale_bar(image, vmax)
         return RenderResult(request=req, image=image, unsupported=unsupported, warnings=problems,
-                            seconds=time.perf_counter() - t0, drawn=dict(pose.drawn))
+                            seconds=time.perf_counter() - t0, drawn=drawing.values, drawing=drawing)
 
     def bare_render(self, size: int = 512, repeat: int = 1) -> list[float]:
         """Seconds per plain render of the undeformed head's already-built scene, on the render

@@ -18,7 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .brows import brow_strips, strip_vertices
+from .eyeshade import lid_shadow
+from .featurepoints import brow_points
 from .mesh import Head, vertex_normals
+from .mouthlight import teeth_light
 from .pose import TEETH_SHOW_GAP, Pose
 from .wrinkles import wrinkle_maps
 
@@ -104,9 +107,10 @@ def tongue_part(head: Head, pose: Pose) -> Part | None:
                 np.zeros((len(t.vertices), 2)), t.faces, "skin")
 
 
-def eyes_part(head: Head, pose: Pose) -> Part | None:
+def eyes_part(head: Head, pose: Pose, shaded: bool = True) -> Part | None:
     """Both eyeballs as one part (None for a head without them); normals point away from each
-    ball's centre."""
+    ball's centre; their colours are the shadow the lids cast on them (``eyeshade.py``; not
+    ``shaded``: none), which multiplies their texture."""
     if not head.eyes:
         return None
     parts = []
@@ -115,13 +119,18 @@ def eyes_part(head: Head, pose: Pose) -> Part | None:
         normals = verts - (verts.max(0) + verts.min(0)) / 2
         normals = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
         uv = eye.uv if eye.uv is not None else np.zeros((len(verts), 2))
-        parts.append(Part(f"eye_{side}", verts, normals, None, uv, eye.faces, "eyes"))
+        colors = None
+        if shaded:
+            shade = np.round(255 * lid_shadow(head, pose.skin, side, verts)).astype(np.uint8)
+            colors = np.c_[shade, shade, shade, np.full(len(verts), 255, np.uint8)]
+        parts.append(Part(f"eye_{side}", verts, normals, colors, uv, eye.faces, "eyes"))
     return join("eyes", parts, "eyes" if head.eye_texture is not None else "eyes_plain")
 
 
-def rigid_parts(head: Head, pose: Pose) -> list[Part]:
+def rigid_parts(head: Head, pose: Pose, lit: bool = False) -> list[Part]:
     """Each dental arch and its gums where the pose moved them (the upper with the head, the lower
-    with the jaw), in the order upper teeth, upper gums, lower teeth, lower gums."""
+    with the jaw), in the order upper teeth, upper gums, lower teeth, lower gums, the teeth as bright
+    as the lips' opening in front of them lets them be (``mouthlight.py``; ``lit``: fully)."""
     out = []
     for name, arch in head.teeth.items():
         tf = pose.teeth.get(name, np.eye(4))
@@ -129,8 +138,13 @@ def rigid_parts(head: Head, pose: Pose) -> list[Part]:
         if name in head.gums:
             pieces.append((f"gums_{name}", head.gums[name], "gums"))
         for part_name, piece, material in pieces:
+            colors = piece.colors
+            if not lit and material == "teeth":  # the gums' pink shows little through a slit
+                colors = colors.copy()
+                light = teeth_light(head, pose.skin, piece.vertices[:, 0])
+                colors[:, :3] = np.round(colors[:, :3] * light[:, None]).astype(np.uint8)
             out.append(Part(part_name, piece.vertices @ tf[:3, :3].T + tf[:3, 3], piece.normals @ tf[:3, :3].T,
-                            piece.colors, None, piece.faces, material))
+                            colors, None, piece.faces, material))
     return out
 
 
@@ -149,7 +163,8 @@ def join(name: str, parts: Sequence[Part], material: str | None = None) -> Part:
 def camera_pose(head: Head, view: str) -> np.ndarray:
     """Camera-to-world matrix: looking at the face's centre, from the front or 35 degrees to the
     face's left (three-quarter)."""
-    top = head.point("4.3")[1] if "4.3" in head.points else head.point("3.1")[1] + 0.02
+    middle = brow_points("left")[1]
+    top = head.point(middle)[1] if middle in head.points else head.point("3.1")[1] + 0.02
     bottom = head.point("2.1")[1] if "2.1" in head.points else head.point("2.2")[1] - 0.04
     target = np.array([0.0, (top + bottom) / 2 + 0.005, head.point("3.5")[2] - 0.03])
     dist = 0.78

@@ -3,15 +3,17 @@
 MakeHuman's hm08 mesh as exported in ``human.zae`` has no teeth (its helper teeth are not in the
 export), so an open mouth shows only the dark cavity. ``meshes/build_head.py`` calls
 :func:`make_teeth` once and stores the two arches in ``head.npz`` (``teeth_{upper,lower}_*``);
-this module is pure numpy (no OpenGL) and is not used at run time except for :func:`clearance`
-in the tests. Heads without teeth arrays simply have none.
+this module is pure numpy (no OpenGL) and is not used at run time (its geometry, the closest
+points and the rounded box, is ``shapes.py``'s). Heads without teeth arrays simply have none.
 
 How the arches are made (all sizes from the head's own points, so another head with the same
 feature points gets arches of its own size):
 
 * a U-shaped curve in the occlusal plane, ``z = z0 - D (|x| / W)^2.2``: ``z0`` just behind the
   upper lip's inner wall on the midline (the cavity's front-most wall over the incisors' height,
-  minus a clearance), half-width ``W = 0.55 MW0``, depth ``D = 0.85 MW0``;
+  minus a clearance), half-width ``W = 0.55 MW0``, depth ``D = 0.80 MW0``, power 3.8 (it was 0.85 MW0
+  and 2.2: a narrow V whose canines stood 12 mm from the midline, so the far side's teeth hid
+  behind the incisors in a three-quarter view and the mouth's far corner was an empty void);
 * seven teeth a side per arch (central and lateral incisor, canine, two premolars, two molars),
   with textbook proportions of width, labial-lingual thickness and crown height, scaled so that
   they fill the curve; each tooth is a superellipsoid (a rounded box) whose labial face is
@@ -40,12 +42,25 @@ import numpy as np
 
 from .gums import gum_arch
 from .mesh import vertex_normals
+from .shapes import clearance, rounded_box
 
-TEETH_RGB = (0.86, 0.84, 0.77)
+TEETH_RGB = (0.87, 0.85, 0.79)
 #: Enamel colours from the neck to the biting edge: yellower at the gum, greyer and bluer at the
 #: thin edge (chosen by eye to read as enamel under the renderer's lights, not measured).
-NECK_RGB = (0.80, 0.74, 0.60)
-EDGE_RGB = (0.78, 0.80, 0.82)
+NECK_RGB = (0.83, 0.77, 0.63)
+EDGE_RGB = (0.80, 0.82, 0.84)
+#: How much darker the molars at the back are than the incisors (the renderer casts no shadows:
+#: teeth lit like the incisors deep in the mouth would glow), and a tooth's sides than its middle
+#: (so that neighbours read as separate teeth). 0.8 made the far side's teeth a black void in the
+#: three-quarter view.
+BACK_SHADE, SIDE_SHADE = 0.55, 0.35
+#: In a closed bite the upper incisors' edges overlap the lower teeth's top 2 mm and shade the next
+#: ones: the lower crowns are this much darker over their top 38 %, fading over the next 20 %, so
+#: that clenched teeth read as two rows, not one white block.
+BITE_SHADE = 0.28
+#: The lower teeth stand behind and under the upper ones and the lower lip: a little darker all
+#: over, so that they read as the row behind (as lit, the two rows looked equally near).
+LOWER_SHADE = 0.86
 #: Least distance (metres) from any tooth vertex to the skin, on the mouth's air side.
 CLEARANCE = 0.0012
 #: (width, thickness, height) in mm of the upper and lower teeth from the midline backwards.
@@ -59,117 +74,14 @@ UPPER_EDGE = (-2.5, -2.2, -2.5, -1.7, -1.5, -1.1, -0.9)
 LOWER_EDGE = (-0.5, -0.5, -0.8, -1.4, -1.4, -1.4, -1.4)
 #: How far (mm) the lower arch's labial curve lies inside the upper one, per upper tooth.
 LOWER_INSET = (4.5, 4.5, 6.0, 4.0, 3.0, 3.0, 3.0)
-ARCH_POWER = 2.2
+ARCH_POWER = 3.8
+#: The arch's half-width and depth in MW0 (a textbook arch is about as wide at the canines as
+#: two thirds of the mouth and its first molars about 25 mm behind the incisors; by eye).
+ARCH_HALF_WIDTH, ARCH_DEPTH = 0.62, 0.80
 #: Superellipsoid exponent of a crown's cross-section (0.3 was a box; 1 is an ellipsoid).
 TOOTH_EXPONENT = 0.55
 #: The teeth of one side of an arch: (centre, tangent, outward normal, half-extents) each.
 Placed = list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
-
-
-# ----------------------------------------------------------------------------------- geometry
-def closest_points(points: np.ndarray, tri: np.ndarray, chunk: int = 128) -> tuple[np.ndarray, np.ndarray]:
-    """For each point, the closest point on any of the triangles ``tri`` (t, 3, 3) and the index
-    of that triangle (Ericson's region test, vectorised)."""
-    best_q = np.empty_like(points)
-    best_t = np.empty(len(points), int)
-    centroid = tri.mean(1)
-    radius = np.linalg.norm(tri - centroid[:, None], axis=2).max(1)
-    corners = tri.reshape(-1, 3)
-    for s in range(0, len(points), chunk):
-        pts = points[s:s + chunk]
-        # cull: a triangle farther from every point than each point's nearest corner cannot win
-        mid = pts.mean(0)
-        spread = np.linalg.norm(pts - mid, axis=1).max()
-        d_corner = np.linalg.norm(pts[:, None] - corners[None], axis=2).min(1)
-        lower = np.linalg.norm(centroid - mid, axis=1) - radius - spread
-        keep = np.nonzero(lower <= d_corner.max())[0]
-        t3 = tri[keep]
-        a, b, c = t3[:, 0], t3[:, 1], t3[:, 2]
-        ab, ac = b - a, c - a
-        p = pts[:, None, :]
-        ap, bp, cp = p - a, p - b, p - c
-        d1, d2 = (ab * ap).sum(-1), (ac * ap).sum(-1)
-        d3, d4 = (ab * bp).sum(-1), (ac * bp).sum(-1)
-        d5, d6 = (ab * cp).sum(-1), (ac * cp).sum(-1)
-        va = d3 * d6 - d5 * d4
-        vb = d5 * d2 - d1 * d6
-        vc = d1 * d4 - d3 * d2
-        denom = np.where(np.abs(va + vb + vc) < 1e-30, 1e-30, va + vb + vc)
-        v = vb / denom
-        w = vc / denom
-        q = a + v[..., None] * ab + w[..., None] * ac  # inside the face
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # edges
-            t_ab = d1 / (d1 - d3)
-            t_ac = d2 / (d2 - d6)
-            t_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        m = (vc <= 0) & (d1 >= 0) & (d3 <= 0)
-        q = np.where(m[..., None], a + t_ab[..., None] * ab, q)
-        m = (vb <= 0) & (d2 >= 0) & (d6 <= 0)
-        q = np.where(m[..., None], a + t_ac[..., None] * ac, q)
-        m = (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0)
-        q = np.where(m[..., None], b + t_bc[..., None] * (c - b), q)
-        # vertices
-        q = np.where(((d1 <= 0) & (d2 <= 0))[..., None], a, q)
-        q = np.where(((d3 >= 0) & (d4 <= d3))[..., None], b, q)
-        q = np.where(((d6 >= 0) & (d5 <= d6))[..., None], c, q)
-        dist = np.linalg.norm(p - q, axis=-1)
-        j = np.argmin(dist, axis=1)
-        best_t[s:s + chunk] = keep[j]
-        best_q[s:s + chunk] = q[np.arange(len(j)), j]
-    return best_q, best_t
-
-
-def clearance(points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
-              near: np.ndarray | None = None) -> np.ndarray:
-    """Signed distance of each point to the skin: positive on the side the nearest triangle's
-    normal points to (outside the flesh: in the air of the mouth), negative inside the flesh.
-    ``near``, optional, limits the triangles searched (a boolean mask over ``faces``)."""
-    f = faces if near is None else faces[near]
-    tri = vertices[f]
-    q, t = closest_points(points, tri)
-    n = np.cross(tri[t, 1] - tri[t, 0], tri[t, 2] - tri[t, 0])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
-    d = points - q
-    return np.linalg.norm(d, axis=1) * np.sign((d * n).sum(1) + 1e-15)
-
-
-def rounded_box(half: np.ndarray, rings: int = 8, segments: int = 12, exponent: float = 0.3
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """A superellipsoid with half-extents ``half`` (u, v, w), poles along v: a box with rounded
-    edges; triangles wound outwards."""
-    lat = np.linspace(-np.pi / 2, np.pi / 2, rings + 2)[1:-1]
-    lon = np.linspace(-np.pi, np.pi, segments, endpoint=False)
-
-    def f(x):
-        return np.sign(x) * np.abs(x) ** exponent
-
-    cl, sl = np.cos(lat)[:, None], np.sin(lat)[:, None]
-    u = f(cl) * f(np.cos(lon))[None, :]
-    w = f(cl) * f(np.sin(lon))[None, :]
-    v = np.broadcast_to(f(sl), u.shape)
-    body = np.stack([u, v, w], -1).reshape(-1, 3)
-    verts = np.vstack([[0.0, -1.0, 0.0], body, [0.0, 1.0, 0.0]]) * half
-    faces = []
-    S = segments
-    for j in range(S):
-        faces.append((0, 1 + j, 1 + (j + 1) % S))
-    for i in range(rings - 1):
-        for j in range(S):
-            a, b = 1 + i * S + j, 1 + i * S + (j + 1) % S
-            c, d = a + S, b + S
-            faces += [(a, c, b), (b, c, d)]
-    top = len(verts) - 1
-    base = 1 + (rings - 1) * S
-    for j in range(S):
-        faces.append((top, base + (j + 1) % S, base + j))
-    triangles = np.array(faces, np.int32)
-    # wind outwards (positive volume)
-    tri = verts[triangles]
-    vol = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()
-    if vol < 0:
-        triangles = triangles[:, ::-1].copy()
-    return verts, triangles
 
 
 # ------------------------------------------------------------------------------------- arches
@@ -303,7 +215,7 @@ def _front_of_arch(mouth: _Mouth) -> float:
 def _arches(z0: float, mw0: float, y_contact: float) -> tuple[Placed, Placed]:
     """The upper and lower teeth of the left side: the upper ones along the U-shaped curve, the
     lower ones along that curve moved inward by LOWER_INSET (interpolated along it)."""
-    up_pts, up_n = _curve(z0, 0.55 * mw0, 0.85 * mw0)
+    up_pts, up_n = _curve(z0, ARCH_HALF_WIDTH * mw0, ARCH_DEPTH * mw0)
     s_up = _arc_length(up_pts)
     up_len = s_up[-1]
     upper = _place(up_pts, up_n, UPPER, UPPER_EDGE, y_contact, True, up_len)
@@ -334,7 +246,7 @@ def _arch_mesh(name: str, teeth: Placed, mouth: _Mouth, z0: float, mw0: float
             vs.append(v)
             fs.append(f + offset)
             offset += len(v)
-            cs.append(_tooth_colors(v, z0, mw0, e))
+            cs.append(_tooth_colors(v, z0, mw0, e, name == "upper"))
     return np.vstack(vs), np.vstack(fs).astype(np.int32), np.vstack(cs).astype(np.uint8), placed
 
 
@@ -354,15 +266,20 @@ def _fit_tooth(name: str, centre: np.ndarray, tan: np.ndarray, nrm: np.ndarray, 
     raise ValueError(f"a {name} tooth at x = {centre[0] * 1000:.1f} mm does not fit inside the mouth")
 
 
-def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray) -> np.ndarray:
+def _tooth_colors(v: np.ndarray, z0: float, mw0: float, where: np.ndarray, upper: bool = True) -> np.ndarray:
     """Enamel from NECK_RGB to EDGE_RGB, darker towards the back of the mouth (no shadows in the
-    renderer) and at each tooth's sides (so that neighbours read as separate teeth)."""
+    renderer), at each tooth's sides (so that neighbours read as separate teeth) and, on the lower
+    teeth, under the upper incisors' edges."""
     depth_in = np.clip((z0 - v[:, 2]) / (0.6 * mw0), 0.0, 1.0)
-    shade = 1.0 - 0.8 * depth_in ** 0.7
+    shade = 1.0 - BACK_SHADE * depth_in ** 0.8
     mid = np.asarray(TEETH_RGB)
     t = np.clip(where[:, :1], 0.0, 1.0)
     rgb = np.where(t < 0.5, np.asarray(NECK_RGB) + (mid - NECK_RGB) * (2 * t),
                    mid + (np.asarray(EDGE_RGB) - mid) * (2 * t - 1))
     side = where[:, 1]
-    rgb = rgb * (shade * (1.0 - 0.12 * side ** 4))[:, None]
+    shade = shade * (1.0 - SIDE_SHADE * side ** 3)
+    if not upper:
+        bite = t[:, 0] - 0.42
+        shade = shade * LOWER_SHADE * (1.0 - BITE_SHADE * np.clip(bite / 0.2, 0.0, 1.0) ** 2 * (3 - 2 * np.clip(bite / 0.2, 0.0, 1.0)))
+    rgb = rgb * shade[:, None]
     return np.c_[np.round(rgb * 255), np.full(len(v), 255)]

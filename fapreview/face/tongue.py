@@ -8,7 +8,7 @@ in every pose, after which it turns with the jaw like the lower teeth.
 The shape is fapreview's own, sized from the lower arch it lies in (not measured): a tube of
 rounded cross-sections from the tip (just behind the lower incisors, as MPEG-4's neutral face
 wants: "tongue flat, horizontal, tip touching the boundary between upper and lower teeth") back
-to the throat, its width following the space inside the lower teeth, its top 2.5 mm below the
+to the throat, its width following the space inside the lower teeth, its top 4 mm below the
 lower incisors' edges. How each FAP moves it:
 
 * 43 shift_tongue_tip, 44 raise_tongue_tip, 45 thrust_tongue_tip: the tip (6.1) moves by value x
@@ -35,7 +35,7 @@ from .mesh import vertex_normals
 TONGUE_RGB = (0.60, 0.28, 0.30)
 TONGUE_FAPS = (43, 44, 45, 46, 47)
 #: Top of the tongue below the lower incisors' edges, and the gap kept to the teeth (metres).
-TOP_BELOW_EDGE, TEETH_GAP = 0.0025, 0.0008
+TOP_BELOW_EDGE, TEETH_GAP = 0.004, 0.0008
 #: Sections along the tongue and points round each.
 SECTIONS, AROUND = 18, 20
 

@@ -37,18 +37,26 @@ def _profile(library, name):
     return centres(next(p for a in library for p in library[a] if p.name == name).faps)
 
 
+def _recipe(name):
+    """An authored profile as its action units sum it (before the library's revision, authoring.py)."""
+    from fapreview.core.authoring import RECIPES, authored_profile
+
+    recipe = next(r for r in RECIPES if f"{r[0]}-{r[1]}" == name)
+    return centres(authored_profile(*recipe, revised=False).faps)
+
+
 def _on(weights, tol=1e-3):
     return {k: round(v, 3) for k, v in weights.items() if v > tol}
 
 
 def test_joy_0_is_the_cheek_raiser_and_the_lip_corner_puller(library):
     # joy-0 is Greta's AU6 + AU12 at full intensity (authoring.py): both sides of both, nothing else
-    assert _on(arkit_weights(_profile(library, "joy-0"))) == {
+    assert _on(arkit_weights(_recipe("joy-0"))) == {  # as summed, before the revision
         "mouthSmileLeft": 1.0, "mouthSmileRight": 1.0, "cheekSquintLeft": 1.0, "cheekSquintRight": 1.0}
 
 
 def test_surprise_0_raises_the_brows_widens_the_eyes_and_drops_the_jaw(library):
-    w = arkit_weights(_profile(library, "surprise-0"))  # AU1 + AU2 + AU5 + AU26
+    w = arkit_weights(_recipe("surprise-0"))  # AU1 + AU2 + AU5 + AU26, as summed
     raised = ("browInnerUp", "browOuterUpLeft", "browOuterUpRight", "eyeWideLeft", "eyeWideRight")
     for shape in raised:
         assert w[shape] == pytest.approx(1.0, abs=1e-3), shape

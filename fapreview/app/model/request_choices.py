@@ -128,5 +128,5 @@ def options_with(chosen: RulesChoice, plain: gen.Options) -> gen.Options:
     if chosen.is_default:
         return plain
     base = {k: v for k, v in plain.as_dict().items()
-            if k in ("samples", "seed", "sigma_divisor", "clamp")}
+            if k in ("samples", "seed", "sigma_divisor", "pair_draws", "clamp")}
     return gen.Options(**base, rules=chosen.rule_set)
