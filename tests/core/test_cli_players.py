@@ -1,4 +1,4 @@
-"""The player targets from the command line, as a user runs it (a real subprocess): ``generate -o
+"""The player targets from the command line (in this process, ``cli_run``): ``generate -o
 --player``, ``fap validate --player``, and the file names
 ``generate -o`` writes (what they hold, samples counted from 1, ASCII for any word)."""
 
@@ -6,16 +6,15 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
+from cli_run import run_main
 from fapreview.core.fapfile import read_fap
 from fapreview.core.players import XFACE_ZERO
 
 
-def run(*args: str, check: bool = True) -> subprocess.CompletedProcess:
-    proc = subprocess.run([sys.executable, "-m", "fapreview", *args], capture_output=True,
-                          text=True, timeout=120)
+def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+    proc = run_main(args)
     if check:
         assert proc.returncode == 0, proc.stderr
     return proc

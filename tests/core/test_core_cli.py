@@ -1,4 +1,6 @@
-"""The command line over the core, run as a user runs it (a real subprocess)."""
+"""The command line over the core: one run as a user runs it (a real ``python -m fapreview``
+process, its exit status and output), the rest in this process (``cli_run``), which tests the same
+command without paying a fresh interpreter each time."""
 
 import json
 import subprocess
@@ -6,19 +8,22 @@ import sys
 
 import pytest
 
+from cli_run import run_main
 from fapreview.core.fapfile import read_fap
 
 
 def run(*args, check=True):
-    proc = subprocess.run([sys.executable, "-m", "fapreview", *args], capture_output=True,
-                          text=True, timeout=60)
+    proc = run_main(args)
     if check:
         assert proc.returncode == 0, proc.stderr
     return proc
 
 
 def test_generate_table():
-    out = run("generate", "depressed", "--samples", "2").stdout
+    proc = subprocess.run([sys.executable, "-m", "fapreview", "generate", "depressed", "--samples", "2"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    out = proc.stdout
     assert "fear (145.0 deg) + sadness (229.6 deg)" in out
     assert "candidate fear0+sadness0" in out
     assert "open_jaw" in out and "rule 4" in out and "[137, 192]" in out

@@ -6,22 +6,21 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
+from cli_run import run_main
 from engine_helpers import EXPORT_ARGS, Glb, assert_valid, fill
 from fapreview.cli.main import main
 from fapreview.core.fapfile import read_fap
 from fapreview.face.gltf import head_parts, posed
 from fapreview.review.store import Store
 
-FAPREVIEW = [sys.executable, "-m", "fapreview"]
 
 
-def _run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([*FAPREVIEW, *args], capture_output=True, text=True, timeout=600)
+def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    return run_main(args)
 
 
 def _one_line_error(capsys, argv: list[str], *words: str) -> None:

@@ -121,8 +121,7 @@ def test_names_differing_only_by_case_are_one_reviewer(capsys, db, store) -> Non
 def test_a_database_holding_both_spellings_stays_readable(capsys, db, store, tmp_path) -> None:
     store.record_verdict("anna", "1", "approve")
     raw(store, "INSERT INTO reviewers (name, created) VALUES ('ANNA', '2026-01-01T00:00:00.000Z')")
-    out = subprocess.run([PYTHON, "-m", "fapreview", "db", "check", "--db", db],
-                         capture_output=True, text=True, timeout=60).stdout
+    out = ran(capsys, "db", "check", "--db", db)[0]
     assert "note: the reviewers ANNA and anna differ only by case" in out and "integrity: ok" in out
     assert "matches 2 stored reviewers that differ only by case (ANNA, anna)" in refused(
         capsys, "review", "approve", "2", "--reviewer", "Anna", "--db", db)

@@ -196,19 +196,18 @@ def test_a_real_full_disk(judged: Store, tmp_path: Path) -> None:
         subprocess.run(["umount", str(mount)], check=False)
 
 
-def test_an_approved_intermediate_combines_with_an_archetype(tmp_path) -> None:
+def test_an_approved_intermediate_combines_with_an_archetype(tmp_path, monkeypatch) -> None:
     # The paper's future work: export an approved depressed, then build a point between it and
-    # anger from that export added to the packaged archetypes.
+    # anger from that export added to the packaged archetypes (the command line in this process).
     import json
-    import os
-    import subprocess
-    import sys
+
+    from cli_run import run_main
 
     db, out = tmp_path / "r.sqlite3", tmp_path / "approved"
+    monkeypatch.setenv("FAPREVIEW_DB", str(db))
 
-    def cli(*args: str) -> subprocess.CompletedProcess:
-        proc = subprocess.run([sys.executable, "-m", "fapreview", *args], capture_output=True,
-                              text=True, timeout=120, env={**os.environ, "FAPREVIEW_DB": str(db)})
+    def cli(*args: str) -> subprocess.CompletedProcess[str]:
+        proc = run_main(args)
         assert proc.returncode == 0, proc.stderr
         return proc
 
@@ -222,8 +221,6 @@ def test_an_approved_intermediate_combines_with_an_archetype(tmp_path) -> None:
     assert 0 <= result["context"]["t"] <= 1
     cand = result["candidates"][0]
     assert cand["pair"] == ["depressed", "anger"] and cand["faps"]
-    proc = subprocess.run([sys.executable, "-m", "fapreview", "generate", "suspicious",
-                           "--add-library", str(out / "profiles.json"),
-                           "--add-library", str(out / "profiles.json")],
-                          capture_output=True, text=True, timeout=60)
+    proc = run_main(["generate", "suspicious", "--add-library", str(out / "profiles.json"),
+                     "--add-library", str(out / "profiles.json")])
     assert proc.returncode == 2 and "already in the library" in proc.stderr
