@@ -17,9 +17,11 @@ And the app model's tests pass in a process in which Qt (and OpenGL and the face
 imported, from its first line to its last.
 """
 
+import json
 import re
 import subprocess
 import sys
+from functools import cache
 from pathlib import Path
 
 import pytest
@@ -46,7 +48,8 @@ def _run(code: str, timeout: float = 60) -> subprocess.CompletedProcess:
                           timeout=timeout, cwd=ROOT)
 
 
-@pytest.mark.parametrize("module, blocked", [
+#: Each module and what it must import without.
+IMPORTS = [
     ("fapreview.core.generate", QT + GL),
     ("fapreview.core.jsonio", QT + GL),
     ("fapreview.core.fapfile", QT + GL),
@@ -72,10 +75,44 @@ def _run(code: str, timeout: float = 60) -> subprocess.CompletedProcess:
     ("fapreview.engines.export", QT + GL),
     ("fapreview.engines.convert", QT + GL),
     ("fapreview.app.adapters.engines", QT + GL),
-])
-def test_imports_without_forbidden_packages(module, blocked):
-    proc = _run(BLOCK.format(blocked=tuple(blocked)) + f"import {module}\n")
+]
+
+#: Imports each module of a group in turn under one blocker; prints {module: traceback or ""}.
+#: A failed import leaves the modules it loaded on its way in sys.modules (a package's
+#: submodules imported before the failing line): they are taken out again, so that the next
+#: module is imported as in a process of its own that has loaded only what imported cleanly.
+IMPORT_EACH = """
+import importlib, json, traceback
+found = {{}}
+for name in {modules!r}:
+    before = set(sys.modules)
+    try:
+        importlib.import_module(name)
+        found[name] = ""
+    except BaseException:
+        found[name] = traceback.format_exc()
+        for left in set(sys.modules) - before:
+            del sys.modules[left]
+print("\\n" + json.dumps(found))
+"""
+
+
+@cache
+def _imported(blocked: tuple[str, ...]) -> dict[str, str]:
+    """Every module of IMPORTS with exactly these ``blocked`` packages, imported in one fresh
+    process: {module: its traceback, or "" when it imported}. One process per blocked set, not per
+    module, is the same check (what loaded under the blocker is clean for the next module, which
+    still fails on any forbidden import of its own) at a third of the interpreters."""
+    modules = [m for m, b in IMPORTS if tuple(b) == blocked]
+    proc = _run(BLOCK.format(blocked=blocked) + IMPORT_EACH.format(modules=modules))
     assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout.splitlines()[-1])
+
+
+@pytest.mark.parametrize("module, blocked", IMPORTS)
+def test_imports_without_forbidden_packages(module, blocked):
+    error = _imported(tuple(blocked))[module]
+    assert error == "", error
 
 
 def test_app_model_tests_pass_with_qt_absent():
