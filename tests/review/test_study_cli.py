@@ -8,12 +8,14 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
+from cli_run import run_main
 from pg_server import Panel
 from review_helpers import snapshot
 from study_helpers import ALPHA, KAPPA, PANEL, RATES, numbers, run_panel, two_words
@@ -27,13 +29,14 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     return code, out, err
 
 
-def _panel_study(db: str, capsys: pytest.CaptureFixture[str], informed: bool = True) -> int:
+def _panel_study(db: str, informed: bool = True) -> int:
+    """The hand-worked study (study_helpers) on ``db``, answered through ``study answer``."""
     with Store.open(db) as store:
         two_words(store)
-    code, out, err = run(capsys, "study", "create", "hand-worked", "--items", "1", "2", "--panel",
-                         ",".join(PANEL), "--seed", "7", "--db", db, "--reviewer", "lena")
-    assert code == 0, err
-    sid = int(out)
+    done = run_main(["study", "create", "hand-worked", "--items", "1", "2", "--panel", ",".join(PANEL),
+                     "--seed", "7", "--db", db, "--reviewer", "lena"])
+    assert done.returncode == 0, done.stderr
+    sid = int(done.stdout)
     with Store.open(db) as store:
         by = numbers(store, sid)
 
@@ -41,25 +44,42 @@ def _panel_study(db: str, capsys: pytest.CaptureFixture[str], informed: bool = T
         argv = ["study", "answer", str(sid), str(number), "--reviewer", who, "--db", db]
         for name, value in fields.items():
             argv += [f"--{name}", str(value)]
-        assert run(capsys, *argv)[0] == 0
+        done = run_main(argv)
+        assert done.returncode == 0, done.stderr
 
     run_panel(answer, by, informed)
     return sid
+
+
+@pytest.fixture(scope="module")
+def reports(pg: Panel, tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[str, Path]]:
+    """The hand-worked study and its ``study report`` on each engine, made once for this file (the
+    report's bootstrap and figures are its slow part): {engine: the report's folder}."""
+    tmp = tmp_path_factory.mktemp("study-reports")
+    name = pg.new_database()
+    try:
+        made = {}
+        for engine, db in (("sqlite", str(tmp / "lab.sqlite3")), ("postgresql", pg.url(name))):
+            assert _panel_study(db) == 1
+            out = tmp / engine
+            done = run_main(["study", "report", "--all", "1", "-o", str(out), "--db", db])
+            assert done.returncode == 0, done.stderr
+            made[engine] = out
+            (tmp / f"{engine}.txt").write_text(done.stdout)
+        yield made
+    finally:
+        pg.server.drop_database(name)
 
 
 def _csv(path: Path) -> list[dict[str, str]]:
     return list(csv.DictReader(io.StringIO(path.read_text("utf-8"))))
 
 
-def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path, tmp_path: Path,
-                                                              capsys: pytest.CaptureFixture[str]) -> None:
-    db = str(target)
-    sid = _panel_study(db, capsys)
-    assert sid == 1
-    code, out, err = run(capsys, "study", "report", "--all", "1", "-o", str(tmp_path / "rep"), "--db", db)
-    assert code == 0, err
+@pytest.mark.parametrize("engine", ["sqlite", "postgresql"])
+def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(reports: dict[str, Path], engine: str) -> None:
+    rep = reports[engine]
+    out = (rep.parent / f"{engine}.txt").read_text()
     assert "40 answers, Fleiss' kappa 0.231, Krippendorff's alpha (nominal) 0.269" in out
-    rep = tmp_path / "rep"
     assert sorted(p.name for p in rep.iterdir()) == [
         "agreement.png", "answers.csv", "confusion.png", "items.csv", "recognition.png",
         "report.html", "reviewers.csv", "summary.json", "times.png"]
@@ -89,17 +109,8 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     assert image.size == (1000, 550) and "Software" not in image.info
 
 
-def test_the_report_is_the_same_bytes_from_either_engine(pg: Panel, tmp_path: Path,
-                                                         capsys: pytest.CaptureFixture[str]) -> None:
-    name = pg.new_database()
-    url = pg.url(name)
-    try:
-        for db, out in ((str(tmp_path / "lab.sqlite3"), tmp_path / "file"), (url, tmp_path / "server")):
-            _panel_study(db, capsys)
-            assert run(capsys, "study", "report", "--all", "1", "-o", str(out), "--db", db)[0] == 0
-    finally:
-        pg.server.drop_database(name)
-    assert snapshot(tmp_path / "file") == snapshot(tmp_path / "server")
+def test_the_report_is_the_same_bytes_from_either_engine(reports: dict[str, Path]) -> None:
+    assert snapshot(reports["sqlite"]) == snapshot(reports["postgresql"])
 
 
 def test_study_next_shows_the_face_never_the_word_and_then_nothing(tmp_path: Path,
@@ -137,7 +148,7 @@ def test_list_and_status_say_who_stands_where(tmp_path: Path, capsys: pytest.Cap
     db = str(tmp_path / "r.sqlite3")
     Store.open(db).close()
     assert run(capsys, "study", "list", "--all", "--db", db)[1] == "no studies\n"
-    _panel_study(db, capsys, informed=False)
+    _panel_study(db, informed=False)
     code, out, _ = run(capsys, "study", "list", "--all", "--db", db)
     assert out.splitlines()[1].split() == ["1", "hand-worked", "still", "4", "0", "20", "ada,", "ben,",
                                            "cy,", "dee,", "eve"]
