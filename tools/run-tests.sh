@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The README's test command: set up what is missing (tools/setup.sh, idempotent), then the whole
 # test suite: the layering contracts, ruff and mypy (tools/lint.py) first, then pytest (Qt
-# offscreen; the Xvfb test starts its own server). Needs nothing but bash and apt on a minimal
-# Debian or Ubuntu.
+# offscreen; the Xvfb test starts its own server), in two worker processes (pytest-xdist; each
+# has its own PostgreSQL server, render service and display; a file's tests stay in one worker,
+# so a file's module fixtures are made once; TEST_WORKERS=0 runs them in this process). Needs
+# nothing but bash and apt on a minimal Debian or Ubuntu.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
@@ -10,4 +12,4 @@ VENV=${VENV:-.venv}
 export QT_QPA_PLATFORM=offscreen
 "$VENV/bin/lint-imports"
 "$VENV/bin/python" tools/lint.py
-exec "$VENV/bin/python" -m pytest "$@"
+exec "$VENV/bin/python" -m pytest -n "${TEST_WORKERS:-2}" --dist loadfile "$@"
