@@ -18,6 +18,7 @@ from .library import Library
 from .profile import Profile, Range
 from .rules import Factors, TraceEntry
 from .sampling import DEFAULT_SIGMA_DIVISOR, sample_seed, sample_values
+from .words import clean, fold
 
 Weights = Literal["proximity", "as-printed"]
 Activation = Literal["shifted", "signed", "magnitude"]
@@ -117,8 +118,8 @@ class Request:
         has_point = self.activation is not None or self.evaluation is not None
         if (self.term is None) == (not has_point):
             raise RuleError("a request is either a word or a point (activation, evaluation)")
-        if self.term is not None:
-            check_term(self.term, RuleError)
+        if self.term is not None:  # one word whatever its spaces, letter case, Unicode form
+            object.__setattr__(self, "term", check_term(self.term, RuleError))
         if has_point:
             if self.activation is None or self.evaluation is None:
                 raise RuleError("a point needs both activation and evaluation")
@@ -128,9 +129,12 @@ class Request:
                     raise RuleError(problem)
         if self.pair is not None:
             if not isinstance(self.pair, (tuple, list)) or len(self.pair) != 2 \
-                    or not all(isinstance(a, str) and a for a in self.pair) or self.pair[0] == self.pair[1]:
+                    or not all(isinstance(a, str) and a.strip() for a in self.pair):
                 raise RuleError(f"a pair names two different emotions, got {brief(self.pair)}")
-            object.__setattr__(self, "pair", tuple(self.pair))
+            pair = tuple(clean(a, "an emotion of the pair", RuleError).lower() for a in self.pair)
+            if fold(pair[0]) == fold(pair[1]):
+                raise RuleError(f"a pair names two different emotions, got {brief(self.pair)}")
+            object.__setattr__(self, "pair", pair)
         if not isinstance(self.options, Options):
             raise RuleError(f"a request's options are Options, not {type(self.options).__name__}")
 
@@ -247,6 +251,8 @@ def generate(request: Request, lexicon: Lexicon, library: Library) -> Result:
     """All candidate profiles for ``request``: one per pair of profiles (k, l), with samples."""
     opts = request.options
     a_i, e_i, entry = _point(request, lexicon)
+    if entry is not None and request.term is not None and fold(entry.term) == fold(request.term):
+        request = replace(request, term=entry.term)  # the lexicon's spelling of the word
     context: dict[str, Any] = {"activation": a_i, "evaluation": e_i,
                                "strength": wheel.strength(a_i, e_i)}
     if request.pair is None and entry is not None and entry.category is not None:

@@ -19,6 +19,7 @@ from typing import Any
 from .datafile import canonical_sha256, parse_json, read_text
 from .errors import FapreviewError, LexiconError, UnknownTermError, brief
 from .wheel import scale_problem
+from .words import clean, fold
 
 ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
 FORMAT = "fapreview-lexicon"
@@ -72,12 +73,14 @@ def _text(raw: Any, what: str) -> str | None:
 
 
 def check_term(term: Any, error: type[FapreviewError] = LexiconError) -> str:
-    """A word as the lexicon keys it (stripped, lower case), or ``error`` saying why it is none."""
+    """A word as the lexicon shows it (:func:`~fapreview.core.words.clean`: NFC, trimmed, one
+    space between words; then lower case), or ``error`` saying why it is none. Two spellings are
+    one word when their :func:`~fapreview.core.words.fold` is, which the lexicon looks up by."""
     if not isinstance(term, str):
         raise error(f"a word is text, got {brief(term)}")
-    key = term.strip().lower()
-    if not key:
+    if not term.strip():
         raise error("the word is empty: give an emotion word (`fapreview lexicon` lists them)")
+    key = clean(term, "the word", error).lower()
     if len(key) > MAX_TERM:
         raise error(f"the word {brief(key)} has {len(key)} characters; words have at most {MAX_TERM}")
     return key
@@ -152,14 +155,19 @@ def _read_entries(text: str, origin: str) -> list[Entry]:
     entries = data.get("entries")
     if not isinstance(entries, list):
         raise LexiconError(f"{origin}: 'entries' must be a list")
-    out = [parse_entry(raw, origin) for raw in entries]
+    out = [_numbered_entry(raw, origin, i) for i, raw in enumerate(entries)]
     seen: dict[str, int] = {}
     anchored: dict[str, str] = {}
     for i, entry in enumerate(out):
-        if entry.term in seen:
+        key = fold(entry.term)
+        if key in seen:
+            typed = (entries[seen[key]]["term"], entries[i]["term"])
+            how = "" if typed[0] == typed[1] else (
+                f" (as {typed[0]!r} and {typed[1]!r}: one word typed in two Unicode forms, "
+                "letter cases or spacings)")
             raise LexiconError(f"{origin}: the file gives {entry.term!r} twice (entries "
-                               f"{seen[entry.term] + 1} and {i + 1}); keep one")
-        seen[entry.term] = i
+                               f"{seen[key] + 1} and {i + 1}){how}; keep one")
+        seen[key] = i
         if entry.anchor_of is not None:
             if entry.anchor_of in anchored:
                 raise LexiconError(f"{origin}: {entry.anchor_of} is anchored twice, by "
@@ -168,11 +176,30 @@ def _read_entries(text: str, origin: str) -> list[Entry]:
     return out
 
 
+def _numbered_entry(raw: Any, origin: str, i: int) -> Entry:
+    """Entry ``i`` (from 0) of a file; a term that is no word is named by its entry's number,
+    since the term itself may not print as what it holds."""
+    try:
+        return parse_entry(raw, origin)
+    except LexiconError as err:
+        if isinstance(raw, dict) and "term" in raw and str(err).startswith(f"{origin}: the word"):
+            raise LexiconError(f"{origin}: entry {i + 1}: {str(err)[len(origin) + 2:]}") from None
+        raise
+
+
 class Lexicon(Mapping[str, Entry]):
-    """Term -> :class:`Entry`, read-only, with the six archetypes' anchors."""
+    """Term -> :class:`Entry`, read-only, with the six archetypes' anchors. A term is looked up
+    by its :func:`~fapreview.core.words.fold`: "TRÈS", " très " and "très" typed decomposed
+    are the entry "très"."""
 
     def __init__(self, entries: Mapping[str, Entry]) -> None:
         self._entries = MappingProxyType(dict(entries))
+        self._keys: dict[str, str] = {}
+        for term in self._entries:
+            if fold(term) in self._keys:
+                raise LexiconError(f"the lexicon holds {self._keys[fold(term)]!r} and {term!r}, "
+                                   "one word in two spellings; keep one")
+            self._keys[fold(term)] = term
         anchors: dict[str, Entry] = {}
         for entry in self._entries.values():
             if entry.anchor_of is not None:
@@ -185,7 +212,7 @@ class Lexicon(Mapping[str, Entry]):
         self.anchors: Mapping[str, Entry] = MappingProxyType(anchors)
 
     def __getitem__(self, term: str) -> Entry:
-        return self._entries[term]
+        return self._entries[self._keys[fold(term)] if isinstance(term, str) else term]
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._entries)
@@ -196,10 +223,10 @@ class Lexicon(Mapping[str, Entry]):
     def lookup(self, term: str) -> Entry:
         """The entry for ``term``, or an error that suggests the nearest words."""
         key = check_term(term)
-        if key in self._entries:
-            return self._entries[key]
+        if fold(key) in self._keys:
+            return self._entries[self._keys[fold(key)]]
         for entry in self._entries.values():  # an archetype's name means its anchor
-            if entry.anchor_of == key:
+            if entry.anchor_of is not None and fold(entry.anchor_of) == fold(key):
                 return entry
         names = list(self._entries) + [a for a in self.anchors]
         raise UnknownTermError(term, difflib.get_close_matches(key, names, n=3, cutoff=0.5)
@@ -226,24 +253,25 @@ def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
     """The packaged lexicon, with the entries of ``user_file`` added, overriding by term, or
     removing a term (``{"term": "worried", "remove": true}``)."""
     text = resources.files("fapreview.core").joinpath("data/lexicon.json").read_text("utf-8")
-    entries = {e.term: e for e in _read_entries(text, PACKAGED)}
+    entries = {fold(e.term): e for e in _read_entries(text, PACKAGED)}  # by the words' keys
     if user_file is not None:
         path = Path(user_file)
         user_text = read_text(path, "lexicon file", LexiconError)
         for entry in _read_entries(user_text, str(path)):
+            key = fold(entry.term)
             if entry.removed:
-                if entry.term not in entries:
+                if key not in entries:
                     raise LexiconError(f"{path}: entry {entry.term!r} removes a word the lexicon "
                                        "does not hold")
-                if entries[entry.term].anchor_of is not None:
+                if entries[key].anchor_of is not None:
                     raise LexiconError(f"{path}: {entry.term!r} anchors "
-                                       f"{entries[entry.term].anchor_of}; replace it instead")
-                del entries[entry.term]
+                                       f"{entries[key].anchor_of}; replace it instead")
+                del entries[key]
                 continue
             # A user entry that anchors an archetype replaces the packaged anchor.
             if entry.anchor_of is not None:
-                for old in list(entries.values()):
-                    if old.anchor_of == entry.anchor_of and old.term != entry.term:
-                        entries[old.term] = Entry(**{**old.__dict__, "anchor_of": None})
-            entries[entry.term] = entry
-    return Lexicon(entries)
+                for old_key, old in list(entries.items()):
+                    if old.anchor_of == entry.anchor_of and old_key != key:
+                        entries[old_key] = Entry(**{**old.__dict__, "anchor_of": None})
+            entries[key] = entry
+    return Lexicon({e.term: e for e in entries.values()})

@@ -17,6 +17,7 @@ from typing import Any
 from .datafile import canonical_sha256, parse_json, read_text
 from .errors import FapreviewError, LibraryError, brief
 from .profile import Profile, ranges_to_dict
+from .words import clean, fold
 
 FORMAT = "fapreview-library"
 PACKAGED = "fapreview/core/data/archetypes.json"
@@ -51,15 +52,18 @@ def profile_from_dict(raw: Any, origin: str) -> Profile:
     name = raw.get("id")
     if not isinstance(name, str) or not name.strip():
         raise LibraryError(f"{origin}: a profile has no 'id' (a name)")
+    name = clean(name, "a profile's 'id'", lambda m: LibraryError(f"{origin}: {m}"))
     archetype = raw.get("archetype")
-    if not isinstance(archetype, str) or not archetype:
+    if not isinstance(archetype, str) or not archetype.strip():
         raise LibraryError(f"{origin}: profile {brief(name)} names no 'archetype'")
+    archetype = clean(archetype, f"profile {brief(name)}'s 'archetype'",
+                      lambda m: LibraryError(f"{origin}: {m}"))
     index = raw.get("index")
     if isinstance(index, bool) or not isinstance(index, int) or index < 0:
         raise LibraryError(f"{origin}: profile {brief(name)} needs an 'index' (0, 1, ...)")
     faps = raw.get("faps")
     if not isinstance(faps, dict) or not faps:
-        raise LibraryError(f"{origin}: profile {brief(name)} has no 'faps'")
+        raise LibraryError(f"{origin}: profile {brief(name)}: " + faps_shape_problem(faps))
     provenance = raw.get("provenance")
     if not isinstance(provenance, dict) or not isinstance(provenance.get("source"), str) \
             or not provenance["source"].strip():
@@ -71,17 +75,41 @@ def profile_from_dict(raw: Any, origin: str) -> Profile:
         raise LibraryError(f"{origin}: {err}") from None
 
 
+def faps_shape_problem(faps: object) -> str:
+    """Why a profile's ``"faps"`` is not what a profile holds, saying the shape expected: it is
+    there in the wrong shape (a list, a text, null) as often as it is missing."""
+    expected = ('\'faps\' must be an object of FAP number -> [lo, hi], such as '
+                '{"3": [400, 560], "31": [-50, 120]}')
+    if isinstance(faps, dict):
+        return f"'faps' is empty; {expected}"
+    what = ("null" if faps is None else "a list" if isinstance(faps, list) else
+            "a text" if isinstance(faps, str) else f"{type(faps).__name__} {brief(faps)}")
+    return f"{expected}, not {what}"
+
+
 class Library(Mapping[str, tuple[Profile, ...]]):
-    """Archetype (or any emotion an exported set holds) -> its profiles, ordered by index."""
+    """Archetype (or any emotion an exported set holds) -> its profiles, ordered by index.
+    Emotions and profile names are looked up by their :func:`~fapreview.core.words.fold`, as
+    words are ("Fear" is the library's "fear")."""
 
     def __init__(self, profiles: Sequence[Profile], origin: str = "<library>") -> None:
         grouped: dict[str, list[Profile]] = {}
-        names: set[str] = set()
+        names: dict[str, str] = {}
+        self._keys: dict[str, str] = {}
         for profile in profiles:
-            if profile.name in names:
-                raise LibraryError(f"{origin}: two profiles are called {brief(profile.name)}")
-            names.add(profile.name)
-            grouped.setdefault(str(profile.archetype), []).append(profile)
+            if fold(profile.name) in names:
+                raise LibraryError(f"{origin}: two profiles are called {brief(profile.name)}"
+                                   + ("" if names[fold(profile.name)] == profile.name else
+                                      f" (and {brief(names[fold(profile.name)])}: one name in "
+                                      "two spellings)"))
+            names[fold(profile.name)] = profile.name
+            archetype = str(profile.archetype)
+            spelled = self._keys.setdefault(fold(archetype), archetype)
+            if spelled != archetype:
+                raise LibraryError(f"{origin}: the emotion {brief(spelled)} is also spelled "
+                                   f"{brief(archetype)} (profile {brief(profile.name)}); spell "
+                                   "it one way")
+            grouped.setdefault(archetype, []).append(profile)
         ordered: dict[str, tuple[Profile, ...]] = {}
         for archetype, group in grouped.items():
             group.sort(key=lambda p: p.index or 0)
@@ -96,7 +124,8 @@ class Library(Mapping[str, tuple[Profile, ...]]):
         self.origin = origin
 
     def __getitem__(self, archetype: str) -> tuple[Profile, ...]:
-        return self._profiles[archetype]
+        return self._profiles[self._keys.get(fold(archetype), archetype)
+                              if isinstance(archetype, str) else archetype]
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._profiles)
@@ -106,7 +135,7 @@ class Library(Mapping[str, tuple[Profile, ...]]):
 
     def profiles_of(self, archetype: str) -> tuple[Profile, ...]:
         try:
-            return self._profiles[archetype]
+            return self[archetype]
         except KeyError:
             raise LibraryError(
                 f"the library ({self.origin}) has no profile of {brief(archetype)}; "
@@ -117,8 +146,12 @@ class Library(Mapping[str, tuple[Profile, ...]]):
         """Where ``emotion`` sits on the wheel, by name: itself, or for a corrected profile of
         the library (``sadness-0.r3``) the archetype it corrects, so that it can be one of a
         pair although the lexicon has no word for it."""
-        profiles = self._profiles.get(emotion)
+        profiles = self.get(emotion)
         return wheel_archetype(profiles[0]) if profiles else emotion
+
+    def profile(self, name: str) -> Profile | None:
+        """The profile called ``name`` (compared as words are), or None."""
+        return next((p for p in self.all_profiles() if fold(p.name) == fold(name)), None)
 
     def all_profiles(self) -> list[Profile]:
         return [p for group in self._profiles.values() for p in group]
@@ -153,7 +186,8 @@ def load_library(path: str | Path | None = None,
     origins = [base.origin]
     for more in extra:
         lib = _load_one(more)
-        clash = sorted(set(lib) & {str(p.archetype) for p in profiles})
+        held = {fold(str(p.archetype)) for p in profiles}
+        clash = sorted(a for a in lib if fold(a) in held)
         if clash:
             raise LibraryError(f"{lib.origin}: {', '.join(clash)} is already in the library "
                                f"({', '.join(origins)}); an added file may only add emotions")

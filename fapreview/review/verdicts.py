@@ -13,47 +13,51 @@ import re
 import uuid as uuids
 from typing import Any
 
+from ..core.words import clean, fold
 from .db import utc_now
 from .engine.base import Tx
 from .errors import StoreError, UnknownTargetError
 from .queries import HISTORY_SQL, verdict_row
 from .records import VERDICTS, Target, Verdict, VerdictRow
 
-_NAME = re.compile(r"^[^\x00-\x1f\x7f]{1,64}$")
+#: The longest reviewer name, in characters (a server role's name is also held to 63 bytes).
+MAX_NAME = 64
 
 
 def check_name(name: str) -> str:
-    """A reviewer's name as stored (trimmed), or a clear refusal."""
-    clean = (name or "").strip()
-    if not _NAME.match(clean):
-        raise StoreError(f"reviewer name {name!r} must be 1-64 printable characters")
-    return clean
+    """A reviewer's name as stored (:func:`~fapreview.core.words.clean`: NFC, trimmed, one space
+    between words), or a clear refusal: empty, longer than :data:`MAX_NAME`, or holding a
+    character that prints as nothing (a tab, a zero-width space)."""
+    return clean(name, "reviewer name", StoreError, MAX_NAME)
 
 
 def stored_name(tx: Tx, name: str) -> str | None:
     """The reviewer ``name`` (checked) as the database holds it, None for a new name: names are
-    compared without case, so a name that differs only by case from a stored one is that
-    reviewer. A database of an earlier fapreview may hold two names that differ only by case (both
-    stay readable, and ``db check`` notes them): each is then reached by its exact spelling
-    only."""
+    compared as words are (:func:`~fapreview.core.words.fold`: without case, in one Unicode
+    form), so a name that differs only so from a stored one is that reviewer. A database may
+    hold two such names, written by an earlier fapreview or by SQL from outside it (both stay
+    readable, and ``db check`` notes them): each is then reached by its exact spelling only."""
     if tx.execute("SELECT 1 FROM reviewers WHERE name = ?", (name,)).fetchone():
         return name
-    folded = name.casefold()
-    same = sorted(n for (n,) in tx.rows("SELECT name FROM reviewers") if n.casefold() == folded)
+    same = sorted(n for (n,) in tx.rows("SELECT name FROM reviewers") if fold(n) == fold(name))
     if len(same) > 1:
         raise StoreError(f"the reviewer name {name!r} matches {len(same)} stored reviewers that "
-                         f"differ only by case ({', '.join(same)}); give one of them exactly")
+                         f"differ only by case or Unicode form ({', '.join(same)}); give one of "
+                         "them exactly")
     return same[0] if same else None
 
 
 def case_notes(tx: Tx) -> list[str]:
-    """Reviewers whose names differ only by case (stored by an earlier fapreview)."""
+    """Reviewers whose names differ only by case or Unicode form: today's fapreview never makes
+    such a pair (every name is compared by its fold), so they were written by an earlier one, or
+    from outside fapreview."""
     groups: dict[str, list[str]] = {}
     for (n,) in tx.rows("SELECT name FROM reviewers"):
-        groups.setdefault(n.casefold(), []).append(n)
-    return [f"the reviewers {' and '.join(sorted(names))} differ only by case (stored before "
-            "names were compared without case): both stay as they are, each reached by its exact "
-            "spelling only" for names in sorted(groups.values()) if len(names) > 1]
+        groups.setdefault(fold(n), []).append(n)
+    return [f"the reviewers {' and '.join(sorted(names))} differ only by case or Unicode form "
+            "(written by an earlier fapreview or from outside fapreview; today's compares names "
+            "without either): both stay as they are, each reached by its exact spelling only"
+            for names in sorted(groups.values()) if len(names) > 1]
 
 
 #: The most time spent on one verdict that the log takes (a day): more is a clock or a typing

@@ -124,7 +124,7 @@ def test_a_database_holding_both_spellings_stays_readable(capsys, db, store, tmp
     out = subprocess.run([PYTHON, "-m", "fapreview", "db", "check", "--db", db],
                          capture_output=True, text=True, timeout=60).stdout
     assert "note: the reviewers ANNA and anna differ only by case" in out and "integrity: ok" in out
-    assert "matches 2 stored reviewers that differ only by case (ANNA, anna)" in refused(
+    assert "matches 2 stored reviewers that differ only by case or Unicode form (ANNA, anna)" in refused(
         capsys, "review", "approve", "2", "--reviewer", "Anna", "--db", db)
     ran(capsys, "review", "approve", "2", "--reviewer", "ANNA", "--db", db)  # exact: fine
     assert [(v.reviewer, str(v.target)) for v in store.history()] == [("anna", "1"), ("ANNA", "2")]

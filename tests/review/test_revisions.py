@@ -157,7 +157,7 @@ def test_bad_input_is_refused_and_nothing_is_stored(store: Store, what: str, cor
     with pytest.raises(FapreviewError, match=re.escape(message)):
         store.add_revision("anna", what, correction, **options)  # type: ignore[arg-type]
     assert _counts(store) == before
-    with pytest.raises(StoreError, match="reviewer name '' must be"):
+    with pytest.raises(StoreError, match="reviewer name is empty"):
         store.add_revision("", "1/1", EYES)
     assert _counts(store) == before and store.check().ok
 

@@ -20,6 +20,7 @@ import numpy as np
 from ...core.lexicon import ARCHETYPES
 from ...core.library import Library
 from ...core.profile import centre_value
+from ...core.words import fold
 from ..errors import StoreError
 from ..records import Target
 from .records import NEUTRAL, NONE_OF_THESE, RATINGS, Answer, Phase, Session, Study, Trial
@@ -64,8 +65,10 @@ def check_seed(seed: object) -> int:
 def choice_list(words: Iterable[str], controls: bool) -> tuple[str, ...]:
     """The study's words (its items' words, and the six archetypes' when controls are mixed in),
     sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0."""
-    chosen = set(words) | (set(ARCHETYPES) if controls else set())
-    choices = tuple(sorted(chosen)) + (NONE_OF_THESE,)
+    chosen: dict[str, str] = {}  # one choice per word, whatever its case or Unicode form
+    for word in sorted(set(words) | (set(ARCHETYPES) if controls else set())):
+        chosen.setdefault(fold(word), word)
+    choices = tuple(sorted(chosen.values())) + (NONE_OF_THESE,)
     if len(choices) > MAX_CHOICES:
         raise StudyError(f"a study offers at most {MAX_CHOICES} choices (keys 1-9 and 0); these "
                          f"items and controls would make {len(choices)}: {', '.join(choices)}")
@@ -141,9 +144,9 @@ def check_rating(name: str, value: object) -> int:
 
 def check_label(study: Study, label: str) -> str:
     """The choice ``label`` names (letter case and spaces aside), or a refusal that lists them."""
-    wanted = " ".join(str(label).split()).lower()
+    wanted = fold(str(label))  # letter case, spaces and Unicode form aside
     for choice in study.choices:
-        if choice.lower() == wanted:
+        if fold(choice) == wanted:
             return choice
     raise StudyError(f"label {label!r} is not in study {study.id}'s choice list "
                      f"({', '.join(study.choices)})")
