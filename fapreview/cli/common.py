@@ -6,11 +6,14 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Iterable
 
 from ..core.errors import FapreviewError
+from ..core.faps import FAPS
 from ..core.generate import ACTIVATIONS, ANGLES, WEIGHTS, Options, Request, Result, generate
 from ..core.lexicon import Lexicon, load_lexicon
 from ..core.library import Library, load_library
+from ..core.paths import Want, output_problem
 from ..core.players import PLAYERS, TARGETS
 from ..core.values import range_warnings
 
@@ -73,10 +76,13 @@ def add_request_options(p: argparse.ArgumentParser, term_required: bool = False)
     add_source_options(p)
 
 
-def add_animation_options(p: argparse.ArgumentParser) -> None:
-    """How `.fap` files are written: one frame, or an onset-apex-offset animation."""
-    p.add_argument("--animated", action="store_true",
-                   help="onset-apex-offset sequences instead of single frames")
+def add_animation_options(p: argparse.ArgumentParser, what: str | None = None) -> None:
+    """How `.fap` files are written: one frame, or an onset-apex-offset animation; ``what``
+    says what ``--animated`` makes where it is not `.fap` files (``render``: a clip), where
+    ``--animate`` is the same option, so that no command has two."""
+    names = ("--animated", "--animate") if what else ("--animated",)
+    p.add_argument(*names, dest="animated", action="store_true",
+                   help=what or "onset-apex-offset sequences instead of single frames")
     p.add_argument("--fps", type=int, default=25, help="frames per second of the .fap files (25)")
     p.add_argument("--onset", type=float, default=0.5, help="animated: seconds up to the apex (0.5)")
     p.add_argument("--apex", type=float, default=1.0, help="animated: seconds held (1.0)")
@@ -111,7 +117,7 @@ def request_from_args(args: argparse.Namespace) -> Request:
         raise FapreviewError("give either a word (TERM) or a point (--ae A,E), not both or neither")
     pair = None
     if args.pair:
-        parts = tuple(s.strip().lower() for s in args.pair.split(","))
+        parts = tuple(s.strip() for s in args.pair.split(","))  # made words by Request
         if len(parts) != 2 or not all(parts):
             raise FapreviewError(f"--pair takes two emotions separated by a comma, got {args.pair!r}")
         pair = (parts[0], parts[1])
@@ -135,7 +141,29 @@ def result_from_args(args: argparse.Namespace) -> Result:
 
 def print_range_warnings(result: Result) -> None:
     """On stderr, each candidate's ranges far outside their FAP's practical range: legal, but the
-    face will look broken (``generate`` and ``review add`` alike)."""
+    face will look broken (``generate`` and ``review add`` alike); and the FAPs it holds that
+    the head cannot show."""
     for c in result.candidates:
         for warning in range_warnings(c.faps):
             print(f"fapreview: warning: candidate {c.id}: {warning}", file=sys.stderr)
+        print_unshown(c.faps, f"candidate {c.id}")
+
+
+def print_unshown(faps: Iterable[int], what: str) -> None:
+    """On stderr, each FAP of ``faps`` that the head cannot show (the pupils, the ears), when a
+    command stores or writes it: legal, and kept, but no render will show it, and the expert
+    should know before judging a face that ignores it (``render`` names them too)."""
+    from ..face.zones import CANNOT_SHOW
+
+    for fap in sorted(set(faps) & set(CANNOT_SHOW)):
+        print(f"fapreview: warning: {what}: FAP {fap} ({FAPS[fap].name}) is kept, but the head "
+              f"cannot show it ({CANNOT_SHOW[fap]}): renders leave it out", file=sys.stderr)
+
+
+def check_out(path: str, want: Want = "file") -> None:
+    """Refuse an ``-o`` that cannot take what is written, before any work: a named pipe (which
+    would block the writer), a device, a folder where a file goes (or a file where a folder
+    goes), a symbolic link loop, a path through a file."""
+    problem = output_problem(path, want)
+    if problem is not None:
+        raise FapreviewError(f"{path} {problem}; choose another -o")

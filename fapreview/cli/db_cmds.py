@@ -23,7 +23,8 @@ REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
 def db_target(args: argparse.Namespace) -> str | Path:
     """``--db`` as given (a path or a URL), else the default (``$FAPREVIEW_DB`` or the file)."""
-    return args.db if getattr(args, "db", None) else default_target()
+    given = getattr(args, "db", None)
+    return given if given is not None else default_target()  # an empty --db is refused, not ignored
 
 
 def open_store(args: argparse.Namespace, readonly: bool = False) -> Store:
@@ -31,13 +32,17 @@ def open_store(args: argparse.Namespace, readonly: bool = False) -> Store:
     return Store.open(db_target(args), readonly=readonly)
 
 
-def reviewer(args: argparse.Namespace) -> str:
-    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else the login name. An empty
-    ``--reviewer`` is refused: it would record the login name without a word."""
+def reviewer(args: argparse.Namespace, store: Store | None = None) -> str:
+    """``--reviewer``, else ``$FAPREVIEW_REVIEWER``, else, on a server (``store`` given), the
+    role the store connects as (the only name the server records its verdicts under), else the
+    login name. An empty ``--reviewer`` is refused: it would record another name without a
+    word."""
     given = getattr(args, "reviewer", None)
     if given is not None and not given.strip():
         raise FapreviewError("--reviewer is empty: give the name every verdict is recorded under")
     name = given or os.environ.get(REVIEWER_ENV)
+    if not name and store is not None and store.role is not None:
+        return store.role
     if not name:
         try:
             name = getpass.getuser()
@@ -119,7 +124,8 @@ def cmd_backup(args: argparse.Namespace) -> int:
 
 
 def cmd_path(args: argparse.Namespace) -> int:
-    print(db_target(args))
+    from ..review.engine.location import parse
+    print(parse(db_target(args)))  # what the other commands would open, or why they would not
     return 0
 
 

@@ -147,7 +147,7 @@ def cmd_add(args: argparse.Namespace) -> int:
     result = result_from_args(args)  # carries the lexicon's and library's digests
     print_range_warnings(result)
     with open_store(args) as store:
-        request_id = store.add_result_once(result, _as_stored(store, reviewer(args)))
+        request_id = store.add_result_once(result, _as_stored(store, reviewer(args, store)))
         rows = store.candidates(request_id=request_id)
         where = store.location
     print(f"request {request_id}: {result.request.label.text}, {len(rows)} candidates stored in "
@@ -161,10 +161,10 @@ def cmd_add(args: argparse.Namespace) -> int:
 def cmd_list(args: argparse.Namespace) -> int:
     policy = parse_policy(args.policy)
     with open_store(args, readonly=True) as store:
-        view = View.of(store, viewer(args, reviewer(args) if args.todo else None), policy)
+        view = View.of(store, viewer(args, reviewer(args, store) if args.todo else None), policy)
         rows = store.candidates(status=args.status if view.shown is None else None,
                                 request_id=args.request, policy=policy,
-                                unjudged_by=reviewer(args) if args.todo else None)
+                                unjudged_by=reviewer(args, store) if args.todo else None)
     if view.shown is not None:  # a status filter must not show what the status of the rest is
         rows = [r for r in rows if args.status is None or (view.sees(r.target) and r.status == args.status)]
     if not rows:
@@ -241,7 +241,7 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 def cmd_verdict(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        name = _as_stored(store, reviewer(args))
+        name = _as_stored(store, reviewer(args, store))
         row = store.record_verdict(name, args.id, args.verdict, args.comment, args.seconds)
         status = store.status(row.target)
     print(f"recorded #{row.id}: {name} {row.verdict}s {row.target}"
@@ -251,7 +251,7 @@ def cmd_verdict(args: argparse.Namespace) -> int:
 
 def cmd_undo(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        name = _as_stored(store, reviewer(args))
+        name = _as_stored(store, reviewer(args, store))
         row = store.undo(name)
         status = store.status(row.target) if row else None
         if row is not None and not View.of(store, name).sees(row.target):
@@ -266,7 +266,7 @@ def cmd_undo(args: argparse.Namespace) -> int:
 
 def cmd_history(args: argparse.Namespace) -> int:
     with open_store(args, readonly=True) as store:
-        rows = store.history(args.id, reviewer(args) if args.mine else None)
+        rows = store.history(args.id, reviewer(args, store) if args.mine else None)
         rows = View.of(store, viewer(args)).history(rows)
     if not rows:
         print("no verdicts")

@@ -19,7 +19,7 @@ from ..core.revision import with_profiles
 from ..core.sampling import DEFAULT_SIGMA_DIVISOR
 from ..review.profile_revisions import library_text, write_library
 from ..review.records import LineageRow
-from .common import add_source_options
+from .common import add_source_options, check_out, print_unshown
 from .correction_words import parse_correction
 from .db_cmds import open_store, reviewer
 
@@ -77,9 +77,10 @@ def _correction(args: argparse.Namespace) -> Correction:
 def cmd_correct(args: argparse.Namespace) -> int:
     correction = _correction(args)  # the core's checks, before the database is opened
     with open_store(args) as store:
-        row = store.add_revision(reviewer(args), args.id, correction, samples=args.samples,
+        row = store.add_revision(reviewer(args, store), args.id, correction, samples=args.samples,
                                  seed=args.seed, sigma_divisor=args.sigma_divisor)
         step = store.lineage(row.id)[-1]
+    print_unshown([*correction.ranges, *correction.values], f"candidate {row.id}")
     print(f"revision stored as candidate {row.id} ({row.label} · {row.key}): a revision of "
           f"candidate {step.parent_id} by {step.reviewer}, {row.n_samples} samples (seed "
           f"{step.seed}, sigma divisor {step.sigma_divisor:g})")
@@ -116,13 +117,14 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
     with open_store(args) as store:
         library = with_profiles(load_library(args.library, args.add_library),
                                 [r.profile for r in store.corrected_profiles()], store.location)
-        parent = next((p for p in library.all_profiles() if p.name == args.profile), None)
+        parent = library.profile(args.profile)
         if parent is None:
             names = [p.name for p in library.all_profiles()]
             shown = ", ".join(names[:8]) + (", ..." if len(names) > 8 else "")
             raise FapreviewError(f"the library ({library.origin}) has no profile {args.profile!r}; "
                                  f"it holds {shown}")
-        row = store.correct_archetype(reviewer(args), parent, correction)
+        row = store.correct_archetype(reviewer(args, store), parent, correction)
+    print_unshown(correction.ranges, row.name)
     print(row.name)
     print(f"  {row.profile.provenance['source']}")
     print("\n".join(f"  {change}" for change in row.changes))
@@ -130,6 +132,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
 
 
 def cmd_archetypes_export(args: argparse.Namespace) -> int:
+    check_out(args.out)
     with open_store(args, readonly=True) as store:
         rows = store.corrected_profiles()
         text = library_text(rows, store.db.schema_version)

@@ -16,11 +16,11 @@ import secrets
 import sys
 from pathlib import Path
 
-from ..review.study.protocol import MAX_SEED, control_specs
+from ..review.study.protocol import MAX_SEED, control_specs, current_answers
 from ..review.study.records import Progress, Study, Trial
 from ..review.study.report import build_report, write_report
 from .db_cmds import open_store, reviewer
-from .common import add_source_options, sources_from_args
+from .common import add_source_options, check_out, sources_from_args
 
 #: Render size of a face shown by ``study next``.
 SIZE = 512
@@ -90,7 +90,7 @@ def cmd_create(args: argparse.Namespace) -> int:
         _, library = sources_from_args(args)
         controls, digest = control_specs(library), library.digest
     with open_store(args) as store:
-        sid = store.studies.create(args.name, reviewer(args), args.items, controls=controls,
+        sid = store.studies.create(args.name, reviewer(args, store), args.items, controls=controls,
                                    panel=panel, mode="clip" if args.clip else "still", seed=seed,
                                    library_digest=digest)
         study = store.studies.get(sid)
@@ -173,7 +173,7 @@ def render_trial(study: Study, trial: Trial, folder: Path, mesh: str | None = No
 
 def cmd_next(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        progress = store.studies.start(args.id, reviewer(args))
+        progress = store.studies.start(args.id, reviewer(args, store))
     if progress.next is None:
         return 0  # this reviewer is done: nothing to print
     phase, trial = progress.next
@@ -184,8 +184,8 @@ def cmd_next(args: argparse.Namespace) -> int:
 
 
 def cmd_answer(args: argparse.Namespace) -> int:
-    name = reviewer(args)
     with open_store(args) as store:
+        name = reviewer(args, store)
         stored = store.studies.answer(args.id, args.item, name, label=args.label,
                                       intensity=args.intensity, confidence=args.confidence,
                                       similarity=args.similarity, seconds=args.seconds,
@@ -200,6 +200,7 @@ def cmd_answer(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    check_out(args.out, "folder")  # before the statistics, which take seconds
     with open_store(args, readonly=True) as store:
         study, log, sessions = store.studies.answers(args.id)
     files = build_report(study, log, sessions)
@@ -210,6 +211,11 @@ def cmd_report(args: argparse.Namespace) -> int:
     def shown(x: float | None) -> str:
         return "n/a" if x is None else f"{x:.3f}"
 
-    print(f"wrote {len(files)} files to {out}: {len(log)} answers, Fleiss' kappa {shown(kappa)}, "
-          f"Krippendorff's alpha (nominal) {shown(alpha)}")
+    current = current_answers(log)  # what the report counts: a correction replaces its answer
+    rows = len({(who, number) for who, number, _ in current})
+    replaced = len(log) - len(current)
+    print(f"wrote {len(files)} files to {out}: {len(current)} answers in {rows} rows of "
+          f"answers.csv (a row per reviewer and face)"
+          + (f", {replaced} corrected answers replaced" if replaced else "")
+          + f"; Fleiss' kappa {shown(kappa)}, Krippendorff's alpha (nominal) {shown(alpha)}")
     return 0

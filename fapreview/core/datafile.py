@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import FapreviewError, brief
+from .paths import NotRegularError, open_regular
 
 
 #: The most a JSON data file (lexicon, library, candidates file) may hold: far more than any
@@ -34,8 +35,10 @@ def read_bytes(path: str | Path, what: str, fail: Fail, limit: int | None = None
     the error (the message names no file, so that each kind of file can say where its way)."""
     limit = MAX_JSON_BYTES if limit is None else limit
     try:
-        with open(path, "rb") as fh:
+        with open_regular(path) as fh:  # a named pipe or a device is refused, never read
             data = fh.read(limit + 1)
+    except NotRegularError as err:
+        raise fail(f"cannot read the {what}: it {err.problem}") from None
     except OSError as err:
         raise fail(f"cannot read the {what} ({err.strerror or err})") from None
     if len(data) > limit:

@@ -19,7 +19,7 @@ from typing import Any
 from .datafile import canonical_sha256, parse_json, read_text
 from .errors import FapreviewError, LexiconError, UnknownTermError, brief
 from .wheel import scale_problem
-from .words import clean, fold
+from .words import character_problem, clean, fold
 
 ARCHETYPES: tuple[str, ...] = ("joy", "sadness", "anger", "fear", "disgust", "surprise")
 FORMAT = "fapreview-lexicon"
@@ -78,7 +78,7 @@ def check_term(term: Any, error: type[FapreviewError] = LexiconError) -> str:
     one word when their :func:`~fapreview.core.words.fold` is, which the lexicon looks up by."""
     if not isinstance(term, str):
         raise error(f"a word is text, got {brief(term)}")
-    if not term.strip():
+    if not term.strip() and character_problem(term) is None:  # "\u2028" is said for what it is
         raise error("the word is empty: give an emotion word (`fapreview lexicon` lists them)")
     key = clean(term, "the word", error).lower()
     if len(key) > MAX_TERM:

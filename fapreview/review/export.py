@@ -11,9 +11,7 @@ disk or a crash leaves the destination as it was. Output depends only on the dat
 
 from __future__ import annotations
 
-import csv
 import errno
-import io
 import os
 import re
 import secrets
@@ -24,12 +22,14 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from ..core.csvtext import dict_csv_text
 from ..core.datafile import dumps, loads, read_text
 from ..core.errors import FapreviewError
 from ..core.fapfile import DEFAULT_FPS, format_expression
 from ..core.jsonio import trace_to_dict
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library
+from ..core.paths import output_problem
 from ..core.players import Player, check_player, check_player_fps
 from ..core.profile import ranges_to_dict
 from .comments import summary_comments
@@ -44,6 +44,9 @@ from .store import Store
 from .study.provenance import study_provenance
 
 PROFILES_FILE = "profiles.json"
+#: The key of ``profiles.json`` that lists the samples approved alone (their candidate is not
+#: approved): each has its file's provenance, and no library loads them as profiles.
+APPROVED_SAMPLES = "approved_samples"
 SUMMARY_FILE = "summary.csv"
 #: What an earlier export may hold; a destination holding anything else is not ours to replace.
 _OURS = re.compile(r"^[A-Za-z0-9_.+-]+\.fap$|^profiles\.json$|^summary\.csv$")
@@ -92,6 +95,7 @@ def export(store: Store, out_dir: str | os.PathLike[str], policy: Policy | str |
     target the `.fap` files are written for (generic, xface, greta).
     """
     out = Path(out_dir)
+    check_folder(out)  # before the work: a loop or a pipe is no folder to be
     report = build_export(store, parse_policy(policy), animated, fps, onset, apex, offset, player)
     _check_destination(out)
     if out.is_dir() and not any(p for p in out.iterdir() if not PART.match(p.name)):
@@ -124,6 +128,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
     rows: list[dict[str, Any]] = []
+    alone: list[dict[str, Any]] = []  # approved samples of candidates that are not approved
     next_index: dict[str, int] = {}
     for detail in details:
         approved_samples = [s for s in detail.samples if s.status == "approved"]
@@ -137,17 +142,20 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             warnings.append(f"{err}; it is not exported")
             continue
         files.update(own_files)
-        profile_id = ""
+        chain = chains[detail.row.id]
+        tested = study_provenance(detail, figures)
         if detail.row.status == "approved":
             index = next_index.get(label, 0)
             next_index[label] = index + 1
-            profile_id = f"{label}-{index}"
-            profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files,
-                                           chains[detail.row.id]))
-            tested = study_provenance(detail, figures)
-            if tested is not None:
-                profiles[-1]["provenance"]["study"] = tested
-        rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id, chains[detail.row.id])
+            profiles.append(_profile_entry(detail, label, index, f"{label}-{index}", policy,
+                                           sample_files, chain, tested))
+            entry_ids = {s.index: f"{label}-{index}" for s in approved_samples}
+        else:  # samples approved on their own: the file's provenance, but no profile
+            entries = [_sample_entry(detail, s, sample_files[s.index], policy, chain, tested)
+                       for s in approved_samples]
+            alone += entries
+            entry_ids = {s.index: e["id"] for s, e in zip(approved_samples, entries)}
+        rows += [_csv_row(detail, s, label, sample_files[s.index], entry_ids[s.index], chain)
                  for s in approved_samples]
     fap_names = list(files)
     if not profiles and not fap_names:
@@ -158,7 +166,8 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
         )
     files[SUMMARY_FILE] = _csv_text(rows).encode("utf-8")
     # last: the largest, and the marker of a whole export
-    files[PROFILES_FILE] = _library_text(store, policy, (motion, player), profiles).encode("utf-8")
+    files[PROFILES_FILE] = _library_text(store, policy, (motion, player), profiles,
+                                         alone).encode("utf-8")
     return ExportReport(MappingProxyType(files), policy.name, len(profiles), tuple(fap_names),
                         warnings=tuple(warnings))
 
@@ -185,8 +194,10 @@ def _fap_files(detail: CandidateDetail, samples: list[SampleRow], names: Mapping
 
 
 def _library_text(store: Store, policy: Policy, target: tuple[Motion, Player],
-                  profiles: list[dict[str, Any]]) -> str:
-    """``profiles.json``, checked to load back as a library, which is its promise."""
+                  profiles: list[dict[str, Any]], alone: list[dict[str, Any]]) -> str:
+    """``profiles.json``, checked to load back as a library, which is its promise; the samples
+    approved alone (``alone``) are listed apart, under ``approved_samples``, which a library
+    does not load: their ranges were not approved."""
     (animated, fps, onset, apex, offset), player = target
     library = {
         "format": LIBRARY_FORMAT,
@@ -195,6 +206,7 @@ def _library_text(store: Store, policy: Policy, target: tuple[Motion, Player],
                    **({"onset": onset, "apex": apex, "offset": offset} if animated else {}),
                    "player": player, "schema": store.db.schema_version},
         "profiles": profiles,
+        **({APPROVED_SAMPLES: alone} if alone else {}),
     }
     text = dumps(library)
     if profiles:
@@ -216,47 +228,81 @@ def _tally_dict(t: Any) -> dict[str, int]:
     return {"approvals": t.approvals, "rejections": t.rejections, "skips": t.skips}
 
 
-def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: str,
-                   policy: Policy, sample_files: Mapping[int, str],
-                   chain: list[LineageRow]) -> dict[str, Any]:
-    """One approved profile; a revision's provenance also holds its whole lineage, from the
-    rules' candidate through each correction."""
+def _provenance(detail: CandidateDetail, kind: str, source: str, chain: list[LineageRow],
+                tested: dict[str, Any] | None) -> dict[str, Any]:
+    """Where a candidate's numbers came from: the one record every exported file carries, in
+    its profile's entry or in its own (a sample approved alone); a revision's also holds its
+    whole lineage, from the rules' candidate through each correction."""
     row, req, profile = detail.row, detail.request, detail.candidate.profile
-    entry: dict[str, Any] = {
+    provenance: dict[str, Any] = {
+        "kind": kind,
+        "source": source,
+        "from": list(profile.provenance.get("from", [])),
+        "generated": dict(profile.provenance),
+        "candidate": {"store_id": row.id, "key": row.key, "name": profile.name,
+                      "pair": list(row.pair), "profiles": list(row.profiles)},
+        "request": req.request.as_dict(),
+        "options": req.request.options.as_dict(),
+        "context": dict(req.context),
+        "lexicon_digest": req.lexicon_digest,
+        "library_digest": req.library_digest,
+        "trace": trace_to_dict(detail.candidate.trace),
+    }
+    if len(chain) > 1:
+        provenance["lineage"] = lineage_dicts(chain)
+    if tested is not None:
+        provenance["study"] = tested
+    return provenance
+
+
+def _review_dict(detail: CandidateDetail, policy: Policy) -> dict[str, Any]:
+    row = detail.row
+    return {"policy": policy.name, "status": row.status, "own_status": row.own_status,
+            "tally": _tally_dict(row.tally),
+            "verdicts": [_verdict_dict(v) for v in detail.current]}
+
+
+def _profile_entry(detail: CandidateDetail, label: str, index: int, profile_id: str,
+                   policy: Policy, sample_files: Mapping[int, str], chain: list[LineageRow],
+                   tested: dict[str, Any] | None) -> dict[str, Any]:
+    """One approved profile, with its provenance and the files of its approved samples."""
+    return {
         "id": profile_id,
         "archetype": label,
         "index": index,
-        "faps": ranges_to_dict(profile.faps),
-        "provenance": {
-            "kind": "approved",
-            "source": f"approved by experts in fapreview review ({policy.name} policy)",
-            "from": list(profile.provenance.get("from", [])),
-            "generated": dict(profile.provenance),
-            "candidate": {"store_id": row.id, "key": row.key, "name": profile.name,
-                          "pair": list(row.pair), "profiles": list(row.profiles)},
-            "request": req.request.as_dict(),
-            "options": req.request.options.as_dict(),
-            "context": dict(req.context),
-            "lexicon_digest": req.lexicon_digest,
-            "library_digest": req.library_digest,
-            "trace": trace_to_dict(detail.candidate.trace),
-        },
-        "review": {
-            "policy": policy.name,
-            "status": row.status,
-            "own_status": row.own_status,
-            "tally": _tally_dict(row.tally),
-            "verdicts": [_verdict_dict(v) for v in detail.current],
-        },
+        "faps": ranges_to_dict(detail.candidate.profile.faps),
+        "provenance": _provenance(
+            detail, "approved", f"approved by experts in fapreview review ({policy.name} policy)",
+            chain, tested),
+        "review": _review_dict(detail, policy),
         "samples": [
             {"index": s.index, "seed": s.sample.seed, "values": s.sample.as_dict()["values"],
              "status": s.status, "file": sample_files.get(s.index)}
             for s in detail.samples
         ],
     }
-    if len(chain) > 1:
-        entry["provenance"]["lineage"] = lineage_dicts(chain)
-    return entry
+
+
+def _sample_entry(detail: CandidateDetail, sample: SampleRow, file: str, policy: Policy,
+                  chain: list[LineageRow], tested: dict[str, Any] | None) -> dict[str, Any]:
+    """A sample approved on its own whose candidate is not approved: its file's provenance (the
+    candidate's, with its ranges as generated, which were not approved) in an entry of its
+    own, named as its file is."""
+    row = detail.row
+    return {
+        "id": file.removesuffix(".fap"),
+        "file": file,
+        "sample": {"index": sample.index, "seed": sample.sample.seed,
+                   "values": sample.sample.as_dict()["values"], "status": sample.status,
+                   "tally": _tally_dict(sample.tally)},
+        "candidate_ranges": ranges_to_dict(detail.candidate.profile.faps),
+        "provenance": _provenance(
+            detail, "approved sample",
+            f"a sample approved by experts in fapreview review ({policy.name} policy) whose "
+            f"candidate {row.id} ({row.key}) is {row.status}: the values are approved, the "
+            "candidate's ranges are not", chain, tested),
+        "review": _review_dict(detail, policy),
+    }
 
 
 def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
@@ -281,14 +327,18 @@ def _csv_row(detail: CandidateDetail, sample: SampleRow, label: str, file: str,
 
 
 def _csv_text(rows: list[dict[str, Any]]) -> str:
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    return buf.getvalue()
+    return dict_csv_text(CSV_COLUMNS, rows)  # a comment "=..." is text to a spreadsheet
 
 
 # ----------------------------------------------------------------------------------- writing
+
+
+def check_folder(out: Path) -> None:
+    """Refuse a destination folder that names no folder to be (a symbolic link loop, a path
+    through a file, a named pipe), saying what it is, before anything is written."""
+    problem = output_problem(out, "folder")
+    if problem is not None:
+        raise ExportError(f"{out} {problem}; choose another -o")
 
 
 def _check_destination(out: Path) -> None:

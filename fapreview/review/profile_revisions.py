@@ -19,6 +19,7 @@ from ..core.fapfile import write_text_atomic
 from ..core.errors import FapreviewError
 from ..core.library import FORMAT as LIBRARY_FORMAT
 from ..core.library import parse_library, profile_to_dict
+from ..core.paths import output_problem
 from ..core.profile import Profile, ranges_to_dict
 from ..core.revision import changes_from_list, changes_to_list, corrected_profile, parent_record
 from .engine.base import Tx
@@ -110,6 +111,9 @@ def write_library(text: str, out: str | os.PathLike[str]) -> Path:
     """Write ``text`` to ``out`` whole or not at all (a temporary file beside it, renamed into
     place), replacing only an earlier export of corrected profiles."""
     path = Path(out)
+    problem = output_problem(path)
+    if problem is not None:
+        raise ExportError(f"{path} {problem}; choose another -o")
     if path.exists() and not _ours(path):
         raise ExportError(f"{path} exists and is not an export of corrected profiles; choose "
                           "another -o")

@@ -20,6 +20,7 @@ from types import MappingProxyType
 from typing import Any
 from urllib.request import pathname2url
 
+from ..core.paths import path_problem
 from .copy import COLUMNS, CopyReport, copy_rows
 from .engine.sqlite_check import rows_until_error
 from .errors import StoreError
@@ -39,6 +40,9 @@ class SalvageReport:
 def salvage_review(path: Path, target: str | os.PathLike[str]) -> SalvageReport:
     """Copy every row of the damaged file ``path`` that can be read, and whose references are
     whole, into the new or empty ``target``."""
+    problem = path_problem(path)
+    if problem is not None:
+        raise StoreError(f"{path} {problem}; nothing can be salvaged from it")
     try:
         conn = sqlite3.connect("file:" + pathname2url(str(path.resolve())) + "?mode=ro", uri=True)
     except sqlite3.Error as err:

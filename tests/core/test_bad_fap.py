@@ -22,8 +22,8 @@ def test_the_writer_refuses_what_the_reader_refuses(values):
         format_static("x", values)
 
 
-def test_an_endless_stream_is_cut_off():
-    with pytest.raises(FapreviewError, match="larger than"):
+def test_an_endless_stream_is_refused_before_it_is_read():
+    with pytest.raises(FapreviewError, match="/dev/zero: cannot read the .fap file: it is a device"):
         read_fap("/dev/zero")
 
 

@@ -52,8 +52,8 @@ def test_nesting_inside_a_valid_library_is_refused():
 
 
 @pytest.mark.parametrize("load", [load_library, load_lexicon, jsonio.read_result])
-def test_an_endless_stream_is_cut_off(load):
-    with pytest.raises(FapreviewError, match="larger than"):
+def test_an_endless_stream_is_refused_before_it_is_read(load):
+    with pytest.raises(FapreviewError, match="is a device, not a regular file"):
         load("/dev/zero")
 
 

@@ -61,7 +61,10 @@ def test_only_approved_items_are_exported(judged: Store, tmp_path: Path) -> None
     assert [s["file"] for s in first["samples"]] == ["depressed_fear0+sadness0_sample1.fap", None]
     rows = list(csv.DictReader((out / "summary.csv").open()))
     assert [r["file"] for r in rows] == [n for n in names if n.endswith(".fap")]
-    assert rows[-1]["candidate_status"] == "rejected" and rows[-1]["profile_id"] == ""
+    # a sample approved alone names its own entry of profiles.json (issue #21, 6)
+    assert rows[-1]["candidate_status"] == "rejected"
+    assert rows[-1]["profile_id"] == "depressed_fear4+sadness0_sample1"
+    assert [e["id"] for e in data["approved_samples"]] == ["depressed_fear4+sadness0_sample1"]
     fap = read_fap(out / "depressed_fear3+sadness0_sample2.fap")
     assert len(fap.frames) == 1 and dict(fap.frames[0].values) == {3: 191, 19: -203}
 

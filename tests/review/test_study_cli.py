@@ -58,8 +58,10 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     assert sid == 1
     code, out, err = run(capsys, "study", "report", "1", "-o", str(tmp_path / "rep"), "--db", db)
     assert code == 0, err
-    assert "40 answers, Fleiss' kappa 0.231, Krippendorff's alpha (nominal) 0.269" in out
+    assert ("40 answers in 20 rows of answers.csv (a row per reviewer and face); Fleiss' kappa "
+            "0.231, Krippendorff's alpha (nominal) 0.269") in out
     rep = tmp_path / "rep"
+    assert len(_csv(rep / "answers.csv")) == 20
     assert sorted(p.name for p in rep.iterdir()) == [
         "agreement.png", "answers.csv", "confusion.png", "items.csv", "recognition.png",
         "report.html", "reviewers.csv", "summary.json", "times.png"]

@@ -21,6 +21,7 @@ import tempfile
 from pathlib import Path
 from urllib.request import pathname2url
 
+from ...core.paths import path_problem
 from ..db import PATIENCE
 from ..errors import NotAStoreError, ReadOnlyStoreError, StoreError
 from ..schema import MIGRATIONS, Migration, record_step, too_new
@@ -79,6 +80,9 @@ class Database(Engine):
         fapreview database of this or an older schema; older ones are migrated first."""
         file = Path(path)
         latest = migrations[-1].version
+        problem = path_problem(file, missing_ok=True)  # before anything opens it: a pipe blocks
+        if problem is not None:
+            raise NotAStoreError(f"{file} {problem}; a review database is an SQLite file")
         if not file.exists():
             if readonly:
                 raise StoreError(f"there is no review database at {file} yet (`fapreview review add` creates one)")

@@ -12,6 +12,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ...core.paths import output_problem
 from ..errors import NotAStoreError, ReadOnlyStoreError, StoreError
 from ..schema import LATEST_VERSION, too_new
 
@@ -114,6 +115,9 @@ def check_new_file(target: Path, what: str) -> None:
     """Refuse, naming ``target`` itself, a new file (``what``: "the backup") that cannot be
     made where asked: its folder is missing, not a folder, or read-only. (It is written under a
     hidden temporary name beside the target, which no message should make anyone look for.)"""
+    problem = output_problem(target)
+    if problem is not None:
+        raise StoreError(f"cannot write {what} {target}: it {problem}")
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.exists():
         raise StoreError(f"cannot write {what} {target}: the folder {folder} does not exist; "

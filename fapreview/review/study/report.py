@@ -16,17 +16,16 @@ a control shows its library profile's name. The report is read by people; the st
 
 from __future__ import annotations
 
-import csv
 import html
-import io
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from ...core.csvtext import csv_text
 from ...core.datafile import dumps
 from ..errors import ExportError
-from ..export import write_folder  # the export's atomic write, shared
+from ..export import check_folder, write_folder  # the export's atomic write, shared
 from .plots import FIGURES, render_all
 from .records import Study
 from .results import REPS, Coefficient, Results, ReviewerResult, TrialResult, compute
@@ -50,6 +49,7 @@ def build_report(study: Study, log: Sequence[Any], sessions: Mapping[str, Any],
 def write_report(files: Mapping[str, bytes], out_dir: str | os.PathLike[str]) -> Path:
     """Write ``files`` into ``out_dir``, which must be new or empty, whole or not at all."""
     out = Path(out_dir)
+    check_folder(out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ExportError(f"{out} is not a new or empty folder; write the report into another -o")
     write_folder(out, files)
@@ -61,11 +61,7 @@ def _number(x: float | None) -> str:
 
 
 def _csv(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> bytes:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(header)
-    writer.writerows(rows)
-    return buf.getvalue().encode("utf-8")
+    return csv_text(header, rows).encode("utf-8")  # a name "=..." is text to a spreadsheet
 
 
 def _where(trial: Any) -> str:
