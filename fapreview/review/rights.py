@@ -26,6 +26,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..core.words import fold
 from .db import utc_now
 from .engine.base import Tx
 from .engine.dialect import LEAD_ROLE, REVIEWER_ROLE
@@ -70,6 +71,7 @@ def init_server(target: str | os.PathLike[str]) -> InitReport:
     from .engine.postgresql import Database
     db = Database(_server(target, "init-server"))
     try:
+        db.read(_require_owner)
         before = db.inspect()
         created = db.write(_ensure_roles, doing="creating the panel's roles on")
         version = db.migrate()
@@ -77,6 +79,21 @@ def init_server(target: str | os.PathLike[str]) -> InitReport:
     finally:
         db.close()
     return InitReport(db.location, before, version, created)
+
+
+def _require_owner(tx: Tx) -> None:
+    """Refuse, before anything is done, a role that neither owns the database nor is a
+    superuser: it could not close the database to ``PUBLIC`` (the server only warns), migrate
+    the schema or make the panel's roles, and must not be told it did."""
+    who, owner, superuser = tx.execute(
+        "SELECT current_user, pg_get_userbyid(d.datdba), r.rolsuper FROM pg_database d"
+        " JOIN pg_roles r ON r.rolname = current_user WHERE d.datname = current_database()"
+    ).fetchone()
+    if who != owner and not superuser:
+        raise StoreRightsError(
+            f"the role {who} does not own the database {_database(tx)} (its owner is {owner}): "
+            f"`fapreview db init-server` is for the owner, or a superuser; nothing was changed "
+            f"(connect as {owner})")
 
 
 def _ensure_roles(tx: Tx) -> tuple[str, ...]:
@@ -116,8 +133,27 @@ def grant(target: str | os.PathLike[str], name: str, lead: bool = False) -> Gran
     return GrantReport(db.location, clean, created, lead)
 
 
+def _other_spelling(tx: Tx, name: str) -> str | None:
+    """A role or reviewer of the server that is ``name`` spelled another way (letter case,
+    Unicode form), or None: names are compared as words are (:func:`fold`), so granting "Alice"
+    beside "alice" would give one person two names, and two votes."""
+    known = {n for (n,) in tx.rows("SELECT rolname FROM pg_roles")} | {
+        n for (n,) in tx.rows("SELECT name FROM reviewers")}
+    return next((n for n in sorted(known) if n != name and fold(n) == fold(name)), None)
+
+
 def _grant(tx: Tx, name: str, lead: bool) -> bool:
     from psycopg import sql
+    group = next((g for g in (REVIEWER_ROLE, LEAD_ROLE) if fold(g) == fold(name)), None)
+    if group is not None:
+        raise StoreRightsError(f"{group} is the panel's group role, which every reviewer's role "
+                               "joins; it cannot be a reviewer itself: grant each person's own role")
+    other = _other_spelling(tx, name)
+    if other is not None:
+        raise StoreRightsError(
+            f"the server has {other!r} already, which is {name!r} spelled another way (names are "
+            f"compared without case and in one Unicode form, so the two would be one person with "
+            f"two votes); grant {other!r} itself, or choose another name")
     role = sql.Identifier(name)
     found = tx.execute("SELECT rolsuper OR rolbypassrls, rolcanlogin FROM pg_roles WHERE rolname = ?",
                        (name,)).fetchone()

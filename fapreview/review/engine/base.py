@@ -51,6 +51,11 @@ class Tx:
         return self.dialect.in_ids(column, ids)
 
 
+#: How often a transaction that lost a race (:meth:`Engine.raced`) runs again: once sees the
+#: winner; more would hide a statement that always fails so.
+RACES = 2
+
+
 class Engine(ABC):
     """One connection to a checked, current review database. Thread-safe by serialisation (a lock
     around every use), so a worker thread of the app may share it; each window or process should
@@ -100,6 +105,7 @@ class Engine(ABC):
         with self._lock:
             deadline = time.monotonic() + self.patience
             delay = 0.005
+            races = 0
             while True:
                 try:
                     result = fn(self.begin(write))
@@ -110,6 +116,9 @@ class Engine(ABC):
                     if self.passing(err) and time.monotonic() < deadline:
                         time.sleep(delay)
                         delay = min(delay * 2, 0.2)
+                        continue
+                    if races < RACES and self.raced(err):
+                        races += 1  # run again: its own checks now see the winner, and say so
                         continue
                     raise self.translate(err, doing) from err
                 except BaseException:
@@ -131,6 +140,13 @@ class Engine(ABC):
     def passing(self, err: BaseException) -> bool:
         """The error is a conflict that clears by itself (a lock held, a serialisation failure):
         worth waiting for and running the whole transaction again."""
+
+    def raced(self, err: BaseException) -> bool:
+        """The error is a race lost to another client that committed the same row first (two
+        first answers to one face sent at once): running the transaction again lets its own
+        checks see the winner and answer in words. An engine whose writers queue (SQLite) has
+        no such races."""
+        return False
 
     @abstractmethod
     def translate(self, err: BaseException, doing: str) -> StoreError:

@@ -195,6 +195,11 @@ class Database(Engine):
     def passing(self, err: BaseException) -> bool:
         return is_passing(err)
 
+    def raced(self, err: BaseException) -> bool:
+        # unique_violation: under READ COMMITTED, a row another client committed after this
+        # transaction's check (a first answer, a session, a reviewer) and before its insert
+        return getattr(err, "sqlstate", None) == "23505"
+
     def translate(self, err: BaseException, doing: str) -> StoreError:
         lost = is_lost(err, self._conn)
         if lost:
