@@ -19,10 +19,11 @@ from ..core.generate import Candidate, Result
 from ..core.lexicon import load_lexicon
 from ..core.library import load_library
 from ..core.names import ascii_token, sample_stem
-from ..core.players import PLAYERS, filled_by_xface
+from ..core.players import PLAYERS, filled_by_xface, greta_playback
 from ..core.reproduce import table2_report
 from .common import (add_animation_options, add_player_option, add_request_options,
-                     add_source_options, print_range_warnings, result_from_args, sources_from_args)
+                     add_source_options, check_out, print_range_warnings, result_from_args,
+                     sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -137,6 +138,8 @@ def write_outputs(files: dict[str, str], out: Path) -> None:
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
+    if args.out:
+        check_out(args.out, "folder")
     result = result_from_args(args)
     files = output_files(result, args) if args.out else {}
     print_range_warnings(result)
@@ -199,6 +202,8 @@ def cmd_fap_validate(args: argparse.Namespace) -> int:
     print(f"{args.file}: valid .fap (version {seq.version}, name {seq.name}, {seq.fps:g} fps, "
           f"{len(seq.frames)} frame{'s' if len(seq.frames) != 1 else ''}, {seq.seconds:g} s)")
     print(f"FAPs used: {', '.join(f'{n} {FAPS[n].name}' for n in used) or 'none'}")
+    if args.player == "greta":
+        print(f"Greta plays it: {greta_playback(seq.fps, len(seq.frames))}")
     if args.player == "xface":
         filled = {f: p for fr in seq.frames for f, p in filled_by_xface(fr.values).items()}
         print("Xface fills: " + (", ".join(f"FAP {f} from FAP {p}" for f, p in sorted(filled.items()))

@@ -14,13 +14,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..core import jsonio
-from ..core.errors import FapreviewError, brief
+from ..core.errors import FapreviewError, brief, numbered
 from ..core.fapfile import high_level_notes, read_fap
 from ..core.faps import FAPS, fap_number
 from ..core.generate import Candidate, Result
 from ..core.profile import centre_value
 from .common import (add_animation_options, add_request_options, add_source_options,
-                     result_from_args, sources_from_args)
+                     check_out, result_from_args, sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -68,10 +68,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--as-player", choices=("generic", "xface"), default="generic",
                    help="draw what this player shows of the values: xface fills each inner or outer "
                         "lip FAP that is 0 from its partner, as Xface does (generic)")
-    add_animation_options(p)
-    p.add_argument("--animate", dest="animated", action="store_true",
-                   help="the onset-apex-offset clip the animated .fap files hold: -o clip.mp4, "
-                        "clip.gif or a new folder of PNG frames")
+    add_animation_options(p, "the onset-apex-offset clip the animated .fap files hold: -o "
+                             "clip.mp4, clip.gif or a new folder of PNG frames")
     p.add_argument("-o", "--out", required=True, metavar="OUT.png")
     p.set_defaults(func=cmd_render)
 
@@ -215,7 +213,8 @@ def values_of(candidate: Candidate, sample: int) -> dict[int, int]:
     if sample == 0:
         return {f: centre_value(r) for f, r in candidate.faps.items()}
     if not 1 <= sample <= len(candidate.samples):
-        raise FapreviewError(f"candidate {candidate.id} has samples 1-{len(candidate.samples)}, not {sample} "
+        raise FapreviewError(f"candidate {candidate.id} has no sample {sample}: it has "
+                             f"{numbered('sample', 1, len(candidate.samples))} "
                              "(use --samples N to draw more, or --sample 0 for the range centres)")
     return dict(candidate.samples[sample - 1].values)
 
@@ -233,7 +232,8 @@ def values_from_args(args: argparse.Namespace
     if args.fap:
         seq = read_fap(args.fap, getattr(args, "as_player", "generic"))
         if not 0 <= args.frame < len(seq.frames):
-            raise FapreviewError(f"{args.fap} has frames 0-{len(seq.frames) - 1}, not {args.frame}")
+            raise FapreviewError(f"{args.fap} has no frame {args.frame}: it has "
+                                 f"{numbered('frame', 0, len(seq.frames))}")
         return (dict(seq.frames[args.frame].values), f"{Path(args.fap).name} frame {args.frame}",
                 high_level_notes(seq), None)
     if args.json:
@@ -291,6 +291,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     from ..face.render import RenderRequest, RenderService
 
     check_image_args(args)
+    check_out(args.out, "folder" if args.animated and not Path(args.out).suffix else "file")
     values, what, hidden, candidate = values_from_args(args)
     values = _as_player(args.as_player, values)
     check_values(values)  # a value beyond its bound fails before the renderer starts
@@ -324,19 +325,27 @@ def _as_player(player: str, values: Mapping[int, float]) -> dict[int, int]:
 def _render_clip(args: argparse.Namespace, req, what: str, hidden: Mapping[int, str]) -> int:
     """``render --animate``: every frame of the expression's animation, as a clip."""
     from ..core.animation import Timing
-    from ..face.clip import clip_kind, render_clip, write_clip
+    from ..face.clip import check_clip_memory, clip_kind, distinct_runs, render_clip, write_clip
     from ..face.render import RenderService
+    from .progress import Bar
 
     timing = Timing(args.fps, args.onset, args.apex, args.offset)
     kind = clip_kind(args.out)  # a wrong suffix fails before anything is rendered
+    check_clip_memory(req, timing)  # and a clip too large to hold
+    bar = Bar("rendering the clip's frames")
     with RenderService(args.mesh) as svc:
         report(hidden, ())
-        clip = render_clip(svc, req, timing)
+        try:
+            clip = render_clip(svc, req, timing, progress=bar)
+        finally:
+            bar.close()
         apex = svc.render(req)
     report(apex.unsupported, apex.warnings)
     out = write_clip(clip, args.out)
+    held = (f" (the GIF stores {distinct_runs(clip)} images: a run of equal frames is one "
+            "image, held as long)" if kind == "gif" else "")
     print(f"wrote {out} ({what}: {kind}, {len(clip.frames)} frames at {timing.fps} fps, apex at "
-          f"frame {timing.apex_frame + 1}, {args.mode}, {args.view}, {args.size} px)")
+          f"frame {timing.apex_frame + 1}{held}, {args.mode}, {args.view}, {args.size} px)")
     return 0
 
 
@@ -351,6 +360,7 @@ def cmd_sheet(args: argparse.Namespace) -> int:
     from ..face.sheet import AheadWorker, SheetRow, contact_sheet
 
     check_image_args(args)
+    check_out(args.out)
     result = result_from_args(args)
     rows = [SheetRow(c.id, tuple(dict(s.values) for s in c.samples)) for c in result.candidates]
     if not any(r.samples for r in rows):

@@ -81,3 +81,13 @@ def brief(value: object, limit: int = BRIEF) -> str:
     except (ValueError, RecursionError):  # an integer too long to print, a list nested too deep
         text = f"<{type(value).__name__}>"
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def numbered(what: str, first: int, count: int) -> str:
+    """``count`` things numbered from ``first``, for a message: "samples 1-3", "sample 1 only",
+    "no samples" (never "samples 1-0": an empty range printed as one reads as a typo)."""
+    if count <= 0:
+        return f"no {what}s"
+    if count == 1:
+        return f"{what} {first} only"
+    return f"{what}s {first}-{first + count - 1}"

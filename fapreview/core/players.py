@@ -64,6 +64,16 @@ def check_player_fps(player: Player, fps: int) -> None:
         ).answered_by(f"fps={GRETA_FPS}", "player=generic")
 
 
+def greta_playback(fps: float, n_frames: int) -> str:
+    """What Greta does with a file of ``n_frames`` frames written at ``fps``: plays it at
+    :data:`GRETA_FPS` whatever its header says (``fap validate --player greta``)."""
+    if fps == GRETA_FPS:
+        return f"at {GRETA_FPS} fps, as written"
+    return (f"at {GRETA_FPS} fps, not the {fps:g} fps written: {n_frames} frames last "
+            f"{n_frames / GRETA_FPS:g} s instead of {n_frames / fps:g} s "
+            f"({fps / GRETA_FPS:.2f} times as long); write it for Greta at {GRETA_FPS} fps")
+
+
 def check_frame_count(n_frames: int, fps: int) -> None:
     """At most :data:`MAX_FILE_FRAMES` frames in a file, which VREng can count."""
     if n_frames > MAX_FILE_FRAMES:

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import shutil
-import tempfile
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -21,6 +22,7 @@ import numpy as np
 
 from ..core.animation import Timing
 from ..core.errors import FapreviewError
+from ..core.paths import output_problem
 from .render import RenderRequest, RenderService
 
 #: Suffixes written as one file; any other target (no suffix) is a folder of PNG frames.
@@ -50,16 +52,66 @@ def frame_requests(request: RenderRequest, timing: Timing) -> list[RenderRequest
             for values in timing.frames(dict(request.values))]
 
 
+#: The most memory a clip's frames may take: they are held until the clip is written (and the
+#: app's player holds them to play), so more would fill the memory, then the disk.
+MAX_CLIP_BYTES = 2 * 2**30
+#: The longest a clip may take to render, estimated from its first frames' renders.
+MAX_CLIP_SECONDS = 3600.0
+
+
+def _size(n: float) -> str:
+    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.1f} MiB"
+
+
+def _duration(seconds: float) -> str:
+    return f"{seconds / 3600:.1f} hours" if seconds >= 3600 else (
+        f"{seconds / 60:.0f} minutes" if seconds >= 60 else f"{seconds:.0f} s")
+
+
+def frame_bytes(request: RenderRequest) -> int:
+    """The memory one RGB frame of ``request`` takes (a pair is two faces wide)."""
+    return request.size * request.size * 3 * (2 if request.mode == "pair" else 1)
+
+
+def check_clip_memory(request: RenderRequest, timing: Timing) -> None:
+    """Refuse, before anything renders, a clip whose frames would not fit in
+    :data:`MAX_CLIP_BYTES`, saying how large it would be."""
+    need = timing.n_frames * frame_bytes(request)
+    if need > MAX_CLIP_BYTES:
+        raise ClipError(
+            f"a clip of {timing.n_frames} frames ({timing.fps} fps, {timing.onset:g} + "
+            f"{timing.apex:g} + {timing.offset:g} s) at {request.size} px would hold "
+            f"{_size(need)} of frames, more than the {_size(MAX_CLIP_BYTES)} fapreview holds; "
+            "use a lower frame rate, shorter phases or a smaller size")
+
+
 def render_clip(service: RenderService, request: RenderRequest, timing: Timing,
-                progress: Progress | None = None) -> Clip:
+                progress: Progress | None = None,
+                max_seconds: float = MAX_CLIP_SECONDS) -> Clip:
     """Render every frame of ``request``'s expression animated with ``timing``; identical frames
-    are rendered once, all of them queued at once so the render thread never waits."""
+    are rendered once, all of them queued at once so the render thread never waits. A clip too
+    large to hold (:func:`check_clip_memory`) is refused before anything renders, and one that
+    would take more than ``max_seconds`` (estimated from the time of its second render, the
+    first warms the renderer up) is refused after those two, saying how long it would take.
+    ``progress(done, total)`` hears of each distinct frame rendered."""
+    check_clip_memory(request, timing)
     per_frame = frame_requests(request, timing)
     unique = list(dict.fromkeys(per_frame))
-    futures = {req: service.submit(req) for req in unique}
     images = {}
+    for req in unique[:2]:
+        started = time.monotonic()
+        images[req] = service.submit(req).result().image
+        took = time.monotonic() - started
+    if took * (len(unique) - 2) > max_seconds:
+        raise ClipError(
+            f"a clip of {timing.n_frames} frames needs {len(unique)} renders, about "
+            f"{_duration(took * len(unique))} here at {took:.3f} s each, longer than the "
+            f"{_duration(max_seconds)} fapreview renders a clip for; use a lower frame rate, "
+            "shorter phases or a smaller size")
+    futures = {req: service.submit(req) for req in unique[2:]}
     for done, req in enumerate(unique, 1):
-        images[req] = futures[req].result().image
+        if req in futures:
+            images[req] = futures[req].result().image
         if progress is not None:
             progress(done, len(unique))
     return Clip(timing, tuple(images[req] for req in per_frame))
@@ -84,9 +136,17 @@ def write_clip(clip: Clip, out: str | os.PathLike[str]) -> Path:
     if kind == "png" and target.exists() and (not target.is_dir() or any(target.iterdir())):
         raise ClipError(f"{target}: a folder of PNG frames must be new or empty")
     folder = target.parent if str(target.parent) else Path(".")
+    problem = output_problem(target, "folder" if kind == "png" else "file")
+    if problem is not None:
+        raise ClipError(f"{target} {problem}")
     if not folder.is_dir():
         raise ClipError(f"{target}: the folder {folder} does not exist")
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=folder))
+    _check_disk(clip, kind, folder, target)
+    tmp = folder / f".{target.name}.{secrets.token_hex(4)}"
+    try:
+        os.mkdir(tmp)  # with the umask's rights (0755 as a rule), as the export's folders
+    except OSError as err:
+        raise ClipError(f"{target}: cannot write the clip ({err.strerror or err})") from None
     try:
         if kind == "png":
             _write_png_frames(clip, tmp)
@@ -102,6 +162,31 @@ def write_clip(clip: Clip, out: str | os.PathLike[str]) -> Path:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return target
+
+
+def distinct_runs(clip: Clip) -> int:
+    """How many images a GIF of ``clip`` holds: Pillow writes a run of equal frames (the apex)
+    as one image shown as long as the run lasts."""
+    return 1 + sum(1 for a, b in zip(clip.frames, clip.frames[1:]) if not np.array_equal(a, b))
+
+
+def _check_disk(clip: Clip, kind: str, folder: Path, target: Path) -> None:
+    """Refuse a clip of PNG frames or a GIF that would not fit on the disk, from the size of its
+    apex frame as a PNG times its frames (an MP4 is a small part of that)."""
+    if kind == "mp4":
+        return
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(clip.apex).save(buf, format="PNG", compress_level=6)
+    frames = len(clip.frames) if kind == "png" else distinct_runs(clip)
+    need = buf.tell() * frames
+    free = shutil.disk_usage(folder).free
+    if need > free:
+        raise ClipError(f"{target}: the clip would take about {_size(need)} on disk, where "
+                        f"{_size(free)} are free; nothing was written")
 
 
 def _write_png_frames(clip: Clip, folder: Path) -> None:
