@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from types import MappingProxyType
@@ -272,6 +272,6 @@ def load_lexicon(user_file: str | Path | None = None) -> Lexicon:
             if entry.anchor_of is not None:
                 for old_key, old in list(entries.items()):
                     if old.anchor_of == entry.anchor_of and old_key != key:
-                        entries[old_key] = Entry(**{**old.__dict__, "anchor_of": None})
+                        entries[old_key] = replace(old, anchor_of=None)
             entries[key] = entry
     return Lexicon({e.term: e for e in entries.values()})
