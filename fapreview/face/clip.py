@@ -167,7 +167,7 @@ def write_clip(clip: Clip, out: str | os.PathLike[str]) -> Path:
 def distinct_runs(clip: Clip) -> int:
     """How many images a GIF of ``clip`` holds: Pillow writes a run of equal frames (the apex)
     as one image shown as long as the run lasts."""
-    return 1 + sum(1 for a, b in zip(clip.frames, clip.frames[1:]) if not np.array_equal(a, b))
+    return 1 + sum(1 for a, b in zip(clip.frames, clip.frames[1:], strict=False) if not np.array_equal(a, b))
 
 
 def _check_disk(clip: Clip, kind: str, folder: Path, target: Path) -> None:

@@ -155,7 +155,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             entries = [_sample_entry(detail, s, sample_files[s.index], policy, chain, tested)
                        for s in approved_samples]
             alone += entries
-            entry_ids = {s.index: e["id"] for s, e in zip(approved_samples, entries)}
+            entry_ids = {s.index: e["id"] for s, e in zip(approved_samples, entries, strict=True)}
         rows += [_csv_row(detail, s, label, sample_files[s.index], entry_ids[s.index], chain)
                  for s in approved_samples]
     fap_names = list(files)

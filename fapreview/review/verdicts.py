@@ -9,7 +9,6 @@ lost before the first attempt was acknowledged, finds its stored row instead of 
 
 from __future__ import annotations
 
-import re
 import uuid as uuids
 from typing import Any, cast
 

@@ -5,6 +5,7 @@ validate --player greta`` says how Greta plays a file written at another rate.""
 
 from __future__ import annotations
 
+import argparse
 import os
 import subprocess
 import sys
@@ -104,7 +105,8 @@ def test_render_of_a_sample_past_the_last_says_how_many(capsys, tmp_path):
 
 # ------------------------------------------------------------------ 22. one animation option
 def test_render_has_one_animation_option():
-    render = build_parser()._subparsers._group_actions[0].choices["render"]
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    render = commands.choices["render"]
     animated = [a for a in render._actions if a.dest == "animated"]
     assert len(animated) == 1 and animated[0].option_strings == ["--animated", "--animate"]
     for flag in ("--animate", "--animated"):

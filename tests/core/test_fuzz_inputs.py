@@ -10,6 +10,7 @@ import json
 import tempfile
 import unicodedata
 from pathlib import Path
+from typing import Literal
 
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
@@ -28,7 +29,7 @@ WORK = Path(tempfile.mkdtemp(prefix="fapreview-fuzz-words-"))
 LETTERS = "aeiouyncsz" + "éèêëàâäôöüùçñÉÈÀÇÑ" + "ßæøœ" + "жёйαάΣσς"
 ODD = ["\u200b", "\u200c", "\u200d", "\ufeff", "\u202e", "\u2028", "\t", "\n", "\r", "\x00",
        "\x7f", "\ue000", "\u00a0", " ", "\u3000", "\u0301", "\u0308"]
-FORMS = ("NFC", "NFD")
+FORMS: tuple[Literal["NFC", "NFD"], ...] = ("NFC", "NFD")
 
 
 def _spelled(word: str, data: st.DataObject) -> str:

@@ -10,7 +10,6 @@ import pty
 import stat
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -114,7 +113,7 @@ def test_render_animated_says_what_the_gif_holds(tmp_path, capsys):
     # 20 frames at 10 fps: 5 up, 10 held at the apex, 5 down; equal runs are one GIF image
     assert "20 frames at 10 fps, apex at frame 6 (the GIF stores 11 images: a run of equal " \
            "frames is one image, held as long)" in said
-    from PIL import Image
+    from PIL import Image, ImageSequence
 
     with Image.open(out) as gif:
-        assert gif.n_frames == 11
+        assert sum(1 for _ in ImageSequence.Iterator(gif)) == 11

@@ -142,8 +142,9 @@ def test_without_a_reviewer_named_the_cli_records_as_the_role(pg, review, capsys
 
 # ------------------------------------------------------- 18. two answers sent at once
 def _waiting_on_a_lock(admin: psycopg.Connection) -> bool:
-    return bool(admin.execute("SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = "
-                              "'Lock' AND datname = current_database()").fetchone()[0])
+    row = admin.execute("SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock'"
+                        " AND datname = current_database()").fetchone()
+    return row is not None and bool(row[0])
 
 
 def test_two_answers_sent_at_once_give_the_loser_a_sentence(pg, review) -> None:
@@ -164,7 +165,7 @@ def test_two_answers_sent_at_once_give_the_loser_a_sentence(pg, review) -> None:
         with Store.open(review) as other:
             try:
                 other.studies.answer(sid, 1, "quinn", similarity=6)
-            except BaseException as err:  # noqa: BLE001 - the test reads it
+            except BaseException as err:  # the test reads it
                 caught.append(err)
 
     thread = threading.Thread(target=loser)
