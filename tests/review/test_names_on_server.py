@@ -184,3 +184,36 @@ def test_two_answers_sent_at_once_give_the_loser_a_sentence(pg, review) -> None:
     assert "duplicate key" not in message
     with Store.open(review) as store:
         assert [a.similarity for a in store.studies.answers(sid)[1] if a.phase == "informed"] == [4]
+
+
+# ------------------------------------------------------- #20: the server holds the rule
+def test_a_role_cannot_register_a_second_spelling_with_sql(pg, review) -> None:
+    """A role made outside `db grant` ("Quill" beside the reviewer "quill") inserting its own
+    reviewers row with SQL: the server refuses it (main: a second reviewer, a second vote)."""
+    name = f"quill{os.getpid() % 1000}"
+    other = name.capitalize()
+    grant(review, name)
+    database = review.rsplit("/", 1)[1].split("?")[0]
+    with psycopg.connect(review, autocommit=True) as admin:
+        admin.execute(f'CREATE ROLE "{other}" LOGIN IN ROLE fapreview_reviewer')
+        admin.execute(f'GRANT CONNECT ON DATABASE "{database}" TO "{other}"')
+    with psycopg.connect(pg.url(database, other), autocommit=True) as own:
+        with pytest.raises(psycopg.errors.RaiseException) as info:
+            own.execute("INSERT INTO reviewers (name, created) VALUES (%s, 'x')", (other,))
+    assert f"the reviewer name {other} is the stored reviewer {name} spelled another way" in str(
+        info.value)
+    with Store.open(review) as store:
+        assert [n for n in store.reviewers() if n.lower() == name] == [name]
+
+
+def test_a_composed_and_a_decomposed_name_meet_on_the_server(pg, review) -> None:
+    nfc = unicodedata.normalize("NFC", f"zoé{os.getpid() % 1000}")
+    nfd = unicodedata.normalize("NFD", nfc)
+    grant(review, nfc)
+    database = review.rsplit("/", 1)[1].split("?")[0]
+    with psycopg.connect(review, autocommit=True) as admin:
+        admin.execute(f'CREATE ROLE "{nfd}" LOGIN IN ROLE fapreview_reviewer')
+        admin.execute(f'GRANT CONNECT ON DATABASE "{database}" TO "{nfd}"')
+    with psycopg.connect(pg.url(database, nfd), autocommit=True) as own:
+        with pytest.raises(psycopg.errors.RaiseException):
+            own.execute("INSERT INTO reviewers (name, created) VALUES (%s, 'x')", (nfd,))
