@@ -17,6 +17,7 @@ from types import MappingProxyType
 import numpy as np
 
 from ..core.faps import FAPU_POINTS
+from ..core.paths import open_regular, path_problem
 from .errors import MeshError
 
 
@@ -85,11 +86,18 @@ def parse_feature_points(doc: Mapping, n_vertices: int, vertices: np.ndarray,
 
 
 def read_document(path: Path) -> dict:
-    """The head's JSON document, with a clear message when it is missing or not JSON."""
+    """The head's JSON document, with a clear message when it is missing, no regular file (a
+    named pipe would block the reader) or not JSON."""
+    if not path.exists() and not path.is_symlink():
+        raise MeshError(f"{path}: feature-point file missing")
+    problem = path_problem(path)
+    if problem is not None:
+        raise MeshError(f"{path} {problem}")
     try:
-        text = path.read_text("utf-8")
-    except FileNotFoundError:
-        raise MeshError(f"{path}: feature-point file missing") from None
+        with open_regular(path) as fh:
+            text = fh.read().decode("utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise MeshError(f"{path}: cannot read the feature-point file ({err})") from None
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as err:

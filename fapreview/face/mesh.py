@@ -22,6 +22,7 @@ import numpy as np
 
 from ..core.errors import FapreviewError
 from ..core.faps import Fapu0, fapu0_from_points
+from ..core.paths import path_problem
 from .errors import MeshError
 from .featurepoints import FeaturePoint, parse_feature_points, read_document
 
@@ -175,8 +176,11 @@ def _read_arrays(path: Path, npz: Path) -> dict[str, np.ndarray]:
     if not path.is_dir():
         raise MeshError(f"{path}: head directory not found (a head is a directory with head.npz and "
                         "feature_points.json)")
-    if not npz.is_file():
+    if not npz.exists() and not npz.is_symlink():
         raise MeshError(f"{npz}: head mesh missing")
+    problem = path_problem(npz)
+    if problem is not None:
+        raise MeshError(f"{npz} {problem}")
     try:
         with np.load(npz, allow_pickle=False) as z:
             return {k: z[k] for k in z.files}
