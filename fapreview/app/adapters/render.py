@@ -137,19 +137,21 @@ class RenderAdapter:
         service = self._service()
         return {} if service is None else dict(service.unsupported(self.mesh_dir))
 
-    def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
+    def save_clip(self, key: RenderKey, timing: Timing, out: str,
+                  progress: Callable[[int, int], None] | None = None) -> Future[str]:
         """Every frame of ``key``'s expression with ``timing`` (``face.clip.render_clip``: the
         animated `.fap` export's frames), written by ``face.clip.write_clip`` to ``out`` (MP4,
         GIF, or a folder of PNG frames) on a helper thread; the path written."""
         if self._closed:
             raise RuntimeError("the render service is closed")
-        return self._clips.submit(self._write_clip, key, timing, out)
+        return self._clips.submit(self._write_clip, key, timing, out, progress)
 
-    def _write_clip(self, key: RenderKey, timing: Timing, out: str) -> str:
+    def _write_clip(self, key: RenderKey, timing: Timing, out: str,
+                    progress: Callable[[int, int], None] | None) -> str:
         from ...face.clip import clip_kind, render_clip, write_clip
 
         clip_kind(out)  # a wrong suffix is refused before anything is rendered
-        clip = render_clip(self._ready.result(), self._request(key), timing)
+        clip = render_clip(self._ready.result(), self._request(key), timing, progress)
         return str(write_clip(clip, out))
 
     def from_png(self, png: bytes) -> Rendered:

@@ -331,10 +331,13 @@ class RenderPort(Protocol):
     def cannot_show(self) -> dict[int, str]:
         """FAP -> why the head cannot show it (empty until the service is up)."""
 
-    def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
+    def save_clip(self, key: RenderKey, timing: Timing, out: str,
+                  progress: Callable[[int, int], None] | None = None) -> Future[str]:
         """Render every frame of ``key``'s expression animated with ``timing`` (the animated
         `.fap` export's frames) and write an MP4, a GIF or a folder of PNG frames (by ``out``'s
-        suffix), in the background; the future gives the path written."""
+        suffix), in the background; the future gives the path written. ``progress(done,
+        total)`` hears of each distinct frame rendered, on the clip's own thread. A clip too
+        large to hold or too long to render is refused (the future's error says how large)."""
 
     def close(self) -> None: ...
 

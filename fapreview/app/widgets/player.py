@@ -17,7 +17,7 @@ from concurrent.futures import Future
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFileDialog, QHBoxLayout, QLabel,
-                               QPushButton, QSlider, QSpinBox, QVBoxLayout, QWidget)
+                               QProgressBar, QPushButton, QSlider, QSpinBox, QVBoxLayout, QWidget)
 
 from ...core.animation import MAX_FPS, Timing
 from ..model.controller import ReviewController
@@ -56,6 +56,10 @@ class PlayerBar(QWidget):
             box.setObjectName(name)
         self.save_button = QPushButton("Save clip...")
         self.save_button.setObjectName("saveClip")
+        self.clip_progress = QProgressBar()  # shown while a clip renders: it may take minutes
+        self.clip_progress.setObjectName("clipProgress")
+        self.clip_progress.setFormat("saving the clip: %v/%m renders")
+        self.clip_progress.hide()
         for w in (self.play_button, self.loop, self.scrubber, self.save_button):
             w.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.show_timing(Timing())
@@ -71,6 +75,7 @@ class PlayerBar(QWidget):
             options.addWidget(QLabel(name))
             options.addWidget(box)
         options.addStretch(1)
+        options.addWidget(self.clip_progress)
         options.addWidget(self.save_button)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
@@ -109,6 +114,7 @@ class Playback(QObject):
 
     changed = Signal()  # the frames wanted changed: the window asks the queue again
     clipSaved = Signal(str)  # the path a clip was written to
+    clipProgress = Signal(int, int)  # (renders done, renders in all) of the clip being saved
 
     def __init__(self, controller: ReviewController, queue: RenderQueue, face: FaceView,
                  render: RenderPort | None, errors: ErrorChannel,
@@ -247,11 +253,22 @@ class Playback(QObject):
             raise RuntimeError("nothing to save yet: generate candidates first")
         if self.render is None:
             raise RuntimeError("rendering is unavailable, so no clip can be made")
-        future = self.render.save_clip(c.key_for(target, heatmap=False), self.player.timing, path)
+        self._clip_progress(0, 0)
+        future = self.render.save_clip(
+            c.key_for(target, heatmap=False), self.player.timing, path,
+            lambda done, total: self._post(lambda: self._clip_progress(done, total)))
         future.add_done_callback(lambda f: self._post(lambda: self._clip_done(f)))
         return future
 
+    def _clip_progress(self, done: int, total: int) -> None:
+        bar = self.bar.clip_progress
+        bar.setRange(0, total)  # 0, 0: busy, before the first render is counted
+        bar.setValue(done)
+        bar.show()
+        self.clipProgress.emit(done, total)
+
     def _clip_done(self, future: Future[str]) -> None:
+        self.bar.clip_progress.hide()
         try:
             path = future.result()
         except Exception as err:  # said through the channel

@@ -43,7 +43,8 @@ class HandPort:
     def cannot_show(self) -> dict[int, str]:
         return {}
 
-    def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
+    def save_clip(self, key: RenderKey, timing: Timing, out: str,
+                  progress: object = None) -> Future[str]:
         raise AssertionError("the queue makes no clips")
 
     def close(self) -> None:

@@ -90,9 +90,15 @@ def test_timing_options_and_save_clip(qtbot, make_window, store, render, tmp_pat
     assert player.timing == Timing(10, 0.3, 0.2, 0.3) and player.n_frames == 8
     assert bar.scrubber.maximum() == 7
     out = tmp_path / "frames"
+    heard: list[tuple[int, int]] = []
+    window.playback.clipProgress.connect(lambda done, total: heard.append((done, total)))
     with qtbot.waitSignal(window.playback.clipSaved, timeout=60000) as saved:
         window.playback.save_clip(str(out))
     assert saved.args == [str(out)]
+    # the bar (issue #21, 12): busy first, then each of the 4 distinct renders (3 up, the apex;
+    # the 3 down are the same faces), and hidden once written
+    assert heard == [(0, 0), (1, 4), (2, 4), (3, 4), (4, 4)]
+    assert bar.clip_progress.isHidden()
     files = sorted(out.glob("frame_*.png"))
     assert len(files) == 8 and (out / "timing.json").is_file()
     key(qtbot, window, Qt.Key.Key_P)
@@ -105,3 +111,11 @@ def test_timing_options_and_save_clip(qtbot, make_window, store, render, tmp_pat
     qtbot.waitUntil(lambda: bool(window.errors.messages), timeout=10000)
     assert "a clip is .mp4, .gif or a folder" in window.errors.messages[-1]
     assert not bad.exists()
+    bar.fps.setValue(120)  # the most the bar offers: 3,600 frames of 10 + 10 + 10 s
+    for box in bar.phases.values():
+        box.setValue(10.0)
+    said = len(window.errors.messages)
+    window.playback.save_clip(str(tmp_path / "huge.mp4"))
+    qtbot.waitUntil(lambda: len(window.errors.messages) > said, timeout=10000)
+    assert "a clip of 3600 frames (120 fps, 10 + 10 + 10 s)" in window.errors.messages[-1]
+    assert "GiB of frames" in window.errors.messages[-1] and not (tmp_path / "huge.mp4").exists()
