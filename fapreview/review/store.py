@@ -118,7 +118,8 @@ class Store:
         name as stored (trimmed; a stored reviewer's spelling when it differs only by case).
         Recording a verdict registers its reviewer anyway."""
         clean = self.reviewer_name(name)
-        self._db.write(lambda c: verdicts.reviewer_id(c, clean), doing="adding a reviewer to")
+        self._db.write(lambda c: verdicts.reviewer_id(c, clean),
+                       doing=f"adding the reviewer {clean!r} to")
         return clean
 
     def reviewer_name(self, name: str) -> str:
@@ -243,7 +244,7 @@ class Store:
         name = self.reviewer_name(reviewer)
         args = verdicts.record_args(name, where, verdict, comment or None, seconds,
                                     verdicts.check_uuid(uuid))
-        doing = "recording a verdict in"
+        doing = f"recording a verdict of {name!r} in"  # a refusal names who was asked for
         row = self._db.write_one(verdicts.RECORD_SQL, args, doing)  # the usual case, at once
         if row is not None:
             return verdicts.recorded(args, row)
@@ -255,7 +256,8 @@ class Store:
         ``uuid`` as for :meth:`record_verdict`: an undo sent again with it undoes once."""
         name = self.reviewer_name(reviewer)
         uid = verdicts.check_uuid(uuid)
-        return self._db.write(lambda tx: verdicts.undo(tx, name, uid), doing="undoing a verdict in")
+        return self._db.write(lambda tx: verdicts.undo(tx, name, uid),
+                              doing=f"undoing a verdict of {name!r} in")
 
     def history(self, target: TargetLike | None = None,
                 reviewer: str | None = None) -> list[VerdictRow]:
@@ -327,7 +329,8 @@ class Store:
         draw = draw_options(samples, seed, sigma_divisor)
         uid = revisions.revision_uuid(uuid)
         return self._db.write(lambda tx: revisions.add(tx, name, where, correction, draw, uid,
-                                                       utc_now()), doing="storing a revision in")
+                                                       utc_now()),
+                              doing=f"storing a revision by {name!r} in")
 
     def lineage(self, candidate_id: int | str | Target) -> list[LineageRow]:
         """Where a candidate comes from, root first: the rules' candidate, then each revision."""
@@ -347,7 +350,7 @@ class Store:
         uid = revisions.revision_uuid(uuid)
         return self._db.write(lambda tx: profile_revisions.add(tx, name, profile, correction, uid,
                                                                utc_now()),
-                              doing="storing a corrected profile in")
+                              doing=f"storing a corrected profile by {name!r} in")
 
     def corrected_profiles(self) -> list[ProfileRevisionRow]:
         """Every corrected library profile, oldest first."""

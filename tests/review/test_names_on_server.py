@@ -138,6 +138,9 @@ def test_without_a_reviewer_named_the_cli_records_as_the_role(pg, review, capsys
     assert f"recorded #1: {name} approves 1" in out
     code, out, _ = run(capsys, "review", "list", "--todo", "--db", url)
     assert code == 0 and [line.split()[0] for line in out.splitlines()[1:]] == ["2"]
+    code, _, err = run(capsys, "review", "approve", "2", "--reviewer", "root", "--db", url)
+    assert code == 2 and len(err.splitlines()) == 1  # the refusal names both: who was asked for
+    assert "recording a verdict of 'root'" in err and f"to the role {name}" in err
 
 
 # ------------------------------------------------------- 18. two answers sent at once

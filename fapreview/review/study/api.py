@@ -173,7 +173,7 @@ class Studies:
                                       str(uuids.uuid5(uuids.UUID(uid), "informed")) if blind else uid))
             return stored
 
-        return self._db.write(write, doing="recording an answer in")
+        return self._db.write(write, doing=f"recording an answer of {name!r} in")
 
 
 # --------------------------------------------------------------------------------- inside
