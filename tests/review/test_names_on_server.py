@@ -31,6 +31,11 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     return code, out, err
 
 
+def _database(url: str) -> str:
+    """The database a URL of the session's server names."""
+    return url.rsplit("/", 1)[1].split("?")[0]
+
+
 def _roles(pg: Panel, like: str) -> list[str]:
     with psycopg.connect(pg.url("postgres")) as conn:
         return sorted(r for (r,) in conn.execute(
@@ -80,7 +85,7 @@ def test_a_name_typed_decomposed_is_the_role_typed_composed(pg, review, capsys) 
     assert found == [nfc]
     with Store.open(review) as store:
         assert [n for n in store.reviewers() if n.startswith("jos")] == [nfc]
-    with Store.open(pg.url(review.rsplit("/", 1)[1].split("?")[0], nfc)) as own:
+    with Store.open(pg.url(_database(review), nfc)) as own:
         assert own.role == nfc and own.reviewer_name(nfd) == nfc
 
 
@@ -88,7 +93,7 @@ def test_two_spellings_never_make_two_approvals(pg, review, capsys) -> None:
     name = f"ines{os.getpid() % 1000}"
     grant(review, name)
     assert run(capsys, "db", "grant", name.upper(), "--lead", "--db", review)[0] == 2
-    with Store.open(pg.url(review.rsplit("/", 1)[1].split("?")[0], name)) as own:
+    with Store.open(pg.url(_database(review), name)) as own:
         own.record_verdict(name, "1", "approve")
         own.record_verdict(name.capitalize(), "1", "approve")  # the same reviewer: replaces
         assert own.candidate(1).row.tally.approvals == 1
@@ -118,7 +123,7 @@ def test_db_check_does_not_claim_an_earlier_fapreview(review, capsys) -> None:
 def test_init_server_by_a_reviewer_is_refused_and_says_why(pg, review, capsys) -> None:
     name = f"rhea{os.getpid() % 1000}"
     grant(review, name)
-    database = review.rsplit("/", 1)[1].split("?")[0]
+    database = _database(review)
     code, out, err = run(capsys, "db", "init-server", pg.url(database, name))
     assert code == 2 and out == "" and "closed to PUBLIC" not in err
     assert f"the role {name} does not own the database {database}" in err
@@ -132,7 +137,7 @@ def test_without_a_reviewer_named_the_cli_records_as_the_role(pg, review, capsys
     monkeypatch.delenv("FAPREVIEW_REVIEWER", raising=False)
     name = f"otto{os.getpid() % 1000}"
     grant(review, name)
-    url = pg.url(review.rsplit("/", 1)[1].split("?")[0], name)
+    url = pg.url(_database(review), name)
     code, out, err = run(capsys, "review", "approve", "1", "--db", url)
     assert code == 0, err
     assert f"recorded #1: {name} approves 1" in out
@@ -190,33 +195,33 @@ def test_two_answers_sent_at_once_give_the_loser_a_sentence(pg, review) -> None:
 
 
 # ------------------------------------------------------- #20: the server holds the rule
-def test_a_role_cannot_register_a_second_spelling_with_sql(pg, review) -> None:
-    """A role made outside `db grant` ("Quill" beside the reviewer "quill") inserting its own
-    reviewers row with SQL: the server refuses it (main: a second reviewer, a second vote)."""
-    name = f"quill{os.getpid() % 1000}"
-    other = name.capitalize()
-    grant(review, name)
-    database = review.rsplit("/", 1)[1].split("?")[0]
+def _register_outside_fapreview(pg: Panel, review: str, role: str) -> psycopg.errors.RaiseException:
+    """``role`` made by SQL, without `db grant`, inserting its own reviewers row: what the
+    server raises."""
+    database = _database(review)
     with psycopg.connect(review, autocommit=True) as admin:
-        admin.execute(f'CREATE ROLE "{other}" LOGIN IN ROLE fapreview_reviewer')
-        admin.execute(f'GRANT CONNECT ON DATABASE "{database}" TO "{other}"')
-    with psycopg.connect(pg.url(database, other), autocommit=True) as own:
+        admin.execute(f'CREATE ROLE "{role}" LOGIN IN ROLE fapreview_reviewer')
+        admin.execute(f'GRANT CONNECT ON DATABASE "{database}" TO "{role}"')
+    with psycopg.connect(pg.url(database, role), autocommit=True) as own:
         with pytest.raises(psycopg.errors.RaiseException) as info:
-            own.execute("INSERT INTO reviewers (name, created) VALUES (%s, 'x')", (other,))
-    assert f"the reviewer name {other} is the stored reviewer {name} spelled another way" in str(
-        info.value)
+            own.execute("INSERT INTO reviewers (name, created) VALUES (%s, 'x')", (role,))
+    return info.value
+
+
+def test_a_role_cannot_register_a_second_spelling_with_sql(pg, review) -> None:
+    """"Quill" beside the reviewer "quill": the server refuses it (main: a second reviewer, a
+    second vote)."""
+    name = f"quill{os.getpid() % 1000}"
+    grant(review, name)
+    refused = _register_outside_fapreview(pg, review, name.capitalize())
+    assert (f"the reviewer name {name.capitalize()} is the stored reviewer {name} spelled "
+            "another way") in str(refused)
     with Store.open(review) as store:
         assert [n for n in store.reviewers() if n.lower() == name] == [name]
 
 
 def test_a_composed_and_a_decomposed_name_meet_on_the_server(pg, review) -> None:
     nfc = unicodedata.normalize("NFC", f"zoé{os.getpid() % 1000}")
-    nfd = unicodedata.normalize("NFD", nfc)
     grant(review, nfc)
-    database = review.rsplit("/", 1)[1].split("?")[0]
-    with psycopg.connect(review, autocommit=True) as admin:
-        admin.execute(f'CREATE ROLE "{nfd}" LOGIN IN ROLE fapreview_reviewer')
-        admin.execute(f'GRANT CONNECT ON DATABASE "{database}" TO "{nfd}"')
-    with psycopg.connect(pg.url(database, nfd), autocommit=True) as own:
-        with pytest.raises(psycopg.errors.RaiseException):
-            own.execute("INSERT INTO reviewers (name, created) VALUES (%s, 'x')", (nfd,))
+    refused = _register_outside_fapreview(pg, review, unicodedata.normalize("NFD", nfc))
+    assert f"is the stored reviewer {nfc} spelled another way" in str(refused)
