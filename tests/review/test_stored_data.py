@@ -20,11 +20,16 @@ from fapreview.cli.main import main
 from fapreview.core.datafile import dumps
 from fapreview.core.jsonio import result_to_dict
 from fapreview.review.copy import copy_review
+from fapreview.review.schema import LATEST_VERSION
 from fapreview.review.store import Store
 
 DATA = Path(__file__).resolve().parent / "data" / "schema3"
 EXPECTED = json.loads((DATA / "expected.json").read_text("utf-8"))
 APPLICATION_ID = 0x46415052
+#: The schema the export's figures of expected.json were taken at: profiles.json names the
+#: schema its store is at (``"export": {"schema": N}``), which every new migration raises, so it
+#: is compared as if it were this one (the rest of the file must be the same bytes).
+RECORDED_AT_SCHEMA = 6
 
 
 @pytest.fixture(scope="module", params=["sqlite", "postgresql"])
@@ -86,8 +91,17 @@ def test_exports_are_the_same_bytes(old_db: Path | str, tmp_path: Path, kind: st
     out = tmp_path / "out"
     line = _run(old_db, "export", "-o", str(out), *(["--animated"] if kind == "animated" else []))
     assert line.replace(str(out), "OUT") == EXPECTED["export"][kind]["stdout"]
-    files = {p.name: _sha(p.read_text()) for p in sorted(out.iterdir())}
+    files = {p.name: _sha(_as_recorded(p.name, p.read_text())) for p in sorted(out.iterdir())}
     assert files == EXPECTED["export"][kind]["files sha256"]
+
+
+def _as_recorded(name: str, text: str) -> str:
+    """``text`` with today's schema number in profiles.json put back to the recorded one."""
+    if name != "profiles.json":
+        return text
+    today = f'"schema": {LATEST_VERSION}'
+    assert text.count(today) == 1, "profiles.json names the store's schema once"
+    return text.replace(today, f'"schema": {RECORDED_AT_SCHEMA}')
 
 
 def test_old_verdicts_stay_on_the_same_samples(old_db: Path | str) -> None:
