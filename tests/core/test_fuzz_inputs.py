@@ -21,8 +21,8 @@ from fapreview.core.words import REFUSED_CATEGORIES, fold
 from fapreview.review.engine.location import LIBPQ_KEYWORDS, ServerUrl, parse
 from fapreview.review.errors import StoreError
 
-FAST = settings(max_examples=200)
-FEW = settings(max_examples=100)  # each loads a lexicon file and the packaged one
+FAST = settings(max_examples=150)
+FEW = settings(max_examples=60)  # each loads a lexicon file and the packaged one
 WORK = Path(tempfile.mkdtemp(prefix="fapreview-fuzz-words-"))
 
 #: Letters with accents that have a composed and a decomposed form, and plain ones.

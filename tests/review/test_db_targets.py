@@ -169,14 +169,13 @@ def test_an_output_into_a_symlink_loop_says_so(loop, capsys, argv):
 
 @pytest.mark.parametrize("argv", [["export", "-o", "pipe"], ["db", "backup", "pipe"],
                                   ["archetypes", "export", "-o", "pipe"]])
-def test_an_output_onto_a_named_pipe_is_refused_at_once(here, argv):
+def test_an_output_onto_a_named_pipe_is_refused_at_once(here, capsys, argv):
     os.mkfifo(here / "pipe")
-    assert _cli("review", "add", "depressed", "--samples", "1", "--db", "r.sqlite3",
-                cwd=here).returncode == 0
-    assert _cli("review", "approve", "1", "--db", "r.sqlite3", cwd=here).returncode == 0
-    assert _cli("archetypes", "correct", "fear-0", "--set", "3=100:200", "-m", "wider",
-                "--db", "r.sqlite3", cwd=here).returncode == 0
-    done = _cli(*argv, "--db", "r.sqlite3", cwd=here)
+    for setup in (["review", "add", "depressed", "--samples", "1"], ["review", "approve", "1"],
+                  ["archetypes", "correct", "fear-0", "--set", "3=100:200", "-m", "wider"]):
+        assert main([*setup, "--db", "r.sqlite3"]) == 0
+    capsys.readouterr()
+    done = _cli(*argv, "--db", "r.sqlite3", cwd=here)  # its own process: main blocked
     assert done.returncode == 2 and "pipe" in done.stderr and len(done.stderr.splitlines()) == 1
     assert any(said in done.stderr for said in ("named pipe", "is not a folder", "already exists"))
 
