@@ -21,6 +21,10 @@ from .schema import LATEST_VERSION
 T = TypeVar("T")
 
 
+#: Where a table's rows are counted: the trials through what every role may read of them (the
+#: same rows; on a server a reviewer may not read the table itself, which holds the intended words).
+_COUNTED = {"study_trials": "study_trials_seen"}
+
 #: A further check of a part of the record: what it is called, and a read that lists its problems.
 Check = tuple[str, Callable[[Tx], list[str]]]
 
@@ -42,7 +46,7 @@ def report(db: Engine, tables: tuple[str, ...], checks: tuple[Check, ...] = ()) 
         problems += found or []
     counts = {}
     for table in tables:
-        count = _part(partial(db.read, partial(_count, table)),
+        count = _part(partial(db.read, partial(_count, _COUNTED.get(table, table))),
                       f"the rows of {table} cannot be counted", problems)
         if count is not None:
             counts[table] = count

@@ -116,7 +116,7 @@ def test_a_study_report_counts_what_answers_csv_holds(target, capsys, tmp_path: 
         store.studies.answer(sid, 1, "ada", label="depressed", intensity=5, confidence=5,
                              correct=True)
     code, out, err = run(capsys, "study", "report", str(sid), "-o", str(tmp_path / "r"),
-                         "--db", db)
+                         "--all", "--db", db)  # the lead's view
     assert code == 0, err
     rows = list(csv.DictReader(io.StringIO((tmp_path / "r" / "answers.csv").read_text())))
     assert len(rows) == 5 and {r["chosen"] for r in rows} == {"depressed"}
