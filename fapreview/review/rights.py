@@ -149,10 +149,7 @@ def _other_spelling(tx: Tx, name: str) -> str | None:
 
 def _grant(tx: Tx, name: str, lead: bool) -> bool:
     from psycopg import sql
-    group = next((g for g in (REVIEWER_ROLE, LEAD_ROLE) if fold(g) == fold(name)), None)
-    if group is not None:
-        raise StoreRightsError(f"{group} is the panel's group role, which every reviewer's role "
-                               "joins; it cannot be a reviewer itself: grant each person's own role")
+    _refuse_unheld(tx, name)
     other = _other_spelling(tx, name)
     if other is not None:
         raise StoreRightsError(
@@ -160,7 +157,6 @@ def _grant(tx: Tx, name: str, lead: bool) -> bool:
             f"compared without case and in one Unicode form, so the two would be one person with "
             f"two votes); grant {other!r} itself, or choose another name")
     role = sql.Identifier(name)
-    _refuse_unheld(tx, name)
     found = tx.execute("SELECT rolsuper OR rolbypassrls, rolcanlogin FROM pg_roles WHERE rolname = ?",
                        (name,)).fetchone()
     if found is None:
@@ -181,7 +177,7 @@ def _refuse_unheld(tx: Tx, name: str) -> None:
     bypasses row-level security, the review's owner (who owns the rules and records nothing), a
     group role (the panel's own, or any role with members, who could SET ROLE to it and vote under
     its name too) and the server's reserved pg_ roles."""
-    if name in (REVIEWER_ROLE, LEAD_ROLE) or name.startswith("pg_"):
+    if fold(name) in (REVIEWER_ROLE, LEAD_ROLE) or fold(name).startswith("pg_"):  # any case
         raise StoreRightsError(f"{name} is a group role of the server, not a person: grant each "
                                "reviewer a role of their own")
     found = tx.execute(

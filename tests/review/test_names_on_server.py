@@ -104,7 +104,8 @@ def test_two_spellings_never_make_two_approvals(pg, review, capsys) -> None:
 def test_a_group_role_is_no_reviewer(review, capsys, group) -> None:
     code, _, err = run(capsys, "db", "grant", group, "--lead", "--db", review)
     assert code == 2 and len(err.splitlines()) == 1
-    assert "is the panel's group role" in err and "ERROR" not in err and "grant each" in err
+    assert "is a group role of the server, not a person" in err and "ERROR" not in err
+    assert "grant each reviewer a role of their own" in err
     with Store.open(review) as store:
         assert not [n for n in store.reviewers() if n.lower().startswith("fapreview_")]
 
