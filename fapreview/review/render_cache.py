@@ -16,10 +16,11 @@ from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 from ..core.datafile import dumps
+from ..core.errors import UnknownTargetError
+from ..core.review_terms import MAX_ID, Target, TargetLike, check_id
 from .db import utc_now
 from .engine.base import Rights, Tx
-from .errors import StoreError, UnknownTargetError
-from .records import MAX_ID, Target, TargetLike, check_id
+from .errors import StoreError
 from .verdicts import resolve
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

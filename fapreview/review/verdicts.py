@@ -12,12 +12,14 @@ from __future__ import annotations
 import uuid as uuids
 from typing import Any, cast
 
+from ..core.errors import UnknownTargetError
+from ..core.review_terms import MAX_SECONDS, VERDICTS, Target, Verdict
 from ..core.words import clean, fold
 from .db import utc_now
 from .engine.base import Tx
-from .errors import StoreError, UnknownTargetError
+from .errors import StoreError
 from .queries import HISTORY_SQL, verdict_row
-from .records import VERDICTS, Target, Verdict, VerdictRow
+from .records import VerdictRow
 
 #: The longest reviewer name, in characters (a server role's name is also held to 63 bytes).
 MAX_NAME = 64
@@ -57,11 +59,6 @@ def case_notes(tx: Tx) -> list[str]:
             "(written by an earlier fapreview or from outside fapreview; today's compares names "
             "without either): both stay as they are, each reached by its exact spelling only"
             for names in sorted(groups.values()) if len(names) > 1]
-
-
-#: The most time spent on one verdict that the log takes (a day): more is a clock or a typing
-#: error, and a number that is not finite could not be exported at all.
-MAX_SECONDS = 86_400.0
 
 
 def check_verdict(verdict: str, seconds: float | None, comment: str | None = None) -> None:

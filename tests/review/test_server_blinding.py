@@ -18,7 +18,7 @@ from fapreview.core.blinding import revealed
 from fapreview.review import verdicts
 from fapreview.review.engine.base import Tx
 from fapreview.review.engine.dialect import POSTGRESQL
-from fapreview.review.records import Target
+from fapreview.core.review_terms import Target
 from fapreview.review.sight import Sight
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import StudyError

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from ...core.animation import Timing
+from ...core.review_terms import Target
 from ..errors import StoreError
-from ..records import Target
 
 Phase = Literal["blind", "informed"]
 PHASES: tuple[Phase, ...] = ("blind", "informed")
