@@ -157,7 +157,8 @@ def test_a_dangling_link_as_db_is_named(here, capsys):
 @pytest.mark.parametrize("argv", [["export", "-o", "{loop}"], ["export", "-o", "{loop}/new"],
                                   ["db", "backup", "{loop}"], ["db", "backup", "{loop}/x.sqlite3"],
                                   ["study", "report", "1", "-o", "{loop}"],
-                                  ["archetypes", "export", "-o", "{loop}"]])
+                                  ["archetypes", "export", "-o", "{loop}"],
+                                  ["rules", "fit", "-o", "{loop}/set.json"]])
 def test_an_output_into_a_symlink_loop_says_so(loop, capsys, argv):
     db = loop.parent / "r.sqlite3"
     assert main(["review", "add", "depressed", "--samples", "1", "--db", str(db)]) == 0
