@@ -16,6 +16,7 @@ from typing import Any
 
 from .datafile import canonical_sha256, parse_json, read_text
 from .errors import FapreviewError, LibraryError, brief
+from .numbers import whole_number
 from .profile import Profile, ranges_to_dict
 from .words import clean, fold
 
@@ -59,7 +60,8 @@ def profile_from_dict(raw: Any, origin: str) -> Profile:
     archetype = clean(archetype, f"profile {brief(name)}'s 'archetype'",
                       lambda m: LibraryError(f"{origin}: {m}"))
     index = raw.get("index")
-    if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+    number = whole_number(index)
+    if number is None or number < 0:
         raise LibraryError(f"{origin}: profile {brief(name)} needs an 'index' (0, 1, ...)")
     faps = raw.get("faps")
     if not isinstance(faps, dict) or not faps:

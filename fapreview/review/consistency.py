@@ -18,7 +18,7 @@ from .columns import request_row, sample_of
 from .engine.base import Tx
 from .errors import StoreError
 from . import profile_revisions
-from .policy import parse_policy
+from .policies import parse_policy
 from .queries import REQUEST_SQL, details
 from .revisions import lineages
 from .study import rows as study_rows

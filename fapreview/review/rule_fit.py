@@ -31,7 +31,8 @@ from ..core.ruleset import NAMES
 from ..core.stored import read_profile
 from .columns import column, request_row
 from .engine.base import Tx
-from .policy import Policy, parse_policy
+from .policies import parse_policy
+from .policy import Policy
 from .queries import REQUEST_SQL
 from .records import LineageRow, RequestRow
 from .revisions import lineages

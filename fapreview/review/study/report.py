@@ -25,7 +25,7 @@ from typing import Any
 from ...core.csvtext import csv_text
 from ...core.datafile import dumps
 from ..errors import ExportError
-from ..export import check_folder, write_folder  # the export's atomic write, shared
+from ..folder_write import check_folder, write_folder  # the export's atomic write, shared
 from .plots import FIGURES, render_all
 from .records import Study
 from .results import REPS, Coefficient, Results, ReviewerResult, TrialResult, compute
