@@ -1,7 +1,7 @@
-"""Issue #21 (2, 10, 19) and #20's name rule, on the review commands: a word or a reviewer's name
-typed with other spaces, letter case or Unicode form is the one stored; a correction holding FAPs
-the head cannot show says so; a study report counts what its answers.csv holds. On both
-engines."""
+"""Issue #21 (2, 10, 19) and #20's name rule, on the review commands: a word, a study's choice or
+a reviewer's name typed with other spaces, letter case or Unicode form is the one stored; a
+correction holding FAPs the head cannot show says so; a study report counts what its answers.csv
+holds. On both engines."""
 
 from __future__ import annotations
 
@@ -16,6 +16,8 @@ from review_helpers import make_result
 from study_helpers import two_words
 from fapreview.cli.main import main
 from fapreview.review.store import Store
+from fapreview.review.study.protocol import choice_list
+from fapreview.review.study.records import NONE_OF_THESE
 
 JOSE_NFC = unicodedata.normalize("NFC", "José")
 JOSE_NFD = unicodedata.normalize("NFD", "José")
@@ -44,6 +46,24 @@ def test_a_word_is_stored_as_kept_not_as_typed(target, capsys) -> None:
     with Store.open(target) as store:
         assert {r.label for r in store.candidates()} == {"suspicious"}
         assert store.candidate(1).request.request.term == "suspicious"
+
+
+TRES_NFC = unicodedata.normalize("NFC", "très")
+TRES_NFD = unicodedata.normalize("NFD", "très")
+
+
+def test_a_study_offers_one_choice_per_word_whatever_its_form() -> None:
+    # one choice, composed and in lower case, whichever spellings the items' words came in
+    choices = choice_list([TRES_NFC, TRES_NFD, "TRÈS", "depressed"], controls=False)
+    assert choices == ("depressed", TRES_NFC, NONE_OF_THESE)  # main: three "très"
+
+
+@pytest.mark.parametrize("typed", [TRES_NFD, unicodedata.normalize("NFD", " TRÈS "), TRES_NFC])
+def test_a_study_label_typed_in_another_form_is_the_choice(store: Store, typed: str) -> None:
+    store.add_result(make_result(TRES_NFC, candidates=1, samples=1), "lena")
+    sid = store.studies.create("s", "lena", ["1/1"], panel=["ada"], seed=3)
+    answer, = store.studies.answer(sid, 1, "ada", label=typed, intensity=2, confidence=2)
+    assert answer.label == TRES_NFC  # main: "label 'tr\u0300s' is not in study 1's choice list"
 
 
 # ---------------------------------------------------------------------- #20: reviewer names

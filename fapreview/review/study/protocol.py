@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import unicodedata
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -64,11 +65,14 @@ def check_seed(seed: object) -> int:
 
 def choice_list(words: Iterable[str], controls: bool) -> tuple[str, ...]:
     """The study's words (its items' words, and the six archetypes' when controls are mixed in),
-    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0."""
-    chosen: dict[str, str] = {}  # one choice per word, whatever its case or Unicode form
-    for word in sorted(set(words) | (set(ARCHETYPES) if controls else set())):
-        chosen.setdefault(fold(word), word)
-    choices = tuple(sorted(chosen.values())) + (NONE_OF_THESE,)
+    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0. A word
+    stored in several spellings (before words were kept in one form) is one choice, composed
+    (NFC), in lower case when one of its spellings is."""
+    spellings: dict[str, set[str]] = {}  # one choice per word, whatever its case or form
+    for word in set(words) | (set(ARCHETYPES) if controls else set()):
+        spellings.setdefault(fold(word), set()).add(unicodedata.normalize("NFC", word).strip())
+    chosen = [min(forms, key=lambda w: (w != w.lower(), w)) for forms in spellings.values()]
+    choices = tuple(sorted(chosen)) + (NONE_OF_THESE,)
     if len(choices) > MAX_CHOICES:
         raise StudyError(f"a study offers at most {MAX_CHOICES} choices (keys 1-9 and 0); these "
                          f"items and controls would make {len(choices)}: {', '.join(choices)}")
