@@ -24,7 +24,8 @@ REVIEWER_ENV = "FAPREVIEW_REVIEWER"
 
 def db_target(args: argparse.Namespace) -> str | Path:
     """``--db`` as given (a path or a URL), else the default (``$FAPREVIEW_DB`` or the file)."""
-    return args.db if getattr(args, "db", None) else default_target()
+    given = getattr(args, "db", None)
+    return given if given is not None else default_target()  # an empty --db is refused, not ignored
 
 
 def open_store(args: argparse.Namespace, readonly: bool = False) -> Store:
@@ -126,7 +127,8 @@ def cmd_backup(args: argparse.Namespace) -> int:
 
 
 def cmd_path(args: argparse.Namespace) -> int:
-    print(db_target(args))
+    from ..review.engine.location import parse
+    print(parse(db_target(args)))  # what the other commands would open, or why they would not
     return 0
 
 

@@ -22,7 +22,7 @@ from ..review.profile_revisions import library_text, write_library
 from ..review.records import LineageRow
 from ..review.store import Store
 from . import head_notes
-from .common import add_source_options
+from .common import add_source_options, check_out, print_unshown
 from .correction_words import parse_correction
 from .db_cmds import open_store, reviewer
 
@@ -85,6 +85,7 @@ def cmd_correct(args: argparse.Namespace) -> int:
         row = store.add_revision(reviewer(args, store), args.id, correction, samples=count,
                                  seed=seed, sigma_divisor=sigma)
         step = store.lineage(row.id)[-1]
+    print_unshown([*correction.ranges, *correction.values], f"candidate {row.id}")
     print(f"revision stored as candidate {row.id} ({row.label} · {row.key}): a revision of "
           f"candidate {step.parent_id} by {step.reviewer}, {row.n_samples} samples (seed "
           f"{step.seed}, sigma divisor {step.sigma_divisor:g})")
@@ -146,7 +147,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
     with open_store(args) as store:
         library = with_profiles(load_library(args.library, args.add_library),
                                 [r.profile for r in store.corrected_profiles()], store.location)
-        parent = next((p for p in library.all_profiles() if p.name == args.profile), None)
+        parent = library.profile(args.profile)
         if parent is None:
             names = [p.name for p in library.all_profiles()]
             shown = ", ".join(names[:8]) + (", ..." if len(names) > 8 else "")
@@ -159,6 +160,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
         if corrected is not None:
             head_notes.warn_profile(f"the correction of {parent.name}", corrected)
         row = store.correct_archetype(reviewer(args, store), parent, correction)
+    print_unshown(correction.ranges, row.name)
     print(row.name)
     print(f"  {row.profile.provenance['source']}")
     print("\n".join(f"  {change}" for change in row.changes))
@@ -166,6 +168,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
 
 
 def cmd_archetypes_export(args: argparse.Namespace) -> int:
+    check_out(args.out)
     with open_store(args, readonly=True) as store:
         rows = store.corrected_profiles()
         text = library_text(rows, store.db.schema_version)

@@ -28,6 +28,7 @@ from ..review.policy import POLICY_HELP
 from ..review.rule_fit import Collected, collect, fit_store
 from ..review.rule_plots import residuals_png
 from ..review.store import Store
+from .common import check_out
 from .db_cmds import open_store, reviewer
 
 #: The request options a rule set stands for (``review show`` names the set instead).
@@ -97,7 +98,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def _check_out(path: Path) -> None:
-    """Replace only a rule set file: anything else at ``-o`` stays as it is."""
+    """Replace only a rule set file: anything else at ``-o`` stays as it is (a pipe, a loop, a
+    path through a file is refused before the fit: ``check_out``)."""
+    check_out(str(path))
     if not path.exists():
         return
     try:
@@ -113,7 +116,7 @@ def cmd_fit(args: argparse.Namespace) -> int:
         _check_out(out)
     with open_store(args, readonly=not args.keep) as store:
         fit, found = fit_store(store, args.name, args.policy, args.per_pair, args.held_out)
-        kept = store.add_rule_set(fit.rule_set, reviewer(args)) if args.keep else None
+        kept = store.add_rule_set(fit.rule_set, reviewer(args, store)) if args.keep else None
         where = store.location
     print("\n".join(fit_report(fit, found, where)))
     if out is not None:
@@ -275,7 +278,7 @@ def cmd_list(args: argparse.Namespace) -> int:
 def cmd_add(args: argparse.Namespace) -> int:
     rule_set = load_rule_set(args.file)
     with open_store(args) as store:
-        row = store.add_rule_set(rule_set, reviewer(args))
+        row = store.add_rule_set(rule_set, reviewer(args, store))
         where = store.location
     print(f"kept in {where} as rule set #{row.id} {row.rule_set.label}")
     return 0

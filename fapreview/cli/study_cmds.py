@@ -16,12 +16,12 @@ import secrets
 import sys
 from pathlib import Path
 
-from ..review.study.protocol import MAX_SEED, control_specs
+from ..review.study.protocol import MAX_SEED, control_specs, current_answers
 from ..review.study.records import Progress, Study, Trial
 from ..review.study.report import build_report, write_report
 from .blind_view import add_all_option, reader, wants_lead_view
 from .db_cmds import open_store, reviewer
-from .common import add_source_options, sources_from_args
+from .common import add_source_options, check_out, sources_from_args
 
 #: Render size of a face shown by ``study next``.
 SIZE = 512
@@ -206,6 +206,7 @@ def cmd_answer(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    check_out(args.out, "folder")  # before the statistics, which take seconds
     with open_store(args, readonly=not wants_lead_view(args)) as store:
         study, log, sessions = reader(store, args).studies.answers(args.id)
     files = build_report(study, log, sessions)
@@ -216,6 +217,11 @@ def cmd_report(args: argparse.Namespace) -> int:
     def shown(x: float | None) -> str:
         return "n/a" if x is None else f"{x:.3f}"
 
-    print(f"wrote {len(files)} files to {out}: {len(log)} answers, Fleiss' kappa {shown(kappa)}, "
-          f"Krippendorff's alpha (nominal) {shown(alpha)}")
+    current = current_answers(log)  # what the report counts: a correction replaces its answer
+    rows = len({(who, number) for who, number, _ in current})
+    replaced = len(log) - len(current)
+    print(f"wrote {len(files)} files to {out}: {len(current)} answers in {rows} rows of "
+          f"answers.csv (a row per reviewer and face)"
+          + (f", {replaced} corrected answers replaced" if replaced else "")
+          + f"; Fleiss' kappa {shown(kappa)}, Krippendorff's alpha (nominal) {shown(alpha)}")
     return 0

@@ -12,12 +12,11 @@
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .arkit import arkit_map, arkit_weights, livelink_csv, rotation_columns
+from .csvtext import dict_csv_text
 from .expressions import Expression, Take
 from .facs import AU_NAMES, LEFT_OUT, PENALTY, PRESENT, AuFit, fit_action_units, letter
 from .faps import FAPS
@@ -152,14 +151,13 @@ def facs_document(expressions: Sequence[Expression], au_fits: Mapping[str, AuFit
 
 def facs_csv(expressions: Sequence[Expression], au_fits: Mapping[str, AuFit]) -> str:
     """One row per expression and action unit present (an expression with none has one row
-    with an empty ``au``)."""
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=FACS_COLUMNS, lineterminator="\n")
-    writer.writeheader()
+    with an empty ``au``); a name that would start a spreadsheet formula is written as text
+    (:mod:`~fapreview.core.csvtext`)."""
+    rows = []
     for entry in facs_entries(expressions, au_fits):
         base = {"expression": entry["name"], "kind": entry["kind"], "of": entry["of"] or ""}
         for au in entry["action_units"] or [{}]:
-            writer.writerow({**base, "au": au.get("au", ""), "name": au.get("name", ""),
-                             "intensity": au.get("intensity", ""), "letter": au.get("letter", ""),
-                             "left": au.get("left", ""), "right": au.get("right", "")})
-    return buf.getvalue()
+            rows.append({**base, "au": au.get("au", ""), "name": au.get("name", ""),
+                         "intensity": au.get("intensity", ""), "letter": au.get("letter", ""),
+                         "left": au.get("left", ""), "right": au.get("right", "")})
+    return dict_csv_text(FACS_COLUMNS, rows)

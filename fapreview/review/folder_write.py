@@ -23,6 +23,7 @@ import shutil
 from collections.abc import Mapping
 from pathlib import Path
 
+from ..core.paths import output_problem
 from .errors import ExportError
 
 #: Errors that mean the disk is full.
@@ -31,6 +32,14 @@ _NO_SPACE = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
 _NOT_HERE = {errno.EBUSY, errno.EACCES, errno.EPERM, errno.EROFS, errno.EXDEV}
 #: The hidden name of a file being written (``.profiles.json.part-1a2b3c4d``).
 PART = re.compile(r"^\.[A-Za-z0-9_.+-]+\.part-[0-9a-f]{8}$")
+
+
+def check_folder(out: Path) -> None:
+    """Refuse a destination folder that names no folder to be (a symbolic link loop, a path
+    through a file, a named pipe), saying what it is, before anything is written."""
+    problem = output_problem(out, "folder")
+    if problem is not None:
+        raise ExportError(f"{out} {problem}; choose another -o")
 
 
 def write_file(path: Path, data: bytes) -> None:

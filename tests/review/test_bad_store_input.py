@@ -123,7 +123,7 @@ def test_a_database_holding_both_spellings_stays_readable(capsys, db, store, tmp
     raw(store, "INSERT INTO reviewers (name, created) VALUES ('ANNA', '2026-01-01T00:00:00.000Z')")
     out = ran(capsys, "db", "check", "--db", db)[0]
     assert "note: the reviewers ANNA and anna differ only by case" in out and "integrity: ok" in out
-    assert "matches 2 stored reviewers that differ only by case (ANNA, anna)" in refused(
+    assert "matches 2 stored reviewers that differ only by case or Unicode form (ANNA, anna)" in refused(
         capsys, "review", "approve", "2", "--reviewer", "Anna", "--db", db)
     ran(capsys, "review", "approve", "2", "--reviewer", "ANNA", "--db", db)  # exact: fine
     assert [(v.reviewer, str(v.target)) for v in store.history()] == [("anna", "1"), ("ANNA", "2")]

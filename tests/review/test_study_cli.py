@@ -79,7 +79,9 @@ def _csv(path: Path) -> list[dict[str, str]]:
 def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(reports: dict[str, Path], engine: str) -> None:
     rep = reports[engine]
     out = (rep.parent / f"{engine}.txt").read_text()
-    assert "40 answers, Fleiss' kappa 0.231, Krippendorff's alpha (nominal) 0.269" in out
+    assert ("40 answers in 20 rows of answers.csv (a row per reviewer and face); Fleiss' kappa "
+            "0.231, Krippendorff's alpha (nominal) 0.269") in out
+    assert len(_csv(rep / "answers.csv")) == 20
     assert sorted(p.name for p in rep.iterdir()) == [
         "agreement.png", "answers.csv", "confusion.png", "items.csv", "recognition.png",
         "report.html", "reviewers.csv", "summary.json", "times.png"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import unicodedata
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -21,6 +22,7 @@ from ...core.lexicon import ARCHETYPES
 from ...core.library import Library
 from ...core.profile import centre_values
 from ...core.review_terms import Target
+from ...core.words import fold
 from ..errors import StoreError
 from .records import NEUTRAL, NONE_OF_THESE, RATINGS, Answer, Phase, Session, Study, Trial
 
@@ -63,8 +65,13 @@ def check_seed(seed: object) -> int:
 
 def choice_list(words: Iterable[str], controls: bool) -> tuple[str, ...]:
     """The study's words (its items' words, and the six archetypes' when controls are mixed in),
-    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0."""
-    chosen = set(words) | (set(ARCHETYPES) if controls else set())
+    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0. A word
+    stored in several spellings (before words were kept in one form) is one choice, composed
+    (NFC), in lower case when one of its spellings is."""
+    spellings: dict[str, set[str]] = {}  # one choice per word, whatever its case or form
+    for word in set(words) | (set(ARCHETYPES) if controls else set()):
+        spellings.setdefault(fold(word), set()).add(unicodedata.normalize("NFC", word).strip())
+    chosen = [min(forms, key=lambda w: (w != w.lower(), w)) for forms in spellings.values()]
     choices = tuple(sorted(chosen)) + (NONE_OF_THESE,)
     if len(choices) > MAX_CHOICES:
         raise StudyError(f"a study offers at most {MAX_CHOICES} choices (keys 1-9 and 0); these "
@@ -141,9 +148,9 @@ def check_rating(name: str, value: object) -> int:
 
 def check_label(study: Study, label: str) -> str:
     """The choice ``label`` names (letter case and spaces aside), or a refusal that lists them."""
-    wanted = " ".join(str(label).split()).lower()
+    wanted = fold(str(label))  # letter case, spaces and Unicode form aside
     for choice in study.choices:
-        if choice.lower() == wanted:
+        if fold(choice) == wanted:
             return choice
     raise StudyError(f"label {label!r} is not in study {study.id}'s choice list "
                      f"({', '.join(study.choices)})")
