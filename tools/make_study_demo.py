@@ -42,7 +42,7 @@ def make(db: str) -> int:
             assert session is not None
             for n in session.blind:
                 t = study.trial(n)
-                label = rng.choice(NEAR.get(t.intended, [t.intended] * 7 + ["none of these"]))
+                label = rng.choice(NEAR.get(t.word, [t.word] * 7 + ["none of these"]))
                 s.studies.answer(sid, n, who, label=label, intensity=rng.randint(2, 5),
                                  confidence=rng.randint(2, 5), seconds=round(rng.uniform(2, 9), 2))
             for n in session.informed:

@@ -21,9 +21,11 @@ from ..core.library import load_library
 from ..core.names import ascii_token, sample_stem
 from ..core.players import PLAYERS, filled_by_xface
 from ..core.reproduce import table2_report
+from ..core.ruleset import load_rule_set
 from . import engine_cmds, head_notes
 from .common import (add_animation_options, add_player_option, add_request_options,
-                     add_source_options, print_range_warnings, result_from_args, sources_from_args)
+                     add_rules_option, add_source_options, print_range_warnings, result_from_args,
+                     sources_from_args)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -58,6 +60,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     rsub = p.add_subparsers(dest="what", metavar="WHAT", required=True)
     t = rsub.add_parser("table2", help="depressed beside the paper's Table 2")
     add_source_options(t)
+    add_rules_option(t)
     t.set_defaults(func=cmd_table2)
 
 
@@ -81,13 +84,17 @@ def candidate_table(c: Candidate) -> str:
 def context_line(result: Result) -> str:
     ctx = result.context
     point = f"({ctx['activation']:g}, {ctx['evaluation']:g})"
+    rules = result.request.options.rules  # a set the options do not express: named
+    made_with = "" if rules is None else f"; rule set {rules.label}" + (
+        f", {ctx['rules']['override']}'s own parameters" if ctx.get("rules", {}).get("override")
+        else "")
     if ctx.get("mode") == "same category":
         return (f"{result.request.label.token} {point}: same category as {ctx['category']} "
-                f"(anchor {ctx['anchor']}), r = {ctx['r']:.3f}")
+                f"(anchor {ctx['anchor']}), r = {ctx['r']:.3f}{made_with}")
     return (f"{result.request.label.token} {point} at {ctx['omega']:.1f} deg: {ctx['pair'][0]} "
             f"({ctx['omega1']:.1f} deg) + {ctx['pair'][1]} ({ctx['omega2']:.1f} deg), "
             f"{ctx['pair_reason']}; t = {ctx['t']:.3f}, w = ({ctx['w1']:.3f}, {ctx['w2']:.3f}), "
-            f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f})")
+            f"r = ({ctx['r1']:.3f}, {ctx['r2']:.3f}){made_with}")
 
 
 def output_files(result: Result, args: argparse.Namespace) -> dict[str, str]:
@@ -216,6 +223,7 @@ def cmd_fap_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_table2(args: argparse.Namespace) -> int:
-    text, _ = table2_report(*sources_from_args(args))
+    rules = load_rule_set(args.rules) if args.rules else None
+    text, _ = table2_report(*sources_from_args(args), rules)
     print(text)
     return 0

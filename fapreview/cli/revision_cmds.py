@@ -81,7 +81,7 @@ def cmd_correct(args: argparse.Namespace) -> int:
     count, seed, sigma = draw_options(args.samples, args.seed, args.sigma_divisor)
     with open_store(args) as store:
         _warn_revision(store, args.id, correction, count, seed, sigma)
-        row = store.add_revision(reviewer(args), args.id, correction, samples=count,
+        row = store.add_revision(reviewer(args, store), args.id, correction, samples=count,
                                  seed=seed, sigma_divisor=sigma)
         step = store.lineage(row.id)[-1]
     print(f"revision stored as candidate {row.id} ({row.label} · {row.key}): a revision of "
@@ -157,7 +157,7 @@ def cmd_archetypes_correct(args: argparse.Namespace) -> int:
             corrected = None  # the store says why
         if corrected is not None:
             head_notes.warn_profile(f"the correction of {parent.name}", corrected)
-        row = store.correct_archetype(reviewer(args), parent, correction)
+        row = store.correct_archetype(reviewer(args, store), parent, correction)
     print(row.name)
     print(f"  {row.profile.provenance['source']}")
     print("\n".join(f"  {change}" for change in row.changes))

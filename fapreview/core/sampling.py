@@ -21,6 +21,7 @@ import numpy as np
 
 from .errors import RuleError, brief
 from .faps import MIRROR
+from .numbers import real_in, whole_in
 from .profile import Profile, round_half_away
 
 DEFAULT_SIGMA_DIVISOR = 6.0
@@ -36,7 +37,7 @@ STORED_WITHOUT_CHOICE = "independent"
 
 def sample_seed(seed: int, candidate: int, sample: int) -> int:
     """The seed of sample ``sample`` of candidate ``candidate`` under request seed ``seed``."""
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+    if not whole_in(seed, 0, MAX_SEED):
         raise RuleError(f"the seed must be a whole number from 0 to 2^63 - 1, got {brief(seed)}")
     return int(np.random.SeedSequence([seed, candidate, sample]).generate_state(1)[0])
 
@@ -62,8 +63,7 @@ def sample_values(
     its own but the first side's z-score, (x - centre) / sigma, in its own range: inside it, since
     both ranges hold |z| <= divisor / 2. A pair one of whose sides is a single value (lo = hi)
     gives no z-score: the other side is drawn alone. ``independent``: every FAP is drawn alone."""
-    if not (isinstance(sigma_divisor, (int, float)) and math.isfinite(sigma_divisor)
-            and sigma_divisor > 0):
+    if not real_in(sigma_divisor, 0, math.inf, lo_open=True):
         raise RuleError(f"the sigma divisor must be a positive number, got {sigma_divisor!r}")
     paired = check_pair_draws(pair_draws) == "paired"
     faps = profile.faps if isinstance(profile, Profile) else profile

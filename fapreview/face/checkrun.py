@@ -25,7 +25,7 @@ from ..core.faps import FAPS, LEFT_RIGHT
 from ..core.generate import Options, Request, generate
 from ..core.lexicon import Lexicon
 from ..core.library import Library
-from ..core.profile import centre, round_half_away
+from ..core.profile import centre_values
 from .drawn import Drawing, draw
 from .quality import Fault, check_pose
 from .rig import Rig
@@ -75,7 +75,7 @@ class CheckReport:
 def settings(faps: Mapping[int, tuple[int, int]]) -> Iterator[tuple[str, dict[int, int], float]]:
     """The centres of a profile's ranges, their low ends and their high ends, each with the least
     share of its values an archetype must be drawn at there."""
-    yield "centres", {f: round_half_away(centre(r)) for f, r in faps.items()}, CENTRE_SHARE
+    yield "centres", centre_values(faps), CENTRE_SHARE
     yield "low ends", {f: int(r[0]) for f, r in faps.items()}, END_SHARE
     yield "high ends", {f: int(r[1]) for f, r in faps.items()}, END_SHARE
 

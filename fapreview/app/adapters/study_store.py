@@ -64,7 +64,7 @@ class StudyAdapter:
             for c in r.coefficients)
         rates = tuple(ItemRate(t.trial.number, t.trial.kind,
                                str(t.trial.target or t.trial.source.get("profile", "")),
-                               t.trial.intended, t.answers, t.rate,
+                               t.trial.word, t.answers, t.rate,
                                *(t.ci95 if t.ci95 else (None, None)))
                       for t in sorted(r.items + r.controls, key=lambda t: t.trial.number))
         pngs = render_all(r)

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from ...core.animation import Timing
-from ..records import Target
+from ...core.review_terms import Target
+from ..errors import StoreError
 
 Phase = Literal["blind", "informed"]
 PHASES: tuple[Phase, ...] = ("blind", "informed")
@@ -59,19 +60,29 @@ class Settings:
 class Trial:
     """One face of a study: its number in the study (shuffled by the seed, so it tells nothing),
     whether it is an item or a control, the stored target an item shows, the word it is meant to
-    be recognised as, the FAP values shown and where they came from."""
+    be recognised as, the FAP values shown and where they came from. Until the reader's blind
+    phase is over, the target and the source read empty and the word as None (hidden)."""
 
     id: int
     number: int
     kind: Kind
     target: Target | None
-    intended: str
+    intended: str | None
     values: Mapping[int, int]
     source: Mapping[str, Any]
 
     @property
     def is_item(self) -> bool:
         return self.kind == "item"
+
+    @property
+    def word(self) -> str:
+        """The intended word, for a reader who may see it (the report's, the lead's); hidden (a
+        reviewer's blind phase) it is refused rather than read as no word."""
+        if self.intended is None:
+            raise StoreError(f"the intended word of trial {self.number} is hidden until your blind "
+                             "phase of its study is over")
+        return self.intended
 
 
 @dataclass(frozen=True)
