@@ -102,4 +102,4 @@ def test_review_add_records_the_pair_draws(tmp_path: Path, capsys: pytest.Captur
     with Store.open(db, readonly=True) as store:
         draws = [store.result(rid).request.options.pair_draws for rid in (1, 2)]
     assert draws == ["paired", "independent"]
-    assert "pair_draws=paired" in run(capsys, "review", "show", "1", "--db", db)[1]
+    assert "pair_draws=paired" in run(capsys, "review", "show", "1", "--db", db, "--reviewer", "anna")[1]
