@@ -75,7 +75,7 @@ def sample_values(
         if lo == hi:
             values[fap] = int(lo)
             continue
-        c, sigma = (lo + hi) / 2.0, (hi - lo) / sigma_divisor
+        c, sigma = (lo + hi) / 2.0, sigma_of((lo, hi), sigma_divisor)
         partner = MIRROR.get(fap)
         if paired and partner in z_of:
             x = c + z_of[partner] * sigma
@@ -84,6 +84,27 @@ def sample_values(
             z_of[fap] = (x - c) / sigma
         values[fap] = min(max(round_half_away(x), lo), hi)
     return MappingProxyType(values)
+
+
+def sigma_of(rng: tuple[float, float], sigma_divisor: float = DEFAULT_SIGMA_DIVISOR) -> float:
+    """The standard deviation a sample of a range is drawn with: its length / the divisor."""
+    return (rng[1] - rng[0]) / sigma_divisor
+
+
+def z_score(value: float, rng: tuple[float, float],
+            sigma_divisor: float = DEFAULT_SIGMA_DIVISOR) -> float:
+    """A value's place in a range's distribution, (value - centre) / sigma (0 for a range of one
+    value, which has no spread)."""
+    sigma = sigma_of(rng, sigma_divisor)
+    return 0.0 if sigma <= 0 else (value - (rng[0] + rng[1]) / 2.0) / sigma
+
+
+def value_at(z: float, rng: tuple[int, int], sigma_divisor: float = DEFAULT_SIGMA_DIVISOR) -> int:
+    """The value at z-score ``z`` of a range (centre + z x sigma), rounded and kept inside it as
+    a sample's value is: the correction editor keeps a sample's place when its range moves."""
+    lo, hi = rng
+    x = (lo + hi) / 2.0 + z * sigma_of(rng, sigma_divisor)
+    return int(min(max(round_half_away(x), lo), hi))
 
 
 def _draw(rng: np.random.Generator, fap: int, lo: int, hi: int, c: float, sigma: float,

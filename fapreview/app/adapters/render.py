@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
@@ -20,6 +20,7 @@ import numpy as np
 from PySide6.QtGui import QImage
 
 from ...core.animation import Timing
+from ..model.drawn_faces import DrawnFace, FapDrawn
 from ..model.ports import RenderKey, Rendered
 
 
@@ -53,6 +54,14 @@ def qimage_of(rgb: np.ndarray) -> QImage:
     return image
 
 
+def drawn_face(drawing: Any) -> DrawnFace | None:
+    """The face's :class:`~fapreview.face.drawn.Drawing` as the app's model holds it."""
+    if drawing is None:
+        return None
+    return DrawnFace({d.fap: FapDrawn(d.fap, int(d.asked), int(d.drawn), str(d.change),
+                                      "; ".join(d.why)) for d in drawing.faps.values()})
+
+
 class RenderAdapter:
     """:class:`~fapreview.app.model.ports.RenderPort` over
     :class:`fapreview.face.render.RenderService`, which is started on a helper thread: requests
@@ -66,6 +75,7 @@ class RenderAdapter:
         self._ready: Future[Any] = Future()  # the RenderService, once it is up
         self._convert = ThreadPoolExecutor(1, thread_name_prefix="fapreview-encode")
         self._clips = ThreadPoolExecutor(1, thread_name_prefix="fapreview-clip")
+        self._drawings = ThreadPoolExecutor(1, thread_name_prefix="fapreview-drawn")
         self._closed = False
         threading.Thread(target=self._start, name="fapreview-render-start", daemon=True).start()
 
@@ -129,13 +139,37 @@ class RenderAdapter:
         except BaseException as err:
             out.set_exception(err)
         else:
-            out.set_result(Rendered(image, png))
+            out.set_result(Rendered(image, png, drawn_face(result.drawing)))
 
     def cannot_show(self) -> dict[int, str]:
         """FAP -> why this head cannot show it (tongue, pupils...), once the service is up (the
         face builds the head's rig once; this reads the same cached rig)."""
         service = self._service()
         return {} if service is None else dict(service.unsupported(self.mesh_dir))
+
+    def drawing(self, values: Mapping[int, int]) -> Future[DrawnFace]:
+        """What the head draws for ``values`` (``face.drawn.draw`` on the head's cached rig, the
+        one the renders use), on a helper thread of its own once the service is up."""
+        if self._closed:
+            raise RuntimeError("the render service is closed")
+        out: Future[DrawnFace] = Future()
+
+        def run() -> None:
+            try:
+                from ...face.drawn import draw
+                from ...face.mesh import load_head
+                from ...face.rig import build_rig
+
+                self._ready.result()  # the head is loaded (and its rig built) by the service
+                face = drawn_face(draw(build_rig(load_head(self.mesh_dir)), dict(values))[1])
+                assert face is not None  # draw always says what it drew
+            except BaseException as err:
+                out.set_exception(err)
+            else:
+                out.set_result(face)
+
+        self._drawings.submit(run)
+        return out
 
     def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
         """Every frame of ``key``'s expression with ``timing`` (``face.clip.render_clip``: the
@@ -162,6 +196,7 @@ class RenderAdapter:
         self._closed = True
         self._convert.shutdown(wait=False, cancel_futures=True)
         self._clips.shutdown(wait=False, cancel_futures=True)
+        self._drawings.shutdown(wait=False, cancel_futures=True)
         service = self._service()
         if service is not None:
             service.close()

@@ -36,6 +36,7 @@ from .catalog import Catalog
 from .comments import CommentBook
 from .cursor import Cursor
 from .display import Display
+from .drawn_faces import Drawings
 from .fap_rows import FapRow, fap_rows
 from .outbox import Act
 from .ports import (AlreadyStoredError, CandidateItem, CandidateSummary, RenderKey, SampleItem,
@@ -91,6 +92,7 @@ class ReviewController:
         self.wording = Wording(self.catalog, self.cursor, self.statuses, self.display,
                                self.session, self.candidate, lambda: self.reviewer)
         self.comments = CommentBook()
+        self.drawings = Drawings()  # what the head draws (the window gives it the render port)
         self._listeners: list[Callable[[set[str]], None]] = []
         self._seen_version: int | None = None  # the store's data_version when last synced
         if store is not None:
@@ -312,14 +314,18 @@ class ReviewController:
 
     # -- generation ------------------------------------------------------------------------------
 
-    def generate(self, request: gen.Request) -> list[CandidateItem]:
-        """Generate, store, and move to the first new candidate; the new candidates."""
+    def generate(self, request: gen.Request,
+                 confirm: Callable[[str], bool] | None = None) -> list[CandidateItem]:
+        """Generate, store, and move to the first new candidate; the new candidates ([], nothing
+        stored, when ``confirm``, told first what the head must reduce, says no)."""
         store = self.require_store()
         if self.reviewer is None:
             raise FapreviewError("choose a reviewer first (File > Reviewer...)")
         result = gen.generate(request, self.lexicon, self.library)
         if not result.candidates:
             raise RuleError("the request gave no candidate (the library holds no profile for it)")
+        if not self.drawings.confirmed(result, confirm):
+            return []
         try:
             ids = store.add_result(result, self.reviewer)
         except AlreadyStoredError as err:  # never a silent duplicate: say where the first one is
@@ -489,5 +495,6 @@ class ReviewController:
         if cand is None or target is None:
             return []
         review = f"\n\nReview status: {status_text(self.status(target).status)}"
+        drawn = self.drawings.of(self.plan.shown_values(target), ask=False)
         return [replace(r, detail=r.detail + review)
-                for r in fap_rows(cand, self.current_sample, self.display.cannot_show)]
+                for r in fap_rows(cand, self.current_sample, self.display.cannot_show, drawn)]

@@ -46,7 +46,7 @@ class Corrections:
         label = cand.label + (f", sample {sample.index + 1}" if sample is not None else "")
         source = EditSource("candidate", label, dict(cand.faps),
                             None if sample is None else dict(sample.values), target)
-        return Editor(source, c.display.cannot_show)
+        return Editor(source, c.display.cannot_show, self.sigma_divisor)
 
     def profile_names(self) -> list[str]:
         """Every profile of the controller's library (corrected ones included, once the library
@@ -60,7 +60,7 @@ class Corrections:
             raise FapreviewError(f"the library has no profile {name!r}")
         source = EditSource("archetype", profile.name, dict(profile.faps), None,
                             profile_name=profile.name)
-        return Editor(source, self.controller.display.cannot_show)
+        return Editor(source, self.controller.display.cannot_show, self.sigma_divisor)
 
     # -- saving ------------------------------------------------------------------------------
 

@@ -19,6 +19,7 @@ from ...core.correction import Correction, CorrectionError, Revised
 from ...core.errors import FapreviewError
 from ...core.faps import FAPS, LOW_LEVEL, UNIDIRECTIONAL
 from ...core.profile import Profile, Range, centre_value, centre_values
+from ...core.sampling import DEFAULT_SIGMA_DIVISOR, value_at, z_score
 from ...core.review_terms import Target, View
 from .ports import RenderKey
 
@@ -93,12 +94,18 @@ def _plain(message: str) -> str:
 class Editor:
     """One correction being built over :class:`EditSource`."""
 
-    def __init__(self, source: EditSource, cannot_show: Mapping[int, str] | None = None) -> None:
+    def __init__(self, source: EditSource, cannot_show: Mapping[int, str] | None = None,
+                 sigma_divisor: float = DEFAULT_SIGMA_DIVISOR) -> None:
         self.source = source
         self.cannot_show = dict(cannot_show or {})
+        self.sigma_divisor = sigma_divisor
         self.ranges: dict[int, Range] = dict(source.faps)
         self.values: dict[int, int] = source.shown_values
         self.edited: set[int] = set()  # FAPs whose value the expert set (or a range moved)
+        #: each value's place in its range's distribution, (value - centre) / sigma: kept when
+        #: the range moves, so that the sample is re-drawn inside the new range where it was
+        self.z: dict[int, float] = {}
+        self._place_all()
         self.reason = ""
         self.showing: Literal["corrected", "generated"] = "corrected"
         self.side_by_side = False
@@ -110,21 +117,24 @@ class Editor:
 
     # -- edits -------------------------------------------------------------------------------
 
+    def _place_all(self) -> None:
+        self.z = {f: z_score(v, self.ranges[f], self.sigma_divisor)
+                  for f, v in self.values.items() if f in self.ranges}
+
     def set_range(self, fap: int, lo: int, hi: int) -> None:
-        """Set a FAP's range as asked (checked by :meth:`check`, not here); the sample's value
-        follows into a range it fell out of."""
+        """Set a FAP's range as asked (checked by :meth:`check`, not here). The value is re-drawn
+        inside the new range at its place in the distribution (new centre + z x new sigma, the
+        sigma of :func:`fapreview.core.sampling.sigma_of`), so that every range change shows on
+        the face: the range centres of a profile follow the range, a sample keeps its z."""
         lo, hi = int(lo), int(hi)
         self.ranges[fap] = (lo, hi)
         if lo > hi:
-            return
-        if not self.edits_values or (fap not in self.source.faps and fap not in self.edited):
-            self.values[fap] = centre_value((lo, hi))  # centres follow the range
-            return
-        value = self.values.get(fap, centre_value((lo, hi)))
-        clamped = min(max(value, lo), hi)
-        if clamped != value:
+            return  # refused by check() in words; the value waits where it was
+        value = value_at(self.z.get(fap, 0.0), (lo, hi), self.sigma_divisor)
+        # a FAP added (and not typed) keeps its centre: the core's sample puts it there too
+        if self.edits_values and fap in self.source.faps and value != (self.source.values or {}).get(fap):
             self.edited.add(fap)
-        self.values[fap] = clamped
+        self.values[fap] = value
 
     def set_value(self, fap: int, value: int) -> None:
         if not self.edits_values:
@@ -135,6 +145,9 @@ class Editor:
                                   "first")
         self.values[fap] = int(value)
         self.edited.add(fap)
+        lo, hi = self.ranges[fap]
+        if lo <= value <= hi:  # a value outside is refused by check(); its place stays
+            self.z[fap] = z_score(int(value), (lo, hi), self.sigma_divisor)
 
     def add(self, key: int | str) -> int:
         """Add a FAP (a number 3-68 or a name) with a small range about zero, as the core checks
@@ -147,6 +160,7 @@ class Editor:
             raise CorrectionError(f"FAP {num} ({FAPS[num].name}) is already in the profile")
         self.ranges[num] = (0, 0)
         self.values[num] = 0
+        self.z[num] = 0.0
         self.edited.discard(num)
         return num
 
@@ -160,6 +174,7 @@ class Editor:
         self.ranges = dict(self.source.faps)
         self.values = self.source.shown_values
         self.edited.clear()
+        self._place_all()
 
     def set_reason(self, text: str) -> None:
         self.reason = text

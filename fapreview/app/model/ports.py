@@ -23,6 +23,7 @@ from ...core.profile import Profile
 from ...core.review_terms import Target, TargetStatus, Verdict, View
 from ...core.rules import TraceEntry
 from ...core.ruleset import RuleSet
+from .drawn_faces import DrawnFace
 from .study_ports import StudyPort
 
 Mode = Literal["plain", "heatmap", "difference"]
@@ -341,6 +342,8 @@ class Rendered:
 
     image: Any
     png: bytes | None = None
+    #: what the head drew, FAP by FAP (None: not known, as for a picture from the PNG cache)
+    drawn: DrawnFace | None = None
 
 
 class RenderPort(Protocol):
@@ -362,6 +365,11 @@ class RenderPort(Protocol):
 
     def cannot_show(self) -> dict[int, str]:
         """FAP -> why the head cannot show it (empty until the service is up)."""
+
+    def drawing(self, values: Mapping[int, int]) -> Future[DrawnFace]:
+        """What the head draws for ``values``, FAP by FAP, found off the GUI thread (a render
+        brings it along in :attr:`Rendered.drawn`; this is for faces shown from the PNG cache
+        and for the warning before a request or a correction is stored)."""
 
     def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
         """Render every frame of ``key``'s expression animated with ``timing`` (the animated

@@ -8,6 +8,8 @@ captions and render keys come from :class:`~fapreview.app.model.compare.CompareP
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import (QGridLayout, QHBoxLayout, QLabel, QPushButton, QSizePolicy,
@@ -126,6 +128,7 @@ class CompareGrid(QWidget):
         layout.addLayout(top)
         layout.addLayout(self.grid, 1)
         self.cells: list[Cell] = []
+        self.reductions_of: Callable[[RenderKey], Sequence[str]] | None = None
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)  # arrows, A/R/S and Return (the window)
         self._build()
 
@@ -136,11 +139,18 @@ class CompareGrid(QWidget):
         self.cells = []
         for i in range(self.pages.cell_count):
             cell = Cell(self)
+            cell.face.reductions_of = self.reductions_of
             cell.verdict.connect(self.verdictGiven)
             cell.enlarge.connect(self.enlarge)
             cell.difference.connect(self._toggle_difference)
             self.grid.addWidget(cell, i // self.pages.cols, i % self.pages.cols)
             self.cells.append(cell)
+
+    def set_reductions_source(self, fn: Callable[[RenderKey], Sequence[str]]) -> None:
+        """What each cell's face asks for its marker (the reduced FAPs of its values)."""
+        self.reductions_of = fn
+        for cell in self.cells:
+            cell.face.reductions_of = fn
 
     def _reshape(self) -> None:
         self.pages.set_shape(self.rows.value(), self.cols.value())

@@ -52,6 +52,8 @@ class EditorPanel(QWidget):
         self.generated.setObjectName("generatedFace")
         self.corrected = FaceView(minimum=160)
         self.corrected.setObjectName("correctedFace")
+        for face in (self.generated, self.corrected):  # the old face stays, undimmed, until the
+            face.dim_while_waiting = False             # new one is ready
         faces.addWidget(self.generated, 1)
         faces.addWidget(self.corrected, 1)
         layout.addLayout(faces, 3)
@@ -153,6 +155,10 @@ class EditorPanel(QWidget):
         self.changes = QLabel("")
         self.changes.setObjectName("editorChanges")
         self.changes.setWordWrap(True)
+        self.reduced_note = QLabel("")
+        self.reduced_note.setObjectName("editorReduced")
+        self.reduced_note.setWordWrap(True)
+        self.reduced_note.setStyleSheet("color: #e67700")
         self.save_button = QPushButton("Save revision")
         self.save_button.setObjectName("saveRevision")
         self.save_button.clicked.connect(self.save)
@@ -165,6 +171,7 @@ class EditorPanel(QWidget):
         buttons.addWidget(self.save_button)
         out = QVBoxLayout()
         out.addWidget(self.changes)
+        out.addWidget(self.reduced_note)
         out.addWidget(self.message)
         out.addLayout(buttons)
         return out
@@ -244,6 +251,7 @@ class EditorPanel(QWidget):
             row = FapEditRow(r.fap)
             row.rangeEdited.connect(self._range)
             row.valueEdited.connect(self._value)
+            row.typedBad.connect(self._typed_bad)
             row.dropRequested.connect(self._drop)
             row.dragging.connect(self._drag)
             self.rows_layout.insertWidget(i, row)
@@ -282,6 +290,16 @@ class EditorPanel(QWidget):
         message, changes = self.editor.verdict()
         self.message.setText(message)
         self.changes.setText(changes)
+        self.show_reductions()
+
+    def show_reductions(self) -> None:
+        """Before the correction is saved: the FAPs of the corrected face the head draws less
+        than asked (known once its render, which brings the drawing along, is back)."""
+        e = self.editor
+        face = None if e is None else \
+            self.corrections.controller.drawings.of(e.preview_values(), ask=False)
+        text = "" if face is None else face.warning()
+        self.reduced_note.setText(f"The corrected face: {text}" if text else "")
 
     def show_message(self, text: str) -> None:
         """A message where the expert is looking (a refused save, what was stored)."""
@@ -323,6 +341,9 @@ class EditorPanel(QWidget):
     def _range(self, fap: int, lo: int, hi: int) -> None:
         assert self.editor is not None
         self._edit(self.editor.set_range, fap, lo, hi)
+
+    def _typed_bad(self, fap: int, which: str, text: str) -> None:
+        self.show_message(f"FAP {fap}: the {which} must be a whole number, got {text!r}")
 
     def _value(self, fap: int, value: int) -> None:
         assert self.editor is not None

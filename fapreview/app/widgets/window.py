@@ -42,6 +42,7 @@ from .fap_table import FapTable
 from .help_dialog import HelpDialog
 from .open_dialog import OpenDialog
 from .player import Playback
+from . import reductions
 from .poster import Poster
 from .request_form import RequestForm
 from .panel_actions import PanelActions
@@ -90,6 +91,7 @@ class MainWindow(QMainWindow):
         # no peeking's lead view, the study mode, the Results tab
         self.panel = PanelActions(controller, render, errors, self, self.status, self.tabs)
         self.renders = self._make_renders()  # what to render, and where each render goes
+        reductions.wire(self)  # every face and the FAP table say what the head draws less
         self.store_status = StoreStatus(controller, self.status, errors, self.poster.post,
                                         use_role=self.set_reviewer, retitle=self.update_title,
                                         open_store=open_store, is_server=is_server, parent=self)
@@ -136,7 +138,7 @@ class MainWindow(QMainWindow):
         splitter.addWidget(right)
         for i, stretch in enumerate((0, 1, 0)):
             splitter.setStretchFactor(i, stretch)
-        splitter.setSizes([300, 620, 340])
+        splitter.setSizes([300, 560, 400])
         self.setCentralWidget(splitter)
         self.resize(1280, 860)
         self.face.setFocus()
@@ -379,15 +381,16 @@ class MainWindow(QMainWindow):
         self.form.search.setFocus()
         self.form.search.selectAll()
 
-    def generate(self) -> None:
-        request = self.form.request()
+    def generate(self, confirmed: bool = False) -> None:  # asked first if the head must reduce
+        ask = None if confirmed else reductions.ask_first(self, lambda: self.generate(True))
         try:
-            new = self.controller.generate(request)
+            new = self.controller.generate(self.form.request(), ask)
         except AlreadyStoredError as err:  # nothing stored: offer the stored one instead
             self.dialogs["already_stored"] = AlreadyStoredBox.offer(err, self._enlarge, self)
             return
-        ids = [c.id for c in new]
-        self.queue.background(self.controller.plan.batch_keys(ids), self.form.set_progress)
+        if not new:
+            return  # asked first (reductions.ask_first)
+        self.queue.background(self.controller.plan.batch_keys([c.id for c in new]), self.form.set_progress)
         self.status.showMessage(f"{len(new)} candidate(s) stored; rendering in the background",
                                 5000)
         self.face.setFocus()

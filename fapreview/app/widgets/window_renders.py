@@ -92,6 +92,7 @@ class Renders:
         self.queue.want(keys, self.offer, self.failed)
 
     def offer(self, key: RenderKey, rendered: Rendered) -> None:
+        self.controller.drawings.shown(key.values, rendered.drawn)  # before the faces show it
         for view in self.views:
             view.offer(key, rendered.image)
         if not self.rendered:

@@ -24,19 +24,21 @@ def test_a_range_and_a_value_make_a_correction_and_a_preview():
     assert e.check() == "a correction needs a reason: say why the profile changes"
     e.set_reason("the jaw opens too far")
     assert e.check() == "the correction changes nothing: every range and value is as it was"
-    e.set_range(3, 50, 200)  # the sample's 250 falls out: it follows to 200
-    assert e.values[3] == 200 and 3 in e.edited
+    # the sample keeps its place in the distribution: z = (250 - 200) / (200 / 6) = 1.5 in
+    # [100, 300]; in [50, 200] that is 125 + 1.5 x 150 / 6 = 162.5, a sample's rounding: 163
+    e.set_range(3, 50, 200)
+    assert e.values[3] == 163 and 3 in e.edited
     c = e.correction()
-    assert dict(c.ranges) == {3: (50, 200)} and dict(c.values) == {3: 200} and not c.drop
+    assert dict(c.ranges) == {3: (50, 200)} and dict(c.values) == {3: 163} and not c.drop
     assert e.check() == ""
     revised = e.revised()
     assert [str(ch) for ch in revised.changes] == ["FAP 3 (open_jaw): [100, 300] -> [50, 200]"]
-    assert revised.sample == {3: 200, 19: -100, 31: 60}
+    assert revised.sample == {3: 163, 19: -100, 31: 60}
     e.set_value(31, 80)
-    assert e.preview_values() == {3: 200, 19: -100, 31: 80}
-    assert dict(e.correction().values) == {3: 200, 31: 80}
+    assert e.preview_values() == {3: 163, 19: -100, 31: 80}
+    assert dict(e.correction().values) == {3: 163, 31: 80}
     key = e.corrected_key("front", 256)
-    assert dict(key.values) == {3: 200, 19: -100, 31: 80} and key.size == 256
+    assert dict(key.values) == {3: 163, 19: -100, 31: 80} and key.size == 256
     assert e.generated_key("front", 512).values == tuple(sorted(SAMPLE.items()))
     diff = e.difference_key("front", 256)  # the corrected face, coloured by its distance from the generated
     assert (diff.mode, diff.values, diff.size) == ("difference", key.values, 256)
@@ -107,3 +109,28 @@ def test_the_slider_reaches_past_the_range_and_below_zero():
     lo, hi = slider_reach(3, (100, 300))
     assert lo < 0 and hi >= 300
     assert slider_reach(19, (-2000, 10))[0] <= -2000
+
+
+def test_a_range_moved_keeps_the_samples_place_whatever_the_path():
+    """z is kept from the value last set, not re-read from the rounded value at each tick: a
+    handle dragged through a range of one value and back puts the sample where it was."""
+    e = sample_editor()
+    e.set_reason("the jaw")
+    for lo, hi in ((100, 400), (100, 100), (60, 90), (100, 300)):
+        e.set_range(3, lo, hi)
+        if lo < hi:  # 250 is z = 1.5 of [100, 300] (sigma 200 / 6)
+            assert e.values[3] == round(lo + (hi - lo) / 2 + 1.5 * (hi - lo) / 6 + 1e-9)
+    assert e.values[3] == 250 and 3 not in e.correction().values
+    e.set_value(3, 150)  # a typed value is the new place: z = -1.5
+    e.set_range(3, 0, 600)
+    assert e.values[3] == 300 - 150
+    e.set_value(3, 900)  # out of range: the core's message, and the place it had stays
+    assert "outside the corrected range [0, 600]" in e.check()
+    e.set_range(3, 0, 1200)
+    assert e.values[3] == 600 - 300
+
+
+def test_a_profile_without_sample_shows_the_new_centres():
+    e = Editor(EditSource("archetype", "anger-0", FAPS, None, profile_name="anger-0"))
+    e.set_range(19, -300, -100)
+    assert e.values[19] == -200 and e.preview_values()[19] == -200 and not e.edited

@@ -44,7 +44,10 @@ def save_four() -> None:
         panel = window.editor
         assert panel.editor is not None
         lo, hi = panel.editor.ranges[19]
-        panel.rows[19].slider.setValue((lo, hi + 10 + n))
+        value = panel.editor.values[19]
+        panel.rows[19].slider.setValue((lo, hi + 10 + n))  # the sample's value moves with it...
+        panel.rows[19].value.setText(str(value))  # ...and is typed back: no edited sample
+        panel.rows[19].value.editingFinished.emit()
         panel.reason.setText(f"lids, step {n}")
         panel.save()
         saves["n"] += 1

@@ -16,6 +16,14 @@ from fapreview.app.adapters.store import StoreAdapter
 from fapreview.app.model.ports import LineageStep
 
 
+def type_in(qtbot, box, value) -> None:
+    """Type into one of a row's boxes as the expert does: clear it, type, Enter."""
+    box.setFocus()
+    box.selectAll()
+    qtbot.keyClicks(box, str(value))
+    qtbot.keyClick(box, Qt.Key.Key_Return)
+
+
 def open_editor(qtbot, window, word: str = "depressed"):
     generate_word(qtbot, window, word, samples=2)
     wait_render(qtbot, window)
@@ -32,7 +40,7 @@ def test_widgets_and_model_both_ways_and_bad_input(qtbot, make_window, store, re
     assert set(panel.rows) == set(c.current_candidate.faps)
     row = panel.rows[3]  # open_jaw
     lo, hi = editor.ranges[3]
-    assert row.slider.value() == (lo, hi) and row.value.value() == editor.values[3]
+    assert row.slider.value() == (lo, hi) and int(row.value.text()) == editor.values[3]
     # widget -> model
     row.slider.setValue((lo, hi + 100))
     assert editor.ranges[3] == (lo, hi + 100)
@@ -40,11 +48,11 @@ def test_widgets_and_model_both_ways_and_bad_input(qtbot, make_window, store, re
     qtbot.keyClicks(panel.reason, "wider mouth")
     assert editor.reason == "wider mouth" and panel.message.text() == ""
     assert panel.changes.text() == f"FAP 3 (open_jaw): [{lo}, {hi}] -> [{lo}, {hi + 100}]"
-    row.value.setValue(hi + 80)
+    type_in(qtbot, row.value, hi + 80)
     assert editor.values[3] == hi + 80 and panel.corrected.wanted == editor.corrected_key("front", 512)
     # model -> widget
     qtbot.mouseClick(panel.findChild(type(panel.save_button), "revert"), Qt.MouseButton.LeftButton)
-    assert row.slider.value() == (lo, hi) and panel.rows[3].value.value() == editor.values[3]
+    assert row.slider.value() == (lo, hi) and int(panel.rows[3].value.text()) == editor.values[3]
 
     # bad input: the core's message where the expert looks, nothing stored
     panel.rows[3].slider.setValue((-20, hi))
@@ -55,9 +63,9 @@ def test_widgets_and_model_both_ways_and_bad_input(qtbot, make_window, store, re
         qtbot.mouseClick(panel.findChild(type(panel.save_button), "addButton"),
                          Qt.MouseButton.LeftButton)
         assert said in panel.message.text()
-    panel.rows[31].value.setValue(editor.ranges[31][1] + 5)
+    type_in(qtbot, panel.rows[31].value, editor.ranges[31][1] + 5)
     assert "outside the corrected range" in panel.message.text()
-    panel.rows[31].value.setValue(editor.ranges[31][0])
+    type_in(qtbot, panel.rows[31].value, editor.ranges[31][0])
     panel.reason.clear()
     before = len(c.items)
     qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)
@@ -96,7 +104,7 @@ def test_corrected_face_differs_only_where_the_fap_acts(qtbot, make_window, stor
     lo, hi = editor.ranges[3]
     panel.rows[3].dragging.emit(True)  # a handle is held: a quick 256 px render
     panel.rows[3].slider.setValue((lo, hi + 300))
-    panel.rows[3].value.setValue(hi + 300)
+    type_in(qtbot, panel.rows[3].value, hi + 300)
     assert panel.corrected.wanted.size == 256
     qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
     panel.rows[3].dragging.emit(False)  # let go: the full size follows
@@ -161,3 +169,60 @@ def test_saving_a_revision_and_an_archetype_through_the_port(qtbot, make_window,
     assert store.asked == ("dan", "sadness-0", {fap: (a, b + 10)})
     assert panel.message.text() == "stored as library profile sadness-0"
     store.close()
+
+
+def test_a_range_handle_moved_redraws_the_sample_at_its_place(qtbot, make_window, store, render):
+    """Narrowing a range re-draws the sample inside it at its z-score (new centre + z x new
+    sigma, sigma = length / the sampling's divisor), the old face stays on screen, undimmed,
+    until the new one is ready, and the new face differs from it."""
+    window = make_window(store, render, reviewer="dee")
+    panel, editor = open_editor(qtbot, window)
+    qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
+    fap = 3
+    (lo, hi), value = editor.ranges[fap], editor.values[fap]
+    divisor = panel.corrections.sigma_divisor
+    z = (value - (lo + hi) / 2) / ((hi - lo) / divisor)
+    new_lo, new_hi = lo + (hi - lo) // 2, hi + (hi - lo)  # moved up and made longer
+    want = (new_lo + new_hi) / 2 + z * (new_hi - new_lo) / divisor
+    before = panel.corrected.grab().toImage()
+    old_key = panel.corrected.key
+    panel.rows[fap].dragging.emit(True)
+    panel.rows[fap].slider.setValue((new_lo, new_hi))
+    assert abs(editor.values[fap] - want) <= 0.5 and new_lo <= editor.values[fap] <= new_hi
+    assert editor.values[fap] != value and int(panel.rows[fap].value.text()) == editor.values[fap]
+    # the render is on its way: the old face is still painted as it was (no veil, no words)
+    assert panel.corrected.key == old_key and panel.corrected.grab().toImage() == before
+    assert panel.corrected.wanted.size == 256
+    qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
+    panel.rows[fap].dragging.emit(False)
+    qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
+    assert panel.corrected.key.size == 512 and dict(panel.corrected.key.values)[fap] == editor.values[fap]
+    old = pixels(window.queue.cached(old_key).image).astype(int)
+    new = pixels(window.queue.cached(panel.corrected.key).image).astype(int)
+    assert (np.abs(old - new).max(axis=2) > 8).sum() > 500  # the jaw moved on screen
+
+
+def test_typed_numbers_get_the_cores_message_and_store_nothing(qtbot, make_window, store, render):
+    window = make_window(store, render, reviewer="eve")
+    panel, editor = open_editor(qtbot, window)
+    c = window.controller
+    before = len(c.items)
+    qtbot.keyClicks(panel.reason, "a typed value")
+    row = panel.rows[31]
+    lo, hi = editor.ranges[31]
+    assert row.lo_box.isVisible() and row.hi_box.isVisible() and row.value.isVisible()
+    type_in(qtbot, row.value, hi + 700)  # far beyond the slider's reach: not clamped
+    assert editor.values[31] == hi + 700 and row.value.text() == str(hi + 700)
+    said = f"the sample's value {hi + 700} is outside the corrected range [{lo}, {hi}]"
+    assert said in panel.message.text()
+    qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)
+    assert said in panel.message.text() and len(c.items) == before
+    type_in(qtbot, row.value, lo)
+    type_in(qtbot, row.lo_box, hi + 5)  # lo above hi: refused in words
+    assert editor.ranges[31] == (hi + 5, hi)
+    assert f"lower bound {hi + 5} is above upper bound {hi}" in panel.message.text()
+    qtbot.mouseClick(panel.save_button, Qt.MouseButton.LeftButton)
+    assert len(c.items) == before
+    type_in(qtbot, row.hi_box, "ten")
+    assert "FAP 31: the upper bound must be a whole number, got 'ten'" == panel.message.text()
+    assert len(c.items) == before and window.errors.messages == []

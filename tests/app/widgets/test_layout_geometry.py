@@ -90,9 +90,9 @@ def test_the_fap_table_fits_without_scrolling_sideways(qtbot, make_window, store
         for col in (0, 1, 2, 3):
             item = table.item(row, col)
             assert metrics.horizontalAdvance(item.text()) <= table.columnWidth(col), item.text()
-    rule = table.item(3, 4)
+    rule = table.item(3, 5)
     assert "not shown by this head" in rule.text()
-    lines = metrics.boundingRect(QRect(0, 0, table.columnWidth(4) - 6, 10_000),
+    lines = metrics.boundingRect(QRect(0, 0, table.columnWidth(5) - 6, 10_000),
                                  int(Qt.TextFlag.TextWordWrap), rule.text())
     assert lines.height() <= table.rowHeight(3)  # the long rule wraps within its row
     assert QPointF(0, 0) == QPointF(table.horizontalScrollBar().value(), 0)

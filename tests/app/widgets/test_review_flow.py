@@ -8,7 +8,7 @@ import sqlite3
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QDialogButtonBox
+from PySide6.QtWidgets import QDialogButtonBox, QMessageBox
 
 from fapreview.app.model.shortcuts import SHORTCUTS, help_rows
 from fapreview.app.widgets.help_dialog import HelpDialog
@@ -53,8 +53,8 @@ def test_reviewer_generate_judge_undo_compare_export(qtbot, make_window, store, 
     assert c.current_target == (c.items[0].id, 0)
     wait_render(qtbot, window)
     assert window.table.rowCount() == len(c.candidate(c.items[0].id).faps)
-    assert window.table.item(0, 3).text() != ""  # the sampled value
-    assert window.table.item(0, 4).text().startswith("rule")  # the rule from the trace
+    assert window.table.item(0, 3).text() != ""  # the sampled value (asked)
+    assert window.table.item(0, 5).text().startswith("rule")  # the rule from the trace
     qtbot.waitUntil(lambda: window.form.progress.value() == window.form.progress.maximum(),
                     timeout=60000)
 
@@ -187,6 +187,9 @@ def test_wheel_click_highlights_the_pair_and_generates(qtbot, make_window, store
     assert "between" in window.form.chosen.text()
     window.form.samples.setValue(1)
     key(qtbot, window, Qt.Key.Key_Return, Qt.KeyboardModifier.ControlModifier)
+    # the head draws joy1+surprise1 less than asked (issue #19): asked first, stored once confirmed
+    assert window.controller.items == []
+    window.dialogs["reduced"].button(QMessageBox.StandardButton.Yes).click()
     assert len(window.controller.items) == 4
     assert window.controller.items[0].request_label.startswith("(")
     wait_render(qtbot, window)
@@ -240,8 +243,10 @@ def test_faps_the_head_cannot_show_are_listed_not_dropped(qtbot, make_window, st
     window.form.set_term("sad")
     window.form.samples.setValue(1)
     window.generate()
+    assert "FAP 65 (not shown)" in window.dialogs["reduced"].text()  # asked before it is stored
+    window.dialogs["reduced"].button(QMessageBox.StandardButton.Yes).click()
     assert "cannot show FAP 65" in window.header.text()
-    rows = {window.table.item(i, 0).text(): window.table.item(i, 4).text()
+    rows = {window.table.item(i, 0).text(): window.table.item(i, 5).text()
             for i in range(window.table.rowCount())}
     assert "not shown by this head" in rows["65"]
     assert "not shown" not in rows["3"]

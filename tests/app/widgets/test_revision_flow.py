@@ -11,6 +11,7 @@ import json
 import numpy as np
 from PySide6.QtCore import Qt
 from test_player import pixels
+from test_editor import type_in
 from test_review_flow import generate_word, key, wait_render
 from fapreview.core.review_terms import Target
 
@@ -39,7 +40,7 @@ def test_correct_a_sample_see_the_revision_and_export_its_chain(qtbot, make_wind
     assert panel.corrected.wanted.mode == "difference"
     agree = image_of(window, panel.corrected)  # nothing changed yet: no colour
     panel.rows[19].slider.setValue((0, 100))  # the upper lid closes instead of opening
-    panel.rows[19].value.setValue(60)
+    type_in(qtbot, panel.rows[19].value, 60)
     qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
     edited = image_of(window, panel.corrected)
     h = edited.shape[0]
