@@ -10,9 +10,10 @@ interleaved, because the machines are shared and noisy. What it measures:
 2. From starting ``python -m fapreview.app`` to its first render on screen (target < 3 s), wall
    clock from process spawn. Baseline: a bare process that imports Qt, starts the same render
    service, renders the neutral head and paints it in a QLabel (no store, no window contents).
-3. In the correction editor, from moving open_jaw's range slider (the sample's value with it) to
-   the corrected face painted, with the handle held (256 px renders): median and p90 (target
-   <= 100 ms median). Baseline: the same bare repaint as in 1.
+3. In the correction editor, from moving open_jaw's range slider (the sample's value moves with
+   it, at its place in the distribution) to the corrected face painted, with the handle held
+   (128 px renders): median and p90 (target <= 100 ms median). Baseline: the same bare repaint
+   as in 1. ``tools/bench_editor.py`` measures it alone, beside bare renders.
 4. Playback once every frame is cached, at 25 fps: frames shown late (more than one frame
    interval after they were due) or skipped, per second, on the Qt event loop (target <= 1).
 
@@ -201,8 +202,7 @@ class _NextKey:
         for i in range(steps):
             value = hi + 5 * (i + 1)  # a new face every time: nothing comes from a cache
             t0 = time.perf_counter()
-            row.slider.setValue((lo, value))
-            row.value.setValue(value)
+            row.slider.setValue((lo, value))  # the sample's value moves with its range (its z)
             moved.append(self._wait_painted("editor", panel.corrected.wanted) - t0)
             baseline.append(self._bare_repaint(1000 + i))
             self.app.processEvents()
@@ -278,7 +278,7 @@ def bench_next(steps: int = 30) -> int:
     ratio = statistics.median(ahead) / statistics.median(baseline)
     saved = statistics.median(cold) / statistics.median(ahead)
     print(f"   ratio ahead / bare repaint = {ratio:.2f}; not-ahead / ahead = {saved:.1f}x")
-    print("3. editor: open_jaw's slider moved -> corrected face painted (handle held: 256 px)")
+    print("3. editor: open_jaw's slider moved -> corrected face painted (handle held: 128 px)")
     print(f"   slider move:              {_ms(moved)}, p90 {_p90(moved) * 1000:.1f} ms   "
           "target <= 100 ms median")
     print(f"   baseline (bare repaint):  {_ms(bare)}, p90 {_p90(bare) * 1000:.1f} ms")

@@ -3,11 +3,13 @@
 import statistics
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from fapreview.core.errors import RuleError
 from fapreview.core.generate import Options, Request, generate
 from fapreview.core.profile import Profile
-from fapreview.core.sampling import sample_seed, sample_values
+from fapreview.core.sampling import sample_seed, sample_values, value_at, z_score
 
 WIDE = Profile.create("wide", {31: (0, 600)})
 
@@ -105,3 +107,19 @@ def test_the_request_records_its_pair_draws_and_old_requests_read_as_independent
     for c in result.candidates:
         for s in c.samples:
             assert dict(s.values) == dict(sample_values(c.profile, s.seed, pair_draws="independent"))
+
+
+@given(lo=st.integers(-2000, 2000), length=st.integers(1, 2000), at=st.floats(0, 1),
+       divisor=st.sampled_from([2.0, 4.0, 6.0, 10.0]))
+def test_a_value_keeps_its_place_when_its_range_moves(lo, length, at, divisor):
+    """z_score and value_at invert each other on a range's integers (the correction editor moves
+    a sample with its range so), and put it where centre + z x (length / divisor) says."""
+    hi = lo + length
+    value = lo + round(at * length)
+    z = z_score(value, (lo, hi), divisor)
+    assert z == pytest.approx((value - (lo + hi) / 2) / (length / divisor))
+    assert value_at(z, (lo, hi), divisor) == value
+    moved = (lo + 3 * length, lo + 5 * length)  # twice as long, elsewhere
+    want = (moved[0] + moved[1]) / 2 + z * (2 * length) / divisor
+    assert abs(value_at(z, moved, divisor) - want) <= 0.5
+    assert value_at(z, (7, 7), divisor) == 7 and z_score(7, (7, 7), divisor) == 0.0

@@ -4,7 +4,7 @@ archetype library, FAP by FAP, and sees the face change while the slider moves.
 Display only: what is being corrected, its rows, the message and the render keys come from
 :class:`~fapreview.app.model.editor.Editor`; edits go to it and the panel shows what it says. The
 face re-renders through the window's render queue (latest request wins, stale renders dropped),
-at 256 px while a handle is held and at full size once it is let go. "Generated <-> corrected":
+at DRAG_SIZE (128 px) while a handle is held and at full size once it is let go. "Generated <-> corrected":
 a flicker toggle (T) and side by side.
 """
 
@@ -29,7 +29,7 @@ from .face_view import FaceView
 from .fap_edit_row import FapEditRow
 
 #: Render size while a slider handle is held (the full size follows on release).
-DRAG_SIZE = 256
+DRAG_SIZE = 128
 
 
 class EditorPanel(QWidget):

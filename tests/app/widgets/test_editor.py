@@ -14,6 +14,7 @@ from test_review_flow import generate_word, key, wait_render
 
 from fapreview.app.adapters.store import StoreAdapter
 from fapreview.app.model.ports import LineageStep
+from fapreview.app.widgets.editor_panel import DRAG_SIZE
 
 
 def type_in(qtbot, box, value) -> None:
@@ -102,10 +103,10 @@ def test_corrected_face_differs_only_where_the_fap_acts(qtbot, make_window, stor
     window = make_window(store, render, reviewer="cal")
     panel, editor = open_editor(qtbot, window)
     lo, hi = editor.ranges[3]
-    panel.rows[3].dragging.emit(True)  # a handle is held: a quick 256 px render
+    panel.rows[3].dragging.emit(True)  # a handle is held: a quick small render
     panel.rows[3].slider.setValue((lo, hi + 300))
     type_in(qtbot, panel.rows[3].value, hi + 300)
-    assert panel.corrected.wanted.size == 256
+    assert panel.corrected.wanted.size == DRAG_SIZE
     qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
     panel.rows[3].dragging.emit(False)  # let go: the full size follows
     assert panel.corrected.wanted.size == 512
@@ -192,7 +193,7 @@ def test_a_range_handle_moved_redraws_the_sample_at_its_place(qtbot, make_window
     assert editor.values[fap] != value and int(panel.rows[fap].value.text()) == editor.values[fap]
     # the render is on its way: the old face is still painted as it was (no veil, no words)
     assert panel.corrected.key == old_key and panel.corrected.grab().toImage() == before
-    assert panel.corrected.wanted.size == 256
+    assert panel.corrected.wanted.size == DRAG_SIZE
     qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
     panel.rows[fap].dragging.emit(False)
     qtbot.waitUntil(lambda: panel.corrected.showing_wanted, timeout=20000)
