@@ -15,10 +15,11 @@ import argparse
 from ..core.correction import Correction
 from ..core.errors import FapreviewError
 from ..core.library import load_library
+from ..core.review_terms import Target
 from ..core.revision import draw_options, fresh_samples, with_profiles
 from ..core.sampling import DEFAULT_SIGMA_DIVISOR
 from ..review.profile_revisions import library_text, write_library
-from ..review.records import LineageRow, Target
+from ..review.records import LineageRow
 from ..review.store import Store
 from . import head_notes
 from .common import add_source_options

@@ -115,11 +115,10 @@ class Options:
         return cls(**{**base, **overrides})
 
     def as_dict(self) -> dict[str, Any]:
-        """The options as requests record them: ``pair_draws`` only when it is not what its
-        absence means (each side drawn alone, :meth:`stored`), so that what an older fapreview
-        stored writes out again byte for byte, and a request of today's default says ``paired``;
-        ``rules`` only when a set other than the options' own made the candidates (so that every
-        earlier request keeps its form)."""
+        """The options as requests record them: ``rules`` only when a set other than the options'
+        own made the candidates, ``pair_draws`` only when it is not what its absence means (each
+        side drawn alone, :meth:`stored`), so that every earlier request keeps its form and writes
+        out again byte for byte, and a request of today's default says ``paired``."""
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "rules"}
         if out["pair_draws"] == STORED_WITHOUT_CHOICE:
             del out["pair_draws"]
