@@ -21,39 +21,21 @@ from __future__ import annotations
 import os
 import statistics
 import sys
-import tempfile
 import time
-from pathlib import Path
 
 from fapreview.app.widgets.editor_panel import DRAG_SIZE
-from tools.bench_app import _ms, _p90, _wait, _wait_started  # the same helpers (and offscreen Qt)
+from tools.bench_app import _ms, _NextKey, _p90, _wait  # the same window and helpers (offscreen Qt)
 
 #: The drag's target, from issue #19.
 TARGET = 0.100
 
 
-class _Editor:
-    """The window with the editor open on the first sample of "depressed"."""
+class _Editor(_NextKey):
+    """The benchmark window of ``tools.bench_app`` with the editor open on the first sample of
+    "depressed"."""
 
     def __init__(self) -> None:
-        from PySide6.QtWidgets import QApplication
-
-        from fapreview.app.adapters.render import RenderAdapter
-        from fapreview.app.adapters.store import StoreAdapter
-        from fapreview.app.model.controller import ReviewController
-        from fapreview.app.widgets.errors import ErrorChannel
-        from fapreview.app.widgets.window import MainWindow
-        from fapreview.core.lexicon import load_lexicon
-        from fapreview.core.library import load_library
-
-        self.app = QApplication.instance() or QApplication([])
-        self.tmp = tempfile.TemporaryDirectory()
-        self.store = StoreAdapter.open(Path(self.tmp.name) / "bench.sqlite3")
-        self.render = RenderAdapter()
-        _wait_started(self.render)
-        self.controller = ReviewController(load_lexicon(), load_library(), self.store, "bench")
-        self.window = MainWindow(self.controller, self.render, ErrorChannel())
-        self.painted: tuple[object, float] = (None, 0.0)
+        super().__init__()
         window = self.window
         window.show()
         window.activateWindow()
@@ -64,15 +46,11 @@ class _Editor:
         _wait(self.app, lambda: window.face.showing_wanted, 120)
         window.correct()
         self.panel = window.editor
-        self.panel.corrected.painted.connect(self._mark)
+        self.panel.corrected.painted.connect(lambda key: self._mark("editor", key))
         _wait(self.app, lambda: self.panel.corrected.showing_wanted, 60)
 
-    def _mark(self, key: object) -> None:
-        self.painted = (key, time.perf_counter())
-
     def _until_painted(self, key: object) -> float:
-        _wait(self.app, lambda: self.painted[0] == key, 30)
-        return self.painted[1]
+        return self._wait_painted("editor", key)
 
     def _bare(self, key, size: int | None = None) -> float:
         """The same values straight from the render port (the baseline)."""

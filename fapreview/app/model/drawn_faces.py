@@ -156,13 +156,17 @@ class Drawings:
 
     def now(self, values: Mapping[int, int], timeout: float = 30.0) -> DrawnFace | None:
         """What the head draws for ``values``, waited for (before a request or a correction is
-        stored, when the expert has just asked for it); None without a head."""
+        stored, when the expert has just asked for it); None without a head, or when the render
+        service could not start (the window says why; the review goes on without pictures)."""
         key = pairs(values)
         if key in self._known:
             return self._known[key]
         if self.ask is None:
             return None
-        face = self.ask(dict(key)).result(timeout)
+        try:
+            face = self.ask(dict(key)).result(timeout)
+        except Exception:  # no head to ask: nothing it could be told
+            return None
         self.learn(key, face)
         return face
 

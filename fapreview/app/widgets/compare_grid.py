@@ -133,7 +133,8 @@ class CompareGrid(QWidget):
         self.grid = QGridLayout()
         self.grid.setSpacing(4)
         layout = QVBoxLayout(self)
-        top.insertWidget(0, self.title, 1)
+        top.addStretch(1)
+        layout.addWidget(self.title)  # above the controls, as its comment says
         layout.addLayout(top)
         layout.addLayout(self.grid, 1)
         self.cells: list[Cell] = []

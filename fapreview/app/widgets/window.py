@@ -142,7 +142,7 @@ class MainWindow(QMainWindow):
         splitter.addWidget(right)
         for i, stretch in enumerate((0, 1, 0)):
             splitter.setStretchFactor(i, stretch)
-        splitter.setSizes([300, 560, 400])
+        splitter.setSizes([270, 610, 400])
         self.setCentralWidget(splitter)
         self.resize(1280, 860)
         self.face.setFocus()

@@ -37,7 +37,7 @@ def test_ctrl_z_in_the_correct_tab_undoes_the_edit_not_a_verdict(qtbot, make_win
     key(qtbot, window.face, Qt.Key.Key_E)
     panel = window.editor
     lo, hi = panel.editor.ranges[3]
-    bound = panel.rows[3].slider._handle_labels[1]  # the upper bound's own field
+    bound = panel.rows[3].hi_box  # the upper bound's own box
     qtbot.mouseClick(bound, Qt.MouseButton.LeftButton)
     bound.selectAll()
     qtbot.keyClicks(bound, str(hi + 100))
