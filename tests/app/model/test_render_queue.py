@@ -7,9 +7,10 @@ by the window tests (tests/app/widgets)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import Future
 
+from fapreview.app.model.drawn_faces import DrawnFace
 from fapreview.app.model.ports import RenderKey, Rendered
 from fapreview.core.animation import Timing
 from fapreview.app.model.render_queue import RenderQueue
@@ -42,6 +43,11 @@ class HandPort:
 
     def cannot_show(self) -> dict[int, str]:
         return {}
+
+    def drawing(self, values: Mapping[int, int]) -> Future[DrawnFace]:
+        out: Future[DrawnFace] = Future()  # the queue never asks; said drawn as asked
+        out.set_result(DrawnFace({}))
+        return out
 
     def save_clip(self, key: RenderKey, timing: Timing, out: str) -> Future[str]:
         raise AssertionError("the queue makes no clips")

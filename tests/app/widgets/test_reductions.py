@@ -56,14 +56,14 @@ def test_a_reduced_request_is_confirmed_and_every_view_marks_it(qtbot, make_wind
     for i, fap in enumerate(sorted(cand.faps)):
         assert int(table.item(i, 0).text()) == fap
         assert table.item(i, ASKED).text() == str(values[fap])
-        d = expected.faps.get(fap)
-        drawn = d.drawn if d is not None else 0
+        found = expected.faps.get(fap)
+        drawn = found.drawn if found is not None else 0
         cell = table.item(i, DRAWN).text()
         assert cell.split()[0] == str(drawn)
-        reduced = d is not None and d.drawn != d.asked
-        assert ("\u26a0" in cell) == reduced
-        if reduced:
-            assert f"Asked {d.asked}, drawn {d.drawn}" in table.item(i, DRAWN).toolTip()
+        marked = found is not None and found.drawn != found.asked
+        assert ("\u26a0" in cell) == marked
+        if found is not None and marked:
+            assert f"Asked {found.asked}, drawn {found.drawn}" in table.item(i, DRAWN).toolTip()
             assert table.item(i, 1).background().color().name() == "#fff3bf"
 
     # the face on screen: a marker and the list
