@@ -127,6 +127,5 @@ def options_with(chosen: RulesChoice, plain: gen.Options) -> gen.Options:
     default rules, with the set instead of the rule options for another."""
     if chosen.is_default:
         return plain
-    base = {k: v for k, v in plain.as_dict().items()
-            if k in ("samples", "seed", "sigma_divisor", "pair_draws", "clamp")}
+    base = {k: getattr(plain, k) for k in ("samples", "seed", "sigma_divisor", "clamp", "pair_draws")}
     return gen.Options(**base, rules=chosen.rule_set)

@@ -26,7 +26,8 @@ def test_each_edit_is_undone_newest_first_and_a_drag_is_one_step():
     for hi in range(300, 150, -10):  # a handle dragged: fifteen ranges, one step
         e.set_range(3, 100, hi)
     after_drag = state(e)
-    assert after_drag[0][3] == (100, 160) and after_drag[1][3] == 160 and 3 in after_drag[2]
+    # the sample keeps its place, z = (250 - 200) / (200 / 6) = 1.5: 130 + 1.5 x 60 / 6 = 145
+    assert after_drag[0][3] == (100, 160) and after_drag[1][3] == 145 and 3 in after_drag[2]
     e.set_value(31, 80)
     e.set_value(31, 85)  # the same field again: the same step
     e.add(5)
