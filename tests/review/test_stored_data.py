@@ -20,6 +20,7 @@ from fapreview.cli.main import main
 from fapreview.core.datafile import dumps
 from fapreview.core.jsonio import result_to_dict
 from fapreview.review.copy import copy_review
+from fapreview.review.schema import LATEST_VERSION
 from fapreview.review.store import Store
 
 DATA = Path(__file__).resolve().parent / "data" / "schema3"
@@ -86,8 +87,23 @@ def test_exports_are_the_same_bytes(old_db: Path | str, tmp_path: Path, kind: st
     out = tmp_path / "out"
     line = _run(old_db, "export", "-o", str(out), *(["--animated"] if kind == "animated" else []))
     assert line.replace(str(out), "OUT") == EXPECTED["export"][kind]["stdout"]
-    files = {p.name: _sha(p.read_text()) for p in sorted(out.iterdir())}
+    files = {p.name: _sha(_recorded_schema(p)) for p in sorted(out.iterdir())}
     assert files == EXPECTED["export"][kind]["files sha256"]
+
+
+#: The schema version in the recorded ``profiles.json`` hashes (make_fixture.py's docstring).
+RECORDED_SCHEMA = 6
+
+
+def _recorded_schema(path: Path) -> str:
+    """The file's text, with the schema version ``profiles.json`` records put back to the one the
+    recorded hashes were made with, once checked to be the latest: a new migration changes that
+    line alone, and must not change the recorded hashes."""
+    text = path.read_text()
+    if path.name != "profiles.json":
+        return text
+    assert json.loads(text)["export"]["schema"] == LATEST_VERSION
+    return text.replace(f'"schema": {LATEST_VERSION}', f'"schema": {RECORDED_SCHEMA}', 1)
 
 
 def test_old_verdicts_stay_on_the_same_samples(old_db: Path | str) -> None:

@@ -19,7 +19,8 @@ then, paired by content; only the header's name token differs). With both change
 those of ``"schema": 5`` and of ``summary.csv`` with ``revision_of`` (empty) before ``comments``
 (checked: putting back 4 and dropping that column gives the hashes of the file names' change).
 Since schema 6 (studies) the ``profiles.json`` hashes are those of ``"schema": 6`` (checked:
-putting back 5 gives the hashes before).
+putting back 5 gives the hashes before); later schemas leave them so: the test checks that an
+export records the latest schema and hashes it with 6 put back (``RECORDED_SCHEMA``).
 Since targets are written in people's numbering (``12/1`` is candidate 12's first sample, as in the
 app and ``summary.csv``), the listings' sample targets are the recorded ones plus 1: in ``history``,
 ``show`` and ``show policy``, the target column of each verdict line and each ``sample N/M:``
