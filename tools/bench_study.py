@@ -127,12 +127,13 @@ def bench_report(folder: Path, reviewers: int) -> float:
     with Store.open(folder / "report.sqlite3") as store:
         sid = _study(store, 30, 2)
         _bulk_answers(store, sid, reviewers)
-        study, log, sessions = store.studies.answers(sid)
+        data = store.studies.report_data(sid, store.studies.get(sid).created_by)
+    study, log = data.study, data.log
     start = time.perf_counter()
-    files = build_report(study, log, sessions)
+    files = build_report(data)
     full = time.perf_counter() - start
     start = time.perf_counter()
-    build_report(study, log, sessions, figures=False)
+    build_report(data, figures=False)
     bare = time.perf_counter() - start
     print(f"study report, {reviewers} reviewers x {len(study.trials)} faces ({len(log)} answers, "
           f"{len(files)} files)  {full:6.2f} s; without the figures {bare:6.2f} s")

@@ -3,7 +3,9 @@
 
 ``create`` (the lead), ``list``, ``status``, ``next`` and ``answer`` (a panel member without a
 display: ``next`` renders the face on demand into a cache folder and prints ``ITEM PATH``, never
-the word during the blind phase), ``report`` (the files of a paper's supplement).
+the word during the blind phase), ``report`` (the files of a paper's supplement, interim and the
+lead's until ``close``), ``close`` (the lead); ``export-web`` and ``import`` (the study for online
+raters) are :mod:`.study_web_cmds`'.
 """
 
 from __future__ import annotations
@@ -16,9 +18,13 @@ import secrets
 import sys
 from pathlib import Path
 
-from ..review.study.protocol import MAX_SEED, control_specs
+from ..core.errors import FapreviewError
+from ..review.study.protocol import (DISTRACTORS, MAX_SEED, check_distractors, control_specs,
+                                     default_distractors)
 from ..review.study.records import Progress, Study, Trial
 from ..review.study.report import build_report, write_report
+from ..review.study.roles import own_items_line
+from . import study_web_cmds
 from .db_cmds import open_store, reviewer
 from .common import add_source_options, sources_from_args
 
@@ -47,8 +53,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--clip", action="store_true", help="show the animated clip, not a still")
     p.add_argument("--seed", type=int, help="the seed of the numbering and of every reviewer's "
                                             "order (default: a new one, recorded)")
+    p.add_argument("--distractors", metavar="N|WORD,...",
+                   help=f"words offered besides the items' so that none is found by elimination: "
+                        f"a number of the lexicon's words nearest the items' (default "
+                        f"{DISTRACTORS}, fewer if the ten keys leave no room), or the words; 0: none")
+    p.add_argument("--own-items", choices=("warn", "refuse"), default="warn",
+                   help="when an item's creator or approver is on (or joins) the panel: warn "
+                        "(default) or refuse")
     add_source_options(p)
     p.set_defaults(func=cmd_create)
+
+    p = ssub.add_parser("close", parents=[common],
+                        help="close a study (its lead): every answer final, the report final")
+    p.add_argument("id", type=int, metavar="ID")
+    p.set_defaults(func=cmd_close)
 
     p = ssub.add_parser("list", parents=[common], help="every study")
     p.set_defaults(func=cmd_list)
@@ -76,10 +94,40 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--correct", action="store_true", help="correct your earlier answer")
     p.set_defaults(func=cmd_answer)
 
-    p = ssub.add_parser("report", parents=[common], help="CSV, JSON, HTML and plots of a study")
+    p = ssub.add_parser("report", parents=[common], help="CSV, JSON, HTML and plots of a study "
+                                                         "(interim and the lead's until closed)")
     p.add_argument("id", type=int, metavar="ID")
     p.add_argument("-o", "--out", required=True, metavar="DIR", help="a new or empty folder")
+    p.add_argument("--no-thumbnails", action="store_true",
+                   help="leave out the faces' thumbnails (nothing is rendered)")
+    p.add_argument("--mesh", metavar="DIR", help="another head directory")
     p.set_defaults(func=cmd_report)
+    study_web_cmds.register(ssub, common)
+
+
+def _distractors(args: argparse.Namespace, store: object, words: set[str]) -> tuple[str, ...]:
+    """--distractors as words: given, or the lexicon's nearest (a number, default 2)."""
+    lexicon, _ = sources_from_args(args)
+    given = (args.distractors or "").strip()
+    if given and not given.isdigit():
+        return check_distractors([w for w in given.split(",") if w.strip()], lexicon)
+    wanted = DISTRACTORS if not given else int(given)
+    return default_distractors(lexicon, words, args.controls, wanted)
+
+
+def _item_words(store: object, items: list[str]) -> set[str]:
+    """The words the items were made for (a refusal of a bad item comes from the study itself)."""
+    from ..review.records import Target
+
+    words = set()
+    for item in items:
+        try:
+            detail = store.candidate(Target.parse(item).candidate_id)  # type: ignore[attr-defined]
+        except (FapreviewError, ValueError):
+            continue
+        if detail.request.request.term:
+            words.add(detail.request.request.term)
+    return words
 
 
 def cmd_create(args: argparse.Namespace) -> int:
@@ -90,14 +138,29 @@ def cmd_create(args: argparse.Namespace) -> int:
         _, library = sources_from_args(args)
         controls, digest = control_specs(library), library.digest
     with open_store(args) as store:
+        extra = _distractors(args, store, _item_words(store, args.items))
         sid = store.studies.create(args.name, reviewer(args), args.items, controls=controls,
                                    panel=panel, mode="clip" if args.clip else "still", seed=seed,
-                                   library_digest=digest)
+                                   library_digest=digest, distractors=extra,
+                                   own_items=args.own_items)
         study = store.studies.get(sid)
+        own = store.studies.own_items(sid)
     print(sid)
     print(f"study {sid} {study.name!r}: {len(study.items)} items, {len(study.controls)} controls, "
           f"panel {', '.join(study.panel) or 'open'}, {study.settings.mode}, seed {seed}; choices: "
           f"{', '.join(study.choices)}", file=sys.stderr)
+    if own:
+        print(f"fapreview: warning: {own_items_line(sid, own)}", file=sys.stderr)
+    return 0
+
+
+def cmd_close(args: argparse.Namespace) -> int:
+    with open_store(args) as store:
+        study = store.studies.close(args.id, reviewer(args))
+        _, log, _ = store.studies.answers(args.id)
+    assert study.closed is not None
+    print(f"closed study {study.id} {study.name!r} ({len(log)} answers): every answer is final, "
+          f"and its report is final")
     return 0
 
 
@@ -174,6 +237,10 @@ def render_trial(study: Study, trial: Trial, folder: Path, mesh: str | None = No
 def cmd_next(args: argparse.Namespace) -> int:
     with open_store(args) as store:
         progress = store.studies.start(args.id, reviewer(args))
+        if progress.session is not None and not progress.current and not progress.study.panel:
+            own = store.studies.own_items(args.id, [progress.reviewer])  # joining an open panel
+            if own:
+                print(f"fapreview: warning: {own_items_line(args.id, own)}", file=sys.stderr)
     if progress.next is None:
         return 0  # this reviewer is done: nothing to print
     phase, trial = progress.next
@@ -199,17 +266,36 @@ def cmd_answer(args: argparse.Namespace) -> int:
     return 0
 
 
+def render_stills(trials: list[Trial], size: int, mesh: str | None = None) -> dict[int, bytes]:
+    """Trial number -> a PNG of its face (the still), every face rendered by one renderer."""
+    from ..face.render import RenderRequest, RenderService
+
+    with RenderService(mesh) as service:
+        return {t.number: service.render(RenderRequest(values=tuple(t.values.items()), size=size,
+                                                       mesh_dir=mesh)).png(6) for t in trials}
+
+
+#: The size of a face's thumbnail in report.html.
+THUMBNAIL = 128
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     with open_store(args, readonly=True) as store:
-        study, log, sessions = store.studies.answers(args.id)
-    files = build_report(study, log, sessions)
+        data = store.studies.report_data(args.id, reviewer(args))
+    if not data.log and not data.runs:  # refused before anything is rendered
+        build_report(data, figures=False)
+    faces = {} if args.no_thumbnails else render_stills(list(data.study.trials), THUMBNAIL, args.mesh)
+    files = build_report(data, thumbnails=faces)
     out = write_report(files, args.out)
     summary = json.loads(files["summary.json"])
-    kappa, alpha = summary["fleiss_kappa"], summary["krippendorff_alpha_nominal"]
 
     def shown(x: float | None) -> str:
         return "n/a" if x is None else f"{x:.3f}"
 
-    print(f"wrote {len(files)} files to {out}: {len(log)} answers, Fleiss' kappa {shown(kappa)}, "
-          f"Krippendorff's alpha (nominal) {shown(alpha)}")
+    groups = []
+    for name, part in summary["groups"].items():
+        groups.append(f"{name}: {part['answers']} answers, Fleiss' kappa "
+                      f"{shown(part['fleiss_kappa'])}, Krippendorff's alpha (nominal) "
+                      f"{shown(part['krippendorff_alpha_nominal'])}")
+    print(f"wrote {len(files)} files to {out} ({summary['report']} report): " + "; ".join(groups))
     return 0

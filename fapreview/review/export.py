@@ -329,6 +329,8 @@ def write_folder(out: Path, files: Mapping[str, bytes]) -> None:
     try:
         os.mkdir(tmp)
         for name in sorted(files):
+            if "/" in name:  # a bundle's folders (stimuli/, jspsych/)
+                (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             write_file(tmp / name, files[name])
         fsync_dir(tmp)
         if out.exists():

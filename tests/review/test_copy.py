@@ -52,7 +52,8 @@ def test_a_file_to_a_server_and_back_reads_and_exports_the_same(pg: Panel, tmp_p
         assert there.counts == {"reviewers": 4, "requests": 2, "candidates": 8, "samples": 12,
                                 "verdicts": 10, "renders": 1, "revisions": 0,
                                 "profile_revisions": 0, "studies": 0, "study_trials": 0,
-                                "study_panel": 0, "study_sessions": 0, "study_answers": 0}
+                                "study_panel": 0, "study_sessions": 0, "study_answers": 0,
+                                "online_runs": 0, "online_answers": 0, "study_closures": 0}
         digest, history = review_digest(s), s.history()
         export(s, tmp_path / "from_file")
     with Store.open(url) as server:

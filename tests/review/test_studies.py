@@ -21,7 +21,7 @@ from fapreview.review.policy import parse_policy
 from fapreview.review.records import Target
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import StudyError, control_specs, draw_session, numbering
-from fapreview.review.study.records import NONE_OF_THESE
+from fapreview.review.study.records import NEUTRAL, NONE_OF_THESE
 
 
 @pytest.fixture
@@ -36,7 +36,7 @@ def test_the_first_study_is_1_and_holds_items_controls_panel_and_protocol(store:
     assert study == 1
     s = store.studies.get(1)
     assert (s.name, s.created_by, s.seed, s.panel) == ("pilot", "lena", 11, ("anna", "bob"))
-    assert s.choices == tuple(sorted({*ARCHETYPES, "depressed", "suspicious"})) + (NONE_OF_THESE,)
+    assert s.choices == tuple(sorted({*ARCHETYPES, "depressed", "suspicious"})) + (NEUTRAL, NONE_OF_THESE)
     assert [str(t.target) for t in sorted(s.items, key=lambda t: str(t.target))] == ["1/1", "1/2", "2/1", "2/2"]
     assert [t.intended for t in sorted(s.items, key=lambda t: str(t.target))] == ["depressed"] * 2 + ["suspicious"] * 2
     detail = store.candidate(1)
@@ -45,7 +45,7 @@ def test_the_first_study_is_1_and_holds_items_controls_panel_and_protocol(store:
     joy0 = next(t for t in s.controls if t.source["profile"] == "joy-0")
     assert joy0.intended == "joy" and joy0.values == {f: centre_value(r) for f, r in library["joy"][0].faps.items()}
     neutral = next(t for t in s.controls if t.source["profile"] == "neutral")
-    assert neutral.values == {} and neutral.intended == NONE_OF_THESE
+    assert neutral.values == {} and neutral.intended == NEUTRAL
     assert len(s.controls) == 13 and sorted(t.number for t in s.trials) == list(range(1, 18))
     # trial i (items first, then controls, as given) got number numbering[i]: shuffled by the seed
     order = numbering(17, 11)
@@ -185,7 +185,7 @@ def test_a_point_request_or_too_many_words_is_refused(store: Store) -> None:
         store.studies.create("s", "lena", ["1"])
     for word in ("w1", "w2", "w3", "w4"):
         store.add_result(make_result(word, candidates=1, samples=1), "lena")  # candidates 2-5
-    with pytest.raises(StudyError, match="at most 10 choices .* would make 11"):
+    with pytest.raises(StudyError, match="at most 10 choices .* would make 12"):
         store.studies.create("s", "lena", ["2", "3", "4", "5"], controls=control_specs(load_library()))
     assert store.studies.list() == []
 

@@ -56,13 +56,15 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     db = str(target)
     sid = _panel_study(db, capsys)
     assert sid == 1
-    code, out, err = run(capsys, "study", "report", "1", "-o", str(tmp_path / "rep"), "--db", db)
+    code, out, err = run(capsys, "study", "report", "1", "-o", str(tmp_path / "rep"), "--db", db,
+                         "--reviewer", "lena")
     assert code == 0, err
     assert "40 answers, Fleiss' kappa 0.231, Krippendorff's alpha (nominal) 0.269" in out
     rep = tmp_path / "rep"
     assert sorted(p.name for p in rep.iterdir()) == [
         "agreement.png", "answers.csv", "confusion.png", "items.csv", "recognition.png",
-        "report.html", "reviewers.csv", "summary.json", "times.png"]
+        "report.html", "reviewers.csv", "summary.json", "thumb-001.png", "thumb-002.png",
+        "thumb-003.png", "thumb-004.png", "times.png"]
     summary = json.loads((rep / "summary.json").read_text())
     assert summary["fleiss_kappa"] == pytest.approx(KAPPA, abs=1e-6)
     assert summary["krippendorff_alpha_nominal"] == pytest.approx(ALPHA, abs=1e-6)
@@ -71,8 +73,10 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     rates = {i["shows"]: i["recognition_rate"] for i in summary["items"]}
     assert rates == pytest.approx(RATES)
     assert summary["confusion"]["items"] == {
-        "rows": ["depressed", "suspicious"], "columns": ["depressed", "suspicious", "none of these"],
-        "counts": [[7, 2, 1], [2, 7, 1]]}
+        "rows": ["depressed", "suspicious"],
+        # the CLI's default distractors (the lexicon's two words nearest the items')
+        "columns": ["depressed", "disgusted", "suspicious", "worried", "neutral", "none of these"],
+        "counts": [[7, 0, 2, 0, 0, 1], [2, 0, 7, 0, 0, 1]]}
     answers = _csv(rep / "answers.csv")
     assert len(answers) == 20 and {a["reviewer"] for a in answers} == set(PANEL)
     eve = next(a for a in answers if a["reviewer"] == "eve" and a["shows"] == "1/1")
@@ -96,7 +100,7 @@ def test_the_report_is_the_same_bytes_from_either_engine(pg: Panel, tmp_path: Pa
     try:
         for db, out in ((str(tmp_path / "lab.sqlite3"), tmp_path / "file"), (url, tmp_path / "server")):
             _panel_study(db, capsys)
-            assert run(capsys, "study", "report", "1", "-o", str(out), "--db", db)[0] == 0
+            assert run(capsys, "study", "report", "1", "-o", str(out), "--db", db, "--reviewer", "lena")[0] == 0
     finally:
         pg.server.drop_database(name)
     assert snapshot(tmp_path / "file") == snapshot(tmp_path / "server")

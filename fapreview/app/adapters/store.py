@@ -192,9 +192,10 @@ class StoreAdapter:
                              f"wrote {len(report.files)} file(s) to {report.out_dir}: "
                              f"{report.profiles} profile(s), {len(report.fap_files)} .fap file(s)")
 
-    def studies(self) -> StudyAdapter:
-        """The recognition studies of this database (the study mode, the Results tab)."""
-        return StudyAdapter(self.store)
+    def studies(self, reader: str | None = None) -> StudyAdapter:
+        """The recognition studies of this database (the study mode, the Results tab, whose
+        results ``reader`` asks for)."""
+        return StudyAdapter(self.store, reader)
 
     def close(self) -> None:
         self.store.close()

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from ...review import Store
 from ...review.study.plots import FIGURES, render_all
+from ...review.study.protocol import StudyError
 from ...review.study.records import Progress, Study
 from ...review.study.results import compute
 from ..model.study_ports import (Coefficient, ItemRate, StudyInfo, StudyListItem, StudyResults,
@@ -34,10 +35,12 @@ def _state(p: Progress) -> StudyState:
 
 
 class StudyAdapter:
-    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store."""
+    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store; ``reader`` is who
+    asks for results (an open study's are interim and its lead's only)."""
 
-    def __init__(self, store: Store) -> None:
+    def __init__(self, store: Store, reader: str | None = None) -> None:
         self.store = store
+        self.reader = reader
 
     def studies(self) -> list[StudyListItem]:
         return [StudyListItem(r.id, r.name, r.mode, r.items, r.controls, r.answers)
@@ -56,8 +59,15 @@ class StudyAdapter:
         return _state(self.store.studies.progress(study_id, reviewer))
 
     def results(self, study_id: int) -> StudyResults:
-        study, log, sessions = self.store.studies.answers(study_id)
-        r = compute(study, log, sessions)
+        if self.reader is None:
+            raise StudyError("a study's results need a reviewer (File > Reviewer...)")
+        data = self.store.studies.report_data(study_id, self.reader)
+        study, log = data.study, data.log
+        if not log:
+            raise StudyError(f"study {study_id} has no answers of the lab panel yet"
+                             + (" (its online raters' are in `fapreview study report`)"
+                                if data.runs else "; there is nothing to report"))
+        r = compute(study, log, dict(data.sessions))
         coefficients = tuple(
             Coefficient(c.name, *((c.estimate.value, c.estimate.low, c.estimate.high)
                                   if c.estimate else (None, None, None)), c.why_not)
@@ -67,6 +77,7 @@ class StudyAdapter:
                                t.trial.intended, t.answers, t.rate,
                                *(t.ci95 if t.ci95 else (None, None)))
                       for t in sorted(r.items + r.controls, key=lambda t: t.trial.number))
-        pngs = render_all(r)
+        interim = study.closed is None
+        pngs = render_all(r, " (INTERIM)" if interim else "")
         return StudyResults(_info(study), len(log), coefficients, rates,
-                            tuple((title, pngs[name]) for name, title in FIGURES))
+                            tuple((title, pngs[name]) for name, title in FIGURES), interim)

@@ -296,8 +296,9 @@ class StorePort(PngCache, Protocol):
     def export(self, out_dir: Path, policy: str, animated: bool,
                player: str = "generic") -> ExportSummary: ...
 
-    def studies(self) -> StudyPort:
-        """The recognition studies of this database (the study mode and the Results tab)."""
+    def studies(self, reader: str | None = None) -> StudyPort:
+        """The recognition studies of this database (the study mode and the Results tab, whose
+        results ``reader`` asks for: an open study's are interim and its lead's only)."""
 
     def close(self) -> None: ...
 

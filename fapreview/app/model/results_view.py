@@ -20,7 +20,9 @@ def summary_lines(results: StudyResults) -> list[str]:
     """The coefficients, then one line per face (items first, then controls)."""
     info = results.info
     lines = [f"{info.name} (study {info.id}): {results.answers} answers, {info.items} items, "
-             f"{info.trials - info.items} controls, shown as a {info.mode}"]
+             f"{info.trials - info.items} controls, shown as a {info.mode}"
+             + ("; INTERIM: the study is open, these figures may still change" if results.interim
+                else "; final: the study is closed")]
     for c in results.coefficients:
         interval = "" if c.low is None or c.high is None else f" [{c.low:.3f}, {c.high:.3f}]"
         lines.append(f"  {c.name.replace('_', ' ')}: {_number(c.value)}{interval}"

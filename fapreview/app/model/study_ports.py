@@ -95,6 +95,8 @@ class StudyResults:
     coefficients: tuple[Coefficient, ...]
     rates: tuple[ItemRate, ...]
     figures: tuple[tuple[str, bytes], ...]
+    #: the study is open: the figures may still change (and only its lead sees them)
+    interim: bool = False
 
 
 class StudyPort(Protocol):

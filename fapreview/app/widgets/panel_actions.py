@@ -37,7 +37,7 @@ class PanelActions:
     def studies(self) -> StudyPort | None:
         """The open database's studies (None without one)."""
         store = self.window.controller.store
-        return None if store is None else store.studies()
+        return None if store is None else store.studies(self.window.controller.reviewer)
 
     def toggle_lead_view(self, on: Any = None) -> None:
         """View > Lead view: every status and verdict, or (off) only of what this reviewer has

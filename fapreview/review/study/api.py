@@ -11,8 +11,10 @@ the app. Every method is one transaction, as the store's are.
 
 from __future__ import annotations
 
+import os
 import uuid as uuids
 from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
 
 from ...core.animation import Timing
 from ...core.datafile import dumps
@@ -24,12 +26,15 @@ from ..policy import parse_policy
 from ..queries import details
 from ..records import Target
 from ..verdicts import check_name, check_uuid, no_sample, reviewer_id
-from . import rows
-from .protocol import (StudyError, TrialSpec, check_label, check_rating, check_seconds,
-                       check_seed, check_study_name, choice_list, current_answers, draw_session,
-                       next_step, numbering, phase_of)
-from .records import (Answer, Figures, Mode, Phase, Progress, Session, Settings, Study, StudyRow,
-                      Trial)
+from . import roles, rows
+from .online import ImportProblems, already_there, store_runs
+from .web.data import DataError, ParsedRun, parse_runs
+from .web.draw import study_digest
+from .protocol import (StudyError, TrialSpec, check_distractors, check_label, check_rating,
+                       check_seconds, check_seed, check_study_name, choice_list, current_answers,
+                       draw_session, next_step, numbering, phase_of)
+from .records import (Answer, Figures, Group, Mode, OnlineRun, OwnItem, OwnItems, Phase,
+                      Progress, ReportData, Session, Settings, Study, StudyRow, Trial)
 
 
 class Studies:
@@ -44,13 +49,18 @@ class Studies:
     def create(self, name: str, lead: str, items: Iterable[Target | str | int], *,
                controls: Sequence[TrialSpec] = (), panel: Iterable[str] = (),
                mode: Mode = "still", seed: int = 0, timing: Timing | None = None,
-               library_digest: str | None = None) -> int:
+               library_digest: str | None = None, distractors: Sequence[str] = (),
+               own_items: OwnItems = "warn") -> int:
         """Store a study and return its id (the first of a database is 1). ``items`` are targets:
         ``12`` takes every sample of candidate 12 (its range centres when it has none), ``12/1``
         its first sample (as ``(12, 0)`` does); each must be pending or approved and come from a
         word. ``controls``: the catch trials
-        (:func:`~fapreview.review.study.protocol.control_specs`). Refused whole, with one line
-        that says why, when anything is wrong."""
+        (:func:`~fapreview.review.study.protocol.control_specs`). ``distractors``: words offered
+        besides the items' (:func:`~fapreview.review.study.protocol.default_distractors`).
+        ``own_items="refuse"`` refuses a panel member who made or approved an item (now, and
+        when they join an open panel); "warn" leaves the warning to the caller
+        (:meth:`own_items`). Refused whole, with one line that says why, when anything is
+        wrong."""
         title = check_study_name(name)
         who = self._name(lead)
         members = sorted({self._name(n) for n in panel})
@@ -60,12 +70,16 @@ class Studies:
         targets = [Target.parse(t) for t in items]
         if not targets:
             raise StudyError("a study needs at least one item: --items ID[/S] ...")
+        if own_items not in ("warn", "refuse"):
+            raise StudyError(f"own items are 'warn' or 'refuse', not {own_items!r}")
+        extra = check_distractors(distractors)
 
         def write(tx: Tx) -> int:
             specs = _item_specs(tx, targets) + list(controls)
-            settings = Settings(mode, choice_list({s.intended for s in specs if s.kind == "item"},
-                                                  bool(controls)),
-                                bool(controls), timing or Timing(), library_digest)
+            words = {s.intended for s in specs if s.kind == "item"}
+            settings = Settings(mode, choice_list(words, bool(controls), extra),
+                                bool(controls), timing or Timing(), library_digest,
+                                tuple(sorted(set(extra) - words)), own_items)
             sid = tx.insert("INSERT INTO studies (name, created, created_by, seed, settings)"
                             " VALUES (?, ?, ?, ?, ?)",
                             (title, utc_now(), reviewer_id(tx, who), seed, dumps(settings.as_dict(), None)))
@@ -78,9 +92,71 @@ class Studies:
                  for s, number in zip(specs, numbering(len(specs), seed))])
             tx.executemany("INSERT INTO study_panel (study_id, name) VALUES (?, ?)",
                            [(sid, m) for m in members])
+            if own_items == "refuse":
+                found = roles.own_items(tx, rows.study(tx, sid))
+                if found:
+                    raise StudyError(roles.own_items_line(sid, found) + " (--own-items refuse)")
             return sid
 
         return self._db.write(write, doing="storing a study in")
+
+    def close(self, study_id: int, lead: str) -> Study:
+        """Close the study (its lead only): from then on every answer is final (the store refuses
+        new ones, informed corrections too) and its report is final. The study as closed."""
+        who = self._name(lead)
+
+        def write(tx: Tx) -> Study:
+            found = rows.study(tx, study_id, shown=False)
+            if found.closed is not None:
+                raise StudyError(f"study {study_id} was closed already, on {found.closed.closed} "
+                                 f"by {found.closed.closed_by}")
+            roles.require_lead(tx, found, who, "close it")
+            tx.execute("INSERT INTO study_closures (study_id, closed, closed_by) VALUES (?, ?, ?)",
+                       (study_id, utc_now(), reviewer_id(tx, who)))
+            return rows.study(tx, study_id)
+
+        return self._db.write(write, doing="closing a study in")
+
+    def import_runs(self, study_id: int, lead: str,
+                    files: Sequence[str | os.PathLike[str]]) -> list[OnlineRun]:
+        """Read jsPsych's data ``files`` (JSON or CSV of the study's web bundle) and store their
+        runs as online raters' answers (the lead only): all of them, or, when any file is bad (not
+        whole, another study's, impossible ratings, edited, imported before, given twice), none,
+        with one line per bad file (:class:`~.online.ImportProblems`). A run that failed the
+        attention check is stored and kept apart (``OnlineRun.counted`` is False). The runs
+        stored."""
+        name = self._name(lead)
+        study, others = self._db.read(lambda tx: (rows.study(tx, study_id), _digests(tx)))
+        problems: list[str] = []
+        parsed: list[ParsedRun] = []
+        seen: dict[str, str] = {}
+        for path in map(Path, files):
+            try:
+                found = parse_runs(path, study, {d: i for d, i in others.items() if i != study.id})
+            except OSError as err:
+                problems.append(f"{path}: {err.strerror or err}")
+                continue
+            except DataError as err:
+                problems.append(str(err))
+                continue
+            for run in found:
+                if run.run in seen:
+                    problems.append(f"{run.source}: run {run.run} is in {seen[run.run]} too (the "
+                                    "same data twice); nothing was imported")
+                    continue
+                seen[run.run] = run.source
+                parsed.append(run)
+        problems += self._db.read(lambda tx: already_there(tx, study_id, parsed))
+        if problems:
+            raise ImportProblems(problems)
+        return self._db.write(lambda tx: store_runs(tx, rows.study(tx, study_id), name, parsed),
+                              doing="importing online runs into")
+
+    def own_items(self, study_id: int, names: Iterable[str] | None = None) -> list[OwnItem]:
+        """Who on the panel (or among ``names``) made or approved one of the study's items."""
+        wanted = None if names is None else {self._name(n) for n in names}
+        return self._db.read(lambda tx: roles.own_items(tx, rows.study(tx, study_id, shown=False),
+                                                        wanted))
 
     # -- reading --------------------------------------------------------------------------------
 
@@ -92,9 +168,37 @@ class Studies:
 
     def answers(self, study_id: int) -> tuple[Study, list[Answer], dict[str, Session]]:
         """The study, its whole answer log (oldest first) and every reviewer's session, in one
-        snapshot: what the report reads."""
+        snapshot."""
         def read(tx: Tx) -> tuple[Study, list[Answer], dict[str, Session]]:
             return rows.study(tx, study_id), rows.answers(tx, study_id), rows.sessions(tx, study_id)
+        return self._db.read(read)
+
+    def lead_view(self, study_id: int, lead: str) -> Study:
+        """The study with its intended words, for its lead only (the web bundle seals them)."""
+        name = self._name(lead)
+
+        def read(tx: Tx) -> Study:
+            found = rows.study(tx, study_id)
+            roles.require_lead(tx, found, name, "export it for online raters")
+            return found
+        return self._db.read(read)
+
+    def report_data(self, study_id: int, reader: str) -> ReportData:
+        """Everything the report reads, in one snapshot: the lab panel's log and sessions, and the
+        online runs with their answers. A closed study's report is final and for anyone; an open
+        one's is interim and for its lead only (``reader``), as the panel must not see the
+        others' answers or the intended words while some are still judging."""
+        name = self._name(reader)
+
+        def read(tx: Tx) -> ReportData:
+            found = rows.study(tx, study_id)
+            if found.closed is None and not roles.is_lead(tx, found, name):
+                raise StudyError(f"study {study_id} is open: its interim report is for its lead "
+                                 f"only, and {name} is not; the report is everyone's once the "
+                                 f"lead closes the study (`fapreview study close {study_id}`)")
+            return ReportData(found, rows.answers(tx, study_id), rows.sessions(tx, study_id),
+                              tuple(rows.online_runs(tx, study_id)),
+                              tuple(rows.online_answers(tx, study_id)))
         return self._db.read(read)
 
     def progress(self, study_id: int, reviewer: str) -> Progress:
@@ -111,9 +215,11 @@ class Studies:
             return [_progress(tx, found, n, None) for n in names]
         return self._db.read(read)
 
-    def figures(self, candidate_ids: Sequence[int] | None = None) -> dict[Target, Figures]:
-        """Each tested target's figures from the latest study that tested it."""
-        return self._db.read(lambda tx: rows.figures(tx, candidate_ids))
+    def figures(self, candidate_ids: Sequence[int] | None = None,
+                group: Group = "lab") -> dict[Target, Figures]:
+        """Each tested target's figures from the latest study that tested it, from ``group``'s
+        answers (the lab panel's, or the online raters' that passed the attention check)."""
+        return self._db.read(lambda tx: rows.figures(tx, candidate_ids, group))
 
     # -- a reviewer -----------------------------------------------------------------------------
 
@@ -124,7 +230,7 @@ class Studies:
 
         def write(tx: Tx) -> Progress:
             found = rows.study(tx, study_id)
-            _admit(found, name)
+            _admit(tx, found, name)
             return _progress(tx, found, name, _session(tx, found, name))
 
         return self._db.write(write, doing="starting a study in")
@@ -149,7 +255,7 @@ class Studies:
             if again is not None:
                 return [again]
             found = rows.study(tx, study_id, shown=False)
-            _admit(found, name)
+            _admit(tx, found, name)
             trial = _trial(found, number)
             _session(tx, found, name)  # answering starts the reviewer, as `study next` does
             current = {(n, p): a for (r, n, p), a in
@@ -217,10 +323,25 @@ def _item_specs(tx: Tx, targets: list[Target]) -> list[TrialSpec]:
     return specs
 
 
-def _admit(study: Study, name: str) -> None:
+def _digests(tx: Tx) -> dict[str, int]:
+    """Every study's digest (what its web bundle's data carry) -> its id."""
+    return {study_digest(rows.study(tx, int(sid))): int(sid)
+            for (sid,) in tx.rows("SELECT id FROM studies ORDER BY id")}
+
+
+def _admit(tx: Tx, study: Study, name: str) -> None:
+    """Refuse a reviewer not on the panel, any answer to a closed study, and (when the study says
+    so) a reviewer who made or approved one of its items joining its open panel."""
     if not study.admits(name):
         raise StudyError(f"{name} is not on the panel of study {study.id} "
                          f"({', '.join(study.panel)})")
+    if study.closed is not None:
+        raise StudyError(f"study {study.id} is closed (on {study.closed.closed} by "
+                         f"{study.closed.closed_by}): its answers are final")
+    if study.settings.own_items == "refuse" and not study.panel:
+        found = roles.own_items(tx, study, {name})
+        if found:
+            raise StudyError(roles.own_items_line(study.id, found) + " (the study refuses them)")
 
 
 def _trial(study: Study, number: int) -> Trial:

@@ -11,10 +11,13 @@ names matplotlib's version; it is left out).
 from __future__ import annotations
 
 import io
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
+from .records import Study
+from .report_parts import Part, where
 from .results import Results, TrialResult
 
 DPI = 100
@@ -25,17 +28,25 @@ FIGURES: tuple[tuple[str, str], ...] = (
     ("agreement.png", "Agreement (bootstrap 95 % intervals) and each reviewer against the rest"),
     ("times.png", "Seconds per judgement"),
 )
+#: The figure of a report with online raters: each face's recognition, group beside group.
+GROUP_FIGURE = ("groups.png", "Recognition per face, lab panel and online raters (Wilson 95 %)")
 
 
-def render_all(results: Results) -> dict[str, bytes]:
-    """File name -> PNG bytes of every figure."""
-    makers: dict[str, Callable[[object, Results], None]] = {
+def render_all(results: Results, note: str = "") -> dict[str, bytes]:
+    """File name -> PNG bytes of every figure; ``note`` ends each title (" (INTERIM)")."""
+    makers: dict[str, Callable[[Any, Results], None]] = {
         "recognition.png": _recognition, "confusion.png": _confusion,
         "agreement.png": _agreement, "times.png": _times}
-    return {name: _png(makers[name], results, title) for name, title in FIGURES}
+    return {name: _png(lambda f, n=name: makers[n](f, results), results.study,  # type: ignore[misc]
+                       title + note) for name, title in FIGURES}
 
 
-def _png(draw: Callable[[object, Results], None], results: Results, title: str) -> bytes:
+def render_groups(study: Study, parts: Sequence[Part], note: str = "") -> dict[str, bytes]:
+    """``groups.png``: every face's recognition rate in each group, with its Wilson interval."""
+    return {GROUP_FIGURE[0]: _png(lambda f: _groups(f, study, parts), study, GROUP_FIGURE[1] + note)}
+
+
+def _png(draw: Callable[[Any], None], study: Study, title: str) -> bytes:
     import matplotlib.style
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -43,11 +54,40 @@ def _png(draw: Callable[[object, Results], None], results: Results, title: str) 
     with matplotlib.style.context("default"):
         figure = Figure(figsize=(10, 5.5), dpi=DPI, layout="constrained")
         FigureCanvasAgg(figure)
-        draw(figure, results)
-        figure.suptitle(f"{results.study.name} (study {results.study.id}): {title}", fontsize=11)
+        draw(figure)
+        figure.suptitle(f"{study.name} (study {study.id}): {title}", fontsize=11)
         buf = io.BytesIO()
         figure.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     return buf.getvalue()
+
+
+_GROUP_COLOURS = {"lab": "#4c72b0", "online": "#dd8452"}
+
+
+def _groups(figure: Any, study: Study, parts: Sequence[Part]) -> None:
+    ax = figure.subplots()
+    trials = sorted(study.trials, key=lambda t: (t.kind != "item", t.number))
+    y = np.arange(len(trials))
+    height = 0.8 / max(1, len(parts))
+    for k, part in enumerate(parts):
+        if part.results is None:
+            continue
+        found = {t.trial.number: t for t in part.results.items + part.results.controls}
+        shown = [(i, found[t.number]) for i, t in enumerate(trials)
+                 if t.number in found and found[t.number].rate is not None]
+        if not shown:
+            continue
+        rates = [t.rate for _, t in shown]
+        low = [t.rate - t.ci95[0] for _, t in shown]  # type: ignore[index,operator]
+        high = [t.ci95[1] - t.rate for _, t in shown]  # type: ignore[index,operator]
+        ax.barh([y[i] + (k - (len(parts) - 1) / 2) * height for i, _ in shown], rates, height,
+                xerr=[low, high], color=_GROUP_COLOURS[part.group], ecolor="#222222", capsize=2,
+                label=part.group)
+    ax.set_yticks(y, [f"#{t.number} {where(t)}: {t.intended}" for t in trials], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("share of the group that chose the intended word")
+    ax.legend(fontsize=8, loc="lower right")
 
 
 def _label(t: TrialResult) -> str:

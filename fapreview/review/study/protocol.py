@@ -10,6 +10,7 @@ tests check them without a database.
 from __future__ import annotations
 
 import hashlib
+import math
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -17,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ...core.lexicon import ARCHETYPES
+from ...core.lexicon import ARCHETYPES, Lexicon
 from ...core.library import Library
 from ...core.profile import centre_value
 from ..errors import StoreError
@@ -26,6 +27,8 @@ from .records import NEUTRAL, NONE_OF_THESE, RATINGS, Answer, Phase, Session, St
 
 #: Keys 1-9 and 0 pick a label in the study mode: no more choices than that.
 MAX_CHOICES = 10
+#: How many distractor words a study offers by default (fewer when the ten keys leave no room).
+DISTRACTORS = 2
 MAX_SEED = 2**63 - 1
 _NAME = re.compile(r"^[^\x00-\x1f\x7f]{1,100}$")
 
@@ -61,20 +64,61 @@ def check_seed(seed: object) -> int:
     return seed
 
 
-def choice_list(words: Iterable[str], controls: bool) -> tuple[str, ...]:
-    """The study's words (its items' words, and the six archetypes' when controls are mixed in),
-    sorted, then "none of these": what a reviewer picks from, with keys 1-9 and 0."""
-    chosen = set(words) | (set(ARCHETYPES) if controls else set())
-    choices = tuple(sorted(chosen)) + (NONE_OF_THESE,)
+def choice_list(words: Iterable[str], controls: bool,
+                distractors: Iterable[str] = ()) -> tuple[str, ...]:
+    """The study's words (its items' words, the distractors, and the six archetypes' when
+    controls are mixed in), sorted, then "neutral" and "none of these": what a reviewer picks
+    from, with keys 1-9 and 0. More than ten is refused: the study mode has ten keys, and a web
+    bundle offers the same list."""
+    fixed = (NEUTRAL, NONE_OF_THESE)
+    chosen = (set(words) | set(distractors) | (set(ARCHETYPES) if controls else set())) - set(fixed)
+    choices = tuple(sorted(chosen)) + fixed
     if len(choices) > MAX_CHOICES:
         raise StudyError(f"a study offers at most {MAX_CHOICES} choices (keys 1-9 and 0); these "
-                         f"items and controls would make {len(choices)}: {', '.join(choices)}")
+                         f"items, distractors and controls would make {len(choices)}: "
+                         f"{', '.join(choices)}")
     return choices
+
+
+def default_distractors(lexicon: Lexicon, words: Iterable[str], controls: bool,
+                        wanted: int = DISTRACTORS) -> tuple[str, ...]:
+    """The lexicon's words nearest the items' words on the activation-evaluation wheel (Euclidean
+    distance in the plane, ties by name), other than the items' words and the archetypes: up to
+    ``wanted`` of them, fewer when the ten keys leave no room. Near words are the plausible
+    confusions, so a rater cannot find an intermediate word by elimination."""
+    shown = set(words)
+    room = MAX_CHOICES - len(choice_list(shown, controls))
+    points = [(lexicon[w].activation, lexicon[w].evaluation) for w in sorted(shown) if w in lexicon]
+    if not points or room <= 0:
+        return ()
+
+    def distance(term: str) -> tuple[float, str]:
+        e = lexicon[term]
+        return min(math.hypot(e.activation - a, e.evaluation - v) for a, v in points), term
+
+    others = [t for t in lexicon if t not in shown and t not in ARCHETYPES
+              and t not in (NEUTRAL, NONE_OF_THESE) and not lexicon[t].removed]
+    return tuple(sorted(sorted(others, key=distance)[:min(wanted, room)]))
+
+
+def check_distractors(words: Iterable[str], lexicon: Lexicon | None = None) -> tuple[str, ...]:
+    """Distractors as given (``--distractors anxious,bored``): each a word (of the lexicon, when
+    one is given), none twice."""
+    out: list[str] = []
+    for word in (" ".join(str(w).split()) for w in words):
+        if not word or not _NAME.match(word):
+            raise StudyError(f"a distractor is a word of 1-100 printable characters, not {word!r}")
+        if lexicon is not None and word not in lexicon:
+            raise StudyError(f"the distractor {word!r} is not a word of the lexicon")
+        if word in out:
+            raise StudyError(f"the distractor {word!r} is given twice")
+        out.append(word)
+    return tuple(out)
 
 
 def control_specs(library: Library) -> list[TrialSpec]:
     """The catch trials: every profile of each of the six archetypes at its range centres, and
-    the neutral face, which shows none of the study's words (its right answer: "none of these")."""
+    the neutral face, which shows none of the study's words (its right answer: "neutral")."""
     specs = []
     for archetype in ARCHETYPES:
         for profile in library.profiles_of(archetype):
@@ -83,7 +127,7 @@ def control_specs(library: Library) -> list[TrialSpec]:
                 "kind": "control", "profile": profile.name, "archetype": archetype,
                 "values": "range centres", "library_digest": library.digest,
                 "provenance": dict(profile.provenance)}))
-    specs.append(TrialSpec("control", NONE_OF_THESE, {}, {
+    specs.append(TrialSpec("control", NEUTRAL, {}, {
         "kind": "control", "profile": NEUTRAL, "values": "none: the neutral face"}))
     return specs
 

@@ -18,10 +18,16 @@ Phase = Literal["blind", "informed"]
 PHASES: tuple[Phase, ...] = ("blind", "informed")
 Kind = Literal["item", "control"]
 Mode = Literal["still", "clip"]
+OwnItems = Literal["warn", "refuse"]
 #: The last choice of every study: what a face that shows none of the words gets.
 NONE_OF_THESE = "none of these"
-#: What the neutral control is meant to be recognised as.
+#: The neutral control's name, and the choice before "none of these" that is its right answer
+#: (studies made before the choice existed keep "none of these" as that answer).
 NEUTRAL = "neutral"
+#: Who answered: the lab panel (reviewers, in the app or the CLI) or online raters (pseudonymous
+#: participants of the study's web bundle, imported by the lead).
+Group = Literal["lab", "online"]
+GROUPS: tuple[Group, ...] = ("lab", "online")
 #: Ratings and their ranges: intensity and confidence in the blind phase, similarity in the
 #: informed one (the paper's 1-7).
 RATINGS: Mapping[str, tuple[int, int]] = {"intensity": (1, 5), "confidence": (1, 5),
@@ -39,12 +45,21 @@ class Settings:
     controls: bool = False
     timing: Timing = field(default_factory=Timing)
     library_digest: str | None = None
+    #: words of the lexicon offered besides the items' (so that no choice is found by
+    #: elimination); empty in studies made before distractors existed
+    distractors: tuple[str, ...] = ()
+    #: "warn" or "refuse" when an item's creator or approver is (or joins) the panel
+    own_items: OwnItems = "warn"
 
     def as_dict(self) -> dict[str, Any]:
         t = self.timing
-        return {"mode": self.mode, "choices": list(self.choices), "controls": self.controls,
-                "timing": {"fps": t.fps, "onset": t.onset, "apex": t.apex, "offset": t.offset},
-                "library_digest": self.library_digest}
+        out: dict[str, Any] = {
+            "mode": self.mode, "choices": list(self.choices), "controls": self.controls,
+            "timing": {"fps": t.fps, "onset": t.onset, "apex": t.apex, "offset": t.offset},
+            "library_digest": self.library_digest}
+        if self.distractors or self.own_items != "warn":  # older studies' settings stay as they were
+            out.update(distractors=list(self.distractors), own_items=self.own_items)
+        return out
 
     @classmethod
     def from_dict(cls, raw: Mapping[str, Any]) -> Settings:
@@ -52,7 +67,8 @@ class Settings:
         return cls(raw.get("mode", "still"), tuple(raw.get("choices", ())),
                    bool(raw.get("controls")), Timing(int(t.get("fps", 25)), float(t.get("onset", 0.5)),
                                                      float(t.get("apex", 1.0)), float(t.get("offset", 0.5))),
-                   raw.get("library_digest"))
+                   raw.get("library_digest"), tuple(raw.get("distractors", ())),
+                   "refuse" if raw.get("own_items") == "refuse" else "warn")
 
 
 @dataclass(frozen=True)
@@ -89,6 +105,8 @@ class Study:
     panel: tuple[str, ...]
     settings: Settings
     trials: tuple[Trial, ...]
+    #: when and by whom the study was closed (None: open, its report interim)
+    closed: Closure | None = None
 
     @property
     def items(self) -> tuple[Trial, ...]:
@@ -110,6 +128,14 @@ class Study:
 
     def admits(self, reviewer: str) -> bool:
         return not self.panel or reviewer in self.panel
+
+
+@dataclass(frozen=True)
+class Closure:
+    """A study's closing: from then on its answers are final and its report is final."""
+
+    closed: str
+    closed_by: str
 
 
 @dataclass(frozen=True)
@@ -198,6 +224,7 @@ class Figures:
     blind_answers: int
     similarity: float | None
     informed_answers: int
+    group: Group = "lab"
 
     def as_dict(self) -> dict[str, Any]:
         return {"study_id": self.study_id, "study": self.study, "item": self.number,
@@ -205,3 +232,54 @@ class Figures:
                 "recognition_rate": None if self.recognised is None else round(self.recognised, 6),
                 "blind_answers": self.blind_answers, "similarity_median": self.similarity,
                 "informed_answers": self.informed_answers}
+
+
+@dataclass(frozen=True)
+class OnlineRun:
+    """One imported run of the study's web bundle: a pseudonymous participant (an id the page drew,
+    never a name), the run's id, the participant's seed and orders, whether the attention check
+    was passed (a failed run is kept apart: never counted), and where it came from."""
+
+    id: int
+    participant: str
+    run: str
+    bundle: str
+    seed: int
+    blind: tuple[int, ...]
+    informed: tuple[int, ...]
+    attention: Literal["passed", "failed"]
+    source: str
+    imported: str
+    imported_by: str
+
+    @property
+    def counted(self) -> bool:
+        return self.attention == "passed"
+
+
+@dataclass(frozen=True)
+class OwnItem:
+    """A panel member who made or approved one of the study's items (so does not judge it blind)."""
+
+    name: str
+    item: str
+    how: str  # "created" or "approved"
+
+
+@dataclass(frozen=True)
+class ReportData:
+    """What a study's report reads, in one snapshot: the study, the lab panel's answer log and
+    sessions, and the imported online runs with their answers (whose reviewer is the run's
+    participant; the failed runs' too, kept apart by the report)."""
+
+    study: Study
+    log: tuple[Answer, ...] | list[Answer]
+    sessions: Mapping[str, Session]
+    runs: tuple[OnlineRun, ...] = ()
+    online: tuple[Answer, ...] = ()
+
+    def online_log(self, counted: bool = True) -> list[Answer]:
+        """The online answers of the runs that passed the attention check (``counted``), or of
+        those that failed it."""
+        keep = {r.participant for r in self.runs if r.counted == counted}
+        return [a for a in self.online if a.reviewer in keep]

@@ -17,7 +17,8 @@ from ...core.jsonio import values_from_dict
 from ..engine.base import Tx
 from ..records import Target
 from .protocol import StudyError
-from .records import Answer, Figures, Session, Settings, Study, StudyRow, Trial
+from .records import (Answer, Closure, Figures, Group, OnlineRun, Session, Settings, Study,
+                      StudyRow, Trial)
 
 #: The study tables a copy of the review carries (``fapreview db copy``), in the order their rows
 #: may be copied, with their columns.
@@ -28,6 +29,11 @@ COPIED_COLUMNS: dict[str, str] = {
     "study_sessions": "id, study_id, reviewer_id, seed, blind_order, informed_order, created",
     "study_answers": "id, study_id, trial_id, reviewer_id, phase, label, intensity, confidence,"
                      " similarity, seconds, created, supersedes, uuid",
+    "online_runs": "id, study_id, participant, run, bundle, seed, blind_order, informed_order,"
+                   " attention, data_digest, source, imported, imported_by",
+    "online_answers": "id, run_id, trial_id, phase, label, intensity, confidence, similarity, seconds",
+    # last: a closed study takes no answer and no run (the triggers of schema 7)
+    "study_closures": "study_id, closed, closed_by",
 }
 
 
@@ -76,8 +82,11 @@ def study(tx: Tx, study_id: int, shown: bool = True) -> Study:
             " WHERE t.study_id = ? ORDER BY t.number", (sid,)))
     panel = tuple(sorted(r[0] for r in tx.rows("SELECT name FROM study_panel WHERE study_id = ?",
                                                 (sid,))))
+    closed = tx.rows("SELECT c.closed, p.name FROM study_closures c JOIN reviewers p"
+                     " ON p.id = c.closed_by WHERE c.study_id = ?", (sid,))
     return Study(int(sid), name, created, by, int(seed), panel,
-                 Settings.from_dict(json.loads(settings)), trials)
+                 Settings.from_dict(json.loads(settings)), trials,
+                 Closure(closed[0][0], closed[0][1]) if closed else None)
 
 
 def sessions(tx: Tx, study_id: int, reviewer: str | None = None) -> dict[str, Session]:
@@ -125,24 +134,32 @@ def listing(tx: Tx) -> list[StudyRow]:
     return out
 
 
-_FIGURES_SQL = (
-    "SELECT t.study_id, s.name, t.number, t.candidate_id, sm.idx, t.intended, a.reviewer_id,"
-    " a.phase, a.label, a.similarity"
-    " FROM study_answers a JOIN study_trials t ON t.id = a.trial_id"
-    " JOIN studies s ON s.id = t.study_id LEFT JOIN samples sm ON sm.id = t.sample_id"
-    " WHERE t.kind = 'item'"
-)
+_FIGURES_SQL: dict[Group, str] = {
+    "lab": "SELECT t.study_id, s.name, t.number, t.candidate_id, sm.idx, t.intended, a.reviewer_id,"
+           " a.phase, a.label, a.similarity"
+           " FROM study_answers a JOIN study_trials t ON t.id = a.trial_id"
+           " JOIN studies s ON s.id = t.study_id LEFT JOIN samples sm ON sm.id = t.sample_id"
+           " WHERE t.kind = 'item'",
+    # the runs that passed the attention check; a run answers each trial once
+    "online": "SELECT t.study_id, s.name, t.number, t.candidate_id, sm.idx, t.intended, a.run_id,"
+              " a.phase, a.label, a.similarity"
+              " FROM online_answers a JOIN online_runs r ON r.id = a.run_id"
+              " JOIN study_trials t ON t.id = a.trial_id"
+              " JOIN studies s ON s.id = t.study_id LEFT JOIN samples sm ON sm.id = t.sample_id"
+              " WHERE t.kind = 'item' AND r.attention = 'passed'",
+}
 
 
-def figures(tx: Tx, candidate_ids: Sequence[int] | None = None) -> dict[Target, Figures]:
-    """Stored target -> its figures from the latest study that has a blind answer on it (of the
-    candidates ``candidate_ids``, or all): the share of its blind answers that chose the intended
-    word and the median similarity, over each reviewer's current answers."""
+def figures(tx: Tx, candidate_ids: Sequence[int] | None = None,
+            group: Group = "lab") -> dict[Target, Figures]:
+    """Stored target -> its figures from the latest study that has a blind answer on it from
+    ``group`` (of the candidates ``candidate_ids``, or all): the share of its blind answers that
+    chose the intended word and the median similarity, over each rater's current answers."""
     where, args = tx.in_ids("t.candidate_id", candidate_ids)
     latest: dict[tuple[int, int, int, str], tuple[Any, ...]] = {}
     heads: dict[tuple[int, int], tuple[str, Target, str]] = {}
     for sid, name, number, cid, idx, intended, who, phase, label, similarity in tx.rows(
-            _FIGURES_SQL + where + " ORDER BY a.id", args):
+            _FIGURES_SQL[group] + where + " ORDER BY a.id", args):
         latest[(sid, number, who, phase)] = (label, similarity)
         heads[(sid, number)] = (name, Target(int(cid), idx), intended)
     tallies: dict[tuple[int, int], tuple[list[bool], list[int]]] = {}
@@ -158,5 +175,44 @@ def figures(tx: Tx, candidate_ids: Sequence[int] | None = None) -> dict[Target, 
         if not hits:
             continue  # a study counts for a target once it has a blind answer on it
         out[target] = Figures(sid, name, number, intended, sum(hits) / len(hits), len(hits),
-                              float(statistics.median(ratings)) if ratings else None, len(ratings))
+                              float(statistics.median(ratings)) if ratings else None, len(ratings),
+                              group)
     return out
+
+
+_RUN_SQL = (
+    "SELECT r.id, r.participant, r.run, r.bundle, r.seed, r.blind_order, r.informed_order,"
+    " r.attention, r.source, r.imported, p.name"
+    " FROM online_runs r JOIN reviewers p ON p.id = r.imported_by"
+)
+
+
+def online_runs(tx: Tx, study_id: int) -> list[OnlineRun]:
+    """The study's imported runs, in the order they were imported."""
+    return [_run_of(r) for r in tx.rows(_RUN_SQL + " WHERE r.study_id = ? ORDER BY r.id",
+                                        (study_id,))]
+
+
+def runs_by_id(tx: Tx, runs: Sequence[str]) -> list[OnlineRun]:
+    """Runs already imported (into any study) under one of these run ids."""
+    return [_run_of(r) for value in runs
+            for r in tx.rows(_RUN_SQL + " WHERE r.run = ?", (value,))]
+
+
+def _run_of(r: Sequence[Any]) -> OnlineRun:
+    i, who, run, bundle, seed, blind, informed, attention, source, imported, by = r
+    return OnlineRun(int(i), who, run, bundle, int(seed), tuple(json.loads(blind)),
+                     tuple(json.loads(informed)), attention, source, imported, by)
+
+
+def online_answers(tx: Tx, study_id: int) -> list[Answer]:
+    """Every imported answer of the study as an :class:`Answer` whose reviewer is the run's
+    participant (the runs that failed the attention check too: the caller keeps them apart)."""
+    return [Answer(int(i), study_id, int(number), who, phase, label, intensity, confidence,
+                   similarity, seconds, imported, None, None)
+            for i, number, who, phase, label, intensity, confidence, similarity, seconds, imported
+            in tx.rows("SELECT a.id, t.number, r.participant, a.phase, a.label, a.intensity,"
+                       " a.confidence, a.similarity, a.seconds, r.imported"
+                       " FROM online_answers a JOIN online_runs r ON r.id = a.run_id"
+                       " JOIN study_trials t ON t.id = a.trial_id WHERE r.study_id = ?"
+                       " ORDER BY a.id", (study_id,))]

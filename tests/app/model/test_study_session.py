@@ -26,9 +26,9 @@ def test_keys_answer_in_order_and_each_answer_is_stored_before_the_next_face(sto
     s = _session(store, study, clock)
     order = store.store.studies.progress(study, "kim").session.blind
     assert s.trial.number == order[0] and s.trial.phase == "blind" and s.trial.intended is None
-    assert s.options() == [("1", "depressed"), ("2", "none of these")]
+    assert s.options() == [("1", "depressed"), ("2", "neutral"), ("3", "none of these")]
     assert s.prompt() == "Which emotion does this face show?" and "depressed" not in s.progress()[2]
-    assert not s.press("3") and not s.press("x")  # no third choice; not a number
+    assert not s.press("4") and not s.press("x")  # no fourth choice; not a number
     clock.t += 2.5
     assert s.press("1") and s.step == "intensity" and s.prompt().startswith("How intense is it?")
     assert [k for k, _ in s.options()] == ["1", "2", "3", "4", "5"] and not s.press("6")
@@ -67,7 +67,7 @@ def test_backspace_takes_a_key_back_then_corrects_the_last_answer(store, study, 
     for key in "255":
         s.press(key)
     log = store.store.studies.answers(study)[1]
-    assert [(a.label, a.supersedes) for a in log] == [("depressed", None), ("none of these", log[0].id)]
+    assert [(a.label, a.supersedes) for a in log] == [("depressed", None), ("neutral", log[0].id)]
     assert not s.correcting and s.trial.number != first
     s.back()
     assert s.correcting and s.back() and not s.correcting  # Backspace again: leave it as it was

@@ -47,7 +47,7 @@ def test_the_face_alone_and_number_keys_that_store_each_answer(qtbot, store, stu
     assert not window.findChildren(QTableWidget)  # no FAP table, no trace
     words = [w.text() for w in window.findChildren(QLabel)] + [window.windowTitle()]
     assert not any("depressed" in t for t in words)  # the word is only one of the choices
-    assert [b.text() for b in window.buttons] == ["1   depressed", "2   none of these"]
+    assert [b.text() for b in window.buttons] == ["1   depressed", "2   neutral", "3   none of these"]
     first = s.trial.number
     with qtbot.waitSignal(window.answered):
         for key in (Qt.Key.Key_1, Qt.Key.Key_4, Qt.Key.Key_2):
@@ -56,7 +56,7 @@ def test_the_face_alone_and_number_keys_that_store_each_answer(qtbot, store, stu
     assert (answer.number, answer.label, answer.intensity, answer.confidence) == (first, "depressed", 4, 2)
     assert s.trial.number != first and window.face.wanted == s.still_key()
     qtbot.mouseClick(window.buttons[1], Qt.MouseButton.LeftButton)  # a click is a key too
-    assert s.picked == {"label": "none of these"} and "label: none of these" in window.picked.text()
+    assert s.picked == {"label": "neutral"} and "label: neutral" in window.picked.text()
     qtbot.keyClick(window, Qt.Key.Key_Backspace)
     assert s.picked == {}
     for key in (Qt.Key.Key_2, Qt.Key.Key_1, Qt.Key.Key_1):
@@ -97,7 +97,13 @@ def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_w
     main.show_results()
     results = main.panel.results
     assert main.tabs.currentWidget() is results and results.chooser.count() == 1
+    # open, its report is its lead's (lena's) only: kim reads a sentence, no figure
+    assert "study 1 is open: its interim report is for its lead only" in results.text.text()
+    assert results.images == []
+    store.store.studies.close(study, "lena")
+    main.show_results()
     assert "s (study 1): 6 answers, 2 items" in results.text.text()
+    assert "final: the study is closed" in results.text.text()
     assert "fleiss kappa:" in results.text.text() and "recognised" in results.text.text()
     assert [p.size().toTuple() for p in results._pictures] == [(1000, 550)] * 4  # as drawn...
     width = results.scroll.viewport().width() - 24
