@@ -100,8 +100,12 @@ def _asset(name: str) -> str:
 
 
 def attention_choice(study: Study) -> str:
-    """The choice the attention check asks for, fixed by the study's seed."""
-    return study.choices[study.seed % len(study.choices)]
+    """The choice the attention check asks for, fixed by the study's seed: never an item's word
+    (the check must not prime one), so one of the rest ("neutral" and "none of these" are always
+    there)."""
+    words = {t.intended for t in study.items}
+    others = [c for c in study.choices if c not in words]
+    return others[study.seed % len(others)]
 
 
 def build_bundle(study: Study, stimuli: Mapping[int, Stimulus], node_modules: Path, key: str, *,
