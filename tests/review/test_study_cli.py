@@ -75,8 +75,8 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     assert summary["confusion"]["items"] == {
         "rows": ["depressed", "suspicious"],
         # the CLI's default distractors (the lexicon's two words nearest the items')
-        "columns": ["depressed", "disgusted", "suspicious", "worried", "neutral", "none of these"],
-        "counts": [[7, 0, 2, 0, 0, 1], [2, 0, 7, 0, 0, 1]]}
+        "columns": ["depressed", "disgusted", "guilty", "suspicious", "neutral", "none of these"],
+        "counts": [[7, 0, 0, 2, 0, 1], [2, 0, 0, 7, 0, 1]]}
     answers = _csv(rep / "answers.csv")
     assert len(answers) == 20 and {a["reviewer"] for a in answers} == set(PANEL)
     eve = next(a for a in answers if a["reviewer"] == "eve" and a["shows"] == "1/1")

@@ -83,7 +83,7 @@ def choice_list(words: Iterable[str], controls: bool,
 def default_distractors(lexicon: Lexicon, words: Iterable[str], controls: bool,
                         wanted: int = DISTRACTORS) -> tuple[str, ...]:
     """The lexicon's words nearest the items' words on the activation-evaluation wheel (Euclidean
-    distance in the plane, ties by name), other than the items' words and the archetypes: up to
+    distance in the plane to the nearest item word, ties by name), other than the items' words and the archetypes: up to
     ``wanted`` of them, fewer when the ten keys leave no room. Near words are the plausible
     confusions, so a rater cannot find an intermediate word by elimination."""
     shown = set(words)
@@ -94,7 +94,8 @@ def default_distractors(lexicon: Lexicon, words: Iterable[str], controls: bool,
 
     def distance(term: str) -> tuple[float, str]:
         e = lexicon[term]
-        return min(math.hypot(e.activation - a, e.evaluation - v) for a, v in points), term
+        # rounded: equal distances in decimal (0.728 and 0.728) must tie, whatever the floats say
+        return round(min(math.hypot(e.activation - a, e.evaluation - v) for a, v in points), 9), term
 
     others = [t for t in lexicon if t not in shown and t not in ARCHETYPES
               and t not in (NEUTRAL, NONE_OF_THESE) and not lexicon[t].removed]
