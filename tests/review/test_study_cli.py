@@ -89,6 +89,16 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     assert items["1/1"]["similarity_median"] == "6" and items["2/2"]["most_chosen"] == "depressed"
     html = (rep / "report.html").read_text()
     assert '<img src="confusion.png"' in html and "hand-worked" in html
+    with Store.open(db) as store:  # each face: its thumbnail and its word, as rendered
+        by = numbers(store, 1)
+        values = store.studies.get(1).trial(by["2/1"]).values
+    assert f'<img class="thumb" src="thumb-{by["2/1"]:03d}.png"' in html and "2/1 suspicious" in html
+    from fapreview.face.render import RenderRequest, RenderService
+    with RenderService() as service:
+        wanted = service.render(RenderRequest(values=tuple(values.items()), size=128)).image
+        neutral = service.render(RenderRequest(size=128)).image
+    thumb = np.asarray(Image.open(rep / f"thumb-{by['2/1']:03d}.png").convert("RGB")).astype(int)
+    assert np.abs(thumb - wanted).mean() < 0.5 < np.abs(thumb - neutral).mean()
     image = Image.open(rep / "confusion.png")
     assert image.size == (1000, 550) and "Software" not in image.info
 
