@@ -114,4 +114,4 @@ def test_an_items_creator_or_approver_on_the_panel_is_warned_of_or_refused(
                  "--db", str(target), "--reviewer", "lena"])
     err = capsys.readouterr().err
     assert code == 0 and re.search(r"^fapreview: warning: on the panel of study \d+, cy approved item 1/1:"
-                                   r" they know what those faces are meant to show", err, re.M)
+                                   r" they know what those faces are meant to show", err, re.MULTILINE)

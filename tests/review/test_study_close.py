@@ -54,7 +54,7 @@ def test_closing_makes_every_answer_final(store: Store, study: int) -> None:
             conn.execute("INSERT INTO study_answers (study_id, trial_id, reviewer_id, phase,"
                          " similarity, created, supersedes) SELECT study_id, trial_id, reviewer_id,"
                          " 'informed', 1, created, id FROM study_answers WHERE id = "
-                         f"(SELECT max(id) FROM study_answers WHERE phase = 'informed')")
+                         "(SELECT max(id) FROM study_answers WHERE phase = 'informed')")
         for sql in ("DELETE FROM study_closures", "UPDATE study_closures SET closed = 'x'"):
             with pytest.raises(raw_errors(), match="a closed study stays closed"):
                 conn.execute(sql)
@@ -132,9 +132,10 @@ def test_on_a_server_only_a_lead_closes_and_reads_the_interim_report(panel: dict
             anna.studies.report_data(sid, "anna")
     with psycopg.connect(panel["anna"], autocommit=True) as raw:  # and the server's rights hold it
         for sql in ("INSERT INTO study_closures (study_id, closed, closed_by) VALUES (1, 'x', 1)",
-                    "INSERT INTO online_runs (study_id, participant, run, bundle, seed, blind_order,"
-                    " informed_order, attention, data_digest, source, imported, imported_by)"
-                    " VALUES (1, 'p-000000000000', 'r', 'b', 1, '[]', '[]', 'passed', 'd', 's', 'x', 1)"):
+                    ("INSERT INTO online_runs (study_id, participant, run, bundle, seed, blind_order,"
+                     " informed_order, attention, data_digest, source, imported, imported_by)"
+                     " VALUES (1, 'p-000000000000', 'r', 'b', 1, '[]', '[]', 'passed', 'd', 's',"
+                     " 'x', 1)")):
             with pytest.raises(psycopg.errors.InsufficientPrivilege):
                 raw.execute(sql)
     with Store.open(panel["lena"]) as lena:

@@ -200,7 +200,7 @@ def test_nothing_in_the_bundle_or_the_blind_pages_tells_an_items_word(web: WebRu
     assert {opened[token(digest, t.number)]["w"] for t in web.study.items} == {D, S}
     for seen in web.seen.values():  # the pages of the blind phase: the face and the choices only
         for html in seen.blind_pages:
-            before, _, rest = html.partition('<div class="fap-choices">')
+            before = html.partition('<div class="fap-choices">')[0]
             assert D not in before and S not in before and "fap-word" not in html
     rows = json.loads(web.data["ann"][0].read_text())
     assert all("fap_word" not in r for r in rows if r.get("fap_phase") != "informed")
@@ -336,7 +336,7 @@ def test_a_closed_study_takes_no_more_runs(web: WebRun, lab: str,
 def test_either_engine_exports_the_same_study(web: WebRun, lab: str, tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "bundle"
-    code, text, err = run(capsys, "study", "export-web", "1", "-o", str(out), "--db", lab,
+    code, _, err = run(capsys, "study", "export-web", "1", "-o", str(out), "--db", lab,
                           "--reviewer", "lena", "--size", "64", "--buttons")
     assert code == 0, err
     ours, theirs = bundle_study(out), bundle_study(web.bundle)

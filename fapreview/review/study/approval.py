@@ -100,7 +100,7 @@ def parse_study_policy(text: str, parse_base: object) -> StudyPolicy:
             if group not in GROUPS:
                 raise PolicyError(f"{part}: the groups of raters are {' and '.join(GROUPS)}, not "
                                   f"{match[2]!r}")
-            rules.append(StudyRule(figure, threshold, group))  # type: ignore[arg-type]
+            rules.append(StudyRule(figure, threshold, group))
         elif base is None and not rules:
             base = parse_base(part)  # type: ignore[operator]
         else:

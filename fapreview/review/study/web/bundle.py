@@ -129,7 +129,7 @@ def build_bundle(study: Study, stimuli: Mapping[int, Stimulus], node_modules: Pa
             "mode": study.settings.mode, "responses": responses, "choices": list(study.choices),
             "attention": attention_choice(study), "trials": trials}
     files["study.js"] = ("/* Made by fapreview study export-web: the study, as the page reads it. */\n"
-                         f"window.FAPREVIEW_STUDY = {dumps(data, None)};\n").encode("utf-8")
+                         f"window.FAPREVIEW_STUDY = {dumps(data, None)};\n").encode()
     for name in ("experiment.js", "hosting.js", "style.css"):
         files[name] = _asset(name).encode("utf-8")
     shown = dict(templates or read_templates(None))

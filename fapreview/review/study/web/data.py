@@ -264,10 +264,13 @@ def _rating(where: str, name: str, row: dict[str, Any]) -> int:
 
 
 def _seconds(where: str, parts: Sequence[dict[str, Any]]) -> float:
-    times = [p.get("rt") for p in parts]
-    if any(isinstance(t, bool) or not isinstance(t, (int, float)) or t < 0 for t in times):
-        raise DataError(f"{where}: a response time is missing or negative ({times})")
-    return round(sum(float(t) for t in times) / 1000, 6)  # type: ignore[arg-type]
+    times: list[float] = []
+    for part in parts:
+        t = part.get("rt")
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or t < 0:
+            raise DataError(f"{where}: a response time is missing or negative ({t!r})")
+        times.append(float(t))
+    return round(sum(times) / 1000, 6)
 
 
 def _complete(where: str, study: Study, blind: list[int], informed: list[int], items: set[int],
