@@ -188,8 +188,10 @@ def cmd_status(args: argparse.Namespace) -> int:
     with open_store(args, readonly=True) as store:
         study = store.studies.get(args.id)
         people = store.studies.status(args.id)
+    closed = ("" if study.closed is None else
+              f"; closed on {study.closed.closed} by {study.closed.closed_by}")
     print(f"study {study.id} {study.name!r}: {len(study.items)} items, {len(study.controls)} "
-          f"controls, {study.settings.mode}; panel {', '.join(study.panel) or 'open'}")
+          f"controls, {study.settings.mode}; panel {', '.join(study.panel) or 'open'}{closed}")
     print("\n".join(_progress_line(p) for p in people) if people else "  nobody has started")
     return 0
 

@@ -92,7 +92,8 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(target: str | Path
     with Store.open(db) as store:  # each face: its thumbnail and its word, as rendered
         by = numbers(store, 1)
         values = store.studies.get(1).trial(by["2/1"]).values
-    assert f'<img class="thumb" src="thumb-{by["2/1"]:03d}.png"' in html and "2/1 suspicious" in html
+    row = next(r for r in html.split("<tr>") if f'src="thumb-{by["2/1"]:03d}.png"' in r)
+    assert "<td>2/1</td><td>suspicious</td>" in row
     from fapreview.face.render import RenderRequest, RenderService
     with RenderService() as service:
         wanted = service.render(RenderRequest(values=tuple(values.items()), size=128)).image

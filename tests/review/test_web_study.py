@@ -324,13 +324,20 @@ def test_each_bad_data_file_is_one_line_and_nothing_is_stored(
         assert _state(lab)[0] == before[0] + 1
 
 
-def test_a_closed_study_takes_no_more_runs(web: WebRun, lab: str,
-                                           capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_closed_study_takes_no_more_runs_and_a_copy_carries_them(
+        web: WebRun, lab: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert run(capsys, "study", "import", "1", str(web.data["ann"][0]), "--db", lab,
+               "--reviewer", "lena")[0] == 0
     with Store.open(lab) as store:
         store.studies.close(1, "lena")
-    code, _, err = run(capsys, "study", "import", "1", str(web.data["ann"][0]), "--db", lab,
+    code, _, err = run(capsys, "study", "import", "1", str(web.data["bea"][0]), "--db", lab,
                        "--reviewer", "lena")
-    assert code == 2 and "study 1 is closed" in err and _state(lab)[0] == 0
+    assert code == 2 and "study 1 is closed (on " in err and _state(lab)[0] == 1
+    assert "; closed on " in run(capsys, "study", "status", "1", "--db", lab)[1]
+    with Store.open(lab) as store:  # a verified copy: the runs, their answers, the closing
+        copied = copy_review(store, tmp_path / "copy.sqlite3")
+    assert (copied.counts["online_runs"], copied.counts["study_closures"]) == (1, 1)
+    assert copied.counts["online_answers"] == 17 + 4
 
 
 def test_either_engine_exports_the_same_study(web: WebRun, lab: str, tmp_path: Path,
@@ -348,3 +355,21 @@ def test_either_engine_exports_the_same_study(web: WebRun, lab: str, tmp_path: P
     code, _, err = run(capsys, "study", "export-web", "1", "-o", str(out), "--db", lab,
                        "--reviewer", "lena")
     assert code == 2 and "is not a new or empty folder" in err
+
+
+def test_a_clip_study_exports_each_faces_clip(tmp_path: Path) -> None:
+    from fapreview.core.animation import Timing
+    from fapreview.face.clip import read_frames
+
+    db = tmp_path / "clip.sqlite3"
+    with Store.open(db) as store:
+        distinct_words(store)
+        store.studies.create("clip", "lena", ["1/2"], mode="clip", seed=1)
+    out = tmp_path / "bundle"
+    assert main(["study", "export-web", "1", "-o", str(out), "--db", str(db), "--reviewer", "lena",
+                 "--size", "64"]) == 0
+    page = bundle_study(out)
+    (stimulus,) = [t["stimulus"] for t in page["trials"]]
+    assert page["mode"] == "clip" and stimulus.startswith("stimuli/") and stimulus.endswith(".mp4")
+    frames = read_frames(out / stimulus)
+    assert len(frames) == Timing().n_frames and frames[0].shape[:2] == (64, 64)

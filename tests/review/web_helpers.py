@@ -69,12 +69,8 @@ def play(browser: Any, index: Path, answer: Answer, out: Path, *,
     while page.query_selector("#jspsych-instructions-next"):
         page.click("#jspsych-instructions-next")
         page.wait_for_timeout(20)
-    shot = screenshot
     while not page.query_selector("#fap-end"):
-        _step(page, study, answer, seen)
-        if shot is not None and len(seen.blind) == 3:
-            page.screenshot(path=str(shot))
-            shot = None
+        _step(page, study, answer, seen, screenshot)
     page.wait_for_selector("#fap-download-json")
     files = []
     for kind in ("json", "csv"):
@@ -87,8 +83,10 @@ def play(browser: Any, index: Path, answer: Answer, out: Path, *,
     return files[0], files[1], seen
 
 
-def _step(page: Any, study: dict[str, Any], answer: Answer, seen: Seen) -> None:
-    """Answer what is on screen (one key), then wait for the next screen."""
+def _step(page: Any, study: dict[str, Any], answer: Answer, seen: Seen,
+          screenshot: Path | None = None) -> None:
+    """Answer what is on screen (one key), then wait for the next screen; ``screenshot``: where
+    the third face's question goes."""
     content = page.wait_for_selector("#jspsych-content > *")
     text = page.inner_text("#jspsych-content")
     face = page.query_selector("#jspsych-content .fap-face")
@@ -101,6 +99,8 @@ def _step(page: Any, study: dict[str, Any], answer: Answer, seen: Seen) -> None:
     elif "Which emotion" in text:
         seen.blind.append(str(stimulus))
         seen.blind_pages.append(page.content())
+        if screenshot is not None and len(seen.blind) == 3:
+            page.screenshot(path=str(screenshot))
         page.keyboard.press(KEYS[study["choices"].index(answer("blind", "label", stimulus, None))])
     elif "How intense" in text or "How sure" in text:
         part = "intensity" if "How intense" in text else "confidence"

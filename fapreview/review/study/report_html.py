@@ -39,7 +39,7 @@ def _rate(t: TrialResult | None) -> tuple[str, str, str]:
         return "0", "", ""
     low, high = t.ci95 or (None, None)
     return (str(t.answers), f"{t.recognised}/{t.answers} = {t.rate:.2f}",
-            f"[{number(low)}, {number(high)}]")
+            "" if low is None or high is None else f"[{low:.2f}, {high:.2f}]")
 
 
 def _coefficient(c: Coefficient | None) -> str:
@@ -61,8 +61,7 @@ def _faces(study: Study, parts: Sequence[Part], thumbnails: Mapping[int, bytes])
     for trial in sorted(study.trials, key=lambda t: (t.kind != "item", t.number)):
         face = (f'<img class="thumb" src="{thumbnail_name(trial.number)}" '
                 f'alt="item {trial.number}">' if trial.number in thumbnails else "")
-        row: list[Any] = [trial.number, face, f"{where(trial)} {trial.intended}", trial.intended,
-                          trial.kind]
+        row: list[Any] = [trial.number, face, where(trial), trial.intended, trial.kind]
         for p in parts:
             t = by_group.get(p.group, {}).get(trial.number)
             row += [*_rate(t), "" if t is None else number(t.similarity)]

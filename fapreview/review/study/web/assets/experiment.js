@@ -126,10 +126,13 @@
     }).join("") + "</div>";
   }
 
+  /* A rating's labels: the ends named ("1 weak" ... "5 strong" on buttons; beside keys, whose
+   * caps show the numbers, "weak" ... "strong"). */
   function scaleLabels(scale) {
     var labels = [];
     for (var i = 1; i <= scale.n; i++) {
-      labels.push(String(i) + (i === 1 ? " " + scale.low : i === scale.n ? " " + scale.high : ""));
+      var end = i === 1 ? scale.low : i === scale.n ? scale.high : "";
+      labels.push(responses === "buttons" ? (String(i) + " " + end).trim() : end);
     }
     return labels;
   }
