@@ -3,9 +3,9 @@ store, on both engines.
 
 One slow end-to-end (the module's fixture, once): ``fapreview study export-web`` writes the
 bundle of a study of four items and thirteen controls; headless Chromium opens its index.html from
-disk with every request but a file's blocked, and four participants answer by key presses: three
-with a confusion worked out by hand, the fourth failing the attention check; each downloads the
-data as the page offers them. The other tests read those files: imported back (JSON and CSV) they
+disk with every request but a file's blocked, and four participants answer: three by key presses
+with a confusion worked out by hand, the fourth by buttons, failing the attention check; each
+downloads the data as the page offers them. The other tests read those files: imported back (JSON and CSV) they
 give the hand-worked rates and kappa exactly beside the lab panel's; bad files get one line each
 and store nothing; the bundle says no word, item or file name during the blind phase.
 
@@ -23,6 +23,7 @@ import csv
 import io
 import json
 import math
+import re
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
@@ -135,8 +136,10 @@ def web(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebRun]:
             for who, name in enumerate(("ann", "bea", "cid", "dan")):
                 folder = downloads / name
                 folder.mkdir(parents=True)
+                # dan answers by buttons (?responses=buttons), and fails the attention check
                 *files, seen = play(browser, made.bundle / "index.html",
-                                    _answers(made, min(who, 2) if who < 3 else 0, who == 3), folder)
+                                    _answers(made, min(who, 2) if who < 3 else 0, who == 3), folder,
+                                    buttons=who == 3)
                 made.data[name] = (files[0], files[1])
                 made.seen[name] = seen
         finally:
@@ -200,10 +203,14 @@ def test_nothing_in_the_bundle_or_the_blind_pages_tells_an_items_word(web: WebRu
     assert {opened[token(digest, t.number)]["w"] for t in web.study.items} == {D, S}
     for seen in web.seen.values():  # the pages of the blind phase: the face and the choices only
         for html in seen.blind_pages:
-            before = html.partition('<div class="fap-choices">')[0]
+            before = re.split('<div class="fap-choices">|<div id="jspsych-html-button-response-btngroup"',
+                              html)[0]  # the page before the choices (keys or buttons)
             assert D not in before and S not in before and "fap-word" not in html
     rows = json.loads(web.data["ann"][0].read_text())
     assert all("fap_word" not in r for r in rows if r.get("fap_phase") != "informed")
+    clicked = json.loads(web.data["dan"][0].read_text())
+    assert {r["fap_responses"] for r in clicked} == {"buttons"}
+    assert {r["trial_type"] for r in clicked if r.get("fap_phase") == "blind"} == {"html-button-response"}
 
 
 def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel(

@@ -45,10 +45,10 @@ Answer = Callable[[str, str, "str | None", "str | None"], "str | int"]
 
 
 def play(browser: Any, index: Path, answer: Answer, out: Path, *,
-         screenshot: Path | None = None) -> tuple[Path, Path, Seen]:
-    """Run the bundle at ``index`` as one participant who answers by key presses as ``answer``
-    says; the JSON and CSV it offers at the end saved into ``out``. Every request but a file's
-    is aborted and recorded."""
+         screenshot: Path | None = None, buttons: bool = False) -> tuple[Path, Path, Seen]:
+    """Run the bundle at ``index`` as one participant who answers by key presses (or, with
+    ``buttons``, by clicks, asked for in the page's address) as ``answer`` says; the JSON and CSV
+    it offers at the end saved into ``out``. Every request but a file's is aborted and recorded."""
     seen = Seen()
     study = bundle_study(index.parent)
     context = browser.new_context(accept_downloads=True, viewport={"width": 1100, "height": 900})
@@ -64,13 +64,14 @@ def play(browser: Any, index: Path, answer: Answer, out: Path, *,
     page = context.new_page()
     page.set_default_timeout(20000)
     page.on("pageerror", lambda e: seen.errors.append(str(e)))
-    page.goto(index.as_uri())
+    page.goto(index.as_uri() + ("?responses=buttons" if buttons else ""))
     page.click("#jspsych-html-button-response-btngroup button[data-choice='0']")  # I agree
     while page.query_selector("#jspsych-instructions-next"):
         page.click("#jspsych-instructions-next")
         page.wait_for_timeout(20)
+    press = _click(page) if buttons else page.keyboard.press
     while not page.query_selector("#fap-end"):
-        _step(page, study, answer, seen, screenshot)
+        _step(page, study, answer, seen, press, screenshot)
     page.wait_for_selector("#fap-download-json")
     files = []
     for kind in ("json", "csv"):
@@ -83,8 +84,15 @@ def play(browser: Any, index: Path, answer: Answer, out: Path, *,
     return files[0], files[1], seen
 
 
+def _click(page: Any) -> Callable[[str], None]:
+    """A press of key K as a click on the K-th button (1-9, then 0 for the tenth)."""
+    def click(key: str) -> None:
+        page.click(f"#jspsych-html-button-response-btngroup button[data-choice='{KEYS.index(key)}']")
+    return click
+
+
 def _step(page: Any, study: dict[str, Any], answer: Answer, seen: Seen,
-          screenshot: Path | None = None) -> None:
+          press: Callable[[str], None], screenshot: Path | None = None) -> None:
     """Answer what is on screen (one key), then wait for the next screen; ``screenshot``: where
     the third face's question goes."""
     content = page.wait_for_selector("#jspsych-content > *")
@@ -94,21 +102,20 @@ def _step(page: Any, study: dict[str, Any], answer: Answer, seen: Seen,
     if "Part 2" in text and page.query_selector("#jspsych-html-button-response-btngroup"):
         page.click("#jspsych-html-button-response-btngroup button[data-choice='0']")
     elif "checks that you are reading" in text:
-        key = KEYS[study["choices"].index(answer("attention", "label", None, None))]
-        page.keyboard.press(key)
+        press(KEYS[study["choices"].index(answer("attention", "label", None, None))])
     elif "Which emotion" in text:
         seen.blind.append(str(stimulus))
         seen.blind_pages.append(page.content())
         if screenshot is not None and len(seen.blind) == 3:
             page.screenshot(path=str(screenshot))
-        page.keyboard.press(KEYS[study["choices"].index(answer("blind", "label", stimulus, None))])
+        press(KEYS[study["choices"].index(answer("blind", "label", stimulus, None))])
     elif "How intense" in text or "How sure" in text:
         part = "intensity" if "How intense" in text else "confidence"
-        page.keyboard.press(str(answer("blind", part, stimulus, None)))
+        press(str(answer("blind", part, stimulus, None)))
     elif "It was made to show" in text:
         word = page.inner_text("#jspsych-content .fap-word")
         seen.informed.append((str(stimulus), word))
-        page.keyboard.press(str(answer("informed", "similarity", stimulus, word)))
+        press(str(answer("informed", "similarity", stimulus, word)))
     else:
         raise AssertionError(f"an unexpected page: {text[:200]!r}")
     content.wait_for_element_state("hidden")
