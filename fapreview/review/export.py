@@ -120,6 +120,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     chains = store.lineages(d.row.id for d in details)
     names = request_names(details)
     figures = store.studies.figures()  # what recognition studies found, for the provenance
+    online = store.studies.figures(group="online")
     motion: Motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -144,7 +145,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             profile_id = f"{label}-{index}"
             profiles.append(_profile_entry(detail, label, index, profile_id, policy, sample_files,
                                            chains[detail.row.id]))
-            tested = study_provenance(detail, figures)
+            tested = study_provenance(detail, figures, online)
             if tested is not None:
                 profiles[-1]["provenance"]["study"] = tested
         rows += [_csv_row(detail, s, label, sample_files[s.index], profile_id, chains[detail.row.id])

@@ -39,6 +39,8 @@ from fapreview.cli.main import main
 from fapreview.core.jsonio import result_from_dict
 from fapreview.core.library import load_library
 from fapreview.review.copy import copy_review
+from fapreview.review.export import build_export
+from fapreview.review.policy import parse_policy
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import control_specs
 from fapreview.review.study.report_parts import parts
@@ -232,6 +234,11 @@ def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel
                       store.statuses(policy="recognised[lab]>=0.6").items() if "/" in str(t)}
         assert lab_status == {"1/1": "approved", "1/2": "approved", "2/1": "approved",
                               "2/2": "rejected"}
+        export = build_export(store, parse_policy("recognised[online]>=0.7"))
+        tested = json.loads(export.contents["profiles.json"])["profiles"][0]["provenance"]["study"]
+        assert tested["online"]["samples"]["0"]["recognition_rate"] == 1.0  # 1/1: 3 of 3
+        assert tested["online"]["samples"]["0"]["blind_answers"] == 3
+        assert tested["samples"]["0"]["blind_answers"] == 5  # the lab panel's beside it
     code, out, err = run(capsys, "study", "report", "1", "-o", str(tmp_path / "rep"), "--db", lab,
                          "--reviewer", "lena", "--no-thumbnails")
     assert code == 0, err
