@@ -20,7 +20,7 @@ from fapreview.review.study.web.draw import token
 from tools.make_study_demo import NEAR, make
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "review"))
-from web_helpers import ARGS, CHROMIUM, bundle_study, play  # noqa: E402  (the tests' player)
+from web_helpers import ARGS, CHROMIUM, bundle_study, play  # the tests' player
 
 
 def _participant(study: Any, bundle: Path, seed: int, fail: bool) -> Any:

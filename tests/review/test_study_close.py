@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 import psycopg
@@ -110,7 +111,7 @@ def test_the_report_is_interim_and_the_leads_until_the_study_is_closed(
 
 
 @pytest.fixture
-def panel(pg: Panel) -> dict[str, str]:
+def panel(pg: Panel) -> Iterator[dict[str, str]]:
     name = pg.new_database()
     url = pg.url(name)
     with Store.open(url) as owner:

@@ -249,9 +249,10 @@ def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel
     assert summary["groups"]["online"]["fleiss_kappa"] == pytest.approx(ONLINE_KAPPA, abs=1e-6)
     assert summary["groups"]["lab"]["fleiss_kappa"] == pytest.approx(KAPPA, abs=1e-6)
     with Store.open(lab) as store:
-        online = next(p for p in parts(store.studies.report_data(1, "lena")) if p.group == "online")
-    assert online.results is not None
-    assert online.results.coefficient("fleiss_kappa").estimate.value == pytest.approx(ONLINE_KAPPA, abs=1e-12)
+        group = next(p for p in parts(store.studies.report_data(1, "lena")) if p.group == "online")
+    assert group.results is not None
+    estimate = group.results.coefficient("fleiss_kappa").estimate
+    assert estimate is not None and estimate.value == pytest.approx(ONLINE_KAPPA, abs=1e-12)
     items = {(r["group"], r["shows"]): r for r in _csv(rep / "items.csv")}
     for shows, rate in RATES.items():
         row = items[("online", shows)]

@@ -69,8 +69,8 @@ class StudyAdapter:
                                 if data.runs else "; there is nothing to report"))
         r = compute(study, log, dict(data.sessions))
         coefficients = tuple(
-            Coefficient(c.name, *((c.estimate.value, c.estimate.low, c.estimate.high)
-                                  if c.estimate else (None, None, None)), c.why_not)
+            Coefficient(c.name, c.estimate.value, c.estimate.low, c.estimate.high, c.why_not)
+            if c.estimate else Coefficient(c.name, None, None, None, c.why_not)
             for c in r.coefficients)
         rates = tuple(ItemRate(t.trial.number, t.trial.kind,
                                str(t.trial.target or t.trial.source.get("profile", "")),

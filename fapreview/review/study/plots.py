@@ -12,13 +12,17 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .records import Study
 from .report_parts import Part, where
 from .results import Results, TrialResult
+
+if TYPE_CHECKING:  # matplotlib is imported when a report is drawn, not with the store
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 DPI = 100
 #: (file name, title) of every figure, in the order the report shows them.
@@ -34,11 +38,15 @@ GROUP_FIGURE = ("groups.png", "Recognition per face, lab panel and online raters
 
 def render_all(results: Results, note: str = "") -> dict[str, bytes]:
     """File name -> PNG bytes of every figure; ``note`` ends each title (" (INTERIM)")."""
-    makers: dict[str, Callable[[Any, Results], None]] = {
+    makers: dict[str, Callable[[Figure, Results], None]] = {
         "recognition.png": _recognition, "confusion.png": _confusion,
         "agreement.png": _agreement, "times.png": _times}
-    return {name: _png(lambda f, n=name: makers[n](f, results), results.study,  # type: ignore[misc]
-                       title + note) for name, title in FIGURES}
+    return {name: _png(_drawing(makers[name], results), results.study, title + note)
+            for name, title in FIGURES}
+
+
+def _drawing(draw: Callable[[Figure, Results], None], results: Results) -> Callable[[Figure], None]:
+    return lambda figure: draw(figure, results)
 
 
 def render_groups(study: Study, parts: Sequence[Part], note: str = "") -> dict[str, bytes]:
@@ -46,7 +54,7 @@ def render_groups(study: Study, parts: Sequence[Part], note: str = "") -> dict[s
     return {GROUP_FIGURE[0]: _png(lambda f: _groups(f, study, parts), study, GROUP_FIGURE[1] + note)}
 
 
-def _png(draw: Callable[[Any], None], study: Study, title: str) -> bytes:
+def _png(draw: Callable[[Figure], None], study: Study, title: str) -> bytes:
     import matplotlib.style
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -64,7 +72,7 @@ def _png(draw: Callable[[Any], None], study: Study, title: str) -> bytes:
 _GROUP_COLOURS = {"lab": "#4c72b0", "online": "#dd8452"}
 
 
-def _groups(figure: Any, study: Study, parts: Sequence[Part]) -> None:
+def _groups(figure: Figure, study: Study, parts: Sequence[Part]) -> None:
     ax = figure.subplots()
     trials = sorted(study.trials, key=lambda t: (t.kind != "item", t.number))
     y = np.arange(len(trials))
@@ -73,16 +81,14 @@ def _groups(figure: Any, study: Study, parts: Sequence[Part]) -> None:
         if part.results is None:
             continue
         found = {t.trial.number: t for t in part.results.items + part.results.controls}
-        shown = [(i, found[t.number]) for i, t in enumerate(trials)
-                 if t.number in found and found[t.number].rate is not None]
+        shown = [(i, r.rate, r.ci95) for i, t in enumerate(trials) if (r := found.get(t.number))
+                 and r.rate is not None and r.ci95 is not None]
         if not shown:
             continue
-        rates = [t.rate for _, t in shown]
-        low = [t.rate - t.ci95[0] for _, t in shown]  # type: ignore[index,operator]
-        high = [t.ci95[1] - t.rate for _, t in shown]  # type: ignore[index,operator]
-        ax.barh([y[i] + (k - (len(parts) - 1) / 2) * height for i, _ in shown], rates, height,
-                xerr=[low, high], color=_GROUP_COLOURS[part.group], ecolor="#222222", capsize=2,
-                label=part.group)
+        ax.barh([float(y[i]) + (k - (len(parts) - 1) / 2) * height for i, _, _ in shown],
+                [rate for _, rate, _ in shown], height,
+                xerr=[[rate - ci[0] for _, rate, ci in shown], [ci[1] - rate for _, rate, ci in shown]],
+                color=_GROUP_COLOURS[part.group], ecolor="#222222", capsize=2, label=part.group)
     ax.set_yticks(y, [f"#{t.number} {where(t)}: {t.intended}" for t in trials], fontsize=7)
     ax.invert_yaxis()
     ax.set_xlim(0, 1)
@@ -96,15 +102,15 @@ def _label(t: TrialResult) -> str:
     return f"#{t.trial.number}{where}: {t.trial.intended}"
 
 
-def _rate_panel(ax, trials: tuple[TrialResult, ...], title: str, chance: float) -> None:
-    shown = [t for t in trials if t.rate is not None]
+def _rate_panel(ax: Axes, trials: tuple[TrialResult, ...], title: str, chance: float) -> None:
+    shown = [(t, t.rate, t.ci95) for t in trials if t.rate is not None and t.ci95 is not None]
     y = np.arange(len(shown))
-    rates = [t.rate for t in shown]
-    low = [t.rate - t.ci95[0] for t in shown]  # type: ignore[index]
-    high = [t.ci95[1] - t.rate for t in shown]  # type: ignore[index]
+    rates = [rate for _, rate, _ in shown]
+    low = [rate - ci[0] for _, rate, ci in shown]
+    high = [ci[1] - rate for _, rate, ci in shown]
     ax.barh(y, rates, xerr=[low, high], color="#4c72b0", ecolor="#222222", capsize=3)
     ax.axvline(chance, color="#c44e52", linestyle="--", linewidth=1, label=f"chance ({chance:.2f})")
-    ax.set_yticks(y, [_label(t) for t in shown], fontsize=7)
+    ax.set_yticks(y, [_label(t) for t, _, _ in shown], fontsize=7)
     ax.invert_yaxis()
     ax.set_xlim(0, 1)
     ax.set_xlabel("share of the panel that chose the intended word")
@@ -112,7 +118,7 @@ def _rate_panel(ax, trials: tuple[TrialResult, ...], title: str, chance: float) 
     ax.legend(fontsize=7, loc="lower right")
 
 
-def _recognition(figure, results: Results) -> None:
+def _recognition(figure: Figure, results: Results) -> None:
     chance = 1 / len(results.study.choices)
     axes = figure.subplots(1, 2 if results.controls else 1, squeeze=False)[0]
     _rate_panel(axes[0], results.items, "items", chance)
@@ -120,7 +126,7 @@ def _recognition(figure, results: Results) -> None:
         _rate_panel(axes[1], results.controls, "controls (catch trials)", chance)
 
 
-def _matrix(ax, rows: tuple[str, ...], columns: tuple[str, ...], counts: np.ndarray,
+def _matrix(ax: Axes, rows: tuple[str, ...], columns: tuple[str, ...], counts: np.ndarray,
             title: str) -> None:
     totals = counts.sum(axis=1, keepdims=True)
     shares = np.divide(counts, totals, out=np.zeros(counts.shape, float), where=totals > 0)
@@ -136,18 +142,18 @@ def _matrix(ax, rows: tuple[str, ...], columns: tuple[str, ...], counts: np.ndar
     ax.set_title(title, fontsize=9)
 
 
-def _confusion(figure, results: Results) -> None:
+def _confusion(figure: Figure, results: Results) -> None:
     axes = figure.subplots(1, 2 if results.controls else 1, squeeze=False)[0]
     _matrix(axes[0], *results.confusion_items, "items")
     if results.controls:
         _matrix(axes[1], *results.confusion_controls, "controls (catch trials)")
 
 
-def _agreement(figure, results: Results) -> None:
+def _agreement(figure: Figure, results: Results) -> None:
     left, right = figure.subplots(1, 2)
     shown = [c for c in results.coefficients if c.estimate is not None]
     y = np.arange(len(shown))
-    for i, c in zip(y, shown):
+    for i, c in zip(y, shown, strict=True):
         est = c.estimate
         assert est is not None
         left.plot([est.value], [i], "o", color="#4c72b0")
@@ -161,8 +167,8 @@ def _agreement(figure, results: Results) -> None:
     left.set_title("coefficients", fontsize=9)
     people = [r for r in results.reviewers if r.agreement is not None]
     right.barh(np.arange(len(people)), [r.agreement for r in people], color="#55a868")
-    for i, r in enumerate(people):
-        right.text(r.agreement, i, f" {r.agreement:.2f}", va="center", fontsize=7)
+    for row, r in enumerate(people):
+        right.text(r.agreement, row, f" {r.agreement:.2f}", va="center", fontsize=7)
     right.set_yticks(np.arange(len(people)), [r.name for r in people], fontsize=7)
     right.invert_yaxis()
     right.set_xlim(0, 1)
@@ -170,7 +176,7 @@ def _agreement(figure, results: Results) -> None:
     right.set_title("each reviewer against the rest", fontsize=9)
 
 
-def _times(figure, results: Results) -> None:
+def _times(figure: Figure, results: Results) -> None:
     ax = figure.subplots()
     names = sorted({who for who, *_ in results.times})
     data, labels = [], []

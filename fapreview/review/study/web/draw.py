@@ -106,7 +106,8 @@ def seal(key: str, name: str, kind: str, word: str) -> str:
     if len(plain) > SEALED_BYTES:
         raise ValueError(f"the word {word!r} is too long to seal")
     plain += b" " * (SEALED_BYTES - len(plain))
-    return base64.b64encode(bytes(a ^ b for a, b in zip(plain, _keystream(key, name, len(plain))))).decode()
+    stream = _keystream(key, name, len(plain))
+    return base64.b64encode(bytes(a ^ b for a, b in zip(plain, stream, strict=True))).decode()
 
 
 def unseal(key: str, name: str, sealed: str) -> dict[str, str]:
@@ -114,7 +115,8 @@ def unseal(key: str, name: str, sealed: str) -> dict[str, str]:
     import json
 
     raw = base64.b64decode(sealed)
-    return dict(json.loads(bytes(a ^ b for a, b in zip(raw, _keystream(key, name, len(raw)))).decode()))
+    stream = _keystream(key, name, len(raw))
+    return dict(json.loads(bytes(a ^ b for a, b in zip(raw, stream, strict=True)).decode()))
 
 
 def orders(seed: int, numbers: Sequence[int], items: Sequence[int]) -> tuple[list[int], int, list[int]]:
