@@ -26,6 +26,7 @@ import math
 import re
 import shutil
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -118,19 +119,10 @@ def _answers(web: WebRun, who: int, fail_attention: bool = False) -> Any:
     return answer
 
 
-@pytest.fixture(scope="module")
-def web(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebRun]:
+def _play_all(made: WebRun) -> None:
+    """The four participants, one after another in one headless Chromium."""
     from playwright.sync_api import sync_playwright
 
-    made = WebRun(tmp_path_factory.mktemp("web"))
-    with Store.open(made.db) as store:
-        distinct_words(store)
-        store.studies.create("web", "lena", ["1", "2"], controls=control_specs(load_library()),
-                             seed=21)
-        store.studies.create("other", "lena", ["1"], seed=3)
-        made.study = store.studies.get(1)
-    assert main(["study", "export-web", "1", "-o", str(made.bundle), "--db", str(made.db),
-                 "--reviewer", "lena", "--size", "128"]) == 0
     downloads = made.folder / "downloads"
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
@@ -146,6 +138,23 @@ def web(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebRun]:
                 made.seen[name] = seen
         finally:
             browser.close()
+
+
+@pytest.fixture(scope="module")
+def web(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebRun]:
+    made = WebRun(tmp_path_factory.mktemp("web"))
+    with Store.open(made.db) as store:
+        distinct_words(store)
+        store.studies.create("web", "lena", ["1", "2"], controls=control_specs(load_library()),
+                             seed=21)
+        store.studies.create("other", "lena", ["1"], seed=3)
+        made.study = store.studies.get(1)
+    assert main(["study", "export-web", "1", "-o", str(made.bundle), "--db", str(made.db),
+                 "--reviewer", "lena", "--size", "128"]) == 0
+    # on a thread of its own: Playwright's sync API runs one instance per thread, and another
+    # suite's session fixture (the engines' three.js viewer) may hold this thread's open
+    with ThreadPoolExecutor(1) as pool:
+        pool.submit(_play_all, made).result()
     yield made
 
 
