@@ -129,7 +129,7 @@ def bench_report(folder: Path, reviewers: int) -> float:
     with Store.open(folder / "report.sqlite3") as store:
         sid = _study(store, 30, 2)
         _bulk_answers(store, sid, reviewers)
-        data = store.studies.report_data(sid, store.studies.get(sid).created_by)
+        data = store.studies.report_data(sid)
     study, log = data.study, data.log
     start = time.perf_counter()
     files = build_report(data)

@@ -50,7 +50,7 @@ def build(folder: Path, docs: Path) -> None:
     sid = make(str(db))
     bundle = folder / "bundle"
     assert main(["study", "export-web", str(sid), "-o", str(bundle), "--db", str(db),
-                 "--reviewer", "lena", "--size", "384"]) == 0
+                 "--all", "--reviewer", "lena", "--size", "384"]) == 0
     with Store.open(db) as store:
         study = store.studies.get(sid)
     files = []
@@ -63,8 +63,9 @@ def build(folder: Path, docs: Path) -> None:
             data, _, _ = play(browser, bundle / "index.html",
                               _participant(study, bundle, 100 + who, who == 5), out, screenshot=shot)
             files.append(str(data))
-        assert main(["study", "import", str(sid), *files, "--db", str(db), "--reviewer", "lena"]) == 0
-        assert main(["study", "close", str(sid), "--db", str(db), "--reviewer", "lena"]) == 0
+        lead = ["--db", str(db), "--all", "--reviewer", "lena"]  # the lead's view, recorded
+        assert main(["study", "import", str(sid), *files, *lead]) == 0
+        assert main(["study", "close", str(sid), *lead]) == 0
         report = folder / "report"
         assert main(["study", "report", str(sid), "-o", str(report), "--db", str(db),
                      "--reviewer", "lena"]) == 0

@@ -25,6 +25,7 @@ from ..review.study.records import Progress, Study, Trial
 from ..review.study.report import build_report, write_report
 from ..review.study.roles import own_items_line
 from . import study_web_cmds
+from .blind_view import add_all_option, reader, wants_lead_view
 from .db_cmds import open_store, reviewer
 from .common import add_source_options, sources_from_args
 
@@ -66,12 +67,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = ssub.add_parser("close", parents=[common],
                         help="close a study (its lead): every answer final, the report final")
     p.add_argument("id", type=int, metavar="ID")
+    add_all_option(p)  # the lead's view: a closed study's words and answers are everybody's
     p.set_defaults(func=cmd_close)
 
     p = ssub.add_parser("list", parents=[common], help="every study")
+    add_all_option(p)
     p.set_defaults(func=cmd_list)
     p = ssub.add_parser("status", parents=[common], help="each reviewer's progress in a study")
     p.add_argument("id", type=int, metavar="ID")
+    add_all_option(p)
     p.set_defaults(func=cmd_status)
 
     p = ssub.add_parser("next", parents=[common],
@@ -101,6 +105,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-thumbnails", action="store_true",
                    help="leave out the faces' thumbnails (nothing is rendered)")
     p.add_argument("--mesh", metavar="DIR", help="another head directory")
+    add_all_option(p)
     p.set_defaults(func=cmd_report)
     study_web_cmds.register(ssub, common)
 
@@ -117,7 +122,7 @@ def _distractors(args: argparse.Namespace, store: object, words: set[str]) -> tu
 
 def _item_words(store: object, items: list[str]) -> set[str]:
     """The words the items were made for (a refusal of a bad item comes from the study itself)."""
-    from ..review.records import Target
+    from ..core.review_terms import Target
 
     words = set()
     for item in items:
@@ -139,7 +144,7 @@ def cmd_create(args: argparse.Namespace) -> int:
         controls, digest = control_specs(library), library.digest
     with open_store(args) as store:
         extra = _distractors(args, store, _item_words(store, args.items))
-        sid = store.studies.create(args.name, reviewer(args), args.items, controls=controls,
+        sid = store.studies.create(args.name, reviewer(args, store), args.items, controls=controls,
                                    panel=panel, mode="clip" if args.clip else "still", seed=seed,
                                    library_digest=digest, distractors=extra,
                                    own_items=args.own_items)
@@ -156,8 +161,9 @@ def cmd_create(args: argparse.Namespace) -> int:
 
 def cmd_close(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        study = store.studies.close(args.id, reviewer(args))
-        _, log, _ = store.studies.answers(args.id)
+        lead = reader(store, args).studies
+        study = lead.close(args.id, reviewer(args, store))
+        _, log, _ = lead.answers(args.id)
     assert study.closed is not None
     print(f"closed study {study.id} {study.name!r} ({len(log)} answers): every answer is final, "
           f"and its report is final")
@@ -165,8 +171,8 @@ def cmd_close(args: argparse.Namespace) -> int:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
-        rows = store.studies.list()
+    with open_store(args, readonly=not wants_lead_view(args)) as store:
+        rows = reader(store, args).studies.list()
     if not rows:
         print("no studies")
         return 0
@@ -185,9 +191,10 @@ def _progress_line(p: Progress) -> str:
 
 
 def cmd_status(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
-        study = store.studies.get(args.id)
-        people = store.studies.status(args.id)
+    with open_store(args, readonly=not wants_lead_view(args)) as opened:
+        studies = reader(opened, args).studies
+        study = studies.get(args.id)
+        people = studies.status(args.id)
     closed = ("" if study.closed is None else
               f"; closed on {study.closed.closed} by {study.closed.closed_by}")
     print(f"study {study.id} {study.name!r}: {len(study.items)} items, {len(study.controls)} "
@@ -238,9 +245,11 @@ def render_trial(study: Study, trial: Trial, folder: Path, mesh: str | None = No
 
 def cmd_next(args: argparse.Namespace) -> int:
     with open_store(args) as store:
-        progress = store.studies.start(args.id, reviewer(args))
+        name = reviewer(args, store)
+        mine = store.as_reviewer(name).studies
+        progress = mine.start(args.id, name)
         if progress.session is not None and not progress.current and not progress.study.panel:
-            own = store.studies.own_items(args.id, [progress.reviewer])  # joining an open panel
+            own = mine.own_items(args.id, [progress.reviewer])  # joining an open panel
             if own:
                 print(f"fapreview: warning: {own_items_line(args.id, own)}", file=sys.stderr)
     if progress.next is None:
@@ -253,13 +262,13 @@ def cmd_next(args: argparse.Namespace) -> int:
 
 
 def cmd_answer(args: argparse.Namespace) -> int:
-    name = reviewer(args)
     with open_store(args) as store:
-        stored = store.studies.answer(args.id, args.item, name, label=args.label,
-                                      intensity=args.intensity, confidence=args.confidence,
-                                      similarity=args.similarity, seconds=args.seconds,
-                                      correct=args.correct)
-        progress = store.studies.progress(args.id, name)
+        name = reviewer(args, store)
+        mine = store.as_reviewer(name).studies
+        stored = mine.answer(args.id, args.item, name, label=args.label,
+                             intensity=args.intensity, confidence=args.confidence,
+                             similarity=args.similarity, seconds=args.seconds, correct=args.correct)
+        progress = mine.progress(args.id, name)
     what = " and ".join(f"{a.phase} answer #{a.id}" + (f" (correcting #{a.supersedes})"
                                                         if a.supersedes else "") for a in stored)
     print(f"recorded {name}'s {what} to item {args.item} of study {args.id}; blind "
@@ -282,8 +291,8 @@ THUMBNAIL = 128
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
-        data = store.studies.report_data(args.id, reviewer(args))
+    with open_store(args, readonly=not wants_lead_view(args)) as store:
+        data = reader(store, args).studies.report_data(args.id)
     if not data.log and not data.runs:  # refused before anything is rendered
         build_report(data, figures=False)
     faces = {} if args.no_thumbnails else render_stills(list(data.study.trials), THUMBNAIL, args.mesh)

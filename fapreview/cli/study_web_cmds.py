@@ -1,5 +1,6 @@
 """``fapreview study export-web`` and ``study import``: a study for online raters, as a static
-jsPsych experiment, and their data brought home (both the lead's).
+jsPsych experiment, and their data brought home (both the lead's: ``--all``, the lead's view of
+:mod:`.blind_view`, recorded; on a server a lead's role).
 
 The export renders every face (the still, or the clip in a clip study) and hands the bytes to
 :func:`fapreview.review.study.web.bundle.build_bundle`; the import hands the files to
@@ -20,6 +21,7 @@ from ..review.study.records import Study
 from ..review.study.report import write_report
 from ..review.study.web.bundle import (DEFAULT_TITLE, Stimulus, build_bundle, find_node_modules,
                                        read_templates)
+from .blind_view import add_all_option, reader, wants_lead_view
 from .db_cmds import open_store, reviewer
 
 #: The size of a face in the web bundle (pixels; the page shows it at 384).
@@ -45,6 +47,7 @@ def register(ssub: argparse._SubParsersAction, common: argparse.ArgumentParser) 
     p.add_argument("--node-modules", metavar="DIR",
                    help="a node_modules folder holding jsPsych 8 (default: $FAPREVIEW_NODE_MODULES, "
                         "else tools/npm/node_modules)")
+    add_all_option(p)  # the lead's view: the bundle holds the intended words, sealed
     p.set_defaults(func=cmd_export_web)
 
     p = ssub.add_parser("import", parents=[common],
@@ -52,6 +55,7 @@ def register(ssub: argparse._SubParsersAction, common: argparse.ArgumentParser) 
                              "answers (the lead)")
     p.add_argument("id", type=int, metavar="ID")
     p.add_argument("files", nargs="+", metavar="FILE")
+    add_all_option(p)  # the lead's view: the runs are checked against the intended words
     p.set_defaults(func=cmd_import)
 
 
@@ -74,8 +78,8 @@ def render_stimuli(study: Study, size: int, mesh: str | None) -> dict[int, Stimu
 
 
 def cmd_export_web(args: argparse.Namespace) -> int:
-    with open_store(args, readonly=True) as store:
-        study = store.studies.lead_view(args.id, reviewer(args))
+    with open_store(args, readonly=not wants_lead_view(args)) as store:
+        study = reader(store, args).studies.lead_view(args.id)
     node_modules = find_node_modules(args.node_modules)
     templates = read_templates(args.templates)
     if not 64 <= args.size <= 2048:
@@ -94,7 +98,8 @@ def cmd_export_web(args: argparse.Namespace) -> int:
 def cmd_import(args: argparse.Namespace) -> int:
     with open_store(args) as store:
         try:
-            runs = store.studies.import_runs(args.id, reviewer(args), args.files)
+            runs = reader(store, args).studies.import_runs(args.id, reviewer(args, store),
+                                                           args.files)
         except ImportProblems as problems:
             for line in problems.lines:
                 print(f"fapreview: error: {line}", file=sys.stderr)

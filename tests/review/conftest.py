@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from pg_server import Panel
+import owned_panel
 from review_helpers import make_result
 from fapreview.review.rights import grant
 from fapreview.review.store import Store
@@ -76,3 +77,18 @@ def panel(pg: Panel) -> dict[str, str]:
     for who, lead in (("anna", False), ("bob", False), ("lena", True)):
         grant(url, who, lead=lead)
     return {"admin": url, **{who: pg.url(name, who) for who in ("anna", "bob", "lena")}}
+
+
+@pytest.fixture(scope="session")
+def owned_template(pg: Panel) -> Panel:
+    """The session's owned panel (``owned_panel.py``), made once."""
+    owned_panel.make_template(pg)
+    return pg
+
+
+@pytest.fixture
+def owned(owned_template: Panel) -> Iterator[owned_panel.Urls]:
+    """A fresh copy of the owned panel: its URLs by role, dropped at the end."""
+    urls = owned_panel.copy(owned_template)
+    yield urls
+    owned_template.server.drop_database(urls.database)

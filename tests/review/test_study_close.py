@@ -65,13 +65,27 @@ def test_closing_makes_every_answer_final(store: Store, study: int) -> None:
     assert store.check().ok
 
 
-def test_only_the_studys_maker_closes_it_on_a_file(tmp_path: Path) -> None:
-    with Store.open(tmp_path / "r.sqlite3") as store:
+def test_a_reviewers_view_does_not_close_a_study_the_leads_does(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The lead is the store's lead (a reader without a reviewer's sight: ``--all``, recorded),
+    not a second notion of the study's own: a file has no roles, so whoever names themselves a
+    reviewer reads and acts as one."""
+    db = tmp_path / "r.sqlite3"
+    with Store.open(db) as store:
         two_words(store)
         sid = store.studies.create("pilot", "lena", ["1"], seed=4)
-        with pytest.raises(StudyError, match="only the lead of study 1 \\(lena\\) may close it; ada is not"):
-            store.studies.close(sid, "ada")
+        for who in ("ada", "lena"):  # even the study's maker, reading as a reviewer
+            with pytest.raises(StudyError, match=f"closing study 1 is the lead's, and {who} reads "
+                                                 r"the review as a reviewer \(--all: the lead's view"):
+                store.as_reviewer(who).studies.close(sid, who)
         assert store.studies.get(sid).closed is None
+    assert main(["study", "close", "1", "--db", str(db), "--reviewer", "ada"]) == 2
+    assert "closing study 1 is the lead's, and ada reads" in capsys.readouterr().err
+    assert main(["study", "close", "1", "--db", str(db), "--all", "--reviewer", "ada"]) == 0
+    with Store.open(db, readonly=True) as store:
+        closure = store.studies.get(sid).closed
+        assert closure is not None and closure.closed_by == "ada"
+        assert [(v.reviewer, v.shown) for v in store.lead_views()] == [("ada", True)]  # on the record
 
 
 def _rows(path: Path) -> list[dict[str, str]]:
@@ -85,15 +99,15 @@ def test_the_report_is_interim_and_the_leads_until_the_study_is_closed(
     code = main(["study", "report", "1", "-o", str(tmp_path / "ben"), "--db", db, "--reviewer", "ben",
                  "--no-thumbnails"])
     err = capsys.readouterr().err
-    if store.engine == "sqlite":  # on a server the owner connects, a lead (see below)
-        assert code == 2 and "study 1 is open: its interim report is for its lead only, and ben " \
-                             "is not" in err and not (tmp_path / "ben").exists()
+    assert code == 2 and "study 1 is open: its interim report is the lead's, and ben reads the " \
+                         "review as a reviewer" in err and not (tmp_path / "ben").exists()
     for who, out in (("lena", "interim"), ("ben", "final")):
         if out == "final":
-            assert main(["study", "close", "1", "--db", db, "--reviewer", "lena"]) == 0
+            assert main(["study", "close", "1", "--db", db, "--all", "--reviewer", "lena"]) == 0
             assert "closed study 1 'pilot' (40 answers): every answer is final" in capsys.readouterr().out
         rep = tmp_path / out
-        assert main(["study", "report", "1", "-o", str(rep), "--db", db, "--reviewer", who,
+        lead = ["--all"] if who == "lena" else []  # the lead's view; ben's own after the close
+        assert main(["study", "report", "1", "-o", str(rep), "--db", db, "--reviewer", who, *lead,
                      "--no-thumbnails"]) == 0
         assert f"({out} report)" in capsys.readouterr().out
         for name in FILES:
@@ -127,10 +141,11 @@ def test_on_a_server_only_a_lead_closes_and_reads_the_interim_report(panel: dict
         sid = lena.studies.create("pilot", "lena", ["1"], panel=["anna"], seed=4)
     with Store.open(panel["anna"]) as anna:
         anna.studies.answer(sid, 1, "anna", label="depressed", intensity=2, confidence=2)
-        with pytest.raises(StudyError, match="only the lead of study 1 \\(a lead of the panel\\) may close it"):
+        with pytest.raises(StudyError, match="closing study 1 is the lead's, and anna reads the "
+                                             "review as a reviewer"):
             anna.studies.close(sid, "anna")
-        with pytest.raises(StudyError, match="is open: its interim report is for its lead only"):
-            anna.studies.report_data(sid, "anna")
+        with pytest.raises(StudyError, match="is open: its interim report is the lead's, and anna"):
+            anna.studies.report_data(sid)
     with psycopg.connect(panel["anna"], autocommit=True) as raw:  # and the server's rights hold it
         for sql in ("INSERT INTO study_closures (study_id, closed, closed_by) VALUES (1, 'x', 1)",
                     ("INSERT INTO online_runs (study_id, participant, run, bundle, seed, blind_order,"
@@ -140,10 +155,65 @@ def test_on_a_server_only_a_lead_closes_and_reads_the_interim_report(panel: dict
             with pytest.raises(psycopg.errors.InsufficientPrivilege):
                 raw.execute(sql)
     with Store.open(panel["lena"]) as lena:
-        assert lena.studies.report_data(sid, "lena").study.closed is None  # the lead's interim
+        assert lena.studies.report_data(sid).study.closed is None  # the lead's interim
         lena.studies.close(sid, "lena")
     with Store.open(panel["anna"]) as anna:
-        assert anna.studies.report_data(sid, "anna").study.closed is not None  # final: anyone's
+        assert anna.studies.report_data(sid).study.closed is not None  # final: anyone's
         with pytest.raises((StudyError, StoreRightsError), match="closed"):
             anna.studies.answer(sid, 1, "anna", label="joy", intensity=2, confidence=2, correct=True)
+        assert anna.check().ok
+
+
+def test_on_a_server_the_online_tables_are_the_leads_to_fill_and_read_blind(
+        panel: dict[str, str]) -> None:
+    """The rights of migrations' online raters' step, sent as raw SQL by each role: only a lead
+    inserts runs, answers and closings, under their own name; a reviewer's role reads the online
+    runs and answers of a study as it reads the other reviewers' answers (once it has finished
+    the study, or the study is closed); nobody changes or deletes them."""
+    with Store.open(panel["lena"]) as lena:
+        sid = lena.studies.create("pilot", "lena", ["1"], panel=["anna"], seed=4)
+        trials = len(lena.studies.get(sid).trials)
+    run = ("INSERT INTO online_runs (study_id, participant, run, bundle, seed, blind_order,"
+           " informed_order, attention, data_digest, source, imported, imported_by)"
+           " VALUES (%s, 'p-000000000001', %s, 'b', 1, '[]', '[]', 'passed', %s, 's', 'x',"
+           " (SELECT id FROM reviewers WHERE name = %s)) RETURNING id")
+    with psycopg.connect(panel["lena"], autocommit=True) as raw:
+        with pytest.raises(psycopg.errors.InsufficientPrivilege, match="row-level security"):
+            raw.execute(run, (sid, "r-anna", "d-anna", "anna"))  # not under another's name
+        found = raw.execute(run, (sid, "r-lena", "d-lena", "lena")).fetchone()
+        assert found is not None
+        raw.execute("INSERT INTO online_answers (run_id, trial_id, phase, label, intensity, confidence)"
+                    " SELECT %s, id, 'blind', 'depressed', 3, 3 FROM study_trials WHERE study_id = %s"
+                    " AND number = 1", (found[0], sid))
+        with pytest.raises(psycopg.errors.InsufficientPrivilege):
+            raw.execute("UPDATE online_runs SET source = 'y'")  # the lead neither edits a run
+    with psycopg.connect(panel["admin"], autocommit=True) as raw:  # nor the owner: the triggers
+        for sql, words in (("UPDATE online_runs SET source = 'y'", "import a new run instead"),
+                           ("DELETE FROM online_answers", "import a new run instead")):
+            with pytest.raises(psycopg.errors.RaiseException, match=words):
+                raw.execute(sql)
+
+    def seen(url: str) -> tuple[int, int]:
+        with psycopg.connect(url, autocommit=True) as raw:
+            runs = raw.execute("SELECT count(*) FROM online_runs").fetchone()
+            answers = raw.execute("SELECT count(*) FROM online_answers").fetchone()
+            assert runs is not None and answers is not None
+            return int(runs[0]), int(answers[0])
+
+    assert seen(panel["lena"]) == (1, 1) and seen(panel["admin"]) == (1, 1)
+    with Store.open(panel["anna"]) as anna:  # one blind answer of `trials`: not finished
+        anna.studies.answer(sid, 1, "anna", label="depressed", intensity=2, confidence=2)
+        assert anna.studies.get(sid).closed is None and trials > 1
+    assert seen(panel["anna"]) == (0, 0)
+    with psycopg.connect(panel["anna"], autocommit=True) as raw:
+        for sql in ("UPDATE online_runs SET source = 'y'", "DELETE FROM online_answers",
+                    "DELETE FROM study_closures"):
+            with pytest.raises(psycopg.errors.InsufficientPrivilege):
+                raw.execute(sql)
+    with Store.open(panel["lena"]) as lena:
+        lena.studies.close(sid, "lena")
+    assert seen(panel["anna"]) == (1, 1)  # closed: the online answers are everybody's
+    with Store.open(panel["anna"]) as anna:
+        data = anna.studies.report_data(sid)
+        assert [r.run for r in data.runs] == ["r-lena"] and len(data.online) == 1
         assert anna.check().ok

@@ -41,7 +41,7 @@ from fapreview.core.jsonio import result_from_dict
 from fapreview.core.library import load_library
 from fapreview.review.copy import copy_review
 from fapreview.review.export import build_export
-from fapreview.review.policy import parse_policy
+from fapreview.review.policies import parse_policy
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import control_specs
 from fapreview.review.study.report_parts import parts
@@ -150,7 +150,7 @@ def web(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WebRun]:
         store.studies.create("other", "lena", ["1"], seed=3)
         made.study = store.studies.get(1)
     assert main(["study", "export-web", "1", "-o", str(made.bundle), "--db", str(made.db),
-                 "--reviewer", "lena", "--size", "128"]) == 0
+                 "--all", "--reviewer", "lena", "--size", "128"]) == 0
     # on a thread of its own: Playwright's sync API runs one instance per thread, and another
     # suite's session fixture (the engines' three.js viewer) may hold this thread's open
     with ThreadPoolExecutor(1) as pool:
@@ -228,7 +228,7 @@ def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel
         web: WebRun, lab: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     files = [web.data["ann"][0], web.data["bea"][1], web.data["cid"][0], web.data["dan"][1]]
     code, out, err = run(capsys, "study", "import", "1", *map(str, files), "--db", lab,
-                         "--reviewer", "lena")
+                         "--all", "--reviewer", "lena")
     assert code == 0, err
     assert "study 1: 3 runs counted, 1 kept apart" in out and "failed the attention check" in err
     with Store.open(lab) as store:
@@ -249,7 +249,7 @@ def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel
         assert tested["online"]["samples"]["0"]["blind_answers"] == 3
         assert tested["samples"]["0"]["blind_answers"] == 5  # the lab panel's beside it
     code, out, err = run(capsys, "study", "report", "1", "-o", str(tmp_path / "rep"), "--db", lab,
-                         "--reviewer", "lena", "--no-thumbnails")
+                         "--all", "--reviewer", "lena", "--no-thumbnails")
     assert code == 0, err
     rep = tmp_path / "rep"
     summary = json.loads((rep / "summary.json").read_text())
@@ -258,7 +258,7 @@ def test_three_participants_give_back_their_rates_and_kappa_beside_the_lab_panel
     assert summary["groups"]["online"]["fleiss_kappa"] == pytest.approx(ONLINE_KAPPA, abs=1e-6)
     assert summary["groups"]["lab"]["fleiss_kappa"] == pytest.approx(KAPPA, abs=1e-6)
     with Store.open(lab) as store:
-        group = next(p for p in parts(store.studies.report_data(1, "lena")) if p.group == "online")
+        group = next(p for p in parts(store.studies.report_data(1)) if p.group == "online")
     assert group.results is not None
     estimate = group.results.coefficient("fleiss_kappa").estimate
     assert estimate is not None and estimate.value == pytest.approx(ONLINE_KAPPA, abs=1e-12)
@@ -326,38 +326,41 @@ def test_each_bad_data_file_is_one_line_and_nothing_is_stored(
     ]
     for files, message in cases:
         code, out, err = run(capsys, "study", "import", "1", *map(str, files), "--db", lab,
-                             "--reviewer", "lena")
+                             "--all", "--reviewer", "lena")
         assert (code, out) == (2, "") and message in err and err.count("\n") == 1, (files, err)
-    code, out, err = run(capsys, "study", "import", "2", str(good), "--db", lab, "--reviewer", "lena")
+    code, out, err = run(capsys, "study", "import", "2", str(good), "--db", lab, "--all",
+                         "--reviewer", "lena")
     assert code == 2 and "data of study 1's bundle" in err and "not study 2's" in err
     assert _state(lab) == before  # nothing of it stored
     # four bad files at once: one line each, and the good one beside them is not stored either
     code, out, err = run(capsys, "study", "import", "1", str(truncated), str(impossible),
                          str(reordered), str(web.data["dan"][0]), str(cut_csv), "--db", lab,
-                         "--reviewer", "lena")
+                         "--all", "--reviewer", "lena")
     assert code == 2 and err.count("\n") == 4 and err.count("fapreview: error:") == 4
     assert _state(lab) == before
-    assert run(capsys, "study", "import", "1", str(good), "--db", lab, "--reviewer", "lena")[0] == 0
-    code, out, err = run(capsys, "study", "import", "1", str(good_csv), "--db", lab, "--reviewer", "lena")
+    assert run(capsys, "study", "import", "1", str(good), "--db", lab, "--all", "--reviewer", "lena")[0] == 0
+    code, out, err = run(capsys, "study", "import", "1", str(good_csv), "--db", lab, "--all",
+                         "--reviewer", "lena")
     assert code == 2 and f"was imported already (from {good.name} (json) on" in err and err.count("\n") == 1
     assert _state(lab)[0] == before[0] + 1
-    if engine == "sqlite":  # on a server, the role is who imports (test_study_close.py)
-        code, _, err = run(capsys, "study", "import", "1", str(web.data["bea"][0]), "--db", lab,
-                           "--reviewer", "ben")
-        assert code == 2 and "only the lead of study 1 (lena) may import" in err
-        assert _state(lab)[0] == before[0] + 1
+    # a reviewer's view imports nothing (on a server a reviewer's role neither: test_study_close.py)
+    code, _, err = run(capsys, "study", "import", "1", str(web.data["bea"][0]), "--db", lab,
+                       "--reviewer", "ben")
+    assert code == 2 and ("importing online runs into study 1 is the lead's, and ben reads the "
+                          "review as a reviewer (--all: the lead's view") in err
+    assert _state(lab)[0] == before[0] + 1
 
 
 def test_a_closed_study_takes_no_more_runs_and_a_copy_carries_them(
         web: WebRun, lab: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert run(capsys, "study", "import", "1", str(web.data["ann"][0]), "--db", lab,
-               "--reviewer", "lena")[0] == 0
+               "--all", "--reviewer", "lena")[0] == 0
     with Store.open(lab) as store:
         store.studies.close(1, "lena")
     code, _, err = run(capsys, "study", "import", "1", str(web.data["bea"][0]), "--db", lab,
-                       "--reviewer", "lena")
+                       "--all", "--reviewer", "lena")
     assert code == 2 and "study 1 is closed (on " in err and _state(lab)[0] == 1
-    assert "; closed on " in run(capsys, "study", "status", "1", "--db", lab)[1]
+    assert "; closed on " in run(capsys, "study", "status", "1", "--db", lab, "--all")[1]
     with Store.open(lab) as store:  # a verified copy: the runs, their answers, the closing
         copied = copy_review(store, tmp_path / "copy.sqlite3")
     assert (copied.counts["online_runs"], copied.counts["study_closures"]) == (1, 1)
@@ -368,7 +371,7 @@ def test_either_engine_exports_the_same_study(web: WebRun, lab: str, tmp_path: P
                                               capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "bundle"
     code, _, err = run(capsys, "study", "export-web", "1", "-o", str(out), "--db", lab,
-                          "--reviewer", "lena", "--size", "64", "--buttons")
+                          "--all", "--reviewer", "lena", "--size", "64", "--buttons")
     assert code == 0, err
     ours, theirs = bundle_study(out), bundle_study(web.bundle)
     assert ours["study"] == theirs["study"] == study_digest(web.study)  # the data import either way
@@ -377,7 +380,7 @@ def test_either_engine_exports_the_same_study(web: WebRun, lab: str, tmp_path: P
     assert ({str(p.relative_to(out)) for p in out.rglob("*") if "stimuli" not in p.parts}
             == {str(p.relative_to(web.bundle)) for p in web.bundle.rglob("*") if "stimuli" not in p.parts})
     code, _, err = run(capsys, "study", "export-web", "1", "-o", str(out), "--db", lab,
-                       "--reviewer", "lena")
+                       "--all", "--reviewer", "lena")
     assert code == 2 and "is not a new or empty folder" in err
 
 
@@ -390,7 +393,7 @@ def test_a_clip_study_exports_each_faces_clip(tmp_path: Path) -> None:
         distinct_words(store)
         store.studies.create("clip", "lena", ["1/2"], mode="clip", seed=1)
     out = tmp_path / "bundle"
-    assert main(["study", "export-web", "1", "-o", str(out), "--db", str(db), "--reviewer", "lena",
+    assert main(["study", "export-web", "1", "-o", str(out), "--db", str(db), "--all", "--reviewer", "lena",
                  "--size", "64"]) == 0
     page = bundle_study(out)
     (stimulus,) = [t["stimulus"] for t in page["trials"]]

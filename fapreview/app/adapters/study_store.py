@@ -36,11 +36,13 @@ def _state(p: Progress) -> StudyState:
 
 class StudyAdapter:
     """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store; ``reader`` is who
-    asks for results (an open study's are interim and its lead's only)."""
+    asks for results, read as their sight lets them (:meth:`Store.as_reviewer`), unless ``lead``
+    (the lead view: everything). An open study's results are interim and the lead's only."""
 
-    def __init__(self, store: Store, reader: str | None = None) -> None:
+    def __init__(self, store: Store, reader: str | None = None, lead: bool = False) -> None:
         self.store = store
         self.reader = reader
+        self.lead = lead
 
     def studies(self) -> list[StudyListItem]:
         return [StudyListItem(r.id, r.name, r.mode, r.items, r.controls, r.answers)
@@ -59,9 +61,13 @@ class StudyAdapter:
         return _state(self.store.studies.progress(study_id, reviewer))
 
     def results(self, study_id: int) -> StudyResults:
-        if self.reader is None:
+        if self.lead:
+            seen = self.store
+        elif self.reader is None:
             raise StudyError("a study's results need a reviewer (File > Reviewer...)")
-        data = self.store.studies.report_data(study_id, self.reader)
+        else:
+            seen = self.store.as_reviewer(self.reader)
+        data = seen.studies.report_data(study_id)
         study, log = data.study, data.log
         if not log:
             raise StudyError(f"study {study_id} has no answers of the lab panel yet"
@@ -74,7 +80,7 @@ class StudyAdapter:
             for c in r.coefficients)
         rates = tuple(ItemRate(t.trial.number, t.trial.kind,
                                str(t.trial.target or t.trial.source.get("profile", "")),
-                               t.trial.intended, t.answers, t.rate,
+                               t.trial.word, t.answers, t.rate,
                                *(t.ci95 if t.ci95 else (None, None)))
                       for t in sorted(r.items + r.controls, key=lambda t: t.trial.number))
         interim = study.closed is None

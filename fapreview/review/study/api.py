@@ -16,16 +16,18 @@ import os
 import uuid as uuids
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 from ...core.animation import Timing
 from ...core.datafile import dumps
-from ...core.profile import centre_value
+from ...core.errors import UnknownTargetError
+from ...core.profile import centre_values
+from ...core.review_terms import Status, Target, TargetLike
 from ..db import utc_now
 from ..engine.base import Engine, Tx
-from ..errors import UnknownTargetError
-from ..policy import Status, parse_policy
+from .. import sight
+from ..policies import parse_policy
 from ..queries import details
-from ..records import Target, TargetLike
 from ..verdicts import check_name, check_uuid, no_sample, reviewer_id
 from . import roles, rows
 from .online import ImportProblems, already_there, store_runs
@@ -37,13 +39,24 @@ from .protocol import (StudyError, TrialSpec, check_distractors, check_label, ch
 from .records import (Answer, Figures, Group, Mode, OnlineRun, OwnItem, OwnItems, Phase,
                       Progress, ReportData, Session, Settings, Study, StudyRow, Trial)
 
+T = TypeVar("T")
+
 
 class Studies:
-    """The studies of one review database (``store.studies``)."""
+    """The studies of one review database (``store.studies``), as ``viewer`` may see them (None:
+    everything; see :mod:`fapreview.review.sight`)."""
 
-    def __init__(self, db: Engine, name: Callable[[str], str] = check_name) -> None:
+    def __init__(self, db: Engine, name: Callable[[str], str] = check_name,
+                 viewer: str | None = None) -> None:
         self._db = db
         self._name = name  # a reviewer's name as stored (the store's reviewer_name: no case)
+        self._viewer = viewer
+
+    def _read(self, fn: Callable[[Tx], T], doing: str = "reading") -> T:
+        return sight.read(self._db, self._viewer, fn, doing)
+
+    def _write(self, fn: Callable[[Tx], T], doing: str) -> T:
+        return sight.write(self._db, self._viewer, fn, doing)
 
     # -- the lead -------------------------------------------------------------------------------
 
@@ -99,11 +112,13 @@ class Studies:
                     raise StudyError(roles.own_items_line(sid, found) + " (--own-items refuse)")
             return sid
 
-        return self._db.write(write, doing="storing a study in")
+        return self._write(write, doing="storing a study in")
 
     def close(self, study_id: int, lead: str) -> Study:
-        """Close the study (its lead only): from then on every answer is final (the store refuses
-        new ones, informed corrections too) and its report is final. The study as closed."""
+        """Close the study (its lead only, :mod:`.roles`; recorded under ``lead``): from then on
+        every answer is final (the store refuses new ones, informed corrections too), the
+        intended words and every answer are every reader's, and its report is final. The study as
+        closed."""
         who = self._name(lead)
 
         def write(tx: Tx) -> Study:
@@ -111,12 +126,12 @@ class Studies:
             if found.closed is not None:
                 raise StudyError(f"study {study_id} was closed already, on {found.closed.closed} "
                                  f"by {found.closed.closed_by}")
-            roles.require_lead(tx, found, who, "close it")
+            roles.require_lead(self._db.rights, tx, f"closing study {study_id}")
             tx.execute("INSERT INTO study_closures (study_id, closed, closed_by) VALUES (?, ?, ?)",
                        (study_id, utc_now(), reviewer_id(tx, who)))
             return rows.study(tx, study_id)
 
-        return self._db.write(write, doing="closing a study in")
+        return self._write(write, doing="closing a study in")
 
     def import_runs(self, study_id: int, lead: str,
                     files: Sequence[str | os.PathLike[str]]) -> list[OnlineRun]:
@@ -124,10 +139,16 @@ class Studies:
         runs as online raters' answers (the lead only): all of them, or, when any file is bad (not
         whole, another study's, impossible ratings, edited, imported before, given twice), none,
         with one line per bad file (:class:`~.online.ImportProblems`). A run that failed the
-        attention check is stored and kept apart (``OnlineRun.counted`` is False). The runs
-        stored."""
+        attention check is stored and kept apart (``OnlineRun.counted`` is False). The lead's
+        (:mod:`.roles`), recorded under ``lead``. The runs stored."""
         name = self._name(lead)
-        study, others = self._db.read(lambda tx: (rows.study(tx, study_id), _digests(tx)))
+        doing = f"importing online runs into study {study_id}"
+
+        def read(tx: Tx) -> tuple[Study, dict[str, int]]:
+            roles.require_lead(self._db.rights, tx, doing)
+            return rows.study(tx, study_id), _digests(tx)
+
+        study, others = self._read(read)
         problems: list[str] = []
         parsed: list[ParsedRun] = []
         seen: dict[str, str] = {}
@@ -147,80 +168,94 @@ class Studies:
                     continue
                 seen[run.run] = run.source
                 parsed.append(run)
-        problems += self._db.read(lambda tx: already_there(tx, study_id, parsed))
+        problems += self._read(lambda tx: already_there(tx, study_id, parsed))
         if problems:
             raise ImportProblems(problems)
-        return self._db.write(lambda tx: store_runs(tx, rows.study(tx, study_id), name, parsed),
-                              doing="importing online runs into")
+
+        def write(tx: Tx) -> list[OnlineRun]:
+            roles.require_lead(self._db.rights, tx, doing)
+            return store_runs(tx, rows.study(tx, study_id), name, parsed)
+
+        return self._write(write, doing="importing online runs into")
 
     def own_items(self, study_id: int, names: Iterable[str] | None = None) -> list[OwnItem]:
         """Who on the panel (or among ``names``) made or approved one of the study's items."""
         wanted = None if names is None else {self._name(n) for n in names}
-        return self._db.read(lambda tx: roles.own_items(tx, rows.study(tx, study_id, shown=False),
+        return self._read(lambda tx: roles.own_items(tx, rows.study(tx, study_id, shown=False),
                                                         wanted))
 
     # -- reading --------------------------------------------------------------------------------
 
     def list(self) -> list[StudyRow]:
-        return self._db.read(rows.listing)
+        return self._read(rows.listing)
 
     def get(self, study_id: int) -> Study:
-        return self._db.read(lambda tx: rows.study(tx, study_id))
+        return self._read(lambda tx: rows.study(tx, study_id))
 
     def answers(self, study_id: int) -> tuple[Study, builtins.list[Answer], dict[str, Session]]:
         """The study, its whole answer log (oldest first) and every reviewer's session, in one
-        snapshot."""
-        def read(tx: Tx) -> tuple[Study, list[Answer], dict[str, Session]]:
-            return rows.study(tx, study_id), rows.answers(tx, study_id), rows.sessions(tx, study_id)
-        return self._db.read(read)
-
-    def lead_view(self, study_id: int, lead: str) -> Study:
-        """The study with its intended words, for its lead only (the web bundle seals them)."""
-        name = self._name(lead)
-
-        def read(tx: Tx) -> Study:
+        snapshot: what the report reads. A reviewer who has not finished the study yet may not
+        read the others' answers: refused."""
+        def read(tx: Tx) -> tuple[Study, builtins.list[Answer], dict[str, Session]]:
             found = rows.study(tx, study_id)
-            roles.require_lead(tx, found, name, "export it for online raters")
-            return found
-        return self._db.read(read)
+            if tx.sight is not None and found.id not in tx.sight.finished:
+                raise StudyError(f"the answers to study {found.id} are the lead's to read until "
+                                 f"you ({tx.sight.name}) have finished it: every blind answer and "
+                                 "every similarity")
+            return found, rows.answers(tx, study_id), rows.sessions(tx, study_id)
+        return self._read(read)
 
-    def report_data(self, study_id: int, reader: str) -> ReportData:
+    def lead_view(self, study_id: int) -> Study:
+        """The study with its intended words, for its lead only (:mod:`.roles`: the web bundle
+        seals them)."""
+        def read(tx: Tx) -> Study:
+            roles.require_lead(self._db.rights, tx, f"exporting study {study_id} for online raters",
+                               records=False)
+            return rows.study(tx, study_id)
+        return self._read(read)
+
+    def report_data(self, study_id: int) -> ReportData:
         """Everything the report reads, in one snapshot: the lab panel's log and sessions, and the
-        online runs with their answers. A closed study's report is final and for anyone; an open
-        one's is interim and for its lead only (``reader``), as the panel must not see the
-        others' answers or the intended words while some are still judging."""
-        name = self._name(reader)
-
+        online runs with their answers. A closed study's report is final and every reader's (its
+        words and answers are); an open one's is interim and the lead's only (:mod:`.roles`), as
+        the panel must not see the others' answers or the intended words while some are still
+        judging."""
         def read(tx: Tx) -> ReportData:
             found = rows.study(tx, study_id)
-            if found.closed is None and not roles.is_lead(tx, found, name):
-                raise StudyError(f"study {study_id} is open: its interim report is for its lead "
-                                 f"only, and {name} is not; the report is everyone's once the "
-                                 f"lead closes the study (`fapreview study close {study_id}`)")
+            why = None if found.closed is not None else roles.lead_refusal(
+                self._db.rights, tx, f"study {study_id} is open: its interim report", records=False)
+            if why is not None:
+                raise StudyError(f"{why}; the report is every reader's once the lead closes the "
+                                 f"study (`fapreview study close {study_id}`)")
             return ReportData(found, rows.answers(tx, study_id), rows.sessions(tx, study_id),
                               tuple(rows.online_runs(tx, study_id)),
                               tuple(rows.online_answers(tx, study_id)))
-        return self._db.read(read)
+        return self._read(read)
 
     def progress(self, study_id: int, reviewer: str) -> Progress:
         """Where ``reviewer`` stands, without starting them (their order is shown as it will be
         drawn)."""
         name = self._name(reviewer)
-        return self._db.read(lambda tx: _progress(tx, rows.study(tx, study_id), name, None))
+        return self._read(lambda tx: _progress(tx, rows.study(tx, study_id), name, None))
 
     def status(self, study_id: int) -> builtins.list[Progress]:
-        """Every panel member's (and any other reviewer's who started) progress, by name."""
+        """Every panel member's (and any other reviewer's who started) progress, by name; a
+        reviewer who has not finished the study, who may not read the others' answers, gets
+        their own only."""
         def read(tx: Tx) -> list[Progress]:
             found = rows.study(tx, study_id)
             names = sorted(set(found.panel) | set(rows.sessions(tx, study_id)))
+            if tx.sight is not None and found.id not in tx.sight.finished:
+                names = [tx.sight.name]
             return [_progress(tx, found, n, None) for n in names]
-        return self._db.read(read)
+        return self._read(read)
 
     def figures(self, candidate_ids: Sequence[int] | None = None,
                 group: Group = "lab") -> dict[Target, Figures]:
         """Each tested target's figures from the latest study that tested it, from ``group``'s
-        answers (the lab panel's, or the online raters' that passed the attention check)."""
-        return self._db.read(lambda tx: rows.figures(tx, candidate_ids, group))
+        answers (the lab panel's, or the online raters' that passed the attention check), as the
+        reader may see them."""
+        return self._read(lambda tx: rows.figures(tx, candidate_ids, group))
 
     # -- a reviewer -----------------------------------------------------------------------------
 
@@ -234,7 +269,7 @@ class Studies:
             _admit(tx, found, name)
             return _progress(tx, found, name, _session(tx, found, name))
 
-        return self._db.write(write, doing="starting a study in")
+        return self._write(write, doing="starting a study in")
 
     def answer(self, study_id: int, number: int, reviewer: str, *, label: str | None = None,
                intensity: int | None = None, confidence: int | None = None,
@@ -279,7 +314,7 @@ class Studies:
                                       str(uuids.uuid5(uuids.UUID(uid), "informed")) if blind else uid))
             return stored
 
-        return self._db.write(write, doing="recording an answer in")
+        return self._write(write, doing="recording an answer in")
 
 
 # --------------------------------------------------------------------------------- inside
@@ -306,7 +341,7 @@ def _item_specs(tx: Tx, targets: list[Target]) -> list[TrialSpec]:
             raise no_sample(target, len(detail.samples))
         shown: list[tuple[Target, int | None, Mapping[int, int], Status, int | None]]
         shown = [(s.target, s.id, s.sample.values, s.status, s.sample.seed) for s in samples] or [
-            (detail.row.target, None, {f: centre_value(r) for f, r in detail.candidate.faps.items()},
+            (detail.row.target, None, centre_values(detail.candidate.faps),
              detail.row.status, None)]
         for where, sample_row, values, status, seed in shown:
             if where in seen:

@@ -15,7 +15,7 @@ from ...core.datafile import dumps
 from ..db import utc_now
 from ..engine.base import Tx
 from ..verdicts import reviewer_id
-from . import roles, rows
+from . import rows
 from .protocol import StudyError
 from .records import OnlineRun, Study
 from .web.data import ParsedRun
@@ -46,8 +46,8 @@ def already_there(tx: Tx, study_id: int, runs: Sequence[ParsedRun]) -> list[str]
 
 
 def store_runs(tx: Tx, study: Study, lead: str, runs: Sequence[ParsedRun]) -> list[OnlineRun]:
-    """Insert ``runs`` (already checked against ``study`` and against each other)."""
-    roles.require_lead(tx, study, lead, "import its online runs")
+    """Insert ``runs`` (already checked against ``study`` and against each other) under the
+    name ``lead`` (the caller checked it is the lead's: :mod:`.roles`)."""
     if study.closed is not None:
         raise StudyError(f"study {study.id} is closed (on {study.closed.closed} by "
                          f"{study.closed.closed_by}): its answers are final, and no run is added")

@@ -20,9 +20,9 @@ import numpy as np
 
 from ...core.lexicon import ARCHETYPES, Lexicon
 from ...core.library import Library
-from ...core.profile import centre_value
+from ...core.profile import centre_values
+from ...core.review_terms import Target
 from ..errors import StoreError
-from ..records import Target
 from .records import NEUTRAL, NONE_OF_THESE, RATINGS, Answer, Phase, Session, Study, Trial
 
 #: Keys 1-9 and 0 pick a label in the study mode: no more choices than that.
@@ -123,7 +123,7 @@ def control_specs(library: Library) -> list[TrialSpec]:
     specs = []
     for archetype in ARCHETYPES:
         for profile in library.profiles_of(archetype):
-            values = {f: centre_value(r) for f, r in profile.faps.items()}
+            values = centre_values(profile.faps)
             specs.append(TrialSpec("control", archetype, values, {
                 "kind": "control", "profile": profile.name, "archetype": archetype,
                 "values": "range centres", "library_digest": library.digest,

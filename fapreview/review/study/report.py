@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ...core.datafile import dumps
 from ..errors import ExportError
-from ..export import write_folder  # the export's atomic write, shared
+from ..folder_write import write_folder  # the export's atomic write, shared
 from . import report_files as tables
 from .plots import render_all, render_groups
 from .records import ReportData

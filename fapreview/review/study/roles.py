@@ -1,48 +1,54 @@
-"""Who stands where around a study: its lead (who closes it, reads its interim report and imports
-its online runs), and the panel members who made or approved one of its items (who do not judge
-it blind).
+"""Who stands where around a study: its lead (who closes it, reads its interim report, exports it
+for online raters and imports their runs), and the panel members who made or approved one of its
+items (who do not judge it blind).
 
-The lead is held by the server where there is one: a role in ``fapreview_lead`` (or the database's
-owner); the server's own rights refuse the closing and the import to anyone else. An SQLite file
-has no roles (whoever can write it reviews under any name), so there the rule is the code's: the
-lead of a study is the reviewer who made it.
+The lead is the panel's lead as the store knows one (:mod:`fapreview.review.sight`): a reader
+with no reviewer's sight, the lead's view. On a server that is a role of ``fapreview_lead`` (or,
+for what is only read, the review's owner, who reads everything and records nothing), and the
+server's own rights refuse a closing or an import to anyone else (the online raters' step,
+``migrations/*_online_raters.sql``); a reviewer's role reads as itself only. An SQLite file has no roles: its reader is the lead when
+they read without a reviewer's sight (:meth:`Store.as_lead <fapreview.review.store.Store.as_lead>`,
+``--all``, or a store opened on the file without one), and what they record is recorded under the
+name they give, as the lead view is.
 """
 
 from __future__ import annotations
 
-from ..engine.base import Tx
-from ..engine.dialect import LEAD_ROLE
+from ...core.review_terms import Target
+from ..engine.base import Rights, Tx
 from .protocol import StudyError
 from .records import OwnItem, Study
 
-_SERVER_LEAD = (
-    f"SELECT pg_has_role(current_user, '{LEAD_ROLE}', 'MEMBER')"
-    " OR (SELECT rolsuper FROM pg_roles WHERE rolname = current_user)"
-    " OR current_user = (SELECT pg_get_userbyid(datdba) FROM pg_database"
-    "                    WHERE datname = current_database())"
-)
+
+def lead_refusal(rights: Rights, tx: Tx, doing: str, records: bool) -> str | None:
+    """Why ``doing`` (a phrase: "closing study 1") is not this reader's, or None when they are
+    the lead: a reader with the lead's view, and for what is recorded (``records``: a closure, an
+    import) on a server a lead's role, under whose name it is recorded."""
+    if tx.sight is not None:
+        return (f"{doing} is the lead's, and {tx.sight.name} reads the review as a reviewer "
+                "(--all: the lead's view, recorded; on a server a lead's role only)")
+    if not rights.reads_all:
+        return (f"{doing} is the lead's, and the role {rights.role} is no lead of the panel "
+                f"(fapreview db grant {rights.role} --lead)")
+    if records and rights.role is not None and not (rights.lead or rights.superuser):
+        return (f"{doing} is recorded under a lead's name, and the role {rights.role} owns the "
+                "review but is not a reviewer (it reads everything and records nothing): "
+                "connect as a lead's own role")
+    return None
 
 
-def is_lead(tx: Tx, study: Study, name: str) -> bool:
-    """Whether ``name`` (as stored) leads ``study``: on a server, whether the connected role is a
-    lead; on a file, whether ``name`` made the study."""
-    if tx.dialect.name == "postgresql":
-        return bool(tx.execute(_SERVER_LEAD).fetchone()[0])
-    return name == study.created_by
-
-
-def require_lead(tx: Tx, study: Study, name: str, doing: str) -> None:
-    """Refuse ``doing`` (a phrase: "close it") to anyone but the study's lead, in one line."""
-    if not is_lead(tx, study, name):
-        who = "a lead of the panel" if tx.dialect.name == "postgresql" else study.created_by
-        raise StudyError(f"only the lead of study {study.id} ({who}) may {doing}; "
-                         f"{name} is not")
+def require_lead(rights: Rights, tx: Tx, doing: str, records: bool = True) -> None:
+    """Refuse ``doing`` to anyone but the lead (:func:`lead_refusal`), in one line."""
+    why = lead_refusal(rights, tx, doing, records)
+    if why is not None:
+        raise StudyError(why)
 
 
 def own_items(tx: Tx, study: Study, names: set[str] | None = None) -> list[OwnItem]:
     """Who among ``names`` (default: the study's panel) made an item (stored its request, or the
     revision it comes from) or approved it (a current approval of the item or its candidate), in
-    the order of the study's trials."""
+    the order of the study's trials. Read whoever asks: a reviewer in their blind phase, who may
+    not know what the trials show, learns only about faces they made or approve."""
     names = set(study.panel) if names is None else names
     if not names:
         return []
@@ -60,9 +66,7 @@ def own_items(tx: Tx, study: Study, names: set[str] | None = None) -> list[OwnIt
             " WHERE v.verdict = 'approve'"):
         approved.setdefault((int(cid), None if idx is None else int(idx)), set()).add(who)
     out = []
-    for trial in study.items:
-        target = trial.target
-        assert target is not None
+    for target in _item_targets(tx, study.id):
         for who in sorted(names & made.get(target.candidate_id, set())):
             out.append(OwnItem(who, str(target), "created"))
         by = approved.get((target.candidate_id, None), set()) | (
@@ -71,6 +75,21 @@ def own_items(tx: Tx, study: Study, names: set[str] | None = None) -> list[OwnIt
         for who in sorted((names & by) - made.get(target.candidate_id, set())):
             out.append(OwnItem(who, str(target), "approved"))
     return out
+
+
+def _item_targets(tx: Tx, study_id: int) -> list[Target]:
+    """The study's items' targets in trial order, from ``study_trials`` itself: what the trials
+    show, which a reader's sight hides (``study_trials_seen``) until their blind phase is over. A
+    file's reader reads the table; on a server a reviewer's role may not, and reads through
+    ``fapreview_own_items()`` the items they made or approve a face of, all that this check
+    needs."""
+    held = tx.dialect.name == "postgresql" and not tx.execute(
+        "SELECT has_table_privilege('study_trials', 'SELECT')").fetchone()[0]
+    found = tx.rows("SELECT t.number, t.candidate_id, s.idx FROM "
+                    + ("fapreview_own_items(?) t" if held else "study_trials t")
+                    + " LEFT JOIN samples s ON s.id = t.sample_id"
+                    + ("" if held else " WHERE t.study_id = ? AND t.kind = 'item'"), (study_id,))
+    return [Target(int(cid), None if idx is None else int(idx)) for _, cid, idx in sorted(found)]
 
 
 def own_items_line(study_id: int, found: list[OwnItem]) -> str:

@@ -3,7 +3,10 @@ the list of studies, and each stored target's figures from the latest study that
 
 Each function runs inside a transaction the caller opened (one snapshot); rows become the records
 of :mod:`fapreview.review.study.records`. Nothing is ordered by text in SQL (collations differ
-between the engines): names are sorted here.
+between the engines): names are sorted here. Trials are read through ``study_trials_seen``
+(``migrations/0007``), and what the transaction's reader may not see yet (``tx.sight``,
+:mod:`..sight`) reads as hidden: a trial's intended word and what it shows before their blind phase
+is over, the other reviewers' answers before they have finished the study.
 """
 
 from __future__ import annotations
@@ -14,8 +17,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from ...core.jsonio import values_from_dict
+from ...core.review_terms import Target
 from ..engine.base import Tx
-from ..records import Target
 from .protocol import StudyError
 from .records import (Answer, Closure, Figures, Group, OnlineRun, Session, Settings, Study,
                       StudyRow, Trial)
@@ -32,7 +35,7 @@ COPIED_COLUMNS: dict[str, str] = {
     "online_runs": "id, study_id, participant, run, bundle, seed, blind_order, informed_order,"
                    " attention, data_digest, source, imported, imported_by",
     "online_answers": "id, run_id, trial_id, phase, label, intensity, confidence, similarity, seconds",
-    # last: a closed study takes no answer and no run (the triggers of schema 7)
+    # last: a closed study takes no answer and no run (the triggers of the online raters' step)
     "study_closures": "study_id, closed, closed_by",
 }
 
@@ -49,7 +52,7 @@ def everything(tx: Tx) -> dict[str, list[list[Any]]]:
 ANSWER_SQL = (
     "SELECT a.id, a.study_id, t.number, p.name, a.phase, a.label, a.intensity, a.confidence,"
     " a.similarity, a.seconds, a.created, a.supersedes, a.uuid"
-    " FROM study_answers a JOIN study_trials t ON t.id = a.trial_id"
+    " FROM study_answers a JOIN study_trials_seen t ON t.id = a.trial_id"
     " JOIN reviewers p ON p.id = a.reviewer_id"
 )
 
@@ -71,14 +74,16 @@ def study(tx: Tx, study_id: int, shown: bool = True) -> Study:
                          + (f" (its studies: {', '.join(map(str, known))})" if known else
                             "; make one with `fapreview study create`"))
     sid, name, created, by, seed, settings = head[0]
+    hidden = tx.sight is not None and int(sid) not in tx.sight.unblinded
     trials = tuple(
-        Trial(int(tid), int(number), kind, None if cid is None else Target(int(cid), idx),
-              intended, values_from_dict(json.loads(values)) if shown else {},
-              json.loads(source) if shown else {})
+        Trial(int(tid), int(number), kind,
+              None if cid is None or hidden else Target(int(cid), idx),
+              None if hidden else intended, values_from_dict(json.loads(values)) if shown else {},
+              json.loads(source) if shown and source is not None and not hidden else {})
         for tid, number, kind, cid, idx, intended, values, source in tx.rows(
             "SELECT t.id, t.number, t.kind, t.candidate_id, sm.idx, t.intended,"
             + (" t.fap_values, t.source" if shown else " NULL, NULL")
-            + " FROM study_trials t LEFT JOIN samples sm ON sm.id = t.sample_id"
+            + " FROM study_trials_seen t LEFT JOIN samples sm ON sm.id = t.sample_id"
             " WHERE t.study_id = ? ORDER BY t.number", (sid,)))
     panel = tuple(sorted(r[0] for r in tx.rows("SELECT name FROM study_panel WHERE study_id = ?",
                                                 (sid,))))
@@ -101,10 +106,18 @@ def sessions(tx: Tx, study_id: int, reviewer: str | None = None) -> dict[str, Se
 
 
 def answers(tx: Tx, study_id: int, reviewer: str | None = None) -> list[Answer]:
-    """The answer log of a study (or of one reviewer in it), oldest first."""
+    """The answer log of a study (or of one reviewer in it), oldest first: what the reader may
+    see of it."""
     where, args = ("", (study_id,)) if reviewer is None else (" AND p.name = ?", (study_id, reviewer))
-    return [answer_of(r) for r in tx.rows(ANSWER_SQL + " WHERE a.study_id = ?" + where
-                                          + " ORDER BY a.id", args)]
+    found = [answer_of(r) for r in tx.rows(ANSWER_SQL + " WHERE a.study_id = ?" + where
+                                           + " ORDER BY a.id", args)]
+    return [a for a in found if answer_seen(tx, a.study_id, a.reviewer)]
+
+
+def answer_seen(tx: Tx, study_id: int, reviewer: str) -> bool:
+    """Whether an answer of ``reviewer`` to study ``study_id`` is the reader's to see."""
+    sight = tx.sight
+    return sight is None or reviewer == sight.name or study_id in sight.finished
 
 
 def answer_by_uuid(tx: Tx, uid: str) -> Answer | None:
@@ -115,11 +128,16 @@ def answer_by_uuid(tx: Tx, uid: str) -> Answer | None:
 def listing(tx: Tx) -> list[StudyRow]:
     """Every study with its counts, in id order."""
     counts: dict[int, dict[str, int]] = {}
-    for sid, kind, n in tx.rows("SELECT study_id, kind, count(*) FROM study_trials"
+    for sid, kind, n in tx.rows("SELECT study_id, kind, count(*) FROM study_trials_seen"
                                 " GROUP BY study_id, kind"):
         counts.setdefault(sid, {})[kind] = int(n)
-    answered = {sid: (int(n), int(who)) for sid, n, who in tx.rows(
-        "SELECT study_id, count(*), count(DISTINCT reviewer_id) FROM study_answers GROUP BY study_id")}
+    answered: dict[int, tuple[int, int]] = {}
+    for sid, who, n in tx.rows("SELECT a.study_id, p.name, count(*) FROM study_answers a"
+                               " JOIN reviewers p ON p.id = a.reviewer_id"
+                               " GROUP BY a.study_id, p.name"):
+        if answer_seen(tx, sid, who):
+            total, people = answered.get(sid, (0, 0))
+            answered[sid] = (total + int(n), people + 1)
     panels: dict[int, list[str]] = {}
     for sid, name in tx.rows("SELECT study_id, name FROM study_panel"):
         panels.setdefault(sid, []).append(name)
@@ -137,16 +155,16 @@ def listing(tx: Tx) -> list[StudyRow]:
 _FIGURES_SQL: dict[Group, str] = {
     "lab": "SELECT t.study_id, s.name, t.number, t.candidate_id, sm.idx, t.intended, a.reviewer_id,"
            " a.phase, a.label, a.similarity"
-           " FROM study_answers a JOIN study_trials t ON t.id = a.trial_id"
+           " FROM study_answers a JOIN study_trials_seen t ON t.id = a.trial_id"
            " JOIN studies s ON s.id = t.study_id LEFT JOIN samples sm ON sm.id = t.sample_id"
-           " WHERE t.kind = 'item'",
+           " WHERE t.kind = 'item' AND t.intended IS NOT NULL",
     # the runs that passed the attention check; a run answers each trial once
     "online": "SELECT t.study_id, s.name, t.number, t.candidate_id, sm.idx, t.intended, a.run_id,"
               " a.phase, a.label, a.similarity"
               " FROM online_answers a JOIN online_runs r ON r.id = a.run_id"
-              " JOIN study_trials t ON t.id = a.trial_id"
+              " JOIN study_trials_seen t ON t.id = a.trial_id"
               " JOIN studies s ON s.id = t.study_id LEFT JOIN samples sm ON sm.id = t.sample_id"
-              " WHERE t.kind = 'item' AND r.attention = 'passed'",
+              " WHERE t.kind = 'item' AND t.intended IS NOT NULL AND r.attention = 'passed'",
 }
 
 
@@ -154,8 +172,13 @@ def figures(tx: Tx, candidate_ids: Sequence[int] | None = None,
             group: Group = "lab") -> dict[Target, Figures]:
     """Stored target -> its figures from the latest study that has a blind answer on it from
     ``group`` (of the candidates ``candidate_ids``, or all): the share of its blind answers that
-    chose the intended word and the median similarity, over each rater's current answers."""
+    chose the intended word and the median similarity, over each rater's current answers. A
+    reader who may not see every answer of a study yet (they have not finished it, and it is
+    open) gets no figures from it."""
     where, args = tx.in_ids("t.candidate_id", candidate_ids)
+    if tx.sight is not None:
+        studies, more = tx.in_ids("t.study_id", sorted(tx.sight.finished))
+        where, args = where + studies, args + more
     latest: dict[tuple[int, int, int, str], tuple[Any, ...]] = {}
     heads: dict[tuple[int, int], tuple[str, Target, str]] = {}
     for sid, name, number, cid, idx, intended, who, phase, label, similarity in tx.rows(
@@ -181,38 +204,52 @@ def figures(tx: Tx, candidate_ids: Sequence[int] | None = None,
 
 
 _RUN_SQL = (
-    "SELECT r.id, r.participant, r.run, r.bundle, r.seed, r.blind_order, r.informed_order,"
-    " r.attention, r.source, r.imported, p.name"
+    "SELECT r.study_id, r.id, r.participant, r.run, r.bundle, r.seed, r.blind_order,"
+    " r.informed_order, r.attention, r.source, r.imported, p.name"
     " FROM online_runs r JOIN reviewers p ON p.id = r.imported_by"
 )
 
 
 def online_runs(tx: Tx, study_id: int) -> list[OnlineRun]:
-    """The study's imported runs, in the order they were imported."""
+    """The study's imported runs, in the order they were imported: what the reader may see of
+    them (as the lab panel's answers: :func:`online_seen`)."""
+    if not online_seen(tx, study_id):
+        return []
     return [_run_of(r) for r in tx.rows(_RUN_SQL + " WHERE r.study_id = ? ORDER BY r.id",
                                         (study_id,))]
 
 
 def runs_by_id(tx: Tx, runs: Sequence[str]) -> list[OnlineRun]:
-    """Runs already imported (into any study) under one of these run ids."""
-    return [_run_of(r) for value in runs
-            for r in tx.rows(_RUN_SQL + " WHERE r.run = ?", (value,))]
+    """Runs already imported (into any study the reader may see the runs of) under one of these
+    run ids."""
+    return [_run_of(r) for value in runs for r in tx.rows(_RUN_SQL + " WHERE r.run = ?", (value,))
+            if online_seen(tx, int(r[0]))]
+
+
+def online_seen(tx: Tx, study_id: int) -> bool:
+    """Whether the online raters' runs and answers of study ``study_id`` are the reader's to see:
+    as the other reviewers' answers are (the lead's, and a reviewer's once they have finished the
+    study or it is closed)."""
+    return tx.sight is None or study_id in tx.sight.finished
 
 
 def _run_of(r: Sequence[Any]) -> OnlineRun:
-    i, who, run, bundle, seed, blind, informed, attention, source, imported, by = r
+    _, i, who, run, bundle, seed, blind, informed, attention, source, imported, by = r
     return OnlineRun(int(i), who, run, bundle, int(seed), tuple(json.loads(blind)),
                      tuple(json.loads(informed)), attention, source, imported, by)
 
 
 def online_answers(tx: Tx, study_id: int) -> list[Answer]:
     """Every imported answer of the study as an :class:`Answer` whose reviewer is the run's
-    participant (the runs that failed the attention check too: the caller keeps them apart)."""
+    participant (the runs that failed the attention check too: the caller keeps them apart), as
+    the reader may see them (:func:`online_seen`)."""
+    if not online_seen(tx, study_id):
+        return []
     return [Answer(int(i), study_id, int(number), who, phase, label, intensity, confidence,
                    similarity, seconds, imported, None, None)
             for i, number, who, phase, label, intensity, confidence, similarity, seconds, imported
             in tx.rows("SELECT a.id, t.number, r.participant, a.phase, a.label, a.intensity,"
                        " a.confidence, a.similarity, a.seconds, r.imported"
                        " FROM online_answers a JOIN online_runs r ON r.id = a.run_id"
-                       " JOIN study_trials t ON t.id = a.trial_id WHERE r.study_id = ?"
+                       " JOIN study_trials_seen t ON t.id = a.trial_id WHERE r.study_id = ?"
                        " ORDER BY a.id", (study_id,))]

@@ -104,8 +104,14 @@ def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_w
     main.show_results()
     results = main.panel.results
     assert main.tabs.currentWidget() is results and results.chooser.count() == 1
-    # open, its report is its lead's (lena's) only: kim reads a sentence, no figure
-    assert "study 1 is open: its interim report is for its lead only" in results.text.text()
+    # open, its report is the lead's only: kim reads a sentence, no figure; the lead view shows it
+    assert "study 1 is open: its interim report is the lead's, and kim reads" in results.text.text()
+    assert results.images == []
+    main.toggle_lead_view(True)
+    main.show_results()
+    assert "interim" in results.text.text().lower() and len(results.images) == 4
+    main.toggle_lead_view(False)
+    main.show_results()
     assert results.images == []
     store.store.studies.close(study, "lena")
     main.show_results()

@@ -123,7 +123,7 @@ def build_bundle(study: Study, stimuli: Mapping[int, Stimulus], node_modules: Pa
     files.update({path: (node_modules / source).read_bytes() for path, source in JSPSYCH_FILES.items()})
     files["jspsych/NOTICE.txt"] = _notice(node_modules).encode("utf-8")
     trials = [{"token": token(digest, t.number), "stimulus": stimuli[t.number].name,
-               "sealed": seal(key, token(digest, t.number), t.kind, t.intended)}
+               "sealed": seal(key, token(digest, t.number), t.kind, t.word)}
               for t in study.trials]
     data = {"format": FORMAT, "version": FORMAT_VERSION, "study": digest, "key": key,
             "mode": study.settings.mode, "responses": responses, "choices": list(study.choices),
