@@ -67,9 +67,9 @@ def test_closing_makes_every_answer_final(store: Store, study: int) -> None:
 
 def test_a_reviewers_view_does_not_close_a_study_the_leads_does(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """The lead is the store's lead (a reader without a reviewer's sight: ``--all``, recorded),
-    not a second notion of the study's own: a file has no roles, so whoever names themselves a
-    reviewer reads and acts as one."""
+    """The lead is the review's lead (a reader without a reviewer's sight: ``--all``, recorded, on
+    a file the reviewer who stored the first request), not a second notion of the study's own:
+    whoever reads as a reviewer, the study's maker too, acts as one."""
     db = tmp_path / "r.sqlite3"
     with Store.open(db) as store:
         two_words(store)
@@ -81,11 +81,14 @@ def test_a_reviewers_view_does_not_close_a_study_the_leads_does(
         assert store.studies.get(sid).closed is None
     assert main(["study", "close", "1", "--db", str(db), "--reviewer", "ada"]) == 2
     assert "closing study 1 is the lead's, and ada reads" in capsys.readouterr().err
-    assert main(["study", "close", "1", "--db", str(db), "--all", "--reviewer", "ada"]) == 0
+    # the lead's view is the review's lead's only: who stored its first request (lena)
+    assert main(["study", "close", "1", "--db", str(db), "--all", "--reviewer", "ada"]) == 2
+    assert "who stored its first request (lena), and ada is not" in capsys.readouterr().err
+    assert main(["study", "close", "1", "--db", str(db), "--all", "--reviewer", "lena"]) == 0
     with Store.open(db, readonly=True) as store:
         closure = store.studies.get(sid).closed
-        assert closure is not None and closure.closed_by == "ada"
-        assert [(v.reviewer, v.shown) for v in store.lead_views()] == [("ada", True)]  # on the record
+        assert closure is not None and closure.closed_by == "lena"
+        assert [(v.reviewer, v.shown) for v in store.lead_views()] == [("lena", True)]  # recorded
 
 
 def _rows(path: Path) -> list[dict[str, str]]:

@@ -35,14 +35,12 @@ def _state(p: Progress) -> StudyState:
 
 
 class StudyAdapter:
-    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store; ``reader`` is who
-    asks for results, read as their sight lets them (:meth:`Store.as_reviewer`), unless ``lead``
-    (the lead view: everything). An open study's results are interim and the lead's only."""
+    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store, as its reader may
+    see it (the window's reviewer's sight, or the lead view): an open study's results are
+    interim and the lead's only."""
 
-    def __init__(self, store: Store, reader: str | None = None, lead: bool = False) -> None:
+    def __init__(self, store: Store) -> None:
         self.store = store
-        self.reader = reader
-        self.lead = lead
 
     def studies(self) -> list[StudyListItem]:
         return [StudyListItem(r.id, r.name, r.mode, r.items, r.controls, r.answers)
@@ -61,13 +59,7 @@ class StudyAdapter:
         return _state(self.store.studies.progress(study_id, reviewer))
 
     def results(self, study_id: int) -> StudyResults:
-        if self.lead:
-            seen = self.store
-        elif self.reader is None:
-            raise StudyError("a study's results need a reviewer (File > Reviewer...)")
-        else:
-            seen = self.store.as_reviewer(self.reader)
-        data = seen.studies.report_data(study_id)
+        data = self.store.studies.report_data(study_id)
         study, log = data.study, data.log
         if not log:
             raise StudyError(f"study {study_id} has no answers of the lab panel yet"

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QLabel, QTableWidget
+from PySide6.QtWidgets import QLabel, QMessageBox, QTableWidget
 
 from fapreview.app.model.ports import RenderKey
 from fapreview.app.model.study_ports import TrialView
@@ -104,14 +104,16 @@ def test_the_study_menu_takes_a_study_and_the_results_tab_shows_it(qtbot, make_w
     main.show_results()
     results = main.panel.results
     assert main.tabs.currentWidget() is results and results.chooser.count() == 1
-    # open, its report is the lead's only: kim reads a sentence, no figure; the lead view shows it
+    # open, its report is the lead's only: kim reads a sentence, no figure
     assert "study 1 is open: its interim report is the lead's, and kim reads" in results.text.text()
     assert results.images == []
+    main.set_reviewer("lena")  # who stored the review's first request: its lead
     main.toggle_lead_view(True)
+    main.panel.question.button(QMessageBox.StandardButton.Yes).click()
+    assert "interim: the study is open" in results.text.text().lower() and len(results.images) == 4
+    main.toggle_lead_view(False)  # lena as a reviewer again: the interim report is not hers
     main.show_results()
-    assert "interim" in results.text.text().lower() and len(results.images) == 4
-    main.toggle_lead_view(False)
-    main.show_results()
+    assert "study 1 is open: its interim report is the lead's" in results.text.text()
     assert results.images == []
     store.store.studies.close(study, "lena")
     main.show_results()
