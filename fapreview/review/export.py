@@ -130,6 +130,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
     chains = store.lineages(d.row.id for d in details)
     names = request_names(details)
     figures = store.studies.figures()  # what recognition studies found, for the provenance
+    online = store.studies.figures(group="online")
     motion: Motion = (animated, fps, onset, apex, offset)
     files: dict[str, bytes] = {}
     profiles: list[dict[str, Any]] = []
@@ -149,7 +150,7 @@ def build_export(store: Store, policy: Policy, animated: bool = False, fps: int 
             continue
         files.update(own_files)
         chain = chains[detail.row.id]
-        tested = study_provenance(detail, figures)
+        tested = study_provenance(detail, figures, online)
         if detail.row.status == "approved":
             index = next_index.get(label, 0)
             next_index[label] = index + 1

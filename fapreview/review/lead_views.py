@@ -6,8 +6,8 @@ their own name. The app asks before it shows the lead view and records it throug
 
 Who leads: on a server, a role in ``fapreview_lead`` (the server's membership decides). An SQLite
 file has no roles, so there the rule is the code's: the lead of a review is the reviewer who stored
-its first request, who made the review, as the lead of a study on a file is the reviewer who made
-the study. (A file's reader can read all of it anyway; the rule keeps the app and the command line
+its first request, who made the review; a study's lead is this lead too (``study close``,
+``export-web``, ``import`` and an open study's report take the lead's view). (A file's reader can read all of it anyway; the rule keeps the app and the command line
 from showing everything to a reviewer mid-review.)"""
 
 from __future__ import annotations

@@ -8,8 +8,10 @@ reviewer's role to them whatever program it connects with:
   a sample once they have a verdict on it or on its whole candidate, a candidate once they have one
   on it or on every one of its samples);
 * a study's intended words and what its trials show (the candidate and sample, the source): once
-  the reader has answered every trial blind; the other reviewers' answers: once the reader has
-  finished the study (every blind answer and every similarity in).
+  the reader has answered every trial blind; the other reviewers' answers (and the online
+  raters'): once the reader has finished the study (every blind answer and every similarity in);
+  both once the lead has closed the study (``migrations/*_online_raters.sql``), whose report is
+  then everybody's.
 
 A reader with no sight (None: a lead, a script on a file) sees everything. Each transaction the
 store opens for a reader carries its :class:`Sight` as ``tx.sight``; the queries of
@@ -44,18 +46,22 @@ _REVEALED_SQL = (
     " GROUP BY m.candidate_id, c.n_samples HAVING count(*) = c.n_samples) r"
     " LEFT JOIN samples s ON s.id = r.sample_id"
 )
-# The studies whose blind phase, and which as a whole, the reviewer (the parameter) has finished;
-# the same counts as the server's fapreview_studies_unblinded() and fapreview_studies_finished().
+# The studies whose blind phase, and which as a whole, the reviewer (the parameter) has finished,
+# and every closed study; the same as the server's fapreview_studies_unblinded() and
+# fapreview_studies_finished() (the online raters' step, migrations/*_online_raters.sql, replaced
+# 0007's).
 _UNBLINDED_SQL = (
     "SELECT t.study_id FROM study_trials_seen t"
     " LEFT JOIN (SELECT DISTINCT trial_id FROM study_answers WHERE reviewer_id = ? AND phase = 'blind') a"
     " ON a.trial_id = t.id GROUP BY t.study_id HAVING count(*) = count(a.trial_id)"
+    " UNION SELECT study_id FROM study_closures"
 )
 _FINISHED_SQL = (
     "SELECT t.study_id FROM study_trials_seen t GROUP BY t.study_id"
     " HAVING count(*) + sum(CASE WHEN t.kind = 'item' THEN 1 ELSE 0 END)"
     " = (SELECT count(*) FROM (SELECT DISTINCT a.trial_id, a.phase FROM study_answers a"
     " WHERE a.study_id = t.study_id AND a.reviewer_id = ?) d)"
+    " UNION SELECT study_id FROM study_closures"
 )
 
 
@@ -105,18 +111,18 @@ class Sight:
 
     @cached_property
     def unblinded(self) -> frozenset[int]:
-        """The studies whose blind phase the reviewer has finished."""
+        """The studies whose blind phase the reviewer has finished, and the closed ones."""
         return self._studies(_UNBLINDED_SQL)
 
     @cached_property
     def finished(self) -> frozenset[int]:
-        """The studies the reviewer has finished (blind and informed)."""
+        """The studies the reviewer has finished (blind and informed), and the closed ones."""
         return self._studies(_FINISHED_SQL)
 
     def _studies(self, sql: str) -> frozenset[int]:
-        if self.reviewer_id is None:
-            return frozenset()
-        return frozenset(int(s) for (s,) in self._tx.rows(sql, (self.reviewer_id,)))
+        # a reviewer not registered yet (id None) has answered nothing: matches no answer's id
+        who = -1 if self.reviewer_id is None else self.reviewer_id
+        return frozenset(int(s) for (s,) in self._tx.rows(sql, (who,)))
 
 
 def check_reader(rights: Rights, viewer: str | None, name: str) -> None:

@@ -125,7 +125,7 @@ def test_a_reviewer_name_that_starts_a_formula_is_text_in_the_csvs(store: Store,
     two_words(store)
     sid = store.studies.create("s", "lena", ["2/1"], panel=[evil], seed=1)
     store.studies.answer(sid, 1, evil, label="depressed", intensity=3, confidence=3)
-    files = build_report(*store.studies.answers(sid))
+    files = build_report(store.studies.report_data(sid), figures=False)
     for name in ("answers.csv", "reviewers.csv"):
         rows = list(csv.reader(io.StringIO(files[name].decode("utf-8"))))
         assert [row[rows[0].index("reviewer")] for row in rows[1:]] == [f"'{evil}"], name

@@ -78,7 +78,8 @@ def test_a_servers_role_reads_as_a_file_shows_that_reviewer(
     assert "alice" not in reviews and "sad enough" not in reviews  # 1/1: bob has not judged it
     assert "nothing is approved" in on_server[-2][2]  # alice's approval of 1/1 is not his to see
     report = on_server[-1]
-    assert report[0] == 2 and "until you (bob) have finished" in report[2]
+    # an open study's (interim) report is the lead's only, however far bob has come
+    assert report[0] == 2 and "study 1 is open: its interim report is the lead's, and bob reads" in report[2]
 
 
 def test_undo_records_and_tells_as_the_reviewer(owned: Urls, file_review: str,

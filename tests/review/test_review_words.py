@@ -17,7 +17,7 @@ from study_helpers import two_words
 from fapreview.cli.main import main
 from fapreview.review.store import Store
 from fapreview.review.study.protocol import choice_list
-from fapreview.review.study.records import NONE_OF_THESE
+from fapreview.review.study.records import NEUTRAL, NONE_OF_THESE
 
 JOSE_NFC = unicodedata.normalize("NFC", "José")
 JOSE_NFD = unicodedata.normalize("NFD", "José")
@@ -55,7 +55,7 @@ TRES_NFD = unicodedata.normalize("NFD", "très")
 def test_a_study_offers_one_choice_per_word_whatever_its_form() -> None:
     # one choice, composed and in lower case, whichever spellings the items' words came in
     choices = choice_list([TRES_NFC, TRES_NFD, "TRÈS", "depressed"], controls=False)
-    assert choices == ("depressed", TRES_NFC, NONE_OF_THESE)  # main: three "très"
+    assert choices == ("depressed", TRES_NFC, NEUTRAL, NONE_OF_THESE)  # main: three "très"
 
 
 @pytest.mark.parametrize("typed", [TRES_NFD, unicodedata.normalize("NFD", " TRÈS "), TRES_NFC])

@@ -66,6 +66,7 @@ def reports(pg: Panel, tmp_path_factory: pytest.TempPathFactory) -> Iterator[dic
             assert done.returncode == 0, done.stderr
             made[engine] = out
             (tmp / f"{engine}.txt").write_text(done.stdout)
+            (tmp / f"{engine}.db").write_text(db)
         yield made
     finally:
         pg.server.drop_database(name)
@@ -79,12 +80,14 @@ def _csv(path: Path) -> list[dict[str, str]]:
 def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(reports: dict[str, Path], engine: str) -> None:
     rep = reports[engine]
     out = (rep.parent / f"{engine}.txt").read_text()
+    db = (rep.parent / f"{engine}.db").read_text()
     assert ("40 answers in 20 rows of answers.csv (a row per reviewer and face); Fleiss' kappa "
             "0.231, Krippendorff's alpha (nominal) 0.269") in out
     assert len(_csv(rep / "answers.csv")) == 20
     assert sorted(p.name for p in rep.iterdir()) == [
         "agreement.png", "answers.csv", "confusion.png", "items.csv", "recognition.png",
-        "report.html", "reviewers.csv", "summary.json", "times.png"]
+        "report.html", "reviewers.csv", "summary.json", "thumb-001.png", "thumb-002.png",
+        "thumb-003.png", "thumb-004.png", "times.png"]
     summary = json.loads((rep / "summary.json").read_text())
     assert summary["fleiss_kappa"] == pytest.approx(KAPPA, abs=1e-6)
     assert summary["krippendorff_alpha_nominal"] == pytest.approx(ALPHA, abs=1e-6)
@@ -93,8 +96,10 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(reports: dict[str,
     rates = {i["shows"]: i["recognition_rate"] for i in summary["items"]}
     assert rates == pytest.approx(RATES)
     assert summary["confusion"]["items"] == {
-        "rows": ["depressed", "suspicious"], "columns": ["depressed", "suspicious", "none of these"],
-        "counts": [[7, 2, 1], [2, 7, 1]]}
+        "rows": ["depressed", "suspicious"],
+        # the CLI's default distractors (the lexicon's two words nearest the items')
+        "columns": ["depressed", "disgusted", "guilty", "suspicious", "neutral", "none of these"],
+        "counts": [[7, 0, 0, 2, 0, 1], [2, 0, 0, 7, 0, 1]]}
     answers = _csv(rep / "answers.csv")
     assert len(answers) == 20 and {a["reviewer"] for a in answers} == set(PANEL)
     eve = next(a for a in answers if a["reviewer"] == "eve" and a["shows"] == "1/1")
@@ -107,6 +112,17 @@ def test_a_scripted_panel_gets_back_its_rates_kappa_and_alpha(reports: dict[str,
     assert items["1/1"]["similarity_median"] == "6" and items["2/2"]["most_chosen"] == "depressed"
     html = (rep / "report.html").read_text()
     assert '<img src="confusion.png"' in html and "hand-worked" in html
+    with Store.open(db) as store:  # each face: its thumbnail and its word, as rendered
+        by = numbers(store, 1)
+        values = store.studies.get(1).trial(by["2/1"]).values
+    row = next(r for r in html.split("<tr>") if f'src="thumb-{by["2/1"]:03d}.png"' in r)
+    assert "<td>2/1</td><td>suspicious</td>" in row
+    from fapreview.face.render import RenderRequest, RenderService
+    with RenderService() as service:
+        wanted = service.render(RenderRequest(values=tuple(values.items()), size=128)).image
+        neutral = service.render(RenderRequest(size=128)).image
+    thumb = np.asarray(Image.open(rep / f"thumb-{by['2/1']:03d}.png").convert("RGB")).astype(int)
+    assert np.abs(thumb - wanted).mean() < 0.5 < np.abs(thumb - neutral).mean()
     image = Image.open(rep / "confusion.png")
     assert image.size == (1000, 550) and "Software" not in image.info
 

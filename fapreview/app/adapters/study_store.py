@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from ...review import Store
 from ...review.study.plots import FIGURES, render_all
+from ...review.study.protocol import StudyError
 from ...review.study.records import Progress, Study
 from ...review.study.results import compute
 from ..model.study_ports import (Coefficient, ItemRate, StudyInfo, StudyListItem, StudyResults,
@@ -34,7 +35,9 @@ def _state(p: Progress) -> StudyState:
 
 
 class StudyAdapter:
-    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store."""
+    """:class:`~fapreview.app.model.study_ports.StudyPort` over one open store, as its reader may
+    see it (the window's reviewer's sight, or the lead view): an open study's results are
+    interim and the lead's only."""
 
     def __init__(self, store: Store) -> None:
         self.store = store
@@ -56,8 +59,13 @@ class StudyAdapter:
         return _state(self.store.studies.progress(study_id, reviewer))
 
     def results(self, study_id: int) -> StudyResults:
-        study, log, sessions = self.store.studies.answers(study_id)
-        r = compute(study, log, sessions)
+        data = self.store.studies.report_data(study_id)
+        study, log = data.study, data.log
+        if not log:
+            raise StudyError(f"study {study_id} has no answers of the lab panel yet"
+                             + (" (its online raters' are in `fapreview study report`)"
+                                if data.runs else "; there is nothing to report"))
+        r = compute(study, log, dict(data.sessions))
         coefficients = tuple(
             Coefficient(c.name, c.estimate.value, c.estimate.low, c.estimate.high, c.why_not)
             if c.estimate else Coefficient(c.name, None, None, None, c.why_not)
@@ -67,6 +75,7 @@ class StudyAdapter:
                                t.trial.word, t.answers, t.rate,
                                *(t.ci95 if t.ci95 else (None, None)))
                       for t in sorted(r.items + r.controls, key=lambda t: t.trial.number))
-        pngs = render_all(r)
+        interim = study.closed is None
+        pngs = render_all(r, " (INTERIM)" if interim else "")
         return StudyResults(_info(study), len(log), coefficients, rates,
-                            tuple((title, pngs[name]) for name, title in FIGURES))
+                            tuple((title, pngs[name]) for name, title in FIGURES), interim)

@@ -363,7 +363,9 @@ class StorePort(PngCache, Protocol):
                player: str = "generic") -> ExportSummary: ...
 
     def studies(self) -> StudyPort:
-        """The recognition studies of this database (the study mode and the Results tab)."""
+        """The recognition studies of this database (the study mode and the Results tab), as the
+        window's reader may see them (:meth:`read_as`: an open study's results are interim and
+        the lead's only)."""
 
     def close(self) -> None: ...
 
