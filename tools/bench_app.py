@@ -61,7 +61,7 @@ def _idle(window, controller) -> bool:
     """The background batch is done and what the review wants is rendered."""
     done, total = window.queue.progress
     return done == total and all(window.queue.cached(k) is not None
-                                 for k in controller.main_keys())
+                                 for k in controller.plan.main_keys())
 
 
 # ----------------------------------------------------------------------------- 1. next key
@@ -126,7 +126,7 @@ class _NextKey:
         self.bare.resize(self.window.face.size())
         self.bare.show()
         c = self.controller
-        first = self.window.queue.cached(c.key_for(c.targets[0]))
+        first = self.window.queue.cached(c.plan.key_for(c.targets[0]))
         assert first is not None, "the first face is rendered before the benchmark starts"
         self.image = first.image
         self.other = QImage(self.image)
@@ -145,7 +145,7 @@ class _NextKey:
                 window.activateWindow()
                 _wait(self.app, window.isActiveWindow, 10)
             assert c.position is not None, "on a sample"
-            want = c.key_for(c.targets[c.position + 1])
+            want = c.plan.key_for(c.targets[c.position + 1])
             assert window.queue.cached(want) is not None
             t0 = time.perf_counter()
             QTest.keyClick(window.face, Qt.Key.Key_Right)
@@ -168,7 +168,7 @@ class _NextKey:
             c.go(-1 if c.position else 1)  # settle on a sample
             _wait(self.app, lambda: _idle(window, c), 30)
             assert c.position is not None, "on a sample"
-            want = c.key_for(c.targets[c.position + 1])
+            want = c.plan.key_for(c.targets[c.position + 1])
             window.queue._cache.pop(want, None)
             window.face.setFocus()
             t0 = time.perf_counter()

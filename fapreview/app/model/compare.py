@@ -102,8 +102,8 @@ class ComparePages:
         if target.sample_index is None:
             return None
         c = self.controller
-        return RenderKey.of(c.sample_values(target), c.display.view, self.cell_size, "difference",
-                            base=c.sample_values(target.candidate))
+        return RenderKey.of(c.plan.sample_values(target), c.display.view, self.cell_size, "difference",
+                            base=c.plan.sample_values(target.candidate))
 
     def toggle_difference(self, target: Target) -> bool:
         """Show a cell's difference map instead of its face, or back; True when it shows it now
@@ -130,9 +130,9 @@ class ComparePages:
             key = self.difference_from_centres_key(target)
             if key is not None:
                 return key
-        own = self.controller.key_for(target, size=self.cell_size)
+        own = self.controller.plan.key_for(target, size=self.cell_size)
         if self.is_cached is not None and not self.is_cached(own):
-            review = self.controller.key_for(target)
+            review = self.controller.plan.key_for(target)
             if self.is_cached(review):
                 return review
         return own

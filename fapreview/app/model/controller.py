@@ -10,7 +10,9 @@ The controller is composed of parts, each a class of its own file with declared 
   reviewer's verdict, shown as no peeking allows.
 * :class:`~.cursor.Cursor` (``cursor``): the targets in order and the one on screen.
 * :class:`~.display.Display` (``display``): view, heat map, neutral face, player.
-* :class:`~.render_plan.RenderPlan` (``plan``): which faces to render, in which order.
+* :class:`~.render_plan.RenderPlan` (``plan``): which faces to render, in which order, with
+  which values and keys (the window asks it directly).
+* :class:`~.drawn_faces.Drawings` (``drawings``): what the head draws of each set of values.
 * :class:`~.wording.Wording` (``wording``): the header and the words about a face.
 * :class:`~.comments.CommentBook` (``comments``): each reviewer's drafts, by face.
 * :class:`~.reading.Reading` (``reading``): the reviewer's own view of the review, or the lead's.
@@ -42,7 +44,7 @@ from .drawn_faces import Drawings
 from .fap_rows import FapRow, fap_rows
 from .filters import FILTERS, NoStoreError
 from .outbox import Act
-from .ports import (AlreadyStoredError, CandidateItem, CandidateSummary, RenderKey, SampleItem,
+from .ports import (AlreadyStoredError, CandidateItem, CandidateSummary, SampleItem,
                     StorePort, sample_keys)
 from .reading import Reading
 from .render_plan import RenderPlan
@@ -151,7 +153,7 @@ class ReviewController:
         return self.wording.describe(target)
 
     def header(self) -> str:
-        return self.wording.header(self.sample_values)
+        return self.wording.header(self.plan.sample_values)
 
     # -- listeners -------------------------------------------------------------------------------
 
@@ -481,16 +483,6 @@ class ReviewController:
         FAP table marks those FAPs and the header names the current candidate's."""
         self.display.cannot_show = dict(cannot_show)
         self._changed("head")
-
-    def sample_values(self, target: Target) -> Mapping[int, int]:
-        return self.plan.sample_values(target)
-
-    def key_for(self, target: Target, size: int | None = None, view: View | None = None,
-                heatmap: bool | None = None) -> RenderKey:
-        return self.plan.key_for(target, size, view, heatmap)
-
-    def main_keys(self) -> list[RenderKey]:
-        return self.plan.main_keys()
 
     def fap_rows(self) -> list[FapRow]:
         cand, target = self.current_candidate, self.cursor.current

@@ -183,7 +183,7 @@ class EditorPanel(QWidget):
         c = self.corrections.controller
         editor = self.corrections.for_current()
         target = editor.source.target
-        still = c.key_for(target, heatmap=False) if target is not None else None
+        still = c.plan.key_for(target, heatmap=False) if target is not None else None
         self.open(editor, c.display.view, c.display.main_size, still)
 
     def open_profile(self, name: str) -> None:

@@ -150,7 +150,7 @@ class Playback(QObject):
             self.player.load({}, c.display.view, c.display.main_size, None)
         else:
             self.player.load(c.plan.shown_values(target), c.display.view, c.display.main_size,
-                             c.key_for(target, heatmap=False))
+                             c.plan.key_for(target, heatmap=False))
         if not self.player.playing:
             self.timer.stop()
         self._mark_cached()
@@ -255,7 +255,7 @@ class Playback(QObject):
             raise RuntimeError("rendering is unavailable, so no clip can be made")
         self._clip_progress(0, 0)
         future = self.render.save_clip(
-            c.key_for(target, heatmap=False), self.player.timing, path,
+            c.plan.key_for(target, heatmap=False), self.player.timing, path,
             lambda done, total: self._post(lambda: self._clip_progress(done, total)))
         future.add_done_callback(lambda f: self._post(lambda: self._clip_done(f)))
         return future

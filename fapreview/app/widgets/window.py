@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QCloseEvent, QKeyEvent, QKeySequence
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
 from PySide6.QtWidgets import (QApplication, QLabel, QMainWindow, QSplitter, QTabWidget,
                                QVBoxLayout, QWidget)
 
@@ -33,7 +33,7 @@ from ..model.request_choices import wheel_pair
 from ..model.shortcuts import SHORTCUTS
 from .already_stored import AlreadyStoredBox
 from .candidate_list import CandidateList
-from .comment_field import CommentBinding, is_typing
+from .comment_field import CommentBinding
 from .compare_grid import CompareGrid
 from .editor_panel import EditorPanel
 from .errors import ErrorChannel
@@ -49,6 +49,7 @@ from .request_form import RequestForm
 from .panel_actions import PanelActions
 from .review_tab import ReviewTab
 from .reviewer_dialog import ReviewerDialog
+from . import window_keys
 from .window_renders import Renders, Tabs
 from .store_status import StoreStatus
 from .study_mode import StudyWindow
@@ -456,30 +457,8 @@ class MainWindow(QMainWindow):
     # -- events --------------------------------------------------------------------------------
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        """Hold Space for the neutral face (press and release; auto-repeats swallowed), unless a
-        text field has the keyboard."""
-        kind = event.type()
-        if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) \
-                and isinstance(event, QKeyEvent) and event.key() == Qt.Key.Key_Space \
-                and isinstance(obj, QWidget) and obj.window() is self \
-                and not is_typing(obj):
-            if not event.isAutoRepeat():
-                with self.errors.reporting():
-                    self.controller.set_neutral(kind == QEvent.Type.KeyPress)
-            return True
-        if kind == QEvent.Type.KeyPress and isinstance(event, QKeyEvent) \
-                and event.key() == Qt.Key.Key_Escape and obj is self.comment:
-            self.face.setFocus()
-            return True
-        if kind == QEvent.Type.KeyPress and isinstance(event, QKeyEvent) \
-                and event.key() in (Qt.Key.Key_Return, Qt.Key.Key_Enter) \
-                and not event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier \
-                and self._in_grid() and isinstance(obj, QWidget) and obj.window() is self \
-                and not is_typing(obj) and self.controller.current_target is not None:
-            with self.errors.reporting():
-                self._enlarge(self.controller.current_target)
-            return True
-        return super().eventFilter(obj, event)
+        """The window's own keys (:mod:`window_keys`), before any widget sees them."""
+        return window_keys.filter_key(self, obj, event) or super().eventFilter(obj, event)
 
     @staticmethod
     def _app() -> QCoreApplication:

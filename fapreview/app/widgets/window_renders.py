@@ -86,7 +86,7 @@ class Renders:
             keys.extend(self.tabs.editor_keys())
         else:
             keys.extend(self.tabs.review_keys())
-        keys.extend(self.controller.main_keys())
+        keys.extend(self.controller.plan.main_keys())
         if tab is self.tabs.review:
             keys[1:1] = self.playback.keys()  # after the face on screen, before the rest
         self.queue.want(keys, self.offer, self.failed)

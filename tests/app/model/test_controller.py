@@ -40,15 +40,15 @@ def test_navigation_stops_at_the_ends(controller):
 
 def test_main_keys_are_current_then_neutral_then_ahead(controller):
     c = controller
-    keys = c.main_keys()
-    assert keys[0] == c.key_for(c.targets[0])
+    keys = c.plan.main_keys()
+    assert keys[0] == c.plan.key_for(c.targets[0])
     assert keys[1] == c.display.neutral_key()
-    assert keys[2:4] == [c.key_for(c.targets[1]), c.key_for(c.targets[2])]
+    assert keys[2:4] == [c.plan.key_for(c.targets[1]), c.plan.key_for(c.targets[2])]
     c.set_neutral(True)
-    assert c.main_keys()[0] == c.display.neutral_key()
+    assert c.plan.main_keys()[0] == c.display.neutral_key()
     c.set_neutral(False)
     c.set_heatmap(True)
-    assert c.main_keys()[0].mode == "heatmap"
+    assert c.plan.main_keys()[0].mode == "heatmap"
 
 
 def test_fap_rows_carry_range_value_and_rule(controller):

@@ -126,7 +126,7 @@ def test_the_real_store_stores_the_revision_and_its_lineage(controller):
     assert dict(new.faps) == {**dict(parent.faps), fap: (lo, hi + 10)}
     # the edited sample first (its other values as on screen), then as many fresh ones as the
     # parent has samples
-    assert dict(new.samples[0].values) == {**dict(c.sample_values(target)), fap: hi + 5}
+    assert dict(new.samples[0].values) == {**dict(c.plan.sample_values(target)), fap: hi + 5}
     assert len(new.samples) == 1 + len(parent.samples) and new.parents == parent.parents
     assert fixes.lineage_text(new) == f"revision 1 of {parent.key}: by rev, 'a little more'"
     steps = fixes.lineage(new_id)
@@ -195,7 +195,7 @@ def test_compare_arrows_move_within_the_candidate(controller):
     assert dict(key.base) == {f: centre_value(r) for f, r in cand.faps.items()}
     assert pages.difference_from_centres_key(Target(cand.id)) is None
     assert pages.toggle_difference(target) and pages.cells()[0].difference
-    assert pages.keys()[0] == key and pages.cells()[1].key == c.key_for(Target(cand.id, 1), size=pages.cell_size)
+    assert pages.keys()[0] == key and pages.cells()[1].key == c.plan.key_for(Target(cand.id, 1), size=pages.cell_size)
     assert not pages.toggle_difference(target) and pages.keys()[0].mode == "plain"
     assert not pages.toggle_difference(Target(cand.id))
 

@@ -64,26 +64,26 @@ def test_queue_renders_what_is_wanted_first_and_drops_stale_answers(controller):
     q = RenderQueue(port, posted.append, max_in_flight=1)
     shown: list[RenderKey] = []
     q.background(c.plan.batch_keys([i.id for i in c.items]))
-    q.want(c.main_keys(), lambda k, r: shown.append(k))
-    assert port.submitted[0][0] == c.key_for(c.targets[0])  # the face on screen jumps the queue
+    q.want(c.plan.main_keys(), lambda k, r: shown.append(k))
+    assert port.submitted[0][0] == c.plan.key_for(c.targets[0])  # the face on screen jumps the queue
     port.finish(0)
     posted.pop(0)()
-    assert shown == [c.key_for(c.targets[0])]
+    assert shown == [c.plan.key_for(c.targets[0])]
     # the expert moves on before the neutral face (in flight) is done
     assert port.submitted[1][0] == c.display.neutral_key()
     c.go(5)
-    q.want(c.main_keys(), lambda k, r: shown.append(k))
+    q.want(c.plan.main_keys(), lambda k, r: shown.append(k))
     port.finish(1)
     posted.pop(0)()
     assert shown[-1] == c.display.neutral_key()  # still wanted (same picture): shown
-    assert port.submitted[2][0] == c.key_for(c.targets[5])
+    assert port.submitted[2][0] == c.plan.key_for(c.targets[5])
     c.go(1)  # moved again: targets[5] is no longer wanted
-    q.want([c.key_for(c.targets[6])], lambda k, r: shown.append(k))
+    q.want([c.plan.key_for(c.targets[6])], lambda k, r: shown.append(k))
     port.finish(2)
     posted.pop(0)()
-    assert c.key_for(c.targets[5]) not in shown  # stale: cached, not shown
-    assert q.cached(c.key_for(c.targets[5])) is not None
-    assert port.submitted[3][0] == c.key_for(c.targets[6])
+    assert c.plan.key_for(c.targets[5]) not in shown  # stale: cached, not shown
+    assert q.cached(c.plan.key_for(c.targets[5])) is not None
+    assert port.submitted[3][0] == c.plan.key_for(c.targets[6])
 
 
 def test_queue_progress_and_cache_hits(controller):
@@ -113,8 +113,8 @@ def test_inline_post_renders_inline(controller):
 
     q = RenderQueue(Done(), lambda fn: fn())
     got = []
-    q.want(c.main_keys(), lambda k, r: got.append(k))
-    assert got == c.main_keys()
+    q.want(c.plan.main_keys(), lambda k, r: got.append(k))
+    assert got == c.plan.main_keys()
 
 
 def test_sample_renders_go_to_the_cache_and_come_back_from_it(controller):
@@ -126,7 +126,7 @@ def test_sample_renders_go_to_the_cache_and_come_back_from_it(controller):
 
     port = Png()
     q = RenderQueue(port, lambda fn: fn(), cache=c.session)
-    key = c.key_for(c.targets[0])
+    key = c.plan.key_for(c.targets[0])
     q.want([key], lambda k, r: None)
     port.finish(0)
     assert c.store.cached_png(key, port.head) == b"\x89PNG\r\n\x1a\n fake"
@@ -141,7 +141,7 @@ def test_a_service_that_cannot_start_stops_the_queue_and_says_why(controller):
     started: list[BaseException | None] = []
     q = RenderQueue(port, lambda fn: fn(), on_started=started.append)
     assert q.unavailable is None  # still starting: renders wait for it
-    q.want(c.main_keys(), lambda k, r: None)
+    q.want(c.plan.main_keys(), lambda k, r: None)
     assert len(port.submitted) == 1
     error = RuntimeError("eglInitialize failed: EGL_NOT_INITIALIZED")
     assert port.started is not None
@@ -150,7 +150,7 @@ def test_a_service_that_cannot_start_stops_the_queue_and_says_why(controller):
     assert q.unavailable is not None and q.unavailable.startswith("RuntimeError: eglInitialize failed") and "libegl1" in q.unavailable
     failed = []
     port.submitted[0][1].set_exception(error)  # the render that waited for it: not said again
-    q.want(c.main_keys(), lambda k, r: None, lambda k, e: failed.append(k))
+    q.want(c.plan.main_keys(), lambda k, r: None, lambda k, e: failed.append(k))
     assert failed == [] and len(port.submitted) == 1  # and nothing more is submitted
 
 

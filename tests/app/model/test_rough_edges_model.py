@@ -90,14 +90,14 @@ def test_faces_as_xface_shows_them(controller):
     c = controller
     c.generate(Request("depressed", options=Options(samples=1)))
     target = c.current_target
-    values = c.sample_values(target)
+    values = c.plan.sample_values(target)
     assert 5 in values and 52 not in values
-    plain = c.key_for(target)
+    plain = c.plan.key_for(target)
     assert plain.sample_id == target  # the store caches the stored sample's face
     c.set_player("xface")
-    shown = c.key_for(target)
+    shown = c.plan.key_for(target)
     assert dict(shown.values) == {**values, 52: values[5]}
     assert shown.sample_id is None  # never cached as the stored sample's face
     assert "As Xface shows it: FAP 52 from 5" in c.header()
     c.set_player("generic")
-    assert c.key_for(target) == plain
+    assert c.plan.key_for(target) == plain

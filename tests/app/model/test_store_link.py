@@ -129,7 +129,7 @@ def test_details_are_fetched_on_demand_and_kept(db_path, lexicon, library, clock
     # the list itself needs no details: only the candidate on screen and the next one, at once
     assert port.fetched == [[ids[0], ids[1]]]
     assert c.current_candidate is not None and c.current_candidate.faps
-    assert c.main_keys() and len(port.fetched) == 1
+    assert c.plan.main_keys() and len(port.fetched) == 1
     c.go_candidate(1)  # the next is at hand; the one after it comes with the move
     assert port.fetched[1:] == [[ids[2]]]
     c.go_candidate(-1)
@@ -141,7 +141,7 @@ def test_details_are_fetched_on_demand_and_kept(db_path, lexicon, library, clock
 def test_verdicts_while_the_store_is_away_are_kept_and_stored_once(db_path, lexicon, library,
                                                                     clock):
     c, port = _reach_controller(db_path, lexicon, library, clock)
-    c.main_keys()  # renders ahead: the next candidates' details are at hand
+    c.plan.main_keys()  # renders ahead: the next candidates' details are at hand
     first, second = c.targets[0], c.targets[1]
     port.lose_ack = True  # the first verdict reaches the store; its acknowledgement does not
     c.judge("approve")
@@ -209,8 +209,8 @@ def test_an_undo_kept_for_later_undoes_what_it_was_meant_to(db_path, lexicon, li
 #: (moving to one not fetched yet), its notes (the header's reading and comments).
 FIRST_CALLS = {
     "sync": lambda c: c.sync(),
-    "render cache read": lambda c: c.session.cached_png(c.key_for(c.targets[0]), "head"),
-    "render cache write": lambda c: c.session.cache_png(c.key_for(c.targets[0]), "head", b"png"),
+    "render cache read": lambda c: c.session.cached_png(c.plan.key_for(c.targets[0]), "head"),
+    "render cache write": lambda c: c.session.cache_png(c.plan.key_for(c.targets[0]), "head", b"png"),
     "details": lambda c: c.candidate(c.items[-1].id),
     "notes": lambda c: c.wording.notes(c.items[0].id),
 }

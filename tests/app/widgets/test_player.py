@@ -61,7 +61,7 @@ def test_p_plays_the_export_frames_once_rendered(qtbot, make_window, store, rend
     first = pixels(window.queue.cached(player.frames[0]).image)
     assert player.frames[0] == c.display.neutral_key()
     assert np.array_equal(first, direct(qtbot, render, c.display.neutral_key()))
-    still = c.key_for(c.current_target, heatmap=False)
+    still = c.plan.key_for(c.current_target, heatmap=False)
     apex = pixels(window.queue.cached(player.frames[Timing().apex_frame]).image)
     assert np.array_equal(apex, direct(qtbot, render, still))
     middle = pixels(window.queue.cached(player.frames[6]).image)
@@ -75,7 +75,7 @@ def test_p_plays_the_export_frames_once_rendered(qtbot, make_window, store, rend
 
     # the next sample: stopped, the still on screen again
     key(qtbot, window, Qt.Key.Key_Down)
-    assert not player.active and window.face.wanted == c.key_for(c.current_target)
+    assert not player.active and window.face.wanted == c.plan.key_for(c.current_target)
 
 
 def test_timing_options_and_save_clip(qtbot, make_window, store, render, tmp_path):

@@ -38,12 +38,12 @@ def test_a_reduced_request_is_confirmed_and_every_view_marks_it(qtbot, make_wind
     text = box.text()
     box.button(QMessageBox.StandardButton.Yes).click()
     qtbot.waitUntil(lambda: len(c.items) > 0, timeout=20000)
-    reduced_targets = [t for t in c.targets if drawing(dict(c.sample_values(t))).short]
+    reduced_targets = [t for t in c.targets if drawing(dict(c.plan.sample_values(t))).short]
     assert reduced_targets, "the test needs a face the head reduces"
     c.go_to(reduced_targets[0])
     wait_render(qtbot, window, timeout=60000)
 
-    values = dict(c.sample_values(c.current_target))
+    values = dict(c.plan.sample_values(c.current_target))
     expected = drawing(values)
     short = [d for d in expected.faps.values() if d.short]
     for d in short[:LISTED]:  # the box named each FAP drawn less, with what is drawn
@@ -100,7 +100,7 @@ def test_the_editor_says_what_the_head_will_reduce_before_saving(qtbot, make_win
     generate_word(qtbot, window, WORD, samples=1)
     confirm_box(qtbot, window).button(QMessageBox.StandardButton.Yes).click()
     qtbot.waitUntil(lambda: len(c.items) > 0, timeout=20000)
-    c.go_to(next(t for t in c.targets if drawing(dict(c.sample_values(t))).short))
+    c.go_to(next(t for t in c.targets if drawing(dict(c.plan.sample_values(t))).short))
     wait_render(qtbot, window, timeout=60000)
     window.activateWindow()  # the confirmation box had the keyboard
     qtbot.waitUntil(window.isActiveWindow, timeout=5000)

@@ -101,7 +101,7 @@ def test_reviewer_generate_judge_undo_compare_export(qtbot, make_window, store, 
     assert c.display.neutral and window.face.wanted == c.display.neutral_key()
     wait_render(qtbot, window)
     qtbot.keyRelease(window.face, Qt.Key.Key_Space)
-    assert not c.display.neutral and window.face.wanted == c.key_for(c.current_target)
+    assert not c.display.neutral and window.face.wanted == c.plan.key_for(c.current_target)
     key(qtbot, window, Qt.Key.Key_V)
     assert c.display.view == "three-quarter" and window.view_three.isChecked()
     wait_render(qtbot, window)

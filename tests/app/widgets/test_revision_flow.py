@@ -55,7 +55,7 @@ def test_correct_a_sample_see_the_revision_and_export_its_chain(qtbot, make_wind
     assert (new.id, c.current_target) == (len(c.items), (len(c.items), 0))  # the revision, selected
     assert new.key == f"{parent.key}.r1" and new.faps[19] == (0, 100)
     assert len(new.samples) == 1 + len(parent.samples)
-    assert dict(new.samples[0].values) == {**dict(c.sample_values(on_screen)), 19: 60}
+    assert dict(new.samples[0].values) == {**dict(c.plan.sample_values(on_screen)), 19: 60}
     assert window.lineage.text() == f"revision 1 of {parent.key}: by ann, 'eyes should close'"
     assert "FAP 19 (close_t_l_eyelid)" in window.lineage.toolTip()
     row19 = next(r for r in c.fap_rows() if r.fap == 19)
