@@ -111,17 +111,14 @@ def _ensure_roles(tx: Tx) -> tuple[str, ...]:
     return tuple(created)
 
 
-def _server_version(tx: Tx) -> int:
-    return int(tx.execute("SELECT current_setting('server_version_num')::int").fetchone()[0])
-
-
 def _check_can_grant(tx: Tx) -> None:
     """Refuse, in words and with the remedy, a role that could not grant the panel's groups.
     Up to PostgreSQL 15 CREATEROLE is enough; from 16 only a role holding a group with ADMIN may
     grant it. The role that made the groups holds them so, but the groups are the whole server's:
     when another role made them (a superuser, or the owner of another review on this server), the
     server refuses every grant with a message that names no remedy."""
-    if _server_version(tx) < 160000:
+    from .engine.postgresql import server_version
+    if server_version(tx) < 160000:
         return
     me, superuser = tx.execute("SELECT current_user, rolsuper FROM pg_roles"
                                " WHERE rolname = current_user").fetchone()

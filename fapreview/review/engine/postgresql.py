@@ -54,12 +54,17 @@ _MEMBER = ("CASE WHEN r.rolsuper THEN EXISTS (SELECT 1 FROM pg_auth_members m JO
            " ELSE pg_has_role(?, 'USAGE') END")
 
 
+def server_version(tx: Tx) -> int:
+    """The server's version as a number (170002 for 17.2): some rules of roles changed in 16."""
+    return int(tx.execute("SELECT current_setting('server_version_num')::int").fetchone()[0])
+
+
 def acting(tx: Tx, membership: str) -> str:
     """The condition (`` AND ...``, or nothing) on the pg_auth_members row ``membership`` that lets
     its member act as the role: every membership up to PostgreSQL 15; from 16 one that may SET
     ROLE or inherits. The ADMIN-only membership that PostgreSQL 16 gives the role that made a role
     lets it grant the role, not act as it, so it makes nobody a group's member."""
-    if int(tx.execute("SELECT current_setting('server_version_num')::int").fetchone()[0]) < 160000:
+    if server_version(tx) < 160000:
         return ""
     return f" AND ({membership}.set_option OR {membership}.inherit_option)"
 
