@@ -22,8 +22,9 @@ SYSTEM_PACKAGES=(
   # the review store on a server: the tests start a throwaway PostgreSQL cluster of their own
   # (/usr/lib/postgresql/NN/bin); the cluster the package makes need not run
   postgresql
-  # the browser parts (the web study, the glTF export's checks): a headless browser the tests drive
-  chromium
+  # the browser parts (the web study, the glTF export's checks): a headless browser the tests drive,
+  # and libatomic for Playwright's own Node (its driver), which a minimal Debian 12 lacks
+  chromium libatomic1
 )
 
 say() { printf 'setup: %s\n' "$*"; }
