@@ -13,7 +13,6 @@ synchronously. Back-end choice: :func:`fapreview.face.gl.choose_backend`.
 from __future__ import annotations
 
 import atexit
-import io
 import math
 import os
 import queue
@@ -21,7 +20,7 @@ import threading
 import time
 import warnings
 import weakref
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Literal
@@ -35,10 +34,11 @@ from .gl import choose_backend, make_offscreen, pyrender_module
 from .heatmap import difference, heat_colors
 from .mesh import Head, load_head
 from .drawn import Drawing, draw
+from .png import encode_rgb
 from .pose import Pose, deform
 from .scene import (AMBIENT, BACKGROUND, FOV_DEGREES, LIGHTS, MATERIALS, ZFAR, ZNEAR, Part, camera_pose,
                     eyes_part, join, mouth_parts_shown, rigid_parts, skin_part, tongue_part)
-from .wrinkles import shade, wrinkle_maps
+from .wrinkles import drawn_folds, fold_reach, texture, wrinkle_maps
 from .rig import build_rig
 
 Mode = Literal["expression", "pair", "heatmap", "difference"]
@@ -118,12 +118,8 @@ class RenderResult:
 
 def to_png(image: np.ndarray, compress_level: int = 1) -> bytes:
     """PNG bytes of an RGB array (a fast compression level by default: PNG size matters less
-    than time in a review loop)."""
-    from PIL import Image
-
-    buf = io.BytesIO()
-    Image.fromarray(image).save(buf, format="PNG", compress_level=compress_level)
-    return buf.getvalue()
+    than time in a review loop; ``png.py`` says why not Pillow's encoder)."""
+    return encode_rgb(image, compress_level)
 
 
 # --------------------------------------------------------------------------------------- scene
@@ -174,6 +170,9 @@ class _Scene:
         # through the lips' opening (``mouthlight.py``, in ``scene.rigid_parts``)
         self.teeth_nodes: dict = {}
         self.neutral = deform(self.rig, {}, warn=False)
+        # which triangles of the skin and of the tongue (appended to it when shown) each fold
+        # reaches, made once: their uv are the head's, whatever the pose
+        self.reach: dict[str, tuple[int, dict[str, np.ndarray]]] = {}
 
     def _material(self, name: str, **extra):
         m = MATERIALS[name]
@@ -196,10 +195,13 @@ class _Scene:
         for arch, prims in by_arch.items():
             self.teeth_nodes[arch] = self.scene.add(self.pr.Mesh(prims))
 
-    def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None) -> None:
-        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.shade``). The
-        skin, the brow strips and (with the lips parted) the tongue are one primitive, and the
-        two eyeballs another: every primitive made per frame costs a buffer upload."""
+    def set_pose(self, pose: Pose, colors: np.ndarray | None = None, shading: np.ndarray | None = None,
+                 folds: Collection[str] = ()) -> None:
+        """Put a pose in the scene; ``shading`` is the wrinkles' texture (``wrinkles.texture``) of
+        ``folds``. The skin, the brow strips and (with the lips parted) the tongue are one
+        primitive, or two with a shading: the triangles the folds reach textured, the rest not
+        (the same picture, ~6 ms sooner on llvmpipe). The two eyeballs are another: every
+        primitive made per frame costs a buffer upload."""
         pr = self.pr
         for node in self.nodes:
             self.scene.remove_node(node)
@@ -215,18 +217,38 @@ class _Scene:
         tongue = tongue_part(head, pose) if show else None
         if tongue is not None:
             soft.append(tongue)
-        skin = self._primitive(join("skin", soft), material, with_uv=shading is not None)
-        self.nodes.append(self.scene.add(pr.Mesh([skin])))
+        skin = join("skin", soft)
+        if shading is None:
+            prims = [self._primitive(skin, material, with_uv=False)]
+        else:
+            reached = np.concatenate([self._reached(p, folds) for p in soft])
+            prims = [self._primitive(skin, m, with_uv=uv, faces=skin.faces[keep])
+                     for m, uv, keep in ((self.skin_material, False, ~reached), (material, True, reached))
+                     if keep.any()]
+        self.nodes.append(self.scene.add(pr.Mesh(prims)))
         eyes = eyes_part(head, pose)
         if eyes is not None:
             self.nodes.append(self.scene.add(pr.Mesh([self._primitive(eyes, self.eye_material, with_uv=True)])))
         self._teeth(pose, show)
 
-    def _primitive(self, part: Part, material, with_uv: bool):
+    def _reached(self, part: Part, folds: Collection[str]) -> np.ndarray:
+        """(m,) bool over the part's triangles: those one of ``folds`` can darken."""
+        if part.name not in self.reach:
+            assert part.uv is not None
+            self.reach[part.name] = (len(part.faces), fold_reach(wrinkle_maps(self.head), part.uv, part.faces))
+        count, by_fold = self.reach[part.name]
+        hit = np.zeros(count, bool)
+        for fold in folds:
+            hit |= by_fold[fold]
+        return hit
+
+    def _primitive(self, part: Part, material, with_uv: bool, faces: np.ndarray | None = None):
+        """``part`` as a pyrender primitive (only ``faces`` of its triangles when given)."""
         uv = part.uv.astype(np.float32) if with_uv and part.uv is not None else None
         return self.pr.Primitive(positions=part.positions.astype(np.float32),
                                  normals=part.normals.astype(np.float32), color_0=part.colors,
-                                 texcoord_0=uv, indices=part.faces.astype(np.int32), material=material)
+                                 texcoord_0=uv, indices=(part.faces if faces is None else faces).astype(np.int32),
+                                 material=material)
 
     def set_view(self, view: str) -> None:
         self.scene.set_pose(self.camera_node, camera_pose(self.head, view))
@@ -359,13 +381,14 @@ class RenderService:
         sc.set_view(req.view)
 
         def paint(p: Pose, colors=None, shading=None) -> np.ndarray:
-            sc.set_pose(p, colors, shading)
+            sc.set_pose(p, colors, shading, folds)
             color, _ = renderer.render(sc.scene)
             return np.ascontiguousarray(color[:, :, :3])
 
         # the wrinkles shade the expression's own skin: a heat map colours it instead
         shaded = req.wrinkles and req.mode in ("expression", "pair")
-        shading = shade(wrinkle_maps(sc.head), drawing.values) if shaded else None
+        folds = drawn_folds(drawing.values) if shaded else {}
+        shading = texture(wrinkle_maps(sc.head), folds)
         if req.mode == "expression":
             image = paint(pose, shading=shading)
         elif req.mode == "pair":

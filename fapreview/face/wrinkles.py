@@ -23,7 +23,8 @@ that cause it, as FACS describes the wrinkles of its action units:
 Every pattern is fapreview's own, placed from the head's feature points; the lines' number,
 spacing (7-9 mm on the forehead), width (~1.3 mm) and darkness (at most 35 %) and the FAP value at
 which a fold is fully drawn are chosen by eye, not measured. The texture is white (nothing) where
-no FAP asks for a fold, and the renderer then draws no texture at all. No OpenGL here.
+no FAP asks for a fold, and the renderer then draws no texture at all; it textures only the
+triangles a drawn fold reaches (:func:`fold_reach`). No OpenGL here.
 """
 
 from __future__ import annotations
@@ -80,9 +81,22 @@ def intensities(values: Mapping[int, int]) -> dict[str, float]:
     return out
 
 
+#: A fold drawn below this level is left out (its lines would be invisible).
+DRAWN = 0.02
+
+
+def drawn_folds(values: Mapping[int, int]) -> dict[str, float]:
+    """The folds these values draw and their levels (those above :data:`DRAWN`)."""
+    return {k: v for k, v in intensities(values).items() if v > DRAWN}
+
+
 def shade(maps: WrinkleMaps, values: Mapping[int, int]) -> np.ndarray | None:
     """The (SIZE, SIZE, 3) uint8 texture for these values, or None when no fold is drawn."""
-    levels = {k: v for k, v in intensities(values).items() if v > 0.02}
+    return texture(maps, drawn_folds(values))
+
+
+def texture(maps: WrinkleMaps, levels: Mapping[str, float]) -> np.ndarray | None:
+    """The (SIZE, SIZE, 3) uint8 texture of folds drawn at these levels, or None for none."""
     if not levels:
         return None
     dark = np.zeros((SIZE, SIZE), np.float32)
@@ -91,6 +105,33 @@ def shade(maps: WrinkleMaps, values: Mapping[int, int]) -> np.ndarray | None:
     tex = np.round(255 * (1.0 - DEPTH * np.clip(dark, 0.0, 1.0))).astype(np.uint8)
     # image rows run down the picture, the patterns' rows up the face: pyrender samples row 0 at v = 1
     return np.ascontiguousarray(np.repeat(tex[::-1, :, None], 3, axis=2))
+
+
+def fold_reach(maps: WrinkleMaps, uv: np.ndarray, faces: np.ndarray) -> dict[str, np.ndarray]:
+    """Per fold, which of these triangles (``uv`` per vertex) its pattern can darken: (m,) bool.
+
+    Why: sampling the texture costs llvmpipe about 6 ms a 512 px frame over the whole face, and
+    the folds cover a few per cent of it, so the renderer draws the triangles that no drawn fold
+    reaches without the texture. A triangle is out of a fold's reach when every texel a linear
+    sampler can read for it (its uv box and one texel round it, wrapping at the borders as the
+    sampler repeats) is so faint in that fold that all the folds together, each at full level,
+    stay under half a step of 255: there the texture is exactly white, and an untextured
+    triangle is drawn the same.
+    """
+    faint = 0.45 / (255.0 * DEPTH * max(1, len(maps.patterns)))
+    corner = uv[faces] * SIZE - 0.5  # texel coordinates of each triangle's corners: (m, 3, 2)
+    pad = 3
+    lo = np.floor(corner.min(axis=1)).astype(int) - 1 + pad
+    hi = np.floor(corner.max(axis=1)).astype(int) + 2 + pad
+    lo, hi = np.clip(lo, 0, SIZE + 2 * pad - 1), np.clip(hi, 0, SIZE + 2 * pad - 1) + 1
+    out = {}
+    for fold, pattern in maps.patterns.items():
+        seen = np.pad(pattern >= faint, pad, mode="wrap")  # rows are v, columns u
+        table = np.zeros((seen.shape[0] + 1, seen.shape[1] + 1), np.int32)
+        table[1:, 1:] = seen.cumsum(axis=0).cumsum(axis=1)
+        (u0, v0), (u1, v1) = lo.T, hi.T
+        out[fold] = (table[v1, u1] - table[v0, u1] - table[v1, u0] + table[v0, u0]) > 0
+    return out
 
 
 @functools.lru_cache(maxsize=4)

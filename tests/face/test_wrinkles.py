@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from fapreview.cli.main import main
 from fapreview.face.render import RenderRequest
-from fapreview.face.wrinkles import intensities
+from fapreview.face.wrinkles import DRIVERS, intensities
 from face_helpers import project
 
 SIZE = 320
@@ -161,3 +163,80 @@ def test_no_dark_band_under_the_lids_when_the_cheeks_lift(service, rig, head, na
 
     for offset in (0.0, 0.006):
         assert darkest(off, pose.skin, offset) >= 0.95 * darkest(base, neutral, offset), (name, offset)
+
+
+# ------------------------------------------------- the texture only where a fold can reach (#19)
+def _sample_linear(tex: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """What a linear, repeating sampler reads of ``tex`` (rows up the face, as the patterns) at
+    each uv: the four texels round each point, weighted by nearness."""
+    n = tex.shape[0]
+    t = uv * n - 0.5
+    i0 = np.floor(t).astype(int)
+    w = t - i0
+    out = np.zeros(len(uv))
+    for du in (0, 1):
+        for dv in (0, 1):
+            weight = (w[:, 0] if du else 1 - w[:, 0]) * (w[:, 1] if dv else 1 - w[:, 1])
+            out += weight * tex[(i0[:, 1] + dv) % n, (i0[:, 0] + du) % n]
+    return out
+
+
+@given(st.dictionaries(st.sampled_from(sorted(DRIVERS)), st.floats(0.03, 1.0), min_size=1))
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+def test_triangles_out_of_the_folds_reach_sample_only_white(head, levels):
+    """Where no drawn fold reaches, a triangle drawn without the texture is drawn exactly as with
+    it: every point of it (corners, edges' middles, centre) reads white in the texture."""
+    from fapreview.face.pose import deform
+    from fapreview.face.rig import build_rig
+    from fapreview.face.scene import skin_part
+    from fapreview.face.wrinkles import fold_reach, texture, wrinkle_maps
+
+    maps = wrinkle_maps(head)
+    skin = skin_part(head, deform(build_rig(head), {}, warn=False))
+    uv, shading = skin.uv, texture(maps, levels)
+    assert uv is not None and shading is not None
+    reach = fold_reach(maps, uv, skin.faces)
+    reached = np.logical_or.reduce([reach[f] for f in levels])
+    tex = shading[::-1, :, 0].astype(float)  # rows up the face again
+    corners = uv[skin.faces[~reached]]  # (k, 3, 2)
+    points = np.concatenate([corners, (corners + np.roll(corners, 1, axis=1)) / 2,
+                             corners.mean(axis=1, keepdims=True)], axis=1).reshape(-1, 2)
+    assert _sample_linear(tex, points).min() >= 255 - 1e-9
+    assert 0 < reached.mean() < 0.5  # the folds reach some triangles, not the face
+
+
+@pytest.mark.render
+def test_the_face_is_drawn_as_with_the_texture_on_every_triangle(head, monkeypatch):
+    """Every fold at full strength with the lips parted (the tongue in the skin's primitive): the
+    picture drawn with the texture only where a fold reaches is the picture drawn with it on every
+    triangle."""
+    from fapreview.face.drawn import draw
+    from fapreview.face.gl import make_offscreen, pyrender_module
+    from fapreview.face.render import _Scene
+    from fapreview.face.wrinkles import drawn_folds, texture, wrinkle_maps
+
+    values = {31: 300, 32: 300, 33: 300, 34: 300, 35: 300, 36: 300, 37: 150, 38: 150, 12: 300, 13: 300,
+              59: 300, 60: 300, 61: 240, 62: 240, 63: 160, 3: 500, 5: -200}
+    renderer = make_offscreen(160)
+    try:
+        scene = _Scene(pyrender_module(), head)
+        pose, drawing = draw(scene.rig, values)
+        folds = drawn_folds(drawing.values)
+        assert len(folds) == 6 and scene.reach == {}
+        shading = texture(wrinkle_maps(head), folds)
+        pictures = []
+        for everywhere in (False, True):
+            if everywhere:
+                monkeypatch.setattr(scene, "_reached", lambda part, folds: np.ones(len(part.faces), bool))
+            scene.set_pose(pose, shading=shading, folds=folds)
+            pictures.append(renderer.render(scene.scene)[0].copy())
+        assert {"skin", "tongue"} <= set(scene.reach)  # the tongue was drawn, in the skin's primitive
+        # the same but where the two primitives' triangles meet at the silhouette with equal
+        # depth: drawn in another order, a few samples there take the other triangle
+        differ = np.abs(pictures[0].astype(int) - pictures[1].astype(int)).max(axis=2)
+        assert differ.max() <= 10 and (differ > 0).sum() <= 8, (differ.max(), (differ > 0).sum())
+        scene.set_pose(pose)
+        plain = renderer.render(scene.scene)[0]
+        assert np.abs(plain.astype(int) - pictures[0].astype(int)).max() > 20  # and the folds show
+    finally:
+        renderer.delete()
