@@ -90,11 +90,6 @@ def drawn_folds(values: Mapping[int, int]) -> dict[str, float]:
     return {k: v for k, v in intensities(values).items() if v > DRAWN}
 
 
-def shade(maps: WrinkleMaps, values: Mapping[int, int]) -> np.ndarray | None:
-    """The (SIZE, SIZE, 3) uint8 texture for these values, or None when no fold is drawn."""
-    return texture(maps, drawn_folds(values))
-
-
 def texture(maps: WrinkleMaps, levels: Mapping[str, float]) -> np.ndarray | None:
     """The (SIZE, SIZE, 3) uint8 texture of folds drawn at these levels, or None for none."""
     if not levels:
