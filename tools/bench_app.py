@@ -99,14 +99,19 @@ class _NextKey:
         _wait(self.app, lambda: self.painted.get(view, (None,))[0] == key, timeout)
         return self.painted[view][1]
 
-    def generate(self) -> None:
-        """Show the window and render every sample in the background, as after Generate."""
+    def show_request(self, term: str, samples: int) -> None:
+        """Show the window, active, with a request for ``term`` filled in (not generated yet)."""
         window = self.window
         window.show()
         window.activateWindow()
         _wait(self.app, window.isActiveWindow, 10)
-        window.form.set_term("depressed")
-        window.form.samples.setValue(9)
+        window.form.set_term(term)
+        window.form.samples.setValue(samples)
+
+    def generate(self) -> None:
+        """Show the window and render every sample in the background, as after Generate."""
+        window = self.window
+        self.show_request("depressed", 9)
         window.generate()  # 4 candidates x 9 samples, rendered in the background
         _wait(self.app, lambda: _idle(window, self.controller), 120)
 

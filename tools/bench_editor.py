@@ -37,11 +37,7 @@ class _Editor(_NextKey):
     def __init__(self) -> None:
         super().__init__()
         window = self.window
-        window.show()
-        window.activateWindow()
-        _wait(self.app, window.isActiveWindow, 10)
-        window.form.set_term("depressed")
-        window.form.samples.setValue(1)
+        self.show_request("depressed", 1)
         window.generate(confirmed=True)
         _wait(self.app, lambda: window.face.showing_wanted, 120)
         window.correct()

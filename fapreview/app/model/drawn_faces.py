@@ -88,8 +88,10 @@ class DrawnFace:
         return f"the head draws {len(short)} FAP(s) less than asked: FAP {listed}{more}"
 
 
-def pairs(values: Mapping[int, int]) -> Values:
-    return tuple(sorted((int(f), int(v)) for f, v in values.items() if v))
+def pairs(values: Mapping[int, int] | Values) -> Values:
+    """The key of a set of values: its non-zero (FAP, value) pairs, sorted."""
+    items = values.items() if isinstance(values, Mapping) else values
+    return tuple(sorted((int(f), int(v)) for f, v in items if v))
 
 
 Ask = Callable[[Mapping[int, int]], "Future[DrawnFace]"]
@@ -126,7 +128,7 @@ class Drawings:
         """A render drew ``values`` so (its drawing came with it)."""
         if face is None:
             return
-        key = values if isinstance(values, tuple) else pairs(values)
+        key = pairs(values)
         fresh = key not in self._known
         self._known[key] = face
         self._known.move_to_end(key)
@@ -139,8 +141,7 @@ class Drawings:
     def of(self, values: Mapping[int, int] | Values, *, ask: bool = True) -> DrawnFace | None:
         """What the head draws for ``values`` (None while not known: then it is asked, once, and
         the listeners hear when it is known)."""
-        key = values if isinstance(values, tuple) else pairs(values)
-        key = tuple((f, v) for f, v in key if v)
+        key = pairs(values)
         if not key:
             return DrawnFace({})
         found = self._known.get(key)
